@@ -1,0 +1,186 @@
+"""Stability check of a tether design against its requirements.
+
+`check_design` gathers the Routh-Hurwitz test of the closed-loop characteristic
+polynomial (symbolic in the gains for the PD law), the `stability_figures` and
+the requirement verdicts into one `CheckResult`, which `to_dict` turns into the
+JSON of ``lincoulomb check --json``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from .laws import PDLaw
+from .linear import IN_PLANE, closed_loop
+from .routh import routh_array
+from .stability import stability_figures
+from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols, readable, \
+    reduce_positivity, to_sympy
+
+__all__ = ["RequirementResult", "CheckResult", "check_design", "closed_loop_polynomial"]
+
+
+@dataclass(frozen=True)
+class RequirementResult:
+    """One requirement: its measured value, its limit and whether it holds."""
+
+    name: str
+    value: object
+    limit: object
+    passed: bool
+    detail: str = ""
+
+    def to_dict(self):
+        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
+                "detail": self.detail}
+
+
+def closed_loop_polynomial(law):
+    """Numeric characteristic polynomial of the coupled closed loop, highest power first.
+
+    Computed in CasADi from det(lambda I - A_cl), independently of the eigenvalues.
+    """
+    a = closed_loop(law).A[IN_PLANE, IN_PLANE]
+    return [float(c) for c in characteristic_polynomial(a)]
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """Everything ``lincoulomb check`` reports about a design."""
+
+    design: object
+    polynomial: list
+    routh: object
+    symbolic_routh: object
+    figures: object
+    requirements: tuple
+
+    @property
+    def passed(self):
+        return all(r.passed for r in self.requirements)
+
+    @property
+    def failures(self):
+        return [r for r in self.requirements if not r.passed]
+
+    def symbolic_conditions(self):
+        """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""
+        if self.symbolic_routh is None:
+            return [f"first-column entry {k + 1} > 0" for k in range(len(self.routh.conditions))]
+        return self.symbolic_routh.readable_conditions()
+
+    def violated_conditions(self):
+        """Reduced conditions (e.g. ``C1 > 9``) that the design's gains violate."""
+        if self.symbolic_routh is None:
+            return []
+        law = self.design.law
+        c1, c2 = sp.Symbol("C1"), sp.Symbol("C2")
+        reduced = reduce_positivity(self.symbolic_routh.conditions)
+        return [str(r) for r in reduced if not bool(r.subs({c1: law.c1, c2: law.c2}))]
+
+    def to_dict(self):
+        d = self.design
+        f = self.figures
+        m = f.margins
+        formation = d.formation
+        q1, q2 = formation.reference_charges
+        law = d.law
+        out = {
+            "design": d.name,
+            "passed": self.passed,
+            "law": law.name,
+            "reference_charge_product_C2": formation.reference_charge_product,
+            "reference_charges_C": [q1, q2],
+            "orbit_rate_rad_s": formation.orbit_rate,
+            "orbit_radius_m": formation.orbit_radius,
+            "gains_nd": {"c1": getattr(law, "c1", None), "c2": getattr(law, "c2", None),
+                         "K": [float(k) for k in law.gain_nd]},
+            "characteristic_polynomial_nd": self.polynomial,
+            "routh_hurwitz": {
+                "stable": self.routh.stable,
+                "verdict": self.routh.verdict,
+                "conditions": self.symbolic_conditions(),
+                "reduced_conditions": (self.symbolic_routh.reduced_conditions()
+                                       if self.symbolic_routh is not None else None),
+                "condition_values": self.routh.conditions,
+                "first_column": self.routh.first_column,
+                "reasons": self.routh.reasons,
+            },
+            "closed_loop_poles_nd": [[float(p.real), float(p.imag)] for p in f.poles_nd],
+            "closed_loop_poles_rad_s": [[float(p.real), float(p.imag)] for p in f.poles_rad_s],
+            "modes": [{"pole_nd": [mode.pole.real, mode.pole.imag],
+                       "natural_frequency_nd": mode.natural_frequency,
+                       "natural_frequency_rad_s": mode.natural_frequency * formation.orbit_rate,
+                       "damping": mode.damping} for mode in f.modes],
+            "min_decay_rate_nd": f.min_decay_rate_nd,
+            "settling_orbits_dL": f.settling_orbits_dL,
+            "settling_orbits_psi": f.settling_orbits_psi,
+            "gain_margin_db": m.gain_margin_db,
+            "gain_margin_interval": [m.gain_margin_lower, _finite_or_none(m.gain_margin_upper)],
+            "phase_margin_deg": _finite_or_none(m.phase_margin_deg),
+            "stability_margin": _finite_or_none(m.stability_margin),
+            "uncontrollable_modes": [
+                {"pole_nd": [float(p.real), float(p.imag)],
+                 "frequency_rad_s": float(abs(p.imag)) * formation.orbit_rate,
+                 "note": "out-of-plane theta libration, uncontrollable by charge (Eq. 41a), undamped at 2 Omega"}
+                for p in f.uncontrollable_nd if p.imag >= 0],
+            "requirements": [r.to_dict() for r in self.requirements],
+        }
+        return out
+
+
+def _finite_or_none(x):
+    return float(x) if x is not None and np.isfinite(x) else None
+
+
+def _requirements(design, routh, figures, violated):
+    req = design.requirements
+    m = figures.margins
+    rows = []
+    detail = "; ".join(routh.reasons)
+    if violated:
+        detail = "violates " + ", ".join(violated) + "; " + detail
+    rows.append(RequirementResult("asymptotic_stability", routh.verdict, "stable", routh.stable, detail))
+    if req.min_gain_margin_db is not None:
+        gm = m.gain_margin_db
+        value = None if gm is None else abs(gm)
+        ok = routh.stable and (value is None or value >= req.min_gain_margin_db)
+        rows.append(RequirementResult("min_gain_margin_db", value, req.min_gain_margin_db, ok,
+                                      "distance in dB to the nearest destabilizing loop gain"))
+    if req.min_phase_margin_deg is not None:
+        pm = _finite_or_none(m.phase_margin_deg)
+        ok = routh.stable and (pm is None or pm >= req.min_phase_margin_deg)
+        rows.append(RequirementResult("min_phase_margin_deg", pm, req.min_phase_margin_deg, ok))
+    if req.min_decay_rate_nd is not None:
+        rate = figures.min_decay_rate_nd
+        rows.append(RequirementResult("min_decay_rate_nd", rate, req.min_decay_rate_nd,
+                                      rate >= req.min_decay_rate_nd))
+    if req.max_settling_orbits is not None:
+        times = [figures.settling_orbits_dL, figures.settling_orbits_psi]
+        value = None if None in times else max(times)
+        ok = value is not None and value <= req.max_settling_orbits
+        rows.append(RequirementResult("max_settling_orbits", value, req.max_settling_orbits, ok,
+                                      "2 % settling of dL and psi, linear simulation"
+                                      + ("" if value is not None else "; not settled within the run")))
+    return tuple(rows)
+
+
+def check_design(design):
+    """Run the stability check of a `lincoulomb.design.TetherDesign`.
+
+    Returns
+    -------
+    CheckResult
+    """
+    law = design.law
+    polynomial = closed_loop_polynomial(law)
+    routh = routh_array(polynomial)
+    symbolic = None
+    if isinstance(law, PDLaw):
+        symbolic = routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
+    figures = stability_figures(design)
+    partial = CheckResult(design, polynomial, routh, symbolic, figures, ())
+    violated = partial.violated_conditions()
+    return CheckResult(design, polynomial, routh, symbolic, figures,
+                       _requirements(design, routh, figures, violated))

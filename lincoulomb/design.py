@@ -1,0 +1,130 @@
+"""Validated, immutable description of a two-craft tether design.
+
+A `TetherDesign` is what a design file becomes (`lincoulomb.designfile`) and
+what every analysis takes: the formation, the charge law, the initial
+condition, the simulation settings and the requirements.
+"""
+
+import math
+from dataclasses import dataclass, field
+
+from .errors import ParameterError
+from .formation import TwoCraftFormation
+
+__all__ = ["InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
+
+
+def _finite(field_name, value):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(field_name, f"must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ParameterError(field_name, f"must be finite, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class InitialState:
+    """Initial departure from the nadir equilibrium (SI units).
+
+    Parameters
+    ----------
+    dL : float
+        Separation error L - L_ref [m].
+    psi, theta : float
+        In-plane (yaw) and out-of-plane (pitch) angles [rad] (3-2-1 Euler angles of Eq. 9).
+    dL_dot, psi_dot, theta_dot : float
+        Their rates [m/s, rad/s, rad/s].
+    """
+
+    dL: float = 0.0
+    psi: float = 0.0
+    theta: float = 0.0
+    dL_dot: float = 0.0
+    psi_dot: float = 0.0
+    theta_dot: float = 0.0
+
+    def __post_init__(self):
+        for name in ("dL", "psi", "theta", "dL_dot", "psi_dot", "theta_dot"):
+            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+
+    def dimensional_vector(self):
+        """(psi, psi_dot, dL, dL_dot, theta, theta_dot), the state order of `lincoulomb.linear`."""
+        return [self.psi, self.psi_dot, self.dL, self.dL_dot, self.theta, self.theta_dot]
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """How long and how finely the design is simulated.
+
+    Parameters
+    ----------
+    orbits : float
+        Simulated time in orbit periods (3 by default).
+    samples_per_orbit : int
+        Output samples per orbit period (200 by default).
+    """
+
+    orbits: float = 3.0
+    samples_per_orbit: int = 200
+
+    def __post_init__(self):
+        orbits = _finite("orbits", self.orbits)
+        if orbits <= 0:
+            raise ParameterError("orbits", f"must be positive, got {orbits!r}")
+        object.__setattr__(self, "orbits", orbits)
+        if not isinstance(self.samples_per_orbit, int) or self.samples_per_orbit < 2:
+            raise ParameterError("samples_per_orbit", f"must be an integer >= 2, got {self.samples_per_orbit!r}")
+
+
+@dataclass(frozen=True)
+class Requirements:
+    """Optional limits a design must meet; asymptotic stability is always required.
+
+    Parameters
+    ----------
+    min_gain_margin_db : float, optional
+        Smallest distance, in dB, from unit loop gain to the nearest destabilizing gain.
+    min_phase_margin_deg : float, optional
+        Smallest phase margin [deg], loop broken at the charge input.
+    min_decay_rate_nd : float, optional
+        Smallest decay rate -max Re(pole) of the coupled modes, in units of Omega.
+    max_settling_orbits : float, optional
+        Largest 2 % settling time of dL and psi in the linear simulation [orbits].
+    """
+
+    min_gain_margin_db: float | None = None
+    min_phase_margin_deg: float | None = None
+    min_decay_rate_nd: float | None = None
+    max_settling_orbits: float | None = None
+
+    def __post_init__(self):
+        for name in ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd",
+                     "max_settling_orbits"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, _finite(name, value))
+
+
+@dataclass(frozen=True)
+class TetherDesign:
+    """A complete two-craft tether design.
+
+    Parameters
+    ----------
+    name : str
+    formation : TwoCraftFormation
+    law : charge law
+        `lincoulomb.laws.PDLaw` or another law with ``gain_nd``.
+    initial : InitialState
+    simulation : SimulationSettings
+    requirements : Requirements
+    """
+
+    name: str
+    formation: TwoCraftFormation
+    law: object
+    initial: InitialState = field(default_factory=InitialState)
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    requirements: Requirements = field(default_factory=Requirements)

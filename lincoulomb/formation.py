@@ -1,0 +1,164 @@
+"""Parameters of the two-craft Coulomb tether and its static nadir equilibrium.
+
+Natarajan & Schaub, "Linear Dynamics and Stability Analysis of a Two-Craft
+Coulomb Tether Formation", JGCD 29(4), 2006, Sec. II.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import COULOMB_CONSTANT, MU_EARTH
+from .errors import ParameterError
+
+__all__ = [
+    "TwoCraftFormation",
+    "reference_charge_product",
+    "equal_magnitude_charges",
+    "orbit_rate_from_radius",
+    "check_positive",
+]
+
+
+def check_positive(field, value):
+    """Return ``value`` as a float, or raise `ParameterError` if it is not positive and finite."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(field, f"must be a number, got {value!r}") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(field, f"must be positive and finite, got {value!r}")
+    return value
+
+
+def orbit_rate_from_radius(radius, mu=MU_EARTH):
+    r"""Circular orbit rate :math:`\Omega = \sqrt{\mu / r_c^3}` [rad/s] (Natarajan & Schaub, Eq. 39)."""
+    return math.sqrt(mu / radius**3)
+
+
+def reference_charge_product(m1, m2, separation, orbit_rate, coulomb_constant=COULOMB_CONSTANT):
+    r"""Charge product of the static nadir formation [C^2].
+
+    Natarajan & Schaub (2006), Eq. (7):
+
+    .. math:: Q_{ref} = q_1 q_2 = -3\Omega^2 \frac{L^3}{k_c} \frac{m_1 m_2}{m_1 + m_2}
+
+    It makes the Coulomb force cancel the linearized (Clohessy-Wiltshire)
+    gravity gradient on both craft; it is negative, so the charges have opposite signs.
+
+    Examples
+    --------
+    Table 1 of the paper (150 kg, 150 kg, 25 m, GEO):
+
+    >>> round(reference_charge_product(150, 150, 25, 7.2915e-5) * 1e12, 5)
+    -2.07911
+    """
+    reduced_mass = m1 * m2 / (m1 + m2)
+    return -3.0 * orbit_rate**2 * separation**3 / coulomb_constant * reduced_mass
+
+
+def equal_magnitude_charges(charge_product):
+    r"""Equal-magnitude charges :math:`q_1 = \sqrt{|Q|},\ q_2 = -q_1` [C] (Eqs. 21-22).
+
+    The sign convention of the paper gives ``q1 > 0``; for a repulsive product
+    (Q > 0) both charges take the sign of ``q1``. Works on scalars and arrays.
+
+    >>> q1, q2 = equal_magnitude_charges(-2.07911e-12)
+    >>> round(q1 * 1e6, 4), round(q2 * 1e6, 4)
+    (1.4419, -1.4419)
+    """
+    q = np.asarray(charge_product, dtype=float)
+    q1 = np.sqrt(np.abs(q))
+    q2 = np.where(q < 0, -q1, q1)
+    if q.ndim == 0:
+        return float(q1), float(q2)
+    return q1, q2
+
+
+@dataclass(frozen=True)
+class TwoCraftFormation:
+    """Two point masses flying a Coulomb tether along the orbit nadir (immutable).
+
+    Parameters
+    ----------
+    m1, m2 : float
+        Craft masses [kg]; they may differ.
+    separation : float
+        Reference separation L_ref [m].
+    orbit_rate : float
+        Orbit rate Omega of the (circular) centre-of-mass orbit [rad/s]. Use
+        `from_orbit_radius` to give the orbit radius instead.
+    coulomb_constant : float, optional
+        k_c [N m^2 / C^2], 8.99e9 by default.
+    mu : float, optional
+        Gravitational parameter of the central body [m^3/s^2], Earth's by default.
+        It only matters for the orbit radius and the nonlinear (inertial) model.
+
+    Raises
+    ------
+    ParameterError
+        If any value is not positive and finite.
+
+    Examples
+    --------
+    >>> f = TwoCraftFormation(150, 150, 25, 7.2915e-5)
+    >>> round(f.reference_charge_product * 1e12, 5)
+    -2.07911
+    """
+
+    m1: float
+    m2: float
+    separation: float
+    orbit_rate: float
+    coulomb_constant: float = COULOMB_CONSTANT
+    mu: float = MU_EARTH
+
+    def __post_init__(self):
+        for field in ("m1", "m2", "separation", "orbit_rate", "coulomb_constant", "mu"):
+            object.__setattr__(self, field, check_positive(field, getattr(self, field)))
+
+    @classmethod
+    def from_orbit_radius(cls, m1, m2, separation, orbit_radius, coulomb_constant=COULOMB_CONSTANT,
+                          mu=MU_EARTH):
+        """Build the formation from the orbit radius r_c [m] instead of the rate."""
+        radius = check_positive("orbit_radius", orbit_radius)
+        return cls(m1, m2, separation, orbit_rate_from_radius(radius, check_positive("mu", mu)),
+                   coulomb_constant, mu)
+
+    @property
+    def total_mass(self):
+        """m1 + m2 [kg]."""
+        return self.m1 + self.m2
+
+    @property
+    def reduced_mass(self):
+        """m1 m2 / (m1 + m2) [kg]."""
+        return self.m1 * self.m2 / (self.m1 + self.m2)
+
+    @property
+    def orbit_radius(self):
+        r"""Radius of the circular centre-of-mass orbit, :math:`(\mu/\Omega^2)^{1/3}` [m]."""
+        return (self.mu / self.orbit_rate**2) ** (1.0 / 3.0)
+
+    @property
+    def orbit_period(self):
+        """Orbit period 2 pi / Omega [s]."""
+        return 2.0 * math.pi / self.orbit_rate
+
+    @property
+    def reference_charge_product(self):
+        """Q_ref of Eq. (7) [C^2]."""
+        return reference_charge_product(self.m1, self.m2, self.separation, self.orbit_rate,
+                                        self.coulomb_constant)
+
+    @property
+    def reference_charges(self):
+        """Equal-magnitude reference charges (q1, q2) of Eqs. (21)-(22) with dQ = 0 [C]."""
+        return equal_magnitude_charges(self.reference_charge_product)
+
+    @property
+    def nadir_positions(self):
+        """Distances of craft 1 (outward) and craft 2 (inward) from the centre of mass, Eqs. (5c)-(5d) [m]."""
+        return (self.m2 / self.total_mass * self.separation,
+                -self.m1 / self.total_mass * self.separation)

@@ -1,0 +1,167 @@
+"""Stability figures of a tether design: poles, damping, decay, settling, margins.
+
+All figures are computed on the canonical model (time unit 1/Omega) and
+reported in those units ("_nd") and, for frequencies, in rad/s as well.
+"""
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from .linear import IN_PLANE, canonical_model, closed_loop, in_plane, uncontrollable_modes
+from .response import linear_response
+from .routh import routh_array
+
+__all__ = ["Mode", "Margins", "StabilityFigures", "loop_transfer", "loop_margins",
+           "coupled_poles", "modes", "stability_figures"]
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One closed-loop pole and what it means (nondimensional units, time 1/Omega)."""
+
+    pole: complex
+    natural_frequency: float
+    damping: float
+
+    @property
+    def decay_rate(self):
+        return -self.pole.real
+
+
+@dataclass(frozen=True)
+class Margins:
+    """Loop margins with the loop broken at the charge input.
+
+    Attributes
+    ----------
+    gain_margin : float
+        Factor on the loop gain, nearest to 1 on a log scale, at which the closed
+        loop loses stability (python-control ``stability_margins``); below 1 means
+        that reducing the gain destabilizes (the open loop is unstable). inf if none.
+    phase_margin_deg : float
+        Phase margin [deg] at the gain crossover of smallest |margin|; inf if no crossover.
+    stability_margin : float
+        Smallest distance of the Nyquist curve from -1.
+    phase_crossover_nd, gain_crossover_nd : float
+        Frequencies [Omega] of the two margins (nan if absent).
+    gain_margin_lower, gain_margin_upper : float
+        The stable interval of loop-gain factors around 1 (0 and inf when unbounded),
+        from all phase crossovers, each checked on the closed-loop poles.
+    """
+
+    gain_margin: float
+    phase_margin_deg: float
+    stability_margin: float
+    phase_crossover_nd: float
+    gain_crossover_nd: float
+    gain_margin_lower: float
+    gain_margin_upper: float
+
+    @property
+    def gain_margin_db(self):
+        """20 log10 of `gain_margin` (None when infinite)."""
+        return None if not np.isfinite(self.gain_margin) else float(20 * np.log10(self.gain_margin))
+
+
+@dataclass(frozen=True)
+class StabilityFigures:
+    """Figures of merit of a closed-loop design (see `stability_figures`)."""
+
+    orbit_rate: float
+    poles_nd: np.ndarray
+    modes: tuple
+    uncontrollable_nd: np.ndarray
+    margins: Margins
+    settling_orbits_dL: float | None
+    settling_orbits_psi: float | None
+
+    @property
+    def poles_rad_s(self):
+        return self.poles_nd * self.orbit_rate
+
+    @property
+    def min_decay_rate_nd(self):
+        """Slowest decay rate of the coupled modes, -max Re(pole) [Omega]; negative if unstable."""
+        return float(-np.max(self.poles_nd.real))
+
+    @property
+    def asymptotically_stable(self):
+        return self.min_decay_rate_nd > 0
+
+
+def loop_transfer(law):
+    """Loop transfer function K (sI - A)^-1 B of the canonical in-plane model.
+
+    Negative-feedback convention: the closed loop is ``feedback(plant, K)``.
+    """
+    plant = in_plane(canonical_model())
+    k = np.atleast_2d(np.asarray(law.gain_nd, dtype=float))
+    return ct.ss(plant.A, plant.B, k, 0, inputs=["u"], outputs=["u_fb"], name="loop")
+
+
+def loop_margins(law):
+    """Gain, phase and stability margins of the loop broken at the charge input."""
+    loop = loop_transfer(law)
+    gm, pm, sm, wpc, wgc, _ = ct.stability_margins(loop)
+    gms, *_ = ct.stability_margins(loop, returnall=True)
+    # det(sI - A + g B K) = a(s) + g (p(s) - a(s)) for a single input: the Routh test
+    # of this polynomial tells exactly whether gain factor g is stabilizing.
+    open_poly = np.poly(loop.A)
+    delta = np.poly(loop.A - loop.B @ loop.C) - open_poly
+
+    def stable(g):
+        return routh_array(open_poly + g * delta).verdict == "stable"
+
+    lower, upper = 0.0, np.inf
+    if stable(1.0):
+        for g in np.sort(np.asarray(gms, dtype=float)):
+            if not np.isfinite(g) or g <= 0:
+                continue
+            step = 1e-6 * g
+            if stable(g - step) != stable(g + step):
+                if g < 1.0:
+                    lower = max(lower, g)
+                else:
+                    upper = min(upper, g)
+    return Margins(gain_margin=float(gm), phase_margin_deg=float(pm), stability_margin=float(sm),
+                   phase_crossover_nd=float(wpc), gain_crossover_nd=float(wgc),
+                   gain_margin_lower=float(lower), gain_margin_upper=float(upper))
+
+
+def coupled_poles(law):
+    """The four closed-loop poles of the coupled psi-dL motion [Omega], sorted by real part."""
+    a = closed_loop(law).A[IN_PLANE, IN_PLANE]
+    poles = np.linalg.eigvals(a)
+    return poles[np.lexsort((poles.imag, poles.real))]
+
+
+def modes(poles):
+    """`Mode` for each pole: natural frequency |p| and damping ratio -Re(p)/|p|."""
+    out = []
+    for p in poles:
+        wn = abs(p)
+        out.append(Mode(pole=complex(p), natural_frequency=float(wn),
+                        damping=float(-p.real / wn) if wn > 0 else 1.0))
+    return tuple(out)
+
+
+def stability_figures(design):
+    """Compute the `StabilityFigures` of a design.
+
+    The settling times come from a linear simulation of the design's initial
+    condition over ``design.simulation.orbits``; a history that has not settled
+    by then gives None.
+    """
+    poles = coupled_poles(design.law)
+    response = linear_response(design)
+    return StabilityFigures(
+        orbit_rate=design.formation.orbit_rate,
+        poles_nd=poles,
+        modes=modes(poles),
+        uncontrollable_nd=uncontrollable_modes(canonical_model()),
+        margins=loop_margins(design.law),
+        settling_orbits_dL=response.settling_orbits("dL"),
+        settling_orbits_psi=response.settling_orbits("psi"),
+    )

@@ -1,0 +1,22 @@
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGNS = ROOT / "designs"
+
+
+@pytest.fixture
+def paper_design():
+    from lincoulomb import load_tether_design
+    return load_tether_design(DESIGNS / "natarajan2006.toml")
+
+
+@pytest.fixture
+def write_design(tmp_path):
+    """Write a TOML design file from text and return its path."""
+    def write(text, name="design.toml"):
+        path = tmp_path / name
+        path.write_text(text)
+        return path
+    return write

@@ -1,0 +1,121 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+from lincoulomb.cli import main
+
+from conftest import DESIGNS
+
+PAPER = (DESIGNS / "natarajan2006.toml").read_text()
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_check_paper_design_passes(capsys):
+    code, out, _ = run(capsys, "check", str(DESIGNS / "natarajan2006.toml"))
+    assert code == 0
+    assert "C1 > 9, C2 > 0" in out and "PASSED" in out
+
+
+def test_check_json_keys(capsys):
+    code, out, _ = run(capsys, "check", str(DESIGNS / "natarajan2006.toml"), "--json")
+    d = json.loads(out)
+    assert code == 0 and d["passed"] is True
+    assert d["reference_charge_product_C2"] * 1e12 == pytest.approx(-2.07911, abs=5e-6)
+    assert d["gains_nd"]["c1"] == 12.0
+    assert d["gains_nd"]["c2"] == pytest.approx(2.28 * 3**0.5)
+    c2 = d["gains_nd"]["c2"]
+    assert d["characteristic_polynomial_nd"] == pytest.approx([1, c2, 10, 3 * c2, 9])
+    rh = d["routh_hurwitz"]
+    assert rh["stable"] is True and rh["reduced_conditions"] == ["C1 > 9", "C2 > 0"]
+    assert len(rh["first_column"]) == 5 and all(v > 0 for v in rh["first_column"])
+    assert len(d["closed_loop_poles_nd"]) == 4 and all(len(p) == 2 for p in d["closed_loop_poles_nd"])
+    assert d["gain_margin_db"] == pytest.approx(20 * __import__("math").log10(9 / 12), rel=1e-5)
+    assert d["phase_margin_deg"] > 0
+    assert {r["name"] for r in d["requirements"]} >= {"asymptotic_stability"}
+    assert all(set(r) >= {"name", "value", "limit", "passed"} for r in d["requirements"])
+    assert d["uncontrollable_modes"][0]["frequency_rad_s"] == pytest.approx(2 * 7.2915e-5)
+
+
+def test_unstable_design_exits_1_and_names_condition(capsys, write_design):
+    text = PAPER.replace("n = 12.0\nalpha = 2.28", "c1 = 8.0\nc2 = 2.0")
+    code, out, _ = run(capsys, "check", str(write_design(text)), "--json")
+    d = json.loads(out)
+    assert code == 1 and d["passed"] is False
+    row = d["requirements"][0]
+    assert row["name"] == "asymptotic_stability" and not row["passed"]
+    assert "C1 > 9" in row["detail"]
+    code, out, _ = run(capsys, "check", str(write_design(text)))
+    assert code == 1 and "C1 > 9" in out
+
+
+def test_failing_requirement_exits_1(capsys, write_design):
+    text = PAPER.replace("min_decay_rate_nd = 0.5", "min_decay_rate_nd = 2.0")
+    code, out, _ = run(capsys, "check", str(write_design(text)), "--json")
+    d = json.loads(out)
+    assert code == 1
+    assert [r["name"] for r in d["requirements"] if not r["passed"]] == ["min_decay_rate_nd"]
+
+
+def test_requirements_all_kinds(capsys, write_design):
+    text = PAPER.replace("[requirements]\n", "[requirements]\nmin_gain_margin_db = 2.0\nmin_phase_margin_deg = 30.0\n")
+    code, out, _ = run(capsys, "check", str(write_design(text)), "--json")
+    d = json.loads(out)
+    status = {r["name"]: r["passed"] for r in d["requirements"]}
+    assert status == {"asymptotic_stability": True, "min_gain_margin_db": True, "min_phase_margin_deg": False,
+                      "min_decay_rate_nd": True, "max_settling_orbits": True}
+    assert code == 1
+
+
+BAD = [
+    ("missing file", None, "no such design file"),
+    ("invalid toml", "name = \n", "invalid TOML"),
+    ("unknown key", PAPER.replace("n = 12.0", "n = 12.0\ngain = 3"), "control.gain: unknown key"),
+    ("unknown section", PAPER + "\n[extra]\na = 1\n", "extra: unknown key"),
+    ("missing key", PAPER.replace("separation_m = 25.0\n", ""), "formation.separation_m: missing"),
+    ("missing section", PAPER.replace("[control]\nlaw = \"pd\"\nn = 12.0\nalpha = 2.28\n", ""), "control: missing"),
+    ("wrong type", PAPER.replace("separation_m = 25.0", "separation_m = \"25\""), "formation.separation_m: must be a number"),
+    ("bool as number", PAPER.replace("dL_m = 0.5", "dL_m = true"), "simulation.dL_m: must be a number"),
+    ("negative mass", PAPER.replace("[150.0, 150.0]", "[150.0, -1.0]"), "formation.masses_kg"),
+    ("zero mass", PAPER.replace("[150.0, 150.0]", "[0, 150.0]"), "formation.masses_kg"),
+    ("three masses", PAPER.replace("[150.0, 150.0]", "[1.0, 2.0, 3.0]"), "formation.masses_kg: must have 2"),
+    ("nan length", PAPER.replace("separation_m = 25.0", "separation_m = nan"), "formation.separation_m: must be finite"),
+    ("inf rate", PAPER.replace("7.2915e-5", "inf"), "formation.orbit_rate_rad_s: must be finite"),
+    ("negative rate", PAPER.replace("7.2915e-5", "-7.2915e-5"), "formation.orbit_rate_rad_s: must be positive"),
+    ("two orbit keys", PAPER.replace("orbit_rate_rad_s = 7.2915e-5", "orbit_rate_rad_s = 7.2915e-5\norbit_radius_m = 4.2e7"),
+     "conflicting"),
+    ("n <= 9", PAPER.replace("n = 12.0", "n = 9.0"), "control.n: must be greater than 9"),
+    ("unknown law", PAPER.replace('law = "pd"', 'law = "bang-bang"'), "control.law: must be one of"),
+    ("n and c1", PAPER.replace("n = 12.0", "n = 12.0\nc1 = 3.0"), "control.c1"),
+    ("alpha missing", PAPER.replace("alpha = 2.28\n", ""), "control.alpha: missing"),
+    ("zero orbits", PAPER.replace("orbits = 3.0", "orbits = 0"), "simulation.orbits: must be positive"),
+    ("name missing", PAPER.replace('name = "natarajan2006"\n', ""), "name: missing"),
+]
+
+
+@pytest.mark.parametrize("label, text, message", BAD, ids=[b[0] for b in BAD])
+def test_bad_input_exits_2_with_one_line(capsys, write_design, tmp_path, label, text, message):
+    path = tmp_path / "absent.toml" if text is None else write_design(text)
+    code, out, err = run(capsys, "check", str(path), "--json")
+    assert code == 2
+    assert out == ""
+    assert message in err, err
+    assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_bad_usage_exits_2(capsys):
+    code, _, err = run(capsys, "check")
+    assert code == 2 and err.count("\n") == 1
+
+
+def test_console_script_version_and_help():
+    out = subprocess.run([sys.executable, "-m", "lincoulomb", "--version"], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.startswith("lincoulomb ")
+    out = subprocess.run([sys.executable, "-m", "lincoulomb", "check", "--help"], capture_output=True, text=True)
+    assert out.returncode == 0 and "--json" in out.stdout
