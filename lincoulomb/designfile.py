@@ -173,25 +173,50 @@ class Table:
 
 
 def design_kind(data):
-    """Which capability a parsed design file is for: ``"tether"`` (two craft) for now."""
+    """Which capability a parsed design file is for, from its sections.
+
+    ``"invariant"`` (three-craft collinear shape) when it has a ``[shape]`` table,
+    ``"barycenter"`` (orbit-element barycenter) when it has a ``[chief]`` table,
+    ``"tether"`` (two-craft Coulomb tether) otherwise.
+    """
+    if "shape" in data:
+        return "invariant"
+    if "chief" in data:
+        return "barycenter"
     return "tether"
 
 
-def load_design(path):
-    """Load any design file; returns the parameter object of its kind."""
+def _loader(kind):
+    if kind == "invariant":
+        from .invariant.designfile import invariant_from_dict
+        return invariant_from_dict
+    if kind == "barycenter":
+        from .barycenter.designfile import barycenter_from_dict
+        return barycenter_from_dict
+    return _tether_from_dict
+
+
+def load_design(path, kind=None):
+    """Load a design file and return the parameter object of its kind.
+
+    Parameters
+    ----------
+    path : path-like
+    kind : {"tether", "invariant", "barycenter"}, optional
+        The kind the caller needs; a file of another kind is a `DesignFileError`.
+    """
     data = read_design_file(path)
-    kind = design_kind(data)
-    loaders = {"tether": _tether_from_dict}
-    return loaders[kind](data, Path(path))
+    found = design_kind(data)
+    if kind is not None and found != kind:
+        names = {"tether": "two-craft tether", "invariant": "three-craft invariant shape",
+                 "barycenter": "orbit-element barycenter"}
+        raise DesignFileError(str(path), f"is a {names[found]} design, not a {names[kind]} design")
+    return _loader(found)(data, Path(path))
 
 
 def load_tether_design(path):
     """Load a two-craft tether design file into a `lincoulomb.design.TetherDesign`."""
-    data = read_design_file(path)
-    kind = design_kind(data)
-    if kind != "tether":
-        raise DesignFileError(str(path), f"is a {kind} design, not a two-craft tether design")
-    return _tether_from_dict(data, Path(path))
+    return load_design(path, "tether")
 
 
 def _formation(t):
