@@ -54,9 +54,13 @@ class InitialState:
         return [self.psi, self.psi_dot, self.dL, self.dL_dot, self.theta, self.theta_dot]
 
 
+REFERENCE_CHARGES = ("linearized", "exact")
+INTEGRATORS = ("cvodes", "idas")
+
+
 @dataclass(frozen=True)
 class SimulationSettings:
-    """How long and how finely the design is simulated.
+    """How the design is simulated.
 
     Parameters
     ----------
@@ -64,10 +68,27 @@ class SimulationSettings:
         Simulated time in orbit periods (3 by default).
     samples_per_orbit : int
         Output samples per orbit period (200 by default).
+    reference_charge : {"linearized", "exact"}
+        Charge product the nonlinear loop runs about: the paper's Q_ref of Eq. (7)
+        (default) or the exact nonlinear nadir equilibrium
+        (`lincoulomb.nonlinear.equilibrium.exact_equilibrium`).
+    control_period : float, optional
+        Sample-and-hold period of the charge law [s]; None (default) evaluates the
+        law continuously inside the integration.
+    integrator : {"cvodes", "idas"}
+        CasADi integrator plugin: SUNDIALS CVODES (default, Adams-Moulton) or IDAS (BDF).
+    rel_tol, abs_tol : float
+        Integrator tolerances on the canonical state (lengths in r_c and L_ref,
+        time in 1/Omega): 1e-10 and 1e-12 by default.
     """
 
     orbits: float = 3.0
     samples_per_orbit: int = 200
+    reference_charge: str = "linearized"
+    control_period: float | None = None
+    integrator: str = "cvodes"
+    rel_tol: float = 1e-10
+    abs_tol: float = 1e-12
 
     def __post_init__(self):
         orbits = _finite("orbits", self.orbits)
@@ -76,6 +97,20 @@ class SimulationSettings:
         object.__setattr__(self, "orbits", orbits)
         if not isinstance(self.samples_per_orbit, int) or self.samples_per_orbit < 2:
             raise ParameterError("samples_per_orbit", f"must be an integer >= 2, got {self.samples_per_orbit!r}")
+        if self.reference_charge not in REFERENCE_CHARGES:
+            raise ParameterError("reference_charge", f"must be one of {REFERENCE_CHARGES}, got {self.reference_charge!r}")
+        if self.integrator not in INTEGRATORS:
+            raise ParameterError("integrator", f"must be one of {INTEGRATORS}, got {self.integrator!r}")
+        if self.control_period is not None:
+            period = _finite("control_period", self.control_period)
+            if period <= 0:
+                raise ParameterError("control_period", f"must be positive, got {period!r}")
+            object.__setattr__(self, "control_period", period)
+        for name in ("rel_tol", "abs_tol"):
+            value = _finite(name, getattr(self, name))
+            if not 0 < value < 1:
+                raise ParameterError(name, f"must be between 0 and 1, got {value!r}")
+            object.__setattr__(self, name, value)
 
 
 @dataclass(frozen=True)

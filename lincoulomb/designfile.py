@@ -12,6 +12,7 @@ Two-craft tether design (`load_tether_design`)::
     separation_m = 25.0
     orbit_rate_rad_s = 7.2915e-5      # or orbit_radius_m
     coulomb_constant = 8.99e9         # optional
+    debye_length_m = 1000.0           # optional, no shielding by default
     [control]
     law = "pd"
     n = 12.0                          # with alpha, or c1 and c2
@@ -20,7 +21,8 @@ Two-craft tether design (`load_tether_design`)::
     dL_m = 0.5
     psi_rad = 0.1
     theta_rad = 0.1
-    orbits = 3.0                      # optional; also the *_dot keys, samples_per_orbit
+    orbits = 3.0                      # optional; also the *_dot keys, samples_per_orbit,
+                                      # reference_charge, control_period_s, integrator, rel_tol, abs_tol
     [requirements]                    # optional
     min_phase_margin_deg = 15.0
 """
@@ -30,7 +32,7 @@ import math
 import tomllib
 from pathlib import Path
 
-from .design import InitialState, Requirements, SimulationSettings, TetherDesign
+from .design import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
 from .errors import DesignFileError, ParameterError
 from .formation import TwoCraftFormation
 from .laws import PDLaw
@@ -224,6 +226,9 @@ def _formation(t):
     separation = t.number("separation_m", required=True, positive=True)
     k_c = t.number("coulomb_constant", positive=True)
     extra = {} if k_c is None else {"coulomb_constant": k_c}
+    debye = t.number("debye_length_m", positive=True)
+    if debye is not None:
+        extra["debye_length"] = debye
     which = t.one_of("orbit_rate_rad_s", "orbit_radius_m")
     with context(t.prefix):
         if which == "orbit_rate_rad_s":
@@ -264,10 +269,16 @@ def _simulation(t):
         psi_dot=t.number("psi_dot_rad_s", default=0.0),
         theta_dot=t.number("theta_dot_rad_s", default=0.0),
     )
-    settings = SimulationSettings(
-        orbits=t.number("orbits", default=3.0, positive=True),
-        samples_per_orbit=t.integer("samples_per_orbit", default=200, minimum=2),
-    )
+    with context(t.prefix):
+        settings = SimulationSettings(
+            orbits=t.number("orbits", default=3.0, positive=True),
+            samples_per_orbit=t.integer("samples_per_orbit", default=200, minimum=2),
+            reference_charge=t.string("reference_charge", default="linearized", choices=REFERENCE_CHARGES),
+            control_period=t.number("control_period_s", positive=True),
+            integrator=t.string("integrator", default="cvodes", choices=INTEGRATORS),
+            rel_tol=t.number("rel_tol", default=1e-10, positive=True),
+            abs_tol=t.number("abs_tol", default=1e-12, positive=True),
+        )
     t.finish()
     return initial, settings
 

@@ -94,6 +94,11 @@ class TwoCraftFormation:
     mu : float, optional
         Gravitational parameter of the central body [m^3/s^2], Earth's by default.
         It only matters for the orbit radius and the nonlinear (inertial) model.
+    debye_length : float, optional
+        Plasma Debye length lambda_d [m]; None (the default) for no shielding. It
+        enters the nonlinear model and the equilibrium charges
+        (`lincoulomb.coulomb.debye_factor`); the linear models and Eq. (7) are the
+        paper's, unshielded.
 
     Raises
     ------
@@ -113,18 +118,21 @@ class TwoCraftFormation:
     orbit_rate: float
     coulomb_constant: float = COULOMB_CONSTANT
     mu: float = MU_EARTH
+    debye_length: float | None = None
 
     def __post_init__(self):
         for field in ("m1", "m2", "separation", "orbit_rate", "coulomb_constant", "mu"):
             object.__setattr__(self, field, check_positive(field, getattr(self, field)))
+        if self.debye_length is not None:
+            object.__setattr__(self, "debye_length", check_positive("debye_length", self.debye_length))
 
     @classmethod
     def from_orbit_radius(cls, m1, m2, separation, orbit_radius, coulomb_constant=COULOMB_CONSTANT,
-                          mu=MU_EARTH):
+                          mu=MU_EARTH, debye_length=None):
         """Build the formation from the orbit radius r_c [m] instead of the rate."""
         radius = check_positive("orbit_radius", orbit_radius)
         return cls(m1, m2, separation, orbit_rate_from_radius(radius, check_positive("mu", mu)),
-                   coulomb_constant, mu)
+                   coulomb_constant, mu, debye_length)
 
     @property
     def total_mass(self):

@@ -49,6 +49,16 @@ class Response:
     def t_orbits(self):
         return self.t / self.orbit_period
 
+    def csv_text(self):
+        """The history as CSV: t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C, q2_C."""
+        columns = {"t_s": self.t, "t_orbits": self.t_orbits, "dL_m": self.dL, "psi_rad": self.psi,
+                   "theta_rad": self.theta, "dL_dot_m_s": self.dL_dot, "psi_dot_rad_s": self.psi_dot,
+                   "theta_dot_rad_s": self.theta_dot, "q1_C": self.q1, "q2_C": self.q2}
+        lines = [",".join(columns)]
+        data = np.column_stack(list(columns.values()))
+        lines += [",".join(f"{v:.17g}" for v in row) for row in data]
+        return "\n".join(lines) + "\n"
+
     def settling_orbits(self, name, fraction=0.02):
         """2 % settling time of history ``name`` in orbits (None if it has not settled)."""
         ts = settling_time(self.t, getattr(self, name), fraction)

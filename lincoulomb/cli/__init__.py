@@ -11,11 +11,11 @@ import sys
 
 from .. import __version__
 from ..errors import ParameterError, SimulationError
-from . import check
+from . import check, simulate
 
 __all__ = ["main"]
 
-COMMANDS = (check,)
+COMMANDS = (check, simulate)
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 

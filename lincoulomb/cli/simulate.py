@@ -1,0 +1,53 @@
+"""``lincoulomb simulate DESIGN.toml``: linear and nonlinear responses, CSV, metrics and a Fig. 5 plot."""
+
+from pathlib import Path
+
+from ..designfile import load_tether_design
+from ..output import dumps, write_bytes_atomic, write_text_atomic
+from ..plots import response_figure
+from ..validation import MODELS, validate
+
+NAME = "simulate"
+
+
+def add_parser(sub):
+    p = sub.add_parser(NAME, help="simulate a two-craft design (linear and nonlinear) and compare",
+                       description="Integrate the linear model and the nonlinear inertial model (CasADi) "
+                                   "of a two-craft design from its initial state; write DIR/linear.csv, "
+                                   "DIR/nonlinear.csv, DIR/metrics.json and DIR/response.png. Exit 1 if "
+                                   "a simulation fails, 2 on bad input.")
+    p.add_argument("design", help="design file (TOML)")
+    p.add_argument("--model", choices=("linear", "nonlinear", "both"), default="both")
+    p.add_argument("--orbits", type=float, help="simulated time in orbits (default: the design's)")
+    p.add_argument("--out", type=Path, help="output directory (default: out/<design name>)")
+    p.add_argument("--json", action="store_true", help="print metrics.json to stdout")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    design = load_tether_design(args.design)
+    if args.orbits is not None and not args.orbits > 0:
+        from ..errors import ParameterError
+        raise ParameterError("--orbits", f"must be positive, got {args.orbits!r}")
+    models = MODELS if args.model == "both" else (args.model,)
+    result = validate(design, models, args.orbits)
+    out = args.out if args.out is not None else Path("out") / design.name
+    responses = {name: getattr(result, name) for name in models}
+    files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
+    files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
+    files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
+    for name, data in files.items():  # everything computed first; each file replaced atomically
+        write_bytes_atomic(out / name, data)
+    if args.json:
+        print(dumps(result.metrics))
+    else:
+        m = result.metrics
+        print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out}")
+        for name in models:
+            mm = m[name]
+            print(f"  {name:<9} settling dL {mm['settling_orbits_dL']} psi {mm['settling_orbits_psi']} orbits; "
+                  f"final-orbit ptp dL {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| {mm['max_abs_q_C'] * 1e6:.4g} uC")
+        if "max_abs_diff_dL_m" in m:
+            print(f"  max |dL linear - dL nonlinear| = {m['max_abs_diff_dL_m']:.3g} m; predicted libration "
+                  f"residual ptp {m['libration_residual']['predicted_ptp_dL_m']:.3g} m")
+    return 0

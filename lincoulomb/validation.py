@@ -1,0 +1,115 @@
+"""Linear against nonlinear: the validation of a tether design (Natarajan & Schaub, Sec. V, Fig. 5).
+
+`validate` simulates a design with the linear model and with the nonlinear
+CasADi model and puts numbers on the comparison: settling, the residual
+oscillation of the nonlinear dL, the theta frequency, the charges, and the
+second-order prediction of the residual (`lincoulomb.nonlinear.residual`).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .nonlinear.equilibrium import exact_equilibrium, reference_equilibrium
+from .nonlinear.residual import libration_residual, theta_amplitude
+from .nonlinear.simulate import nonlinear_response
+from .response import linear_response
+
+__all__ = ["MODELS", "Validation", "validate", "model_metrics", "oscillation_frequency"]
+
+MODELS = ("linear", "nonlinear")
+
+
+def oscillation_frequency(t, y):
+    """Mean angular frequency [rad/(unit of t)] of an oscillation, from its upward zero crossings.
+
+    Returns None with fewer than two crossings.
+    """
+    y = np.asarray(y, dtype=float)
+    idx = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    if idx.size < 2:
+        return None
+    crossings = t[idx] - y[idx] * (t[idx + 1] - t[idx]) / (y[idx + 1] - y[idx])
+    period = (crossings[-1] - crossings[0]) / (crossings.size - 1)
+    return float(2 * np.pi / period)
+
+
+def model_metrics(response):
+    """Figures of one simulated history (SI units, times in orbits)."""
+    last = response.t_orbits >= response.t_orbits[-1] - 1.0
+    theta_rate = oscillation_frequency(response.t, response.theta)
+    return {
+        "settling_orbits_dL": response.settling_orbits("dL"),
+        "settling_orbits_psi": response.settling_orbits("psi"),
+        "final_orbit_ptp_dL_m": float(np.ptp(response.dL[last])),
+        "final_orbit_mean_dL_m": float(np.mean(response.dL[last])),
+        "final_orbit_ptp_psi_rad": float(np.ptp(response.psi[last])),
+        "max_abs_q_C": float(np.max(np.maximum(np.abs(response.q1), np.abs(response.q2)))),
+        "theta_frequency_rad_s": theta_rate,
+    }
+
+
+@dataclass(frozen=True)
+class Validation:
+    """Linear and nonlinear responses of a design and the figures comparing them."""
+
+    design: object
+    linear: object
+    nonlinear: object
+    metrics: dict
+
+
+def validate(design, models=MODELS, orbits=None):
+    """Simulate ``design`` with the chosen models and compare them.
+
+    Parameters
+    ----------
+    design : TetherDesign
+    models : sequence of {"linear", "nonlinear"}
+    orbits : float, optional
+        Overrides ``design.simulation.orbits``.
+
+    Returns
+    -------
+    Validation
+        ``metrics`` holds ``reference_charge_product_C2`` (Eq. 7), the charge
+        product the nonlinear loop runs about, the exact equilibrium, per-model
+        figures (`model_metrics`), ``max_abs_diff_dL_m`` between the models and
+        the predicted libration residual.
+    """
+    formation = design.formation
+    lin = linear_response(design, orbits) if "linear" in models else None
+    nl = nonlinear_response(design, orbits) if "nonlinear" in models else None
+    used = reference_equilibrium(formation, design.simulation.reference_charge)
+    exact = exact_equilibrium(formation)
+    q_ref = formation.reference_charge_product
+    amplitude = theta_amplitude(design.initial, formation.orbit_rate)
+    residual = libration_residual(design.law, amplitude)
+    metrics = {
+        "design": design.name,
+        "models": [m for m in MODELS if m in models],
+        "orbits": float(design.simulation.orbits if orbits is None else orbits),
+        "reference_charge": design.simulation.reference_charge,
+        "reference_charge_product_C2": q_ref,
+        "reference_charge_product_used_C2": used.charge_product,
+        "exact_equilibrium": {
+            "charge_product_C2": exact.charge_product,
+            "formation_rate_rad_s": exact.formation_rate,
+            "relative_difference_from_Q_ref": (exact.charge_product - q_ref) / abs(q_ref),
+            "relative_rate_difference": (exact.formation_rate - formation.orbit_rate) / formation.orbit_rate,
+        },
+        "libration_residual": {
+            "theta_amplitude_rad": amplitude,
+            "predicted_ptp_dL_m": residual.dL_peak_to_peak(formation.separation),
+            "predicted_amplitude_psi_rad": residual.psi_amplitude,
+            "frequency_rad_s": 4.0 * formation.orbit_rate,
+        },
+    }
+    for name, response in (("linear", lin), ("nonlinear", nl)):
+        if response is not None:
+            metrics[name] = model_metrics(response)
+    if lin is not None and nl is not None:
+        metrics["max_abs_diff_dL_m"] = float(np.max(np.abs(lin.dL - nl.dL)))
+        metrics["max_abs_diff_psi_rad"] = float(np.max(np.abs(lin.psi - nl.psi)))
+        metrics["max_abs_diff_theta_rad"] = float(np.max(np.abs(lin.theta - nl.theta)))
+    return Validation(design=design, linear=lin, nonlinear=nl, metrics=metrics)
