@@ -3,7 +3,7 @@
 from .equations import TetherModel, tether_model
 from .equilibrium import NadirEquilibrium, exact_equilibrium, linearized_equilibrium, reference_equilibrium
 from .kinematics import initial_state
-from .simulate import charge_law, integrate, nonlinear_response
+from .simulate import Simulator, integrate, nonlinear_response
 
 __all__ = ["TetherModel", "tether_model", "NadirEquilibrium", "exact_equilibrium", "linearized_equilibrium",
-           "reference_equilibrium", "initial_state", "charge_law", "integrate", "nonlinear_response"]
+           "reference_equilibrium", "initial_state", "Simulator", "integrate", "nonlinear_response"]

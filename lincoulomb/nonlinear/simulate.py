@@ -11,6 +11,7 @@ the in-plane canonical state (psi, psi', x, x').
 """
 
 import re
+from functools import lru_cache
 
 import casadi as ca
 import numpy as np
@@ -22,19 +23,10 @@ from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
 
-__all__ = ["charge_law", "integrate", "nonlinear_response", "COLLISION_FRACTION"]
+__all__ = ["Simulator", "integrate", "nonlinear_response", "COLLISION_FRACTION"]
 
 #: The craft are taken to have collided when L falls below this fraction of L_ref.
 COLLISION_FRACTION = 0.1
-
-
-def charge_law(model, law, formation, equilibrium):
-    """CasADi expression of Q / |Q_ref| in the model state for a state-feedback law."""
-    hill = model.hill_expr
-    z = ca.vertcat(hill[1], hill[4], hill[0] - 1.0, hill[3])
-    k = ca.DM(np.asarray(law.gain_nd, dtype=float)).T
-    u = -ca.mtimes(k, z)
-    return equilibrium.charge_product / abs(formation.reference_charge_product) + u
 
 
 def _options(settings):
@@ -47,13 +39,12 @@ def _options(settings):
     return options
 
 
-def integrate(model, x0, tau, q_expr, settings, control_steps=None):
-    """Integrate the model from x0 and return the states at the canonical times ``tau``.
+class Simulator:
+    """A nonlinear closed-loop simulation built once and run from any initial state.
 
     Parameters
     ----------
     model : TetherModel
-    x0 : array (12,)
     tau : array
         Output times in 1/Omega, starting at 0.
     q_expr : casadi.SX
@@ -62,46 +53,75 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
         Integrator plugin and tolerances.
     control_steps : array, optional
         Canonical times of the sample-and-hold instants; None for continuous control.
-
-    Returns
-    -------
-    states : ndarray (12, len(tau))
-    q : ndarray (len(tau),)
-        Q/|Q_ref| applied at each output time.
     """
-    q_fun = ca.Function("q_law", [model.x], [q_expr])
-    x0 = np.asarray(x0, dtype=float)
-    if control_steps is None:
-        ode = ca.substitute(model.ode, model.q, q_expr)
-        f = ca.integrator("nonlinear_tether", settings.integrator, {"x": model.x, "ode": ode},
-                          0.0, list(tau[1:]), _options(settings))
-        xf = np.asarray(_run_call(f, x0))
-        states = np.hstack([x0[:, None], xf])
-        q = np.asarray(q_fun.map(states.shape[1])(states)).ravel()
-        return _checked(states), q
-    # sample and hold: one integrator over s in [0, 1] with duration h and held q as parameters
-    h = ca.SX.sym("h")
-    q_held = ca.SX.sym("q_held")
-    ode = h * ca.substitute(model.ode, model.q, q_held)
-    step = ca.integrator("nonlinear_tether_held", settings.integrator,
-                         {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode}, 0.0, 1.0, _options(settings))
-    events = np.union1d(tau, control_steps[control_steps <= tau[-1]])
-    is_control = np.isin(events, control_steps)
-    is_output = np.isin(events, tau)
-    x = x0.copy()
-    held = float(q_fun(x))
-    states, q = [x.copy()], [held]
-    for k in range(1, events.size):
-        x = np.asarray(_run_call(step, x, [held, events[k] - events[k - 1]])).ravel()
-        if not np.all(np.isfinite(x)):
-            raise SimulationError(f"a non-finite state appeared at t = {events[k] / (2 * np.pi):.3f} orbits")
-        if is_control[k]:
-            held = float(q_fun(x))
-        if is_output[k]:
-            states.append(x.copy())
-            q.append(held)
-    states = np.array(states).T
-    return _checked(states), np.array(q)
+
+    def __init__(self, model, tau, q_expr, settings, control_steps=None):
+        self.tau = np.asarray(tau, dtype=float)
+        self.q_fun = ca.Function("q_law", [model.x], [q_expr])
+        self.q_map = self.q_fun.map(self.tau.size)
+        self.hill_map = model.hill.map(self.tau.size)
+        options = _options(settings)
+        if control_steps is None:
+            ode = ca.substitute(model.ode, model.q, q_expr)
+            self.flow = ca.integrator("nonlinear_tether", settings.integrator, {"x": model.x, "ode": ode},
+                                      0.0, list(self.tau[1:]), options)
+            self.events = None
+        else:
+            # one integrator over s in [0, 1] with the duration h and the held q as parameters
+            h, q_held = ca.SX.sym("h"), ca.SX.sym("q_held")
+            ode = h * ca.substitute(model.ode, model.q, q_held)
+            self.flow = ca.integrator("nonlinear_tether_held", settings.integrator,
+                                      {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode}, 0.0, 1.0, options)
+            control_steps = np.asarray(control_steps, dtype=float)
+            self.events = np.union1d(self.tau, control_steps[control_steps <= self.tau[-1]])
+            self.is_control = np.isin(self.events, control_steps)
+            self.is_output = np.isin(self.events, self.tau)
+
+    def run(self, x0):
+        """States (12, n) at the output times and Q/|Q_ref| applied at each of them."""
+        x0 = np.asarray(x0, dtype=float)
+        if self.events is None:
+            states = np.hstack([x0[:, None], np.asarray(_run_call(self.flow, x0))])
+            return _checked(states), np.asarray(self.q_map(_checked(states))).ravel()
+        x = x0.copy()
+        held = float(self.q_fun(x))
+        states, q = [x.copy()], [held]
+        for k in range(1, self.events.size):
+            x = np.asarray(_run_call(self.flow, x, [held, self.events[k] - self.events[k - 1]])).ravel()
+            if not np.all(np.isfinite(x)):
+                raise SimulationError(f"a non-finite state appeared at t = {self.events[k] / (2 * np.pi):.3f} orbits")
+            if self.is_control[k]:
+                held = float(self.q_fun(x))
+            if self.is_output[k]:
+                states.append(x.copy())
+                q.append(held)
+        return _checked(np.array(states).T), np.array(q)
+
+    def hill(self, states):
+        """Exact (L/L_ref, psi, theta and their tau-rates) of each output state."""
+        return np.asarray(self.hill_map(states))
+
+
+def integrate(model, x0, tau, q_expr, settings, control_steps=None):
+    """Integrate the model from x0; returns the states at ``tau`` and the Q/|Q_ref| applied.
+
+    A one-off `Simulator`; see it for the parameters.
+    """
+    return Simulator(model, tau, q_expr, settings, control_steps).run(x0)
+
+
+@lru_cache(maxsize=64)
+def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples):
+    """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
+    model = tether_model(formation, gravity=gravity)
+    tau = np.linspace(0.0, tau_end, n_samples)
+    control_steps = None
+    if settings.control_period is not None:
+        control_steps = np.arange(0.0, tau_end + 1e-12, settings.control_period * formation.orbit_rate)
+    hill = model.hill_expr
+    z = ca.vertcat(hill[1], hill[4], hill[0] - 1.0, hill[3])
+    q_expr = q_eq - ca.mtimes(ca.DM(gain).T, z)
+    return Simulator(model, tau, q_expr, settings, control_steps)
 
 
 def _run_call(f, x0, p=None):
@@ -142,17 +162,14 @@ def nonlinear_response(design, orbits=None, gravity=True):
         (L below `COLLISION_FRACTION` L_ref).
     """
     formation, settings = design.formation, design.simulation
-    model = tether_model(formation, gravity=gravity)
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
     x0 = initial_state(formation, design.initial, equilibrium)
     t = time_grid(formation, settings, orbits)
-    tau = t * formation.orbit_rate
-    control_steps = None
-    if settings.control_period is not None:
-        control_steps = np.arange(0.0, tau[-1] + 1e-12, settings.control_period * formation.orbit_rate)
-    q_expr = charge_law(model, design.law, formation, equilibrium)
-    states, q_rel = integrate(model, x0, tau, q_expr, settings, control_steps)
-    hill = np.asarray(model.hill.map(states.shape[1])(states))
+    q_eq = equilibrium.charge_product / abs(formation.reference_charge_product)
+    gain = tuple(float(k) for k in design.law.gain_nd)
+    sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size)
+    states, q_rel = sim.run(x0)
+    hill = sim.hill(states)
     length = hill[0] * formation.separation
     if np.min(length) < COLLISION_FRACTION * formation.separation:
         k = int(np.argmax(length < COLLISION_FRACTION * formation.separation))
