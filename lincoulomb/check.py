@@ -67,7 +67,8 @@ class CheckResult:
     def symbolic_conditions(self):
         """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""
         if self.symbolic_routh is None:
-            return [f"first-column entry {k + 1} > 0" for k in range(len(self.routh.conditions))]
+            degree = len(self.routh.first_column) - 1
+            return [f"Routh s^{degree - k - 1}: {value:.6g} > 0" for k, value in enumerate(self.routh.conditions)]
         return self.symbolic_routh.readable_conditions()
 
     def violated_conditions(self):

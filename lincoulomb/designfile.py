@@ -17,6 +17,7 @@ Two-craft tether design (`load_tether_design`)::
     law = "pd"
     n = 12.0                          # with alpha, or c1 and c2
     alpha = 2.28
+    # or: law = "lqr" with q_diag = [4 values] and r, or with max_dL_m, max_psi_rad, max_dQ_C2
     [simulation]
     dL_m = 0.5
     psi_rad = 0.1
@@ -35,7 +36,7 @@ from pathlib import Path
 from .design import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
 from .errors import DesignFileError, ParameterError
 from .formation import TwoCraftFormation
-from .laws import PDLaw
+from .laws import LQRLaw, PDLaw
 
 __all__ = ["Table", "read_design_file", "design_kind", "load_design", "load_tether_design", "context"]
 
@@ -241,21 +242,24 @@ def _formation(t):
     return formation
 
 
-def _law(t):
-    law = t.string("law", required=True, choices=("pd",))
-    if law == "pd":
-        if t.has("n") or t.has("alpha"):
-            n = t.number("n", required=True)
-            alpha = t.number("alpha", required=True)
-            if t.has("c1") or t.has("c2"):
-                raise t.error("c1", "give either n and alpha or c1 and c2, not both")
-            with context(t.prefix):
+def _law(t, formation):
+    law = t.string("law", required=True, choices=("pd", "lqr"))
+    with context(t.prefix):
+        if law == "pd":
+            if t.has("n") or t.has("alpha"):
+                n = t.number("n", required=True)
+                alpha = t.number("alpha", required=True)
+                if t.has("c1") or t.has("c2"):
+                    raise t.error("c1", "give either n and alpha or c1 and c2, not both")
                 result = PDLaw.from_n_alpha(n, alpha)
+            else:
+                result = PDLaw(t.number("c1", required=True), t.number("c2", required=True))
+        elif t.has("q_diag") or t.has("r"):
+            result = LQRLaw.from_weights(t.numbers("q_diag", required=True, count=4), t.number("r", required=True))
         else:
-            c1 = t.number("c1", required=True)
-            c2 = t.number("c2", required=True)
-            with context(t.prefix):
-                result = PDLaw(c1, c2)
+            result = LQRLaw.from_bryson(formation, t.number("max_dL_m", required=True, positive=True),
+                                        t.number("max_psi_rad", required=True, positive=True),
+                                        t.number("max_dQ_C2", required=True, positive=True))
     t.finish()
     return result
 
@@ -300,7 +304,7 @@ def _tether_from_dict(data, path):
     top = Table(data)
     name = top.string("name", required=True)
     formation = _formation(top.table("formation", required=True))
-    law = _law(top.table("control", required=True))
+    law = _law(top.table("control", required=True), formation)
     initial, settings = _simulation(top.table("simulation", required=True))
     requirements = _requirements(top.table("requirements"))
     top.finish()

@@ -7,11 +7,12 @@ atomically (`lincoulomb.output.write_bytes_atomic`).
 import io
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-__all__ = ["png_bytes", "response_figure"]
+__all__ = ["png_bytes", "response_figure", "rootlocus_figure"]
 
 
 def png_bytes(fig, dpi=120):
@@ -44,3 +45,51 @@ def response_figure(responses, title=""):
     axes[-1].set_xlabel("time [orbits]")
     fig.tight_layout()
     return png_bytes(fig)
+
+
+def rootlocus_figure(study):
+    """Fig. 4 of Natarajan & Schaub and more: loci over n, loci over alpha, and the decay-rate map.
+
+    The design's point and the optimum are marked on every panel.
+    """
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.2))
+    ax = axes[0]
+    for alpha, poles in study.loci_n.items():
+        line, = ax.plot(poles.real.ravel(), poles.imag.ravel(), ".", ms=1.5)
+        ax.plot(poles[0].real, poles[0].imag, "x", color=line.get_color(), ms=5)
+        ax.plot([], [], "-", color=line.get_color(), label=f"α = {alpha:g}")
+    _mark(ax, study)
+    ax.set_title(f"(a) poles as n sweeps ({study.n_values[0]:.3g}, {study.n_values[-1]:g}] (× at the start)")
+    ax.set_xlabel("Re λ [Ω]")
+    ax.set_ylabel("Im λ [Ω]")
+    ax.legend(loc="upper left", fontsize=8)
+    ax = axes[1]
+    ax.plot(study.loci_alpha.real.ravel(), study.loci_alpha.imag.ravel(), ".", ms=1.5, color="0.3")
+    _mark(ax, study)
+    ax.set_title(f"(b) poles as α sweeps [0, {study.alpha_values[-1]:g}] at n = {study.fixed_n:g} (python-control)")
+    ax.set_xlabel("Re λ [Ω]")
+    ax = axes[2]
+    levels = np.linspace(0.0, 1.0, 21)
+    cs = ax.contourf(study.grid_n, study.grid_alpha, np.clip(study.grid_rate, 0, None), levels=levels, cmap="viridis")
+    fig.colorbar(cs, ax=ax, label="slowest decay rate [Ω]")
+    for point, marker, label in ((study.design, "o", "design"), (study.optimum, "*", "optimum")):
+        if point.n is not None:
+            ax.plot(point.n, point.alpha, marker, color="red" if label == "design" else "white", ms=9,
+                    mec="k", label=f"{label} ({point.n:.4g}, {point.alpha:.4g}): {point.min_decay_rate_nd:.3f} Ω")
+    ax.set_xlabel("n = C̃₁")
+    ax.set_ylabel("α = C̃₂ / √(n − 9)")
+    ax.set_title("(c) slowest decay rate over (n, α)")
+    ax.legend(loc="upper right", fontsize=8)
+    for a in axes[:2]:
+        a.axvline(0, color="k", lw=0.6)
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return png_bytes(fig)
+
+
+def _mark(ax, study):
+    d, o = study.design, study.optimum
+    ax.plot([p.real for p in d.poles_nd], [p.imag for p in d.poles_nd], "o", mfc="none", mec="red", ms=8,
+            label=f"design: slowest {d.min_decay_rate_nd:.3f} Ω")
+    ax.plot([p.real for p in o.poles_nd], [p.imag for p in o.poles_nd], "*", color="k", ms=10,
+            label=f"optimum: slowest {o.min_decay_rate_nd:.3f} Ω")

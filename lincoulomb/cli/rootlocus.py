@@ -1,0 +1,47 @@
+"""``lincoulomb rootlocus DESIGN.toml [--json] [--out DIR]``: the gain study of Sec. IV and Fig. 4."""
+
+from pathlib import Path
+
+from ..designfile import load_tether_design
+from ..output import dumps, write_bytes_atomic
+from ..plots import rootlocus_figure
+from ..rootlocus import root_locus_study
+
+NAME = "rootlocus"
+
+
+def add_parser(sub):
+    p = sub.add_parser(NAME, help="root-locus study of the PD gains and their optimum",
+                       description="Loci of the four coupled poles as n sweeps (9, 20] for several alpha "
+                                   "and as alpha sweeps at the design's n, the decay-rate map over (n, alpha), "
+                                   "and the gains that maximize the slowest decay rate (CasADi NLP). "
+                                   "Writes DIR/rootlocus.png and DIR/rootlocus.json.")
+    p.add_argument("design", help="design file (TOML)")
+    p.add_argument("--alpha", type=float, action="append", help="alpha of a locus over n (repeatable; "
+                   "default 2 and 2.28)")
+    p.add_argument("--out", type=Path, help="output directory (default: out/<design name>)")
+    p.add_argument("--json", action="store_true", help="print the study as JSON")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    design = load_tether_design(args.design)
+    study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
+    result = study.to_dict()
+    out = args.out if args.out is not None else Path("out") / design.name
+    png = rootlocus_figure(study)
+    write_bytes_atomic(out / "rootlocus.png", png)
+    write_bytes_atomic(out / "rootlocus.json", (dumps(result) + "\n").encode())
+    if args.json:
+        print(dumps(result))
+        return 0
+    d, o = study.design, study.optimum
+    print(f"design {design.name}: slowest decay {d.min_decay_rate_nd:.4f} Omega"
+          + (f" at n = {d.n:.4g}, alpha = {d.alpha:.4g}" if d.n is not None else ""))
+    print(f"optimum: n = {o.n:.6g}, alpha = {o.alpha:.6g} (C~1 = {o.c1:.6g}, C~2 = {o.c2:.6g}), slowest decay "
+          f"{o.min_decay_rate_nd:.6f} Omega, poles " + ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in o.poles_nd))
+    for alpha, rows in result["mode_decay_rates"].items():
+        print(f"  alpha = {alpha}: " + "  ".join(f"n={r['n']:g}: {r['slow_decay_rate_nd']:.3f}/{r['fast_decay_rate_nd']:.3f}"
+                                           for r in rows))
+    print(f"wrote rootlocus.png and rootlocus.json to {out}")
+    return 0
