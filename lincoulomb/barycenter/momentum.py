@@ -1,0 +1,459 @@
+r"""Angular momentum and the OEB of an N-craft charged formation (Schaub & Kim 2004, Sec. IV).
+
+N point masses with time-varying charges :math:`q_i(t)` orbit the Earth (point mass, optionally
+J2) and push on each other with Coulomb forces (optionally Debye-shielded,
+`lincoulomb.coulomb.debye_factor`):
+
+.. math:: m_i\ddot{\mathbf R}_i = m_i\,\mathbf g(\mathbf R_i) + \sum_{j\ne i} k_c\,\frac{q_i q_j\,f(d_{ij})}{d_{ij}^3}(\mathbf R_i - \mathbf R_j)
+
+The Coulomb forces are internal and central, so they cancel in the total force and torque:
+the total inertial angular momentum :math:`\mathbf H = \sum_i m_i \mathbf R_i\times\dot{\mathbf R}_i` (Eq. 31)
+changes only by the gravity torque :math:`\boldsymbol\tau_g = \sum_i m_i\mathbf R_i\times\mathbf g(\mathbf R_i)`,
+which vanishes for a point-mass Earth and not with J2. `simulate_formation` integrates
+:math:`\boldsymbol\tau_g`, the total Coulomb torque and each craft's Coulomb torque about the Earth's
+centre as quadratures beside the states, so :math:`\mathbf H(t) - \mathbf H(0) - \int\boldsymbol\tau_g\,dt`
+measures how well the claim holds.
+
+It also takes the osculating elements of every craft and of the Cartesian barycenter and forms
+:math:`\mathbf S(t) = \frac1M\sum_i m_i(\boldsymbol\alpha_i - \boldsymbol\alpha_{CB})` (Eq. 30 with the CB
+as reference): its first-order part is the Jacobian of Gamma^-1 applied to
+:math:`\sum_i m_i(\mathbf r_i, \mathbf v_i) = 0`, so S is of second order in the separations whatever the
+charges do. `oeb_scaling` shows it: scaling every relative position and velocity by s and the
+charges by :math:`s^{3/2}` keeps the relative motion self-similar to first order, and S grows as
+:math:`s^2` while the element differences grow as s.
+
+Numerics. The craft are 6.7e6 m from the Earth and tens of metres apart, so the state is the
+barycenter (R_c, V_c) plus the relative vectors r_i = R_i - R_c (r_i, v_i), each block in its own
+canonical unit (a and a n for the barycenter, the largest initial separation l and l n for the
+relative vectors, time n t), and the differential point-mass gravity uses Battin's form
+
+.. math:: \mathbf g(\mathbf R + \mathbf r) - \mathbf g(\mathbf R) = -\frac{\mu}{|\mathbf R + \mathbf r|^3}\left[\mathbf r - F(q)\,\mathbf R\right],
+          \quad q = \frac{\mathbf r\cdot(2\mathbf R + \mathbf r)}{R^2},\quad F(q) = \frac{q(3 + 3q + q^2)}{1 + (1 + q)^{3/2}}
+
+which forms no difference of nearly equal numbers. The integrator is CasADi's CVODES (Adams).
+"""
+
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from ..constants import COULOMB_CONSTANT, MU_EARTH
+from ..coulomb import debye_factor
+from ..errors import ParameterError, SimulationError
+from .deviation import check_masses, element_barycenter_residual
+from .elements import check_elements, element_differences, elements_to_state, state_to_elements
+
+__all__ = ["J2_EARTH", "R_EARTH", "ChargedFormation", "FormationHistory", "ScalingResult",
+           "initial_relative_states", "charges_at", "simulate_formation", "oeb_scaling"]
+
+#: Earth's second zonal harmonic (EGM96) and equatorial radius [m] (WGS-84).
+J2_EARTH = 1.08262668e-3
+R_EARTH = 6378137.0
+
+#: The run fails if two craft come closer than this fraction of their smallest initial separation.
+COLLISION_FRACTION = 0.01
+
+
+def _vectors(field_name, values, count):
+    v = np.asarray(values, dtype=float)
+    if v.shape != (count, 3):
+        raise ParameterError(field_name, f"must be {count} vectors of 3 components, got shape {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ParameterError(field_name, "must be finite")
+    return tuple(tuple(float(c) for c in row) for row in v)
+
+
+@dataclass(frozen=True)
+class ChargedFormation:
+    """An N-craft charged formation about a barycenter orbit, and how long to fly it.
+
+    Parameters
+    ----------
+    masses : sequence of float
+        [kg], at least two.
+    positions : sequence of (x, y, z)
+        Initial positions relative to the barycenter in its Hill frame (x radial, y along-track,
+        z orbit normal) [m]; the mass-weighted mean is removed.
+    charge_amplitudes : sequence of float
+        Q_i [C] of q_i(t) = Q_i cos(2 pi t / P_i + phi_i).
+    charge_periods : sequence of float
+        P_i [s].
+    charge_phases : sequence of float, optional
+        phi_i [rad] (0).
+    velocities : sequence of (x', y', z'), optional
+        Hill-frame relative velocities [m/s]; None for the Clohessy-Wiltshire no-drift velocity
+        y' = -2 n x. The mass-weighted mean is removed.
+    orbits : float
+        Duration in orbits of the barycenter (2 pi / n).
+    samples : int
+        Output times, equally spaced from 0.
+    j2 : bool
+        Include the Earth's J2 in gravity.
+    debye_length : float or None
+        Debye length [m] of the shielded Coulomb force; None for vacuum.
+    scales : sequence of float
+        Separation scale factors of `oeb_scaling`.
+    coulomb_constant : float
+        k_c [N m^2/C^2].
+    """
+
+    masses: tuple
+    positions: tuple
+    charge_amplitudes: tuple
+    charge_periods: tuple
+    charge_phases: tuple | None = None
+    velocities: tuple | None = None
+    orbits: float = 1.0
+    samples: int = 201
+    j2: bool = False
+    debye_length: float | None = None
+    scales: tuple = (0.5, 1.0, 2.0, 4.0)
+    coulomb_constant: float = COULOMB_CONSTANT
+
+    def __post_init__(self):
+        m = check_masses(self.masses, field="masses")
+        n = m.size
+        object.__setattr__(self, "masses", tuple(float(x) for x in m))
+        object.__setattr__(self, "positions", _vectors("positions", self.positions, n))
+        if self.velocities is not None:
+            object.__setattr__(self, "velocities", _vectors("velocities", self.velocities, n))
+        for name in ("charge_amplitudes", "charge_periods", "charge_phases"):
+            value = getattr(self, name)
+            if value is None:
+                value = (0.0,) * n
+            value = np.asarray(value, dtype=float)
+            if value.shape != (n,) or not np.all(np.isfinite(value)):
+                raise ParameterError(name, f"must be {n} finite values, got {getattr(self, name)!r}")
+            object.__setattr__(self, name, tuple(float(x) for x in value))
+        if any(p <= 0 for p in self.charge_periods):
+            raise ParameterError("charge_periods", "must be positive")
+        pos = np.array(self.positions)
+        gaps = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=-1)[np.triu_indices(n, 1)]
+        if np.any(gaps <= 0):
+            raise ParameterError("positions", "two craft start at the same place")
+        if not np.isfinite(self.orbits) or self.orbits <= 0:
+            raise ParameterError("orbits", f"must be positive, got {self.orbits!r}")
+        if int(self.samples) != self.samples or self.samples < 2:
+            raise ParameterError("samples", f"must be an integer of at least 2, got {self.samples!r}")
+        if self.debye_length is not None and not self.debye_length > 0:
+            raise ParameterError("debye_length", f"must be positive, got {self.debye_length!r}")
+        scales = np.asarray(self.scales, dtype=float)
+        if scales.ndim != 1 or scales.size < 2 or np.any(scales <= 0) or not np.all(np.isfinite(scales)):
+            raise ParameterError("scales", "need at least two positive scale factors")
+        object.__setattr__(self, "scales", tuple(float(s) for s in scales))
+        if not self.coulomb_constant > 0:
+            raise ParameterError("coulomb_constant", "must be positive")
+
+    @property
+    def size(self):
+        return len(self.masses)
+
+
+def _hill_frame(state):
+    """Rows x (radial), y (along-track), z (orbit normal) of the Hill frame, and its rate |h|/r^2."""
+    R, V = state[:3], state[3:]
+    h = np.cross(R, V)
+    x = R / np.linalg.norm(R)
+    z = h / np.linalg.norm(h)
+    return np.array([x, np.cross(z, x), z]), np.linalg.norm(h) / np.dot(R, R)
+
+
+def initial_relative_states(chief, formation, scale=1.0, mu=MU_EARTH):
+    """Inertial barycenter state and relative vectors at t = 0.
+
+    Returns
+    -------
+    barycenter : ndarray, (6,)
+        Gamma(chief): the chief elements are the CB's osculating elements at t = 0.
+    r, v : ndarray, (N, 3)
+        Inertial relative positions and velocities, with sum m_i r_i = sum m_i v_i = 0.
+    """
+    chief = check_elements(chief, "chief")
+    X = elements_to_state(chief, mu)
+    HN, rate = _hill_frame(X)
+    m = np.array(formation.masses)
+    pos = scale * np.array(formation.positions)
+    if formation.velocities is None:
+        n = np.sqrt(mu / chief[0]**3)
+        vel = np.zeros_like(pos)
+        vel[:, 1] = -2.0 * n * pos[:, 0]
+    else:
+        vel = scale * np.array(formation.velocities)
+    r = pos @ HN
+    v = vel @ HN + np.cross(rate * HN[2], r)
+    r -= m @ r / m.sum()
+    v -= m @ v / m.sum()
+    return X, r, v
+
+
+def charges_at(formation, t, scale=1.0):
+    r"""Charges :math:`q_i(t) = s^{3/2} Q_i\cos(2\pi t/P_i + \phi_i)` [C], shape (len(t), N)."""
+    t = np.asarray(t, dtype=float)[..., None]
+    amp = scale**1.5 * np.array(formation.charge_amplitudes)
+    return amp * np.cos(2 * np.pi * t / np.array(formation.charge_periods) + np.array(formation.charge_phases))
+
+
+def _gravity(R, mu, j2):
+    """Point-mass plus optional J2 acceleration (CasADi)."""
+    r2 = ca.dot(R, R)
+    r = ca.sqrt(r2)
+    g = -mu * R / (r2 * r)
+    return g + _j2(R, mu) if j2 else g
+
+
+def _j2(R, mu):
+    r2 = ca.dot(R, R)
+    r = ca.sqrt(r2)
+    k = -1.5 * J2_EARTH * mu * R_EARTH**2 / (r2 * r2 * r)
+    z2 = R[2]**2 / r2
+    return k * ca.vertcat(R[0] * (1 - 5 * z2), R[1] * (1 - 5 * z2), R[2] * (3 - 5 * z2))
+
+
+def _differential_gravity(R, r, mu, j2):
+    """g(R + r) - g(R) without cancellation (Battin's F(q) for the point mass)."""
+    rho = R + r
+    q = ca.dot(r, 2 * R + r) / ca.dot(R, R)
+    F = q * (3 + 3 * q + q**2) / (1 + (1 + q)**1.5)
+    rho3 = ca.dot(rho, rho)**1.5
+    dg = -mu / rho3 * (r - F * R)
+    return dg + (_j2(rho, mu) - _j2(R, mu)) if j2 else dg
+
+
+def _build(formation, chief, scale, mu):
+    """CasADi CVODES integrator of the scaled barycenter-plus-relative state, with torque quadratures."""
+    N = formation.size
+    m = np.array(formation.masses)
+    M = m.sum()
+    a = float(chief[0])
+    n = np.sqrt(mu / a**3)
+    ell = scale * max(np.linalg.norm(np.array(formation.positions), axis=1))
+    x = ca.SX.sym("x", 6 + 6 * N)
+    tau = ca.SX.sym("tau")
+    p = ca.SX.sym("q_amplitude", N)
+    t = tau / n
+    Rc, Vc = a * x[0:3], a * n * x[3:6]
+    r = [ell * x[6 + 6 * i: 9 + 6 * i] for i in range(N)]
+    v = [ell * n * x[9 + 6 * i: 12 + 6 * i] for i in range(N)]
+    q = [p[i] * ca.cos(2 * np.pi * t / formation.charge_periods[i] + formation.charge_phases[i]) for i in range(N)]
+
+    g0 = _gravity(Rc, mu, formation.j2)
+    dg = [_differential_gravity(Rc, r[i], mu, formation.j2) for i in range(N)]
+    mean_dg = sum(m[i] * dg[i] for i in range(N)) / M
+    force = [ca.SX.zeros(3) for _ in range(N)]
+    for i in range(N):
+        for j in range(i + 1, N):
+            d = r[i] - r[j]
+            dist = ca.sqrt(ca.dot(d, d))
+            fij = formation.coulomb_constant * q[i] * q[j] * debye_factor(dist, formation.debye_length) / dist**3 * d
+            force[i] += fij
+            force[j] -= fij
+    Rdd = g0 + mean_dg
+    ode = [Vc / (a * n), Rdd / (a * n**2)]
+    for i in range(N):
+        ode += [v[i] / (ell * n), (dg[i] - mean_dg + force[i] / m[i]) / (ell * n**2)]
+
+    R_i = [Rc + r[i] for i in range(N)]
+    tau_gravity = sum(m[i] * ca.cross(R_i[i], g0 + dg[i]) for i in range(N))
+    tau_coulomb = [ca.cross(R_i[i], force[i]) for i in range(N)]
+    quad = ca.vertcat(tau_gravity, sum(tau_coulomb), *tau_coulomb) / n
+
+    grid = np.linspace(0.0, 2 * np.pi * formation.orbits, int(formation.samples))
+    options = {"reltol": 1e-13, "abstol": 1e-13, "max_num_steps": 1000000, "linear_multistep_method": "adams",
+               "disable_internal_warnings": True}
+    dae = {"x": x, "t": tau, "p": p, "ode": ca.vertcat(*ode), "quad": quad}
+    flow = ca.integrator("charged_formation", "cvodes", dae, 0.0, list(grid[1:]), options)
+    return flow, grid / n, a, n, ell
+
+
+@dataclass(frozen=True)
+class FormationHistory:
+    """Output of `simulate_formation` at the output times ``t`` [s] (T of them, N craft).
+
+    Attributes
+    ----------
+    barycenter : (T, 6)
+        CB state (R_c, V_c) [m, m/s].
+    r, v : (T, N, 3)
+        Relative positions and velocities [m, m/s].
+    charges : (T, N)
+        [C].
+    H, H_cb : (T, 3)
+        Total angular momentum (Eq. 31) and that of the CB, M R_c x V_c (Eq. 37) [kg m^2/s].
+    gravity_impulse, coulomb_impulse : (T, 3)
+        Time integrals of the gravity torque and of the total Coulomb torque [kg m^2/s].
+    coulomb_craft_impulse : (T, N, 3)
+        Time integral of each craft's Coulomb torque about the Earth's centre.
+    cb_elements : (T, 6)
+        Osculating elements of the CB.
+    element_differences : (T, N, 6)
+        Osculating elements of each craft minus those of the CB (angles wrapped).
+    oeb_sum : (T, 6)
+        S(t) = (1/M) sum m_i delta alpha_i (module docstring).
+    """
+
+    t: np.ndarray
+    masses: np.ndarray
+    barycenter: np.ndarray
+    r: np.ndarray
+    v: np.ndarray
+    charges: np.ndarray
+    H: np.ndarray
+    H_cb: np.ndarray
+    gravity_impulse: np.ndarray
+    coulomb_impulse: np.ndarray
+    coulomb_craft_impulse: np.ndarray
+    cb_elements: np.ndarray
+    element_differences: np.ndarray
+    oeb_sum: np.ndarray
+    scale: float = 1.0
+    period: float = float("nan")
+
+    @property
+    def t_orbits(self):
+        """Output times in orbits of the barycenter (2 pi / n)."""
+        return self.t / self.period
+
+    @property
+    def momentum_residual(self):
+        """H(t) - H(0) - integral of the gravity torque [kg m^2/s]: zero if Coulomb forces are internal."""
+        return self.H - self.H[0] - self.gravity_impulse
+
+    def summary(self):
+        """Scalar measures of the run (norms maximised over time)."""
+
+        def peak(x):
+            return float(np.max(np.linalg.norm(x, axis=-1)))
+
+        d_first = self.element_differences - self.element_differences[0]
+        gaps = np.linalg.norm(self.r[:, :, None, :] - self.r[:, None, :, :], axis=-1)
+        iu = np.triu_indices(self.r.shape[1], 1)
+        return {
+            "H0_kg_m2_s": float(np.linalg.norm(self.H[0])),
+            "max_momentum_residual_kg_m2_s": peak(self.momentum_residual),
+            "max_gravity_impulse_kg_m2_s": peak(self.gravity_impulse),
+            "max_coulomb_impulse_kg_m2_s": peak(self.coulomb_impulse),
+            "max_craft_coulomb_impulse_kg_m2_s": float(np.max(np.linalg.norm(self.coulomb_craft_impulse, axis=-1))),
+            "max_H_minus_H_cb_kg_m2_s": peak(self.H - self.H_cb),
+            "max_abs_oeb_sum": np.max(np.abs(self.oeb_sum), axis=0),
+            "max_abs_element_difference": np.max(np.abs(self.element_differences), axis=(0, 1)),
+            "max_abs_element_difference_change": np.max(np.abs(d_first), axis=(0, 1)),
+            "min_separation_m": float(np.min(gaps[:, iu[0], iu[1]])),
+            "max_separation_m": float(np.max(gaps[:, iu[0], iu[1]])),
+            "max_abs_charge_C": float(np.max(np.abs(self.charges))),
+        }
+
+
+def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH):
+    """Integrate the charged formation with CasADi/CVODES and evaluate momentum and OEB measures.
+
+    Parameters
+    ----------
+    chief : array_like, (6,)
+        Osculating elements of the CB at t = 0 [m, rad].
+    formation : ChargedFormation
+    scale : float
+        Separation scale s (relative states times s, charges times s^1.5).
+
+    Returns
+    -------
+    FormationHistory
+
+    Raises
+    ------
+    SimulationError
+        If the integrator fails, the state stops being finite, or two craft collide.
+    """
+    chief = check_elements(chief, "chief").astype(float)
+    N = formation.size
+    m = np.array(formation.masses)
+    flow, t, a, n, ell = _build(formation, chief, scale, mu)
+    X0, r0, v0 = initial_relative_states(chief, formation, scale, mu)
+    x0 = np.concatenate([X0[:3] / a, X0[3:] / (a * n)] + [np.concatenate([r0[i] / ell, v0[i] / (ell * n)])
+                                                         for i in range(N)])
+    amplitudes = scale**1.5 * np.array(formation.charge_amplitudes)
+    try:
+        out = flow(x0=x0, p=amplitudes)
+    except RuntimeError as exc:
+        raise SimulationError(f"CVODES failed: {str(exc).splitlines()[0]}") from None
+    xs = np.column_stack([x0, np.array(out["xf"])]).T
+    qs = np.column_stack([np.zeros(3 * N + 6), np.array(out["qf"])]).T
+    if not np.all(np.isfinite(xs)) or not np.all(np.isfinite(qs)):
+        raise SimulationError("the state stopped being finite")
+
+    cb = np.concatenate([a * xs[:, 0:3], a * n * xs[:, 3:6]], axis=1)
+    blocks = xs[:, 6:].reshape(len(t), N, 6)
+    r, v = ell * blocks[:, :, :3], ell * n * blocks[:, :, 3:]
+    gaps = np.linalg.norm(r[:, :, None, :] - r[:, None, :, :], axis=-1)
+    iu = np.triu_indices(N, 1)
+    if np.min(gaps[:, iu[0], iu[1]]) < COLLISION_FRACTION * np.min(gaps[0, iu[0], iu[1]]):
+        raise SimulationError("two craft collided (separation below 1 % of the initial smallest)")
+
+    M = m.sum()
+    H_cb = M * np.cross(cb[:, :3], cb[:, 3:])
+    H = H_cb + np.einsum("i,tij->tj", m, np.cross(r, v))
+    craft = np.concatenate([cb[:, None, :3] + r, cb[:, None, 3:] + v], axis=-1)
+    cb_el = state_to_elements(cb, mu)
+    craft_el = state_to_elements(craft, mu)
+    diffs = element_differences(craft_el, cb_el[:, None, :])
+    return FormationHistory(
+        t=t, masses=m, barycenter=cb, r=r, v=v, charges=charges_at(formation, t, scale), H=H, H_cb=H_cb,
+        gravity_impulse=qs[:, 0:3], coulomb_impulse=qs[:, 3:6], coulomb_craft_impulse=qs[:, 6:].reshape(len(t), N, 3),
+        cb_elements=cb_el, element_differences=diffs, oeb_sum=element_barycenter_residual(craft_el, m, cb_el),
+        scale=float(scale), period=2 * np.pi / n)
+
+
+@dataclass(frozen=True)
+class ScalingResult:
+    """How the OEB sum S and the element differences grow with the separation scale.
+
+    ``max_abs_oeb_sum`` and ``max_abs_element_difference`` are (len(scales), 6), maximised over time
+    (and craft); ``exponents`` are the least-squares slopes of log max|S| against log s (2 expected)
+    and ``difference_exponents`` those of the element differences (1 expected).
+    """
+
+    scales: np.ndarray
+    max_abs_oeb_sum: np.ndarray
+    max_abs_element_difference: np.ndarray
+    max_H_minus_H_cb: np.ndarray
+    max_momentum_residual: np.ndarray
+    exponents: np.ndarray
+    difference_exponents: np.ndarray
+    momentum_exponent: float
+    histories: tuple = field(repr=False, default=())
+
+    def to_dict(self):
+        from .elements import ELEMENT_NAMES
+        return {
+            "scales": self.scales,
+            "max_abs_oeb_sum": {k: self.max_abs_oeb_sum[:, j] for j, k in enumerate(ELEMENT_NAMES)},
+            "max_abs_element_difference": {k: self.max_abs_element_difference[:, j] for j, k in enumerate(ELEMENT_NAMES)},
+            "oeb_sum_exponents": dict(zip(ELEMENT_NAMES, self.exponents)),
+            "element_difference_exponents": dict(zip(ELEMENT_NAMES, self.difference_exponents)),
+            "max_H_minus_H_cb_kg_m2_s": self.max_H_minus_H_cb,
+            "H_minus_H_cb_exponent": self.momentum_exponent,
+            "max_momentum_residual_kg_m2_s": self.max_momentum_residual,
+        }
+
+
+def _slope(s, y):
+    return float(np.polyfit(np.log(s), np.log(y), 1)[0])
+
+
+def oeb_scaling(chief, formation, mu=MU_EARTH):
+    """Run `simulate_formation` at each of ``formation.scales`` and fit the growth exponents.
+
+    Returns
+    -------
+    ScalingResult
+    """
+    scales = np.array(formation.scales)
+    runs = tuple(simulate_formation(chief, formation, s, mu) for s in scales)
+    sums = np.array([np.max(np.abs(h.oeb_sum), axis=0) for h in runs])
+    diffs = np.array([np.max(np.abs(h.element_differences), axis=(0, 1)) for h in runs])
+    hc = np.array([np.max(np.linalg.norm(h.H - h.H_cb, axis=-1)) for h in runs])
+    res = np.array([np.max(np.linalg.norm(h.momentum_residual, axis=-1)) for h in runs])
+    return ScalingResult(scales, sums, diffs, hc, res,
+                         np.array([_slope(scales, sums[:, j]) for j in range(6)]),
+                         np.array([_slope(scales, diffs[:, j]) for j in range(6)]),
+                         _slope(scales, hc), runs)

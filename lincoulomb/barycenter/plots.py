@@ -1,0 +1,96 @@
+"""Figures of the barycenter studies (matplotlib, Agg), returned as PNG bytes.
+
+Figs. 1 and 2 of Schaub & Kim (2004) from a `Table2Result`, and a momentum/OEB figure from a
+`ScalingResult`. The caller writes the bytes with `lincoulomb.output.write_bytes_atomic`.
+"""
+
+import matplotlib
+import numpy as np
+
+from ..plots import png_bytes
+from .elements import ELEMENT_NAMES
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+__all__ = ["fig1_deviations", "fig2_rate_against_position", "momentum_figure"]
+
+_LABELS = {"a": "δa", "e": "δe", "i": "δi", "raan": "δΩ", "argp": "δω", "M": "δM"}
+_MARKERS = "osv^Dx"
+
+
+def fig1_deviations(result):
+    """Fig. 1: Delta R (solid, left axis) and Delta Rdot (dashed, right axis) along each element's sweep.
+
+    The abscissa is the separation each step sizes (k D / steps), the common scale of the
+    six element differences.
+    """
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    ax2 = ax.twinx()
+    for k, sweep in enumerate(result.sweeps):
+        color = f"C{k}"
+        ax.plot(sweep.separations, sweep.dR, "-" + _MARKERS[k], color=color, ms=4, lw=1.3,
+                label=_LABELS[sweep.element])
+        ax2.plot(sweep.separations, sweep.dR_dot * 1e6, "--" + _MARKERS[k], color=color, ms=4, lw=1.1, mfc="none")
+    ax.set_xlabel(f"craft-to-barycenter separation sizing δα_i [m] (sizing: {result.study.sizing})")
+    ax.set_ylabel("ΔR [m]  (solid)")
+    ax2.set_ylabel("ΔṘ [μm/s]  (dashed)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(title="varied element", loc="upper left", fontsize=8)
+    ax.set_title("CB-OEB deviations, two craft (Schaub & Kim 2004, Fig. 1)")
+    return png_bytes(fig)
+
+
+def fig2_rate_against_position(result):
+    """Fig. 2: Delta Rdot against Delta R for each element's sweep (equal steps in delta alpha_i)."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    for k, sweep in enumerate(result.sweeps):
+        ax.plot(sweep.dR, sweep.dR_dot * 1e6, "-" + _MARKERS[k], color=f"C{k}", ms=4, lw=1.2,
+                label=_LABELS[sweep.element])
+    ax.set_xlabel("ΔR [m]")
+    ax.set_ylabel("ΔṘ [μm/s]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(title="varied element", fontsize=8)
+    ax.set_title("ΔṘ against ΔR (Schaub & Kim 2004, Fig. 2)")
+    return png_bytes(fig)
+
+
+def momentum_figure(scaling):
+    """Angular momentum and OEB sum of the charged-formation runs.
+
+    (a) For the run nearest scale 1: the change of the total momentum, the gravity angular
+    impulse, their difference, one craft's Coulomb angular impulse and the total Coulomb one.
+    (b) Max over time of |S_k| (solid) and of the element differences (dashed) against the
+    separation scale, normalised to the smallest scale, with s and s^2 guides.
+    """
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12.0, 4.6))
+    h = min(scaling.histories, key=lambda run: abs(np.log(run.scale)))
+    t = h.t_orbits[1:]
+    curves = (("|H(t) − H(0)|", np.linalg.norm(h.H - h.H[0], axis=-1), "-", "C0"),
+              ("|∫τ_g dt| (gravity)", np.linalg.norm(h.gravity_impulse, axis=-1), "--", "C1"),
+              ("|H(t) − H(0) − ∫τ_g dt|", np.linalg.norm(h.momentum_residual, axis=-1), "-", "C3"),
+              ("max_i |∫R_i × F_i dt| (one craft, Coulomb)",
+               np.max(np.linalg.norm(h.coulomb_craft_impulse, axis=-1), axis=-1), "-.", "C2"),
+              ("|Σ_i ∫R_i × F_i dt| (all craft, Coulomb)", np.linalg.norm(h.coulomb_impulse, axis=-1), ":", "C4"))
+    for label, y, style, color in curves:
+        ax1.semilogy(t, np.maximum(y[1:], 1e-30), style, color=color, label=label, lw=1.3)
+    ax1.set_xlabel("t [orbits]")
+    ax1.set_ylabel("angular momentum [kg m²/s]")
+    ax1.set_title(f"(a) total angular momentum, scale {h.scale:g}", fontsize=10)
+    ax1.grid(True, alpha=0.3, which="both")
+    ax1.legend(fontsize=7, loc="best")
+    s = scaling.scales
+    for j, name in enumerate(ELEMENT_NAMES):
+        y = scaling.max_abs_oeb_sum[:, j]
+        z = scaling.max_abs_element_difference[:, j]
+        ax2.loglog(s, y / y[0], "-" + _MARKERS[j], color=f"C{j}", ms=4,
+                   label=f"{_LABELS[name]}: Σ slope {scaling.exponents[j]:.3f}")
+        ax2.loglog(s, z / z[0], "--" + _MARKERS[j], color=f"C{j}", ms=3, lw=0.9)
+    ax2.loglog(s, (s / s[0])**2, "k:", lw=1.5, label="s²")
+    ax2.loglog(s, s / s[0], "k-.", lw=1.0, label="s")
+    ax2.set_xlabel("separation scale s (charges × s^1.5)")
+    ax2.set_ylabel("max over time, normalised to the smallest s")
+    ax2.set_title("(b) (1/M) Σ m_i δα_i of the CB's elements (solid), δα_i (dashed)", fontsize=10)
+    ax2.grid(True, alpha=0.3, which="both")
+    ax2.legend(fontsize=7)
+    return png_bytes(fig)
