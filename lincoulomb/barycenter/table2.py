@@ -166,13 +166,18 @@ def difference_for_separation(oeb, element, separation, masses, sizing="paper", 
                   xtol=1e-14 * lin, rtol=1e-13)
 
 
-def _eps_pct(exact, approx):
-    """Eq. (50) in percent; 0 where both vanish (the a row's Delta R), None where only the exact does."""
+def _eps_pct(exact, approx, floor=0.0):
+    """Eq. (50) in percent.
+
+    Where the exact deviation is at round-off level (below ``floor``) the ratio means nothing:
+    it is 0 if the second-order term vanishes too (the a row's Delta R, Eq. 58), None otherwise.
+    """
     exact, approx = np.asarray(exact, dtype=float), np.asarray(approx, dtype=float)
+    floor = np.broadcast_to(floor, exact.shape)
     out = np.full(exact.shape, np.nan)
-    nz = exact != 0
-    out[nz] = 100.0 * (exact[nz] - approx[nz]) / exact[nz]
-    out[~nz & (approx == 0)] = 0.0
+    ok = np.abs(exact) > floor
+    out[ok] = 100.0 * (exact[ok] - approx[ok]) / exact[ok]
+    out[~ok & (approx == 0)] = 0.0
     return out
 
 
@@ -182,7 +187,7 @@ class DeviationSweep:
 
     ``separations`` are the sizing separations k D / steps; ``deltas`` the farthest craft's
     differences; ``dR``, ``dR_dot`` exact (Eq. 45) and ``dR_approx``, ``dR_dot_approx`` second
-    order (Eq. 48).
+    order (Eq. 48); ``floor`` (steps, 2) the round-off level of the exact values.
     """
 
     element: str
@@ -192,14 +197,15 @@ class DeviationSweep:
     dR_dot: np.ndarray
     dR_approx: np.ndarray
     dR_dot_approx: np.ndarray
+    floor: np.ndarray
 
     @property
     def eps_dR_pct(self):
-        return _eps_pct(self.dR, self.dR_approx)
+        return _eps_pct(self.dR, self.dR_approx, self.floor[:, 0])
 
     @property
     def eps_dR_dot_pct(self):
-        return _eps_pct(self.dR_dot, self.dR_dot_approx)
+        return _eps_pct(self.dR_dot, self.dR_dot_approx, self.floor[:, 1])
 
     def to_dict(self):
         return {"element": self.element, "separation_m": self.separations, "delta": self.deltas,
@@ -286,6 +292,8 @@ def deviation_sweep(oeb, element, deltas, masses, mu=MU_EARTH):
     Returns
     -------
     exact, approx : ndarray, (len(deltas), 2)
+    floor : ndarray, (len(deltas), 2)
+        Round-off level of the exact values: 64 eps times the largest craft offset.
     """
     m = check_masses(masses)
     pattern = difference_pattern(m)
@@ -295,7 +303,10 @@ def deviation_sweep(oeb, element, deltas, masses, mu=MU_EARTH):
     dev = barycenter_deviation(oeb, d, m, mu)
     exact = np.stack([np.linalg.norm(dev[:, :3], axis=-1), np.linalg.norm(dev[:, 3:], axis=-1)], -1)
     approx = approximate_deviation(oeb, element, d[:, :, element], m, mu)
-    return exact, approx
+    offsets = state_offset(np.asarray(oeb, dtype=float), d, mu)
+    floor = 64 * np.finfo(float).eps * np.stack([np.linalg.norm(offsets[..., :3], axis=-1).max(-1),
+                                                 np.linalg.norm(offsets[..., 3:], axis=-1).max(-1)], -1)
+    return exact, approx, floor
 
 
 def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
@@ -324,9 +335,9 @@ def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
     for k, name in enumerate(ELEMENT_NAMES):
         delta_max = difference_for_separation(oeb, k, study.max_separation, m, study.sizing, mu)
         deltas = fractions * delta_max
-        exact, approx = deviation_sweep(oeb, k, deltas, m, mu)
+        exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
         sweep = DeviationSweep(name, fractions * study.max_separation, deltas, exact[:, 0], exact[:, 1],
-                               approx[:, 0], approx[:, 1])
+                               approx[:, 0], approx[:, 1], floor)
         sweeps.append(sweep)
         eps_r, eps_v = sweep.eps_dR_pct[-1], sweep.eps_dR_dot_pct[-1]
         rows.append(Table2Row(name, float(delta_max), _UNITS[k], float(exact[-1, 0]), float(exact[-1, 1]),
