@@ -105,3 +105,33 @@ def test_study_settings_are_checked():
         DeviationStudy(sizing="rms")
     with pytest.raises(ParameterError, match="max_separation"):
         DeviationStudy(max_separation=0.0)
+
+
+def test_eps_of_e_and_M_rows_against_40_digit_deviation(at_epoch):
+    import mpmath as mp
+
+    from test_barycenter_elements import _gamma_mp
+
+    mp.mp.dps = 40
+    mu = 3.986004418e14
+    base = [mp.mpf(float(x)) for x in TABLE1]
+    for k, name in ((1, "e"), (5, "M")):
+        row = at_epoch.row(name)
+        d = mp.mpf(float(row.delta))
+        plus, minus = list(base), list(base)
+        plus[k] += d
+        minus[k] -= d
+        g0, g1, g2 = _gamma_mp(base, mu), _gamma_mp(plus, mu), _gamma_mp(minus, mu)
+        dev = [(g1[j] + g2[j]) / 2 - g0[j] for j in range(6)]
+        dR = float(mp.sqrt(sum(x**2 for x in dev[:3])))
+        dRdot = float(mp.sqrt(sum(x**2 for x in dev[3:])))
+        assert row.dR == pytest.approx(dR, rel=1e-12) and row.dR_dot == pytest.approx(dRdot, rel=1e-12)
+        assert row.eps_dR_pct == pytest.approx(100 * (dR - row.dR_approx) / dR, rel=1e-3)
+        assert row.eps_dR_dot_pct == pytest.approx(100 * (dRdot - row.dR_dot_approx) / dRdot, rel=1e-3)
+
+
+def test_circular_chief_has_no_room_for_the_e_row():
+    circ = TABLE1.copy()
+    circ[1] = 0.0
+    with pytest.raises(ParameterError, match="chief.e"):
+        table2(circ)

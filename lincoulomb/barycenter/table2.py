@@ -276,7 +276,7 @@ class Table2Result:
             "steps": self.study.steps,
             "eval_M_deg": float(np.degrees(self.oeb[5])),
             "eval_true_anomaly_deg": float(np.degrees(true_anomaly(self.oeb[5], self.oeb[1]))),
-            "oeb_is_chief": True,
+            "oeb_elements": dict(zip(ELEMENT_NAMES, self.oeb)),
             "eps_definition": "(exact - second_order) / exact * 100, Eq. (50); signed",
             "eq59_corrected": "leading factor a/(1 + e cos f) instead of p/(1 + e cos f) (factor 1/(1 - e^2))",
         }
@@ -332,8 +332,12 @@ def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
     consts = deviation_constants(oeb, mu)
     fractions = np.arange(1, study.steps + 1) / study.steps
     rows, sweeps = [], []
+    pattern = difference_pattern(m)
     for k, name in enumerate(ELEMENT_NAMES):
         delta_max = difference_for_separation(oeb, k, study.max_separation, m, study.sizing, mu)
+        if name == "e" and not 0 <= oeb[1] + delta_max * pattern.min() < oeb[1] + delta_max * pattern.max() < 1:
+            raise ParameterError("chief.e", f"the eccentricity differences +-{delta_max:.3g} of the e row leave "
+                                            f"[0, 1) around e = {oeb[1]:.3g}; use a smaller max_separation")
         deltas = fractions * delta_max
         exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
         sweep = DeviationSweep(name, fractions * study.max_separation, deltas, exact[:, 0], exact[:, 1],
