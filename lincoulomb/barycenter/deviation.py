@@ -212,7 +212,10 @@ def second_order_deviation(oeb, d_elements, masses, mu=MU_EARTH):
 
 
 def deviation_constants(elements, mu=MU_EARTH):
-    r"""Appendix constants :math:`c_{\Delta R} = \|\partial^2\mathbf R/\partial\alpha^2\|`, :math:`c_{\Delta\dot R} = \|\partial^2\dot{\mathbf R}/\partial\alpha^2\|`.
+    r"""Appendix constants :math:`c_{\Delta R}`, :math:`c_{\Delta\dot R}` (Table 3, Eqs. 52-63).
+
+    :math:`c_{\Delta R} = \|\partial^2\mathbf R/\partial\alpha^2\|`,
+    :math:`c_{\Delta\dot R} = \|\partial^2\dot{\mathbf R}/\partial\alpha^2\|`.
 
     Eqs. (52)-(63), evaluated at the true anomaly f = f(M, e) of each element set, for
     alpha = a, e, i, raan, argp, M in that order; Eq. (59) with its factor 1 - e^2 corrected

@@ -79,16 +79,24 @@ def _newton(func, fprime, fprime2, x0, args, tol, what):
         return x0.copy()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        if flat.size == 1:
-            root, info = newton(func, flat[0], fprime, args=tuple(a[0] for a in flat_args), tol=tol,
-                                maxiter=50, fprime2=fprime2, full_output=True, disp=False)
-            root, converged = np.array([root]), np.array([info.converged])
-        else:
-            root, converged, _ = newton(func, flat, fprime, args=flat_args, tol=tol, maxiter=50,
-                                        fprime2=fprime2, full_output=True)
+        try:
+            root, converged = _scipy_newton(func, fprime, fprime2, flat, flat_args, tol)
+        except RuntimeError as exc:  # SciPy raises when every element fails
+            raise SimulationError(f"{what} did not converge: {exc}") from None
     if not np.all(converged) or not np.all(np.isfinite(root)):
         raise SimulationError(f"{what} did not converge for {np.count_nonzero(~converged)} of {flat.size} values")
     return root.reshape(x0.shape)
+
+
+def _scipy_newton(func, fprime, fprime2, flat, flat_args, tol):
+    """`scipy.optimize.newton` returning (roots, converged) for one or many equations."""
+    if flat.size == 1:
+        root, info = newton(func, flat[0], fprime, args=tuple(a[0] for a in flat_args), tol=tol,
+                            maxiter=50, fprime2=fprime2, full_output=True, disp=False)
+        return np.array([root]), np.array([info.converged])
+    root, converged, _ = newton(func, flat, fprime, args=flat_args, tol=tol, maxiter=50, fprime2=fprime2,
+                                full_output=True)
+    return root, converged
 
 
 def _kepler(E, M, e):
@@ -182,7 +190,8 @@ def rotation_matrix(raan, inc, argp):
 
     Returns an array of shape (..., 3, 3).
     """
-    return _c3(-np.asarray(raan, dtype=float)) @ _c1(-np.asarray(inc, dtype=float)) @ _c3(-np.asarray(argp, dtype=float))
+    raan, inc, argp = (np.asarray(x, dtype=float) for x in (raan, inc, argp))
+    return _c3(-raan) @ _c1(-inc) @ _c3(-argp)
 
 
 def elements_to_state(elements, mu=MU_EARTH):
@@ -229,8 +238,9 @@ def state_to_elements(state, mu=MU_EARTH):
     The argument of latitude :math:`\theta = \omega + f` is measured in the orbit plane from the
     ascending node; omega from the eccentricity vector; f = theta - omega. Conventions where an
     angle is undefined: a circular orbit (e at round-off level, below 32 eps) has omega = 0 (M is
-    then the mean argument of latitude), an equatorial orbit (i = 0 or pi) has raan = 0. Near these cases omega and M, or
-    raan and omega, are individually ill-conditioned but omega + M (resp. raan + omega) stays accurate.
+    then the mean argument of latitude), an equatorial orbit (i = 0 or pi) has raan = 0. Near these
+    cases omega and M, or raan and omega, are individually ill-conditioned but omega + M (resp.
+    raan + omega) stays accurate.
 
     Parameters
     ----------

@@ -42,7 +42,7 @@ from ..constants import COULOMB_CONSTANT, MU_EARTH
 from ..coulomb import debye_factor
 from ..errors import ParameterError, SimulationError
 from .deviation import check_masses, element_barycenter_residual
-from .elements import check_elements, element_differences, elements_to_state, state_to_elements
+from .elements import ELEMENT_NAMES, check_elements, element_differences, elements_to_state, state_to_elements
 
 __all__ = ["J2_EARTH", "R_EARTH", "ChargedFormation", "FormationHistory", "ScalingResult",
            "initial_relative_states", "charges_at", "simulate_formation", "oeb_scaling"]
@@ -423,11 +423,13 @@ class ScalingResult:
     histories: tuple = field(repr=False, default=())
 
     def to_dict(self):
-        from .elements import ELEMENT_NAMES
+        def per_element(a):
+            return {k: a[:, j] for j, k in enumerate(ELEMENT_NAMES)}
+
         return {
             "scales": self.scales,
-            "max_abs_oeb_sum": {k: self.max_abs_oeb_sum[:, j] for j, k in enumerate(ELEMENT_NAMES)},
-            "max_abs_element_difference": {k: self.max_abs_element_difference[:, j] for j, k in enumerate(ELEMENT_NAMES)},
+            "max_abs_oeb_sum": per_element(self.max_abs_oeb_sum),
+            "max_abs_element_difference": per_element(self.max_abs_element_difference),
             "oeb_sum_exponents": dict(zip(ELEMENT_NAMES, self.exponents)),
             "element_difference_exponents": dict(zip(ELEMENT_NAMES, self.difference_exponents)),
             "max_H_minus_H_cb_kg_m2_s": self.max_H_minus_H_cb,
