@@ -155,6 +155,8 @@ class TetherDesign:
     initial : InitialState
     simulation : SimulationSettings
     requirements : Requirements
+    max_abs_charge : float, optional
+        Bound on every craft's |q| [C]; None for unbounded charges.
     """
 
     name: str
@@ -163,3 +165,18 @@ class TetherDesign:
     initial: InitialState = field(default_factory=InitialState)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     requirements: Requirements = field(default_factory=Requirements)
+    max_abs_charge: float | None = None
+
+    def __post_init__(self):
+        if self.max_abs_charge is not None:
+            value = _finite("max_abs_charge", self.max_abs_charge)
+            if value <= 0:
+                raise ParameterError("max_abs_charge", f"must be positive, got {value!r}")
+            object.__setattr__(self, "max_abs_charge", value)
+
+    @property
+    def charge_bound_nd(self):
+        """Largest |Q|/|Q_ref| the bounded charges can make (q_max^2/|Q_ref|), None if unbounded."""
+        if self.max_abs_charge is None:
+            return None
+        return self.max_abs_charge**2 / abs(self.formation.reference_charge_product)

@@ -26,6 +26,8 @@ Two-craft tether design (`load_tether_design`)::
                                       # reference_charge, control_period_s, integrator, rel_tol, abs_tol
     [requirements]                    # optional
     min_phase_margin_deg = 15.0
+    [charge]                          # optional
+    max_abs_uC = 1.47                 # bound on every craft's |q|
 """
 
 import contextlib
@@ -213,7 +215,9 @@ def load_design(path, kind=None):
     if kind is not None and found != kind:
         names = {"tether": "two-craft tether", "invariant": "three-craft invariant shape",
                  "barycenter": "orbit-element barycenter"}
-        raise DesignFileError(str(path), f"is a {names[found]} design, not a {names[kind]} design")
+        def a(noun):
+            return f"{'an' if noun[0] in 'aeiou' else 'a'} {noun}"
+        raise DesignFileError(str(path), f"is {a(names[found])} design, not {a(names[kind])} design")
     return _loader(found)(data, Path(path))
 
 
@@ -307,6 +311,11 @@ def _tether_from_dict(data, path):
     law = _law(top.table("control", required=True), formation)
     initial, settings = _simulation(top.table("simulation", required=True))
     requirements = _requirements(top.table("requirements"))
+    charge = top.table("charge")
+    bound = None
+    if charge is not None:
+        bound = charge.number("max_abs_uC", required=True, positive=True) * 1e-6
+        charge.finish()
     top.finish()
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
-                        requirements=requirements)
+                        requirements=requirements, max_abs_charge=bound)

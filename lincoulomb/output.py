@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["jsonable", "dumps", "write_text_atomic", "write_bytes_atomic", "atomic_directory"]
+__all__ = ["jsonable", "dumps", "write_text_atomic", "write_bytes_atomic", "atomic_directory", "table_markdown",
+           "table_csv"]
 
 
 def jsonable(obj):
@@ -50,11 +51,18 @@ def write_bytes_atomic(path, data):
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())     # mkstemp makes 0600; results are ordinary files
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_text_atomic(path, text):
@@ -72,6 +80,7 @@ def atomic_directory(path):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    os.chmod(tmp, 0o777 & ~_umask())         # mkdtemp makes 0700
     try:
         yield tmp
     except BaseException:
@@ -84,3 +93,37 @@ def atomic_directory(path):
     os.replace(tmp, path)
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
+
+
+def _cell(value, spec):
+    if value is None:
+        return "—"
+    if isinstance(value, bool):
+        return "pass" if value else "FAIL"
+    if isinstance(value, (int, float, np.floating)) and spec != "s":
+        return format(float(value), spec)
+    return str(value)
+
+
+def table_markdown(rows, columns):
+    """A GitHub Markdown table of ``rows`` (dicts) for ``columns`` = (key, header, format) triples."""
+    lines = ["| " + " | ".join(header for _, header, _ in columns) + " |",
+             "|" + "|".join("---" for _ in columns) + "|"]
+    for row in rows:
+        lines.append("| " + " | ".join(_cell(row.get(key), spec).replace("|", "\\|") for key, _, spec in columns)
+                     + " |")
+    return "\n".join(lines) + "\n"
+
+
+def table_csv(rows, columns):
+    """CSV text of ``rows`` for ``columns`` (keys as the header, full precision, empty for None)."""
+    import csv
+    import io
+
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow([key for key, _, _ in columns])
+    for row in rows:
+        writer.writerow(["" if row.get(key) is None else (repr(float(row[key])) if isinstance(row[key], float)
+                                                           else row[key]) for key, _, _ in columns])
+    return buffer.getvalue()

@@ -12,7 +12,7 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-__all__ = ["png_bytes", "response_figure", "rootlocus_figure"]
+__all__ = ["png_bytes", "response_figure", "rootlocus_figure", "saturation_figure"]
 
 
 def png_bytes(fig, dpi=120):
@@ -93,3 +93,30 @@ def _mark(ax, study):
             label=f"design: slowest {d.min_decay_rate_nd:.3f} Ω")
     ax.plot([p.real for p in o.poles_nd], [p.imag for p in o.poles_nd], "*", color="k", ms=10,
             label=f"optimum: slowest {o.min_decay_rate_nd:.3f} Ω")
+
+
+def saturation_figure(study, title=""):
+    """Histories with bounded charges: dL, psi and the commanded against the achieved charge product."""
+    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.5), sharex=True)
+    bound = study.max_abs_charge**2 * 1e12
+    for label, response in (("linear", study.linear), ("nonlinear", study.nonlinear)):
+        if response is None:
+            continue
+        style = "-" if label == "linear" else "--"
+        axes[0].plot(response.t_orbits, response.dL, style, label=label)
+        axes[1].plot(response.t_orbits, response.psi, style, label=label)
+        axes[2].plot(response.t_orbits, response.commanded_charge_product * 1e12, style, lw=0.9,
+                     label=f"{label}: commanded")
+        axes[2].plot(response.t_orbits, response.charge_product * 1e12, style, lw=2.0, alpha=0.6,
+                     label=f"{label}: achieved")
+    axes[2].axhline(-bound, color="r", lw=0.8, ls=":", label=f"−q_max² ({study.max_abs_charge * 1e6:.3g} μC)")
+    axes[0].set_ylabel("δL [m]")
+    axes[1].set_ylabel("ψ [rad]")
+    axes[2].set_ylabel("Q = q₁q₂ [μC²]")
+    axes[2].set_xlabel("time [orbits]")
+    axes[0].set_title(title or "bounded charges")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    return png_bytes(fig)

@@ -10,7 +10,7 @@ import control as ct
 import numpy as np
 
 from .formation import equal_magnitude_charges
-from .linear import closed_loop, state_scaling
+from .linear import canonical_model, closed_loop, state_scaling
 
 __all__ = ["Response", "linear_response", "settling_time", "time_grid"]
 
@@ -31,6 +31,9 @@ class Response:
         Q = q1 q2 [C^2].
     q1, q2 : ndarray
         Craft charges [C].
+    commanded_charge_product : ndarray, optional
+        Q the law asked for [C^2] when the charges are bounded (``charge_product``
+        is then what the bounded charges achieved); None without a bound.
     """
 
     t: np.ndarray
@@ -44,16 +47,21 @@ class Response:
     charge_product: np.ndarray
     q1: np.ndarray
     q2: np.ndarray
+    commanded_charge_product: np.ndarray | None = None
 
     @property
     def t_orbits(self):
         return self.t / self.orbit_period
 
     def csv_text(self):
-        """The history as CSV: t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C, q2_C."""
+        """The history as CSV: t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C, q2_C
+        (and Q_commanded_C2, Q_achieved_C2 when the charges are bounded)."""
         columns = {"t_s": self.t, "t_orbits": self.t_orbits, "dL_m": self.dL, "psi_rad": self.psi,
                    "theta_rad": self.theta, "dL_dot_m_s": self.dL_dot, "psi_dot_rad_s": self.psi_dot,
                    "theta_dot_rad_s": self.theta_dot, "q1_C": self.q1, "q2_C": self.q2}
+        if self.commanded_charge_product is not None:
+            columns["Q_commanded_C2"] = self.commanded_charge_product
+            columns["Q_achieved_C2"] = self.charge_product
         lines = [",".join(columns)]
         data = np.column_stack(list(columns.values()))
         lines += [",".join(f"{v:.17g}" for v in row) for row in data]
@@ -94,20 +102,53 @@ def linear_response(design, orbits=None):
 
     The canonical closed loop (`lincoulomb.linear.closed_loop`) is integrated in
     tau = Omega t with python-control and mapped back to SI units; the charges
-    follow Eqs. (20)-(22) with Q = Q_ref + dQ.
+    follow Eqs. (20)-(22) with Q = Q_ref + dQ. With a charge bound the loop gets
+    a saturation block: the product the bounded charges can make is
+    |Q| <= q_max^2 (the two-craft allocation, `lincoulomb.allocation`), and the
+    closed loop becomes a python-control nonlinear system.
     """
     formation = design.formation
     t = time_grid(formation, design.simulation, orbits)
     tau = t * formation.orbit_rate
     t_scale = state_scaling(formation)
     z0 = t_scale @ np.asarray(design.initial.dimensional_vector())
-    sys = closed_loop(design.law)
-    out = ct.initial_response(sys, tau, z0)
-    z = np.asarray(out.outputs)[:6]
-    u = np.asarray(out.outputs)[6]
-    s = np.linalg.solve(t_scale, z)
     q_ref = formation.reference_charge_product
+    bound = design.charge_bound_nd
+    if bound is None:
+        out = ct.initial_response(closed_loop(design.law), tau, z0)
+        z = np.asarray(out.outputs)[:6]
+        u = np.asarray(out.outputs)[6]
+        commanded = None
+    else:
+        z, u_cmd, u = _saturated_loop(design.law, bound, tau, z0)
+        commanded = q_ref + abs(q_ref) * u_cmd
+    s = np.linalg.solve(t_scale, z)
     product = q_ref + abs(q_ref) * u
     q1, q2 = equal_magnitude_charges(product)
     return Response(t=t, orbit_period=formation.orbit_period, psi=s[0], psi_dot=s[1], dL=s[2],
-                    dL_dot=s[3], theta=s[4], theta_dot=s[5], charge_product=product, q1=q1, q2=q2)
+                    dL_dot=s[3], theta=s[4], theta_dot=s[5], charge_product=product, q1=q1, q2=q2,
+                    commanded_charge_product=commanded)
+
+
+def _saturated_loop(law, bound, tau, z0):
+    """Canonical closed loop with the charge product saturated at |Q|/|Q_ref| <= bound."""
+    plant = canonical_model()
+    a, b = plant.A, plant.B[:, 0]
+    k = np.zeros(6)
+    k[:4] = law.gain_nd
+
+    def applied(z):
+        command = -k @ z
+        return command, np.clip(-1.0 + command, -bound, bound) + 1.0   # Q/|Q_ref| = -1 + u
+
+    def update(t, z, u, params):
+        return a @ z + b * applied(z)[1]
+
+    def output(t, z, u, params):
+        return np.concatenate([z, applied(z)])
+
+    sys = ct.nlsys(update, output, states=6, inputs=0, outputs=8, name="tether_saturated")
+    out = ct.input_output_response(sys, tau, 0, z0, solve_ivp_method="DOP853",
+                                   solve_ivp_kwargs={"rtol": 1e-10, "atol": 1e-12})
+    y = np.asarray(out.outputs)
+    return y[:6], y[6], y[7]

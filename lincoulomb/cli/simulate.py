@@ -4,7 +4,8 @@ from pathlib import Path
 
 from ..designfile import load_tether_design
 from ..output import dumps, write_bytes_atomic, write_text_atomic
-from ..plots import response_figure
+from ..plots import response_figure, saturation_figure
+from ..saturation import saturation_study
 from ..validation import MODELS, validate
 
 NAME = "simulate"
@@ -14,8 +15,9 @@ def add_parser(sub):
     p = sub.add_parser(NAME, help="simulate a two-craft design (linear and nonlinear) and compare",
                        description="Integrate the linear model and the nonlinear inertial model (CasADi) "
                                    "of a two-craft design from its initial state; write DIR/linear.csv, "
-                                   "DIR/nonlinear.csv, DIR/metrics.json and DIR/response.png. Exit 1 if "
-                                   "a simulation fails, 2 on bad input.")
+                                   "DIR/nonlinear.csv, DIR/metrics.json and DIR/response.png; with a charge "
+                                   "bound also the saturation study (DIR/saturation.png, metrics.json "
+                                   "'saturation'). Exit 1 if a simulation fails, 2 on bad input.")
     p.add_argument("design", help="design file (TOML)")
     p.add_argument("--model", choices=("linear", "nonlinear", "both"), default="both")
     p.add_argument("--orbits", type=float, help="simulated time in orbits (default: the design's)")
@@ -35,6 +37,10 @@ def run(args):
     responses = {name: getattr(result, name) for name in models}
     files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
     files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
+    if design.max_abs_charge is not None:
+        study = saturation_study(design, args.orbits)
+        result.metrics["saturation"] = study.to_dict()
+        files["saturation.png"] = saturation_figure(study, f"{design.name}: |q| ≤ {design.max_abs_charge * 1e6:.4g} μC")
     files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
     for name, data in files.items():  # everything computed first; each file replaced atomically
         write_bytes_atomic(out / name, data)

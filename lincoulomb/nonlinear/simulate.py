@@ -16,6 +16,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
+from ..allocation import ChargeAllocator
 from ..errors import SimulationError
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
@@ -48,21 +49,29 @@ class Simulator:
     tau : array
         Output times in 1/Omega, starting at 0.
     q_expr : casadi.SX
-        Q/|Q_ref| as an expression of ``model.x`` (and nothing else).
+        Commanded Q/|Q_ref| as an expression of ``model.x`` (and nothing else).
     settings : SimulationSettings
         Integrator plugin and tolerances.
     control_steps : array, optional
         Canonical times of the sample-and-hold instants; None for continuous control.
+    bound : float, optional
+        Largest |Q|/|Q_ref| the charges can make, q_max^2/|Q_ref| for two craft.
+        Continuous control applies the two-craft allocation in closed form
+        (the product clipped to the bound, charges of equal magnitude) inside the
+        integration; sampled control calls the OSQP allocator
+        (`lincoulomb.allocation.ChargeAllocator`) at every control step.
     """
 
-    def __init__(self, model, tau, q_expr, settings, control_steps=None):
+    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None):
         self.tau = np.asarray(tau, dtype=float)
+        self.bound = bound
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
-        self.q_map = self.q_fun.map(self.tau.size)
+        q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
+        self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
         self.hill_map = model.hill.map(self.tau.size)
         options = _options(settings)
         if control_steps is None:
-            ode = ca.substitute(model.ode, model.q, q_expr)
+            ode = ca.substitute(model.ode, model.q, q_applied)
             self.flow = ca.integrator("nonlinear_tether", settings.integrator, {"x": model.x, "ode": ode},
                                       0.0, list(self.tau[1:]), options)
             self.events = None
@@ -77,25 +86,36 @@ class Simulator:
             self.is_control = np.isin(self.events, control_steps)
             self.is_output = np.isin(self.events, self.tau)
 
+    def _held(self, command, allocator):
+        if allocator is None:
+            return command
+        return float(allocator.solve([command / self.bound]).products[0]) * self.bound
+
     def run(self, x0):
-        """States (12, n) at the output times and Q/|Q_ref| applied at each of them."""
+        """States (12, n) at the output times, and the commanded and applied Q/|Q_ref| there."""
         x0 = np.asarray(x0, dtype=float)
         if self.events is None:
-            states = np.hstack([x0[:, None], np.asarray(_run_call(self.flow, x0))])
-            return _checked(states), np.asarray(self.q_map(_checked(states))).ravel()
+            states = _checked(np.hstack([x0[:, None], np.asarray(_run_call(self.flow, x0))]))
+            commanded, applied = self.q_map(states)
+            return states, np.asarray(commanded).ravel(), np.asarray(applied).ravel()
+        # the allocator works in units where q_max = 1
+        allocator = None if self.bound is None else ChargeAllocator(2, 1.0)
         x = x0.copy()
-        held = float(self.q_fun(x))
-        states, q = [x.copy()], [held]
+        command = float(self.q_fun(x))
+        held = self._held(command, allocator)
+        states, commanded, applied = [x.copy()], [command], [held]
         for k in range(1, self.events.size):
             x = np.asarray(_run_call(self.flow, x, [held, self.events[k] - self.events[k - 1]])).ravel()
             if not np.all(np.isfinite(x)):
                 raise SimulationError(f"a non-finite state appeared at t = {self.events[k] / (2 * np.pi):.3f} orbits")
             if self.is_control[k]:
-                held = float(self.q_fun(x))
+                command = float(self.q_fun(x))
+                held = self._held(command, allocator)
             if self.is_output[k]:
                 states.append(x.copy())
-                q.append(held)
-        return _checked(np.array(states).T), np.array(q)
+                commanded.append(command)
+                applied.append(held)
+        return _checked(np.array(states).T), np.array(commanded), np.array(applied)
 
     def hill(self, states):
         """Exact (L/L_ref, psi, theta and their tau-rates) of each output state."""
@@ -105,13 +125,14 @@ class Simulator:
 def integrate(model, x0, tau, q_expr, settings, control_steps=None):
     """Integrate the model from x0; returns the states at ``tau`` and the Q/|Q_ref| applied.
 
-    A one-off `Simulator`; see it for the parameters.
+    A one-off `Simulator` without charge bound; see it for the parameters.
     """
-    return Simulator(model, tau, q_expr, settings, control_steps).run(x0)
+    states, _, applied = Simulator(model, tau, q_expr, settings, control_steps).run(x0)
+    return states, applied
 
 
 @lru_cache(maxsize=64)
-def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples):
+def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -121,7 +142,7 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     hill = model.hill_expr
     z = ca.vertcat(hill[1], hill[4], hill[0] - 1.0, hill[3])
     q_expr = q_eq - ca.mtimes(ca.DM(gain).T, z)
-    return Simulator(model, tau, q_expr, settings, control_steps)
+    return Simulator(model, tau, q_expr, settings, control_steps, bound)
 
 
 def _run_call(f, x0, p=None):
@@ -167,8 +188,11 @@ def nonlinear_response(design, orbits=None, gravity=True):
     t = time_grid(formation, settings, orbits)
     q_eq = equilibrium.charge_product / abs(formation.reference_charge_product)
     gain = tuple(float(k) for k in design.law.gain_nd)
-    sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size)
-    states, q_rel = sim.run(x0)
+    q_scale = abs(formation.reference_charge_product)
+    bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
+    sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
+                            bound)
+    states, commanded, applied = sim.run(x0)
     hill = sim.hill(states)
     length = hill[0] * formation.separation
     if np.min(length) < COLLISION_FRACTION * formation.separation:
@@ -176,8 +200,9 @@ def nonlinear_response(design, orbits=None, gravity=True):
         raise SimulationError(f"the craft collided: L = {length[k]:.3g} m at t = "
                               f"{t[k] / formation.orbit_period:.3f} orbits")
     w = formation.orbit_rate
-    product = q_rel * abs(formation.reference_charge_product)
+    product = applied * q_scale
     q1, q2 = equal_magnitude_charges(product)
     return Response(t=t, orbit_period=formation.orbit_period, dL=length - formation.separation,
                     psi=hill[1], theta=hill[2], dL_dot=hill[3] * formation.separation * w,
-                    psi_dot=hill[4] * w, theta_dot=hill[5] * w, charge_product=product, q1=q1, q2=q2)
+                    psi_dot=hill[4] * w, theta_dot=hill[5] * w, charge_product=product, q1=q1, q2=q2,
+                    commanded_charge_product=None if bound is None else commanded * q_scale)

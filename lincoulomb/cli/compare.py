@@ -1,0 +1,34 @@
+"""``lincoulomb compare DESIGN.toml [DESIGN.toml ...]``: one table of candidate charge laws."""
+
+from pathlib import Path
+
+from ..compare import COLUMNS, compare
+from ..designfile import load_tether_design
+from ..output import dumps, table_csv, table_markdown, write_text_atomic
+
+NAME = "compare"
+
+
+def add_parser(sub):
+    p = sub.add_parser(NAME, help="compare charge laws: the paper's PD, the root-locus optimum, LQR, your designs",
+                       description="Poles, decay, damping, margins, linear and nonlinear settling, peak charge, "
+                                   "charge effort, LQ cost and requirement verdicts of each candidate. The "
+                                   "built-in candidates use the first design's formation and settings. Writes "
+                                   "DIR/compare.md and DIR/compare.csv. Exit 1 if a design file given fails its "
+                                   "requirements.")
+    p.add_argument("designs", nargs="+", help="design files (TOML)")
+    p.add_argument("--no-builtin", action="store_true", help="compare only the design files given")
+    p.add_argument("--out", type=Path, help="output directory (default: out/<first design name>)")
+    p.add_argument("--json", action="store_true", help="print the rows as a JSON list")
+    p.set_defaults(run=run)
+
+
+def run(args):
+    designs = [(path, load_tether_design(path)) for path in args.designs]
+    rows = compare(designs, builtin=not args.no_builtin)
+    out = args.out if args.out is not None else Path("out") / designs[0][1].name
+    markdown = table_markdown(rows, COLUMNS)
+    write_text_atomic(out / "compare.csv", table_csv(rows, COLUMNS))
+    write_text_atomic(out / "compare.md", markdown)
+    print(dumps(rows) if args.json else markdown + f"\nwrote compare.md and compare.csv to {out}")
+    return 0 if all(row["passed"] for row in rows[:len(designs)]) else 1

@@ -1,0 +1,155 @@
+r"""What a charge bound does to a tether design: histories and the region of convergence.
+
+With every |q_i| <= q_max the two craft can make at most |Q| = q_max^2. On the
+nadir the largest attraction then balances the (linearized) gravity gradient
+only up to the capture separation
+
+.. math:: k_c \frac{q_{max}^2}{L^2} = 3\Omega^2 \mu_r L
+   \quad\Rightarrow\quad L_{max} = L_{ref} \left(\frac{q_{max}^2}{|Q_{ref}|}\right)^{1/3}
+
+(Natarajan & Schaub Eq. 7 solved for L); beyond it the craft drift apart
+whatever the law does. `saturation_study` measures the largest initial dL (and
+psi) from which the saturated loop still converges, by bisection over nonlinear
+simulations, and compares it with this static limit.
+"""
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ParameterError, SimulationError
+from .nonlinear.residual import libration_residual, theta_amplitude
+from .nonlinear.simulate import nonlinear_response
+from .response import linear_response
+
+__all__ = ["capture_separation", "converges", "bisect_initial", "SaturationStudy", "saturation_study"]
+
+#: Orbits each bisection simulation runs before convergence is judged on its last orbit.
+BISECTION_ORBITS = 4.0
+
+
+def capture_separation(formation, max_abs_charge):
+    """Largest separation L_max [m] at which charges bounded by ``max_abs_charge`` [C] hold the craft."""
+    return formation.separation * (max_abs_charge**2 / abs(formation.reference_charge_product)) ** (1.0 / 3.0)
+
+
+def _tolerances(design):
+    residual = libration_residual(design.law, theta_amplitude(design.initial, design.formation.orbit_rate))
+    return max(3.0 * residual.dL_peak_to_peak(design.formation.separation), 0.01 * design.formation.separation), 0.02
+
+
+def converges(design, response):
+    """Whether a nonlinear history has converged: on its last orbit |dL| and |psi| stay small.
+
+    |dL| must stay within max(3 x the predicted libration residual, 1 % of L_ref)
+    and |psi| within 0.02 rad: the theta libration keeps the nonlinear dL from
+    settling to zero (`lincoulomb.nonlinear.residual`), so "converged" means
+    "back to the unsaturated steady state".
+    """
+    tol_dl, tol_psi = _tolerances(design)
+    last = response.t_orbits >= response.t_orbits[-1] - 1.0
+    return bool(np.max(np.abs(response.dL[last])) <= tol_dl and np.max(np.abs(response.psi[last])) <= tol_psi)
+
+
+def _converges_from(design, field, value):
+    trial = dataclasses.replace(design, initial=dataclasses.replace(design.initial, **{field: value}))
+    try:
+        return converges(trial, nonlinear_response(trial, orbits=BISECTION_ORBITS))
+    except SimulationError:
+        return False
+
+
+def bisect_initial(design, field, limit, iterations=24):
+    """Largest |value| of ``design.initial.<field>`` in the direction of ``limit`` that still converges.
+
+    Bisection between 0 (must converge) and ``limit``; returns (value, bracket),
+    the bracket being (last converging, first failing) values, or (limit, None)
+    when even ``limit`` converges.
+    """
+    if not _converges_from(design, field, 0.0):
+        raise ParameterError(field, "the saturated loop does not converge even from zero initial error")
+    if _converges_from(design, field, limit):
+        return limit, None
+    good, bad = 0.0, limit
+    for _ in range(iterations):
+        mid = 0.5 * (good + bad)
+        if _converges_from(design, field, mid):
+            good = mid
+        else:
+            bad = mid
+    return good, (good, bad)
+
+
+@dataclass(frozen=True)
+class SaturationStudy:
+    """Histories and limits of a design with bounded charges."""
+
+    max_abs_charge: float
+    linear: object
+    nonlinear: object
+    nonlinear_error: str | None
+    converged: bool
+    saturated_fraction_linear: float
+    saturated_fraction_nonlinear: float | None
+    capture_dL_m: float
+    largest_dL_m: float
+    largest_dL_bracket: tuple | None
+    smallest_dL_m: float
+    smallest_dL_bracket: tuple | None
+    largest_psi_rad: float
+    largest_psi_bracket: tuple | None
+
+    def to_dict(self):
+        return {
+            "max_abs_uC": self.max_abs_charge * 1e6,
+            "design_converges": self.converged,
+            "nonlinear_error": self.nonlinear_error,
+            "saturated_fraction_linear": self.saturated_fraction_linear,
+            "saturated_fraction_nonlinear": self.saturated_fraction_nonlinear,
+            "capture_dL_m": self.capture_dL_m,
+            "largest_converging_dL_m": self.largest_dL_m,
+            "largest_converging_dL_bracket_m": self.largest_dL_bracket,
+            "smallest_converging_dL_m": self.smallest_dL_m,
+            "smallest_converging_dL_bracket_m": self.smallest_dL_bracket,
+            "largest_converging_psi_rad": self.largest_psi_rad,
+            "largest_converging_psi_bracket_rad": self.largest_psi_bracket,
+            "bisection_orbits": BISECTION_ORBITS,
+        }
+
+
+def _saturated_fraction(response):
+    return float(np.mean(~np.isclose(response.commanded_charge_product, response.charge_product, rtol=1e-9, atol=0)))
+
+
+def saturation_study(design, orbits=None):
+    """Simulate a bounded-charge design and find how far its initial errors may go.
+
+    The positive and negative dL limits are searched with psi and theta at
+    their design values, the psi limit with the design's dL.
+
+    Raises
+    ------
+    ParameterError
+        If the design has no ``[charge] max_abs_uC``.
+    """
+    if design.max_abs_charge is None:
+        raise ParameterError("charge.max_abs_uC", "a saturation study needs a charge bound")
+    formation = design.formation
+    lin = linear_response(design, orbits)
+    try:
+        nl, error = nonlinear_response(design, orbits), None
+    except SimulationError as exc:
+        nl, error = None, str(exc)
+    capture = capture_separation(formation, design.max_abs_charge) - formation.separation
+    largest, largest_bracket = bisect_initial(design, "dL", formation.separation)
+    smallest, smallest_bracket = bisect_initial(design, "dL", -0.8 * formation.separation)
+    psi, psi_bracket = bisect_initial(design, "psi", 1.2)
+    return SaturationStudy(
+        max_abs_charge=design.max_abs_charge, linear=lin, nonlinear=nl, nonlinear_error=error,
+        converged=nl is not None and converges(design, nl),
+        saturated_fraction_linear=_saturated_fraction(lin),
+        saturated_fraction_nonlinear=None if nl is None else _saturated_fraction(nl),
+        capture_dL_m=capture, largest_dL_m=largest, largest_dL_bracket=largest_bracket,
+        smallest_dL_m=smallest, smallest_dL_bracket=smallest_bracket, largest_psi_rad=psi,
+        largest_psi_bracket=psi_bracket)
