@@ -140,8 +140,9 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     if settings.control_period is not None:
         control_steps = np.arange(0.0, tau_end + 1e-12, settings.control_period * formation.orbit_rate)
     hill = model.hill_expr
-    z = ca.vertcat(hill[1], hill[4], hill[0] - 1.0, hill[3])
-    q_expr = q_eq - ca.mtimes(ca.DM(gain).T, z)
+    z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
+    # only the measured states enter: the PD law never builds the psi expressions into the ODE
+    q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
     return Simulator(model, tau, q_expr, settings, control_steps, bound)
 
 
