@@ -1,0 +1,98 @@
+"""``lincoulomb invariant DESIGN.toml [--json] [--out DIR]``: charges of a three-craft collinear invariant shape."""
+
+import sys
+from pathlib import Path
+
+from ..designfile import load_design
+from ..invariant.analysis import analyze_invariant
+from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
+from ..output import dumps, write_bytes_atomic, write_text_atomic
+
+NAME = "invariant"
+
+
+def add_parser(sub):
+    p = sub.add_parser(NAME, help="charges that hold a three-craft collinear invariant shape (Hogan & Schaub 2010)",
+                       description="Charge products, the null-space parameter gamma of least largest charge "
+                                   "(checked by an independent search), the charges, and a CasADi/CVODES "
+                                   "verification of the shape. Exit 0 if every requirement holds, 1 if a "
+                                   "requirement (charge bound, verification) fails or the simulation fails, "
+                                   "2 on bad input.")
+    p.add_argument("design", help="design file (TOML) with a [shape] table")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
+    p.add_argument("--out", metavar="DIR", help="write result.json and the PNG figures into DIR")
+    p.set_defaults(run=run)
+
+
+def _vec(values, fmt=".5g"):
+    return "[" + ", ".join(format(float(v), fmt) for v in values) + "]"
+
+
+def render_text(result):
+    d = result.to_dict()
+    lines = [f"design {d['design']}: {d['kind']} collinear shape, chi = {d['chi']:.6g}, "
+             f"masses {_vec(d['masses_kg'])} kg, period {d['period_s']:.6g} s (n = {d['mean_motion_rad_s']:.6g} rad/s)",
+             f"  separations r12, r23: apoapsis {_vec(d['separations_m']['apoapsis'])} m, "
+             f"periapsis {_vec(d['separations_m']['periapsis'])} m, e = {d['eccentricity']:.4g}",
+             f"  semi-major axes a1, a2, a3 = {_vec(d['semi_major_axes_m'])} m",
+             f"  nominal products Q^12, Q^13, Q^23 = {_vec(d['charge_products_nominal_C2'])} C^2 (Eq. 23)",
+             f"  gamma = {d['gamma']:.6g} C^2 (Eq. 29; search {d['gamma_check']['bracketing_gamma_C2']:.6g}, "
+             f"largest charge agrees to {abs(d['gamma_check']['relative_difference']):.1e})",
+             f"  products Q12, Q13, Q23 = {_vec(d['charge_products_C2'])} C^2",
+             f"  charges q1, q2, q3 = {_vec(d['charges_uC'], '.6g')} uC (largest {d['max_abs_charge_uC']:.6g} uC)"]
+    if d["debye_length_m"] is not None:
+        lines.append(f"  Debye length {d['debye_length_m']:.6g} m: "
+                     + ("compensated in the charges" if d["shielding_compensated"]
+                        else "not compensated (an elliptic shape is not invariant under shielding)"))
+    if d["charge_bound"] is not None:
+        lines.append(f"  charge bound: {d['charge_bound']['message']}")
+    v = d["verification"]
+    if v is not None:
+        s = v["stability"]
+        lines.append(f"  verification (CVODES, {v['periods']:g} periods centred on the design state): "
+                     f"|r23/r12 - chi| <= {v['max_ratio_error']:.3g}, collinearity <= "
+                     f"{v['max_collinearity_error_m']:.3g} m, separation error <= {v['max_separation_error_m']:.3g} m")
+        lines.append(f"    r12 in [{v['separation_range_m']['r12'][0]:.6g}, {v['separation_range_m']['r12'][1]:.6g}] m, "
+                     f"r23 in [{v['separation_range_m']['r23'][0]:.6g}, {v['separation_range_m']['r23'][1]:.6g}] m; "
+                     f"energy drift {v['max_energy_drift_rel']:.2g}")
+        lines.append("    forward run, largest |r23/r12 - chi| per period: "
+                     + ", ".join(f"{p['max_ratio_error']:.2g}" for p in v["forward"]["per_period"])
+                     + ("" if v["forward"]["completed"] else f" (stopped: {v['forward']['error']})"))
+        lines.append(f"    open loop {'unstable' if s['unstable'] else 'not unstable'}: Floquet multiplier "
+                     f"{s['max_floquet_multiplier']:.4g} per period, e-folding time "
+                     f"{s['e_folding_time_periods']:.3g} periods")
+    lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(r.detail for r in result.failures))
+    return "\n".join(lines)
+
+
+def write_outputs(result, out):
+    """Write result.json and the figures into ``out``, each file atomically; return the paths."""
+    out = Path(out)
+    design, shape = result.charges, result.design.shape
+    title = result.design.name
+    figures = {"gamma.png": lambda: gamma_figure(design, result.design.max_abs_charge, title)}
+    if result.verification is not None:
+        v = result.verification
+        figures["trajectories.png"] = lambda: trajectory_figure(shape, v.window, title)
+        figures["separations.png"] = lambda: separation_figure(shape, v.window, title)
+        figures["deviations.png"] = lambda: deviation_figure(shape, v, title)
+    rendered = {name: make() for name, make in figures.items()}  # build all before writing any
+    data = result.to_dict()
+    data["files"] = {name: FIGURES[name] for name in rendered}
+    data["files"]["result.json"] = "this result"
+    for name, png in rendered.items():
+        write_bytes_atomic(out / name, png)
+    write_text_atomic(out / "result.json", dumps(data) + "\n")
+    return data
+
+
+def run(args):
+    design = load_design(args.design, "invariant")
+    result = analyze_invariant(design)
+    data = write_outputs(result, args.out) if args.out else result.to_dict()
+    print(dumps(data) if args.json else render_text(result))
+    if not result.passed:
+        for r in result.failures:
+            print(f"lincoulomb {NAME}: FAILED: {r.detail}", file=sys.stderr)
+        return 1
+    return 0

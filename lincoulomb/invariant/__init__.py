@@ -1,0 +1,36 @@
+"""Three-craft collinear invariant shapes in deep space (Hogan & Schaub 2010).
+
+Design the constant charges that keep three craft in a spinning collinear shape
+(circular or elliptic orbits about their centre of mass), choose the null-space
+parameter gamma that minimizes the largest charge, and verify the design by
+integrating Eq. (4) with CasADi/CVODES.
+
+>>> from lincoulomb.invariant import InvariantShape, design_charges
+>>> d = design_charges(InvariantShape((100, 75, 50), (50, 25), 4 * 3600))
+>>> [round(q * 1e6, 3) for q in d.charges]                 # Table 2, uC
+[13.794, -13.794, 2.249]
+
+Modules: `shape` (the physics, pure functions citing the paper's equations),
+`linf` (the gamma choice and its independent check), `design` (validated
+parameter objects and the charge design), `simulate` (the CasADi verification and
+the open-loop stability), `analysis` (the result of ``lincoulomb invariant``),
+`plots` (figures) and `designfile` (the ``[shape]`` design files).
+"""
+
+from .analysis import InvariantResult, Requirement, analyze_invariant
+from .design import (ChargeBound, ChargeDesign, InvariantDesign, InvariantShape, VerificationSettings,
+                     charge_bound, charge_design, design_charges)
+from .designfile import invariant_from_dict, load_invariant_design
+from .linf import bracketing_minimum, candidate_minimum, eq29_gammas, random_study
+from .simulate import (Trajectory, Verification, floquet_multipliers, integrate, relative_equilibrium_eigenvalues,
+                       verify_design)
+
+__all__ = [
+    "InvariantShape", "InvariantDesign", "VerificationSettings", "ChargeDesign", "ChargeBound",
+    "charge_design", "design_charges", "charge_bound",
+    "candidate_minimum", "bracketing_minimum", "eq29_gammas", "random_study",
+    "Trajectory", "Verification", "integrate", "verify_design", "floquet_multipliers",
+    "relative_equilibrium_eigenvalues",
+    "InvariantResult", "Requirement", "analyze_invariant",
+    "invariant_from_dict", "load_invariant_design",
+]

@@ -1,0 +1,146 @@
+"""Everything ``lincoulomb invariant`` reports about a design, as one result object.
+
+`analyze_invariant` runs the charge design (`design_charges`), checks the charge
+bound, simulates the design (`verify_design`) and compares the results with the
+requirements; `InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .design import charge_bound, design_charges
+from .shape import effective_mu
+from .simulate import initial_state, verify_design
+
+__all__ = ["Requirement", "InvariantResult", "analyze_invariant"]
+
+
+@dataclass(frozen=True)
+class Requirement:
+    """One verdict: measured value, limit, and whether it holds."""
+
+    name: str
+    value: object
+    limit: object
+    passed: bool
+    detail: str = ""
+
+    def to_dict(self):
+        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
+                "detail": self.detail}
+
+
+@dataclass(frozen=True)
+class InvariantResult:
+    """Charge design, bound check and nonlinear verification of an `InvariantDesign`."""
+
+    design: object
+    charges: object
+    bound: object
+    verification: object
+    requirements: tuple
+
+    @property
+    def passed(self):
+        return all(r.passed for r in self.requirements)
+
+    @property
+    def failures(self):
+        return [r for r in self.requirements if not r.passed]
+
+    def to_dict(self):
+        shape, d = self.design.shape, self.charges
+        positions, velocities = initial_state(shape)
+        mu_charges = effective_mu(shape.masses, shape.apoapsis_positions, d.products, shape.coulomb_constant,
+                                  shape.debye_length if shape.shielding_compensated else None)
+        radii = np.abs(shape.apoapsis_positions)
+        with np.errstate(invalid="ignore"):
+            n_charges = np.sqrt(mu_charges / shape.semi_major_axes**3)
+        eq29, search = d.eq29, d.bracketing
+        return {
+            "passed": self.passed,
+            "failures": [r.detail for r in self.failures],
+            "design": self.design.name,
+            "kind": "elliptic" if shape.elliptic else "circular",
+            "masses_kg": list(shape.masses),
+            "chi": shape.chi,
+            "separations_m": {"apoapsis": list(shape.separations), "periapsis": list(shape.periapsis)},
+            "period_s": shape.period,
+            "mean_motion_rad_s": shape.mean_motion,
+            "eccentricity": shape.eccentricity,
+            "semi_major_axes_m": shape.semi_major_axes,
+            "periapsis_radii_m": np.abs(shape.periapsis_positions),
+            "apoapsis_radii_m": radii,
+            "mu_m3_s2": shape.mu,
+            "periapsis_speeds_m_s": shape.periapsis_speeds,
+            "coulomb_constant": shape.coulomb_constant,
+            "debye_length_m": shape.debye_length,
+            "shielding_compensated": shape.shielding_compensated,
+            "shielding_factors": shape.design_shielding,
+            "system_matrix": d.matrix,
+            "mu1_m3_s2": d.mu1,
+            "charge_products_nominal_C2": d.nominal,
+            "null_vector": d.null,
+            "admissible_gamma_intervals_C2": [list(iv) for iv in d.intervals],
+            "gamma_candidates": [c.to_dict() for c in eq29.candidates],
+            "gamma": d.gamma,
+            "gamma_check": {"eq29_gamma_C2": eq29.gamma, "eq29_max_abs_uC": eq29.max_abs_charge * 1e6,
+                            "bracketing_gamma_C2": search.gamma,
+                            "bracketing_max_abs_uC": search.max_abs_charge * 1e6,
+                            "relative_difference": d.agreement, "candidates_missed": d.candidates_missed},
+            "charge_products_C2": d.products,
+            "charges_uC": d.charges * 1e6,
+            "max_abs_charge_uC": d.max_abs_charge * 1e6,
+            "mean_motion_from_charges_rad_s": n_charges,
+            "charge_bound": None if self.bound is None else self.bound.to_dict(),
+            "initial_state": {"positions_m": positions, "velocities_m_s": velocities},
+            "verification": None if self.verification is None else self.verification.to_dict(),
+            "requirements": [r.to_dict() for r in self.requirements],
+        }
+
+
+def analyze_invariant(design, simulate=True):
+    """Design the charges of an `InvariantDesign`, check its bound, and verify it by simulation.
+
+    Parameters
+    ----------
+    design : InvariantDesign
+    simulate : bool
+        Run the CasADi verification (and its requirements); True by default.
+
+    Returns
+    -------
+    InvariantResult
+
+    Raises
+    ------
+    SimulationError
+        If the integration of the centred verification window fails.
+    """
+    shape = design.shape
+    charges = design_charges(shape)
+    requirements = []
+    bound = None
+    if design.max_abs_charge is not None:
+        bound = charge_bound(charges, design.max_abs_charge)
+        requirements.append(Requirement("max_abs_charge_uC", bound.required * 1e6, bound.bound * 1e6,
+                                        bound.satisfied, bound.message()))
+    verification = None
+    if simulate:
+        settings = design.verification
+        verification = verify_design(shape, charges.products, settings.periods, settings.samples_per_period)
+        dev = verification.deviations
+        stab = verification.stability
+        note = (f"; the shape is open-loop unstable (Floquet multiplier {stab.largest:.3g} per period, "
+                f"e-folding time {stab.e_folding_time / shape.period:.3g} periods)" if stab.largest > 1 + 1e-6
+                else "")
+        for key, label, limit in zip(("max_ratio_error", "max_collinearity_error_m", "max_separation_error_m"),
+                                     ("|r23/r12 - chi|", "distance of craft 2 from the line 1-3",
+                                      "separation error"), settings.limits(shape)):
+            ok = dev[key] <= limit
+            unit = "" if key == "max_ratio_error" else " m"
+            detail = "" if ok else (f"{label} reaches {dev[key]:.3g}{unit} over the {settings.periods:g}-period "
+                                    f"window, limit {limit:.3g}{unit}{note}")
+            requirements.append(Requirement(key, dev[key], limit, ok, detail))
+    return InvariantResult(design, charges, bound, verification, tuple(requirements))

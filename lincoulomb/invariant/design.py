@@ -1,0 +1,420 @@
+r"""Validated description of a three-craft invariant shape, and the charges that hold it.
+
+`InvariantShape` is the mission designer's input: three masses, the separations
+(r12, r23) at apoapsis, optionally those at periapsis (an elliptic shape; the
+same ratio chi), the period and the plasma. `design_charges` turns it into a
+`ChargeDesign`: the linear system of Hogan & Schaub (2010), Eqs. (18)-(24), the
+gamma of least largest charge (Sec. III.C, confirmed by an independent search)
+and the charges of Eqs. (11) and (27).
+
+Orbit geometry (Sec. IV): every craft flies a Kepler ellipse about the centre of
+mass with the same mean motion :math:`n = 2\pi/P` (Eq. 30) and the same
+eccentricity :math:`e = (r_a - r_p)/(r_a + r_p)`; craft i has semi-major axis
+:math:`a_i = (r_{p,i} + r_{a,i})/2` (Eq. 31) and effective gravitational parameter
+:math:`\mu_i = n^2 a_i^3` (Eq. 20).
+
+Debye shielding: with fixed separations (circular shape) the shielding factors
+are constants and are compensated exactly (the products are divided by them).
+An elliptic shape cannot be invariant under a shielded force (the force is no
+longer an inverse square, so the shape condition would change with the scale);
+its charges are designed for an infinite Debye length, as in the paper, and
+the verification shows what shielding does to them.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..constants import COULOMB_CONSTANT
+from ..errors import ParameterError
+from . import linf
+from .shape import (charges_from_products, craft_positions, mean_motion, nominal_products, null_vector,
+                    products_on_line, semi_major_axis, shape_ratio, shielding_factor, system_matrix,
+                    vis_viva_speed)
+
+__all__ = ["InvariantShape", "ChargeDesign", "ChargeBound", "VerificationSettings", "InvariantDesign",
+           "charge_design", "design_charges", "charge_bound",
+           "CHI_RTOL", "AGREEMENT_RTOL"]
+
+#: Relative tolerance on the equality of the apoapsis and periapsis shape ratios.
+CHI_RTOL = 1e-9
+#: Relative difference in the largest charge below which the two gamma searches agree.
+AGREEMENT_RTOL = 1e-6
+
+
+def _positive(field, value):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(field, f"must be a number, got {value!r}") from None
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(field, f"must be positive and finite, got {value!r}")
+    return value
+
+
+def _positive_tuple(field, values, count):
+    try:
+        values = tuple(values)
+    except TypeError:
+        raise ParameterError(field, f"must be a sequence of {count} numbers, got {values!r}") from None
+    if len(values) != count:
+        raise ParameterError(field, f"must have {count} values, got {len(values)}")
+    return tuple(_positive(field, v) for v in values)
+
+
+@dataclass(frozen=True)
+class InvariantShape:
+    """A desired spinning collinear shape of three craft in deep space (immutable, SI units).
+
+    Parameters
+    ----------
+    masses : (m1, m2, m3)
+        Craft masses [kg]; craft 2 flies between craft 1 and craft 3.
+    separations : (r12, r23)
+        Separations [m]: the fixed ones of a circular shape, the apoapsis ones of an elliptic shape.
+    period : float
+        Period of the spin (and of every craft's orbit) [s].
+    periapsis_separations : (r12, r23), optional
+        Separations at periapsis [m] for an elliptic shape: not larger than
+        ``separations`` and with the same ratio chi. None (or equal values) is circular.
+    debye_length : float, optional
+        Plasma Debye length [m]; None for no shielding (the paper's assumption).
+    coulomb_constant : float, optional
+        k_c [N m^2/C^2], 8.99e9 by default (the paper's value).
+
+    Raises
+    ------
+    ParameterError
+        Naming the field: not three masses, a non-positive value, periapsis
+        separations larger than the apoapsis ones or with another chi.
+
+    Examples
+    --------
+    >>> s = InvariantShape((100, 75, 50), (50, 25), 4 * 3600)
+    >>> s.chi, [round(a, 3) for a in s.semi_major_axes]
+    (0.5, [33.333, 16.667, 41.667])
+    """
+
+    masses: tuple
+    separations: tuple
+    period: float
+    periapsis_separations: tuple | None = None
+    debye_length: float | None = None
+    coulomb_constant: float = COULOMB_CONSTANT
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "masses", _positive_tuple("masses", self.masses, 3))
+        set_(self, "separations", _positive_tuple("separations", self.separations, 2))
+        set_(self, "period", _positive("period", self.period))
+        set_(self, "coulomb_constant", _positive("coulomb_constant", self.coulomb_constant))
+        if self.debye_length is not None:
+            set_(self, "debye_length", _positive("debye_length", self.debye_length))
+        if self.periapsis_separations is not None:
+            peri = _positive_tuple("periapsis_separations", self.periapsis_separations, 2)
+            apo = self.separations
+            for name, p, a in zip(("r12", "r23"), peri, apo):
+                if p > a:
+                    raise ParameterError("periapsis_separations",
+                                         f"{name} at periapsis ({p:g} m) exceeds the apoapsis value ({a:g} m)")
+            chi_p, chi_a = shape_ratio(*peri), shape_ratio(*apo)
+            if abs(chi_p - chi_a) > CHI_RTOL * chi_a:
+                raise ParameterError("periapsis_separations",
+                                     f"shape ratio r23/r12 = {chi_p:.10g} differs from the apoapsis ratio "
+                                     f"{chi_a:.10g}: chi is invariant")
+            set_(self, "periapsis_separations", peri)
+
+    # --- geometry -------------------------------------------------------------------------
+    @property
+    def chi(self):
+        """Shape ratio r23/r12 (Eq. 8)."""
+        return shape_ratio(*self.separations)
+
+    @property
+    def elliptic(self):
+        """True when the periapsis separations differ from the apoapsis ones."""
+        return self.periapsis_separations is not None and self.periapsis_separations[0] < self.separations[0]
+
+    @property
+    def periapsis(self):
+        """(r12, r23) at periapsis [m] (the separations themselves for a circular shape)."""
+        return self.periapsis_separations if self.elliptic else self.separations
+
+    @property
+    def eccentricity(self):
+        """Common eccentricity of the craft orbits, (r_a - r_p)/(r_a + r_p)."""
+        ra, rp = self.separations[0], self.periapsis[0]
+        return (ra - rp) / (ra + rp)
+
+    @property
+    def mean_motion(self):
+        """n = 2 pi / P [rad/s] (Eq. 30)."""
+        return mean_motion(self.period)
+
+    @property
+    def apoapsis_positions(self):
+        """Signed positions of the craft on the line at apoapsis, centre of mass at 0 [m]."""
+        return craft_positions(self.masses, self.separations[0], self.chi)
+
+    @property
+    def periapsis_positions(self):
+        """Signed positions at periapsis [m] (the initial positions of the verification)."""
+        return craft_positions(self.masses, self.periapsis[0], self.chi)
+
+    @property
+    def semi_major_axes(self):
+        """a_i = (r_p,i + r_a,i)/2 (Eq. 31) [m], Tables 1 and 3."""
+        return semi_major_axis(np.abs(self.periapsis_positions), np.abs(self.apoapsis_positions))
+
+    @property
+    def mu(self):
+        """Effective gravitational parameters mu_i = n^2 a_i^3 (Eq. 20) [m^3/s^2]."""
+        return self.mean_motion**2 * self.semi_major_axes**3
+
+    @property
+    def periapsis_speeds(self):
+        """Speeds at periapsis from vis-viva, v_i = sqrt(2 mu_i / r_p,i - mu_i / a_i) (Eq. 32) [m/s]."""
+        rp = np.abs(self.periapsis_positions)
+        return np.array([vis_viva_speed(mu, r, a) if r > 0 else 0.0
+                         for mu, r, a in zip(self.mu, rp, self.semi_major_axes)])
+
+    @property
+    def pair_distances(self):
+        """Design distances (r12, r13, r23) at apoapsis [m]."""
+        r12, r23 = self.separations
+        return np.array([r12, r12 + r23, r23])
+
+    @property
+    def shielding_compensated(self):
+        """True when a finite Debye length is built into the charges (circular shapes only)."""
+        return self.debye_length is not None and not self.elliptic
+
+    @property
+    def design_shielding(self):
+        """Shielding factors g_ij of (Q12, Q13, Q23) used in the charge design (1 when not compensated)."""
+        if not self.shielding_compensated:
+            return np.ones(3)
+        return shielding_factor(self.pair_distances, self.debye_length)
+
+
+@dataclass(frozen=True)
+class ChargeDesign:
+    """Charges that hold an invariant shape, and how they were chosen.
+
+    Attributes
+    ----------
+    matrix : ndarray
+        [X_*] of Eq. (22) (columns scaled by any compensated shielding).
+    mu1 : float
+        n^2 a1^3 [m^3/s^2], the right-hand side of Eq. (22).
+    nominal : ndarray
+        Q^ = [X_*]^+ b (Eq. 23) [C^2].
+    null : ndarray
+        Null vector N (Eq. 24, divided by the shielding factors).
+    intervals : list of (lo, hi)
+        Admissible gamma intervals (Eq. 26).
+    eq29 : linf.GammaChoice
+        Best admissible candidate of Eq. (29).
+    bracketing : linf.GammaChoice
+        Independent bracketing search.
+    gamma : float
+        The gamma used [C^2]: the Eq. (29) one unless the search found a smaller largest charge.
+    products : ndarray
+        (Q12, Q13, Q23) at gamma (Eq. 25) [C^2].
+    charges : ndarray
+        (q1, q2, q3) [C], q1 > 0 (Eqs. 11, 27).
+    """
+
+    masses: tuple
+    chi: float
+    mu1: float
+    matrix: np.ndarray
+    nominal: np.ndarray
+    null: np.ndarray
+    intervals: tuple
+    eq29: linf.GammaChoice
+    bracketing: linf.GammaChoice
+    gamma: float
+    products: np.ndarray
+    charges: np.ndarray
+
+    @property
+    def max_abs_charge(self):
+        """Largest charge magnitude at the chosen gamma [C]."""
+        return float(np.max(np.abs(self.charges)))
+
+    @property
+    def agreement(self):
+        """Relative difference of the largest charge found by Eq. (29) and by the search."""
+        return (self.eq29.max_abs_charge - self.bracketing.max_abs_charge) / self.bracketing.max_abs_charge
+
+    @property
+    def candidates_missed(self):
+        """True when the search found a smaller largest charge than every admissible Eq. (29) candidate."""
+        return self.agreement > AGREEMENT_RTOL
+
+    def products_at(self, gamma):
+        """Charge products on the solution line at ``gamma`` (Eq. 25) [C^2]."""
+        return products_on_line(self.nominal, self.null, gamma)
+
+
+def _charges(products, degenerate):
+    if degenerate:
+        q = math.sqrt(abs(products[1]))
+        return np.array([q, 0.0, products[1] / q])
+    return charges_from_products(products)
+
+
+def charge_design(masses, chi, a1, mean_motion, coulomb_constant=COULOMB_CONSTANT, shielding=(1.0, 1.0, 1.0)):
+    """Charges of least largest magnitude for a collinear shape chi and an orbit (a1, n) of craft 1.
+
+    The pure core of `design_charges` (Hogan & Schaub 2010, Sec. III.B-C).
+
+    Parameters
+    ----------
+    masses : (m1, m2, m3) [kg]
+    chi : float
+        r23 / r12.
+    a1 : float
+        Semi-major axis of craft 1 about the centre of mass [m].
+    mean_motion : float
+        n [rad/s].
+    coulomb_constant : float, optional
+    shielding : (g12, g13, g23), optional
+        Constant Debye factors at the design separations (circular shapes).
+
+    Returns
+    -------
+    ChargeDesign
+
+    Examples
+    --------
+    Table 2 (circular case):
+
+    >>> d = charge_design((100, 75, 50), 0.5, 100 / 3, math.pi / 7200)
+    >>> [round(q * 1e6, 3) for q in d.charges]
+    [13.794, -13.794, 2.249]
+    """
+    masses = tuple(float(m) for m in masses)
+    mu1 = mean_motion**2 * a1**3
+    matrix = system_matrix(masses, chi, coulomb_constant, shielding)
+    nominal = nominal_products(matrix, mu1)
+    null = null_vector(chi, shielding)
+    by_eq29 = linf.candidate_minimum(nominal, null)
+    by_search = linf.bracketing_minimum(nominal, null)
+    # trust Eq. (29) unless the independent search found a clearly smaller largest charge
+    best = by_search if by_search.max_abs_charge < by_eq29.max_abs_charge * (1.0 - AGREEMENT_RTOL) else by_eq29
+    products = products_on_line(nominal, null, best.gamma)
+    if best.degenerate:
+        products[0] = products[2] = 0.0
+    return ChargeDesign(masses=masses, chi=chi, mu1=mu1, matrix=matrix, nominal=nominal, null=null,
+                        intervals=tuple(linf.admissible_intervals(nominal, null)), eq29=by_eq29,
+                        bracketing=by_search, gamma=best.gamma, products=products,
+                        charges=_charges(products, best.degenerate))
+
+
+def design_charges(shape):
+    """The `ChargeDesign` of an `InvariantShape` (craft 1's orbit from the separations and period)."""
+    return charge_design(shape.masses, shape.chi, shape.semi_major_axes[0], shape.mean_motion,
+                         shape.coulomb_constant, shape.design_shielding)
+
+
+@dataclass(frozen=True)
+class ChargeBound:
+    """A charge limit checked against a design.
+
+    ``required`` is the smallest bound that holds the shape (the optimum largest
+    charge); ``gamma_intervals`` are the gammas whose charges all respect the bound.
+    """
+
+    bound: float
+    required: float
+    gamma_intervals: tuple
+
+    @property
+    def satisfied(self):
+        return self.required <= self.bound
+
+    @property
+    def shortfall(self):
+        """How far the bound must rise to hold the shape [C] (0 when satisfied)."""
+        return max(0.0, self.required - self.bound)
+
+    def message(self):
+        if self.satisfied:
+            return (f"all charges within {self.bound * 1e6:.6g} uC for gamma in "
+                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C^2")
+        return (f"the shape cannot be held with |q| <= {self.bound * 1e6:.6g} uC: the smallest possible "
+                f"largest charge is {self.required * 1e6:.6g} uC; raise the bound by "
+                f"{self.shortfall * 1e6:.6g} uC ({100 * self.shortfall / self.bound:.3g} %)")
+
+    def to_dict(self):
+        return {"max_abs_uC": self.bound * 1e6, "required_uC": self.required * 1e6, "satisfied": self.satisfied,
+                "shortfall_uC": self.shortfall * 1e6,
+                "gamma_intervals_C2": [list(iv) for iv in self.gamma_intervals], "message": self.message()}
+
+
+def charge_bound(design, bound):
+    """Check a largest-charge limit ``bound`` [C] against a `ChargeDesign`."""
+    bound = _positive("max_abs_charge", bound)
+    required = design.max_abs_charge
+    intervals = tuple(linf.bound_intervals(design.nominal, design.null, bound)) if required <= bound else ()
+    return ChargeBound(bound, required, intervals)
+
+
+
+@dataclass(frozen=True)
+class VerificationSettings:
+    """How the design is simulated and what it must achieve.
+
+    Parameters
+    ----------
+    periods : float
+        Length of the verification window in periods (3 by default).
+    samples_per_period : int
+        Output samples per period (400 by default).
+    max_ratio_error : float
+        Largest allowed |r23/r12 - chi| over the window (1e-5).
+    max_collinearity_error : float, optional
+        Largest distance of craft 2 from the line of craft 1 and 3 [m] (1e-5 r12).
+    max_separation_error : float, optional
+        Largest departure of r12 or r23 from the design [m] (1e-5 r12).
+    """
+
+    periods: float = 3.0
+    samples_per_period: int = 400
+    max_ratio_error: float = 1e-5
+    max_collinearity_error: float | None = None
+    max_separation_error: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "periods", _positive("periods", self.periods))
+        if isinstance(self.samples_per_period, bool) or not isinstance(self.samples_per_period, int) \
+                or self.samples_per_period < 8:
+            raise ParameterError("samples_per_period", f"must be an integer >= 8, got {self.samples_per_period!r}")
+        object.__setattr__(self, "max_ratio_error", _positive("max_ratio_error", self.max_ratio_error))
+        for name in ("max_collinearity_error", "max_separation_error"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, _positive(name, getattr(self, name)))
+
+    def limits(self, shape):
+        """(ratio, collinearity [m], separation [m]) limits for ``shape``, defaults filled in."""
+        default = 1e-5 * shape.separations[0]
+        return (self.max_ratio_error,
+                default if self.max_collinearity_error is None else self.max_collinearity_error,
+                default if self.max_separation_error is None else self.max_separation_error)
+
+
+@dataclass(frozen=True)
+class InvariantDesign:
+    """A complete invariant-shape design file: the shape, an optional charge bound, the verification."""
+
+    name: str
+    shape: InvariantShape
+    max_abs_charge: float | None = None
+    verification: VerificationSettings = VerificationSettings()
+
+    def __post_init__(self):
+        if self.max_abs_charge is not None:
+            object.__setattr__(self, "max_abs_charge", _positive("max_abs_charge", self.max_abs_charge))

@@ -1,0 +1,165 @@
+"""Figures of an invariant-shape design, as PNG bytes (matplotlib, Agg canvas, built in memory).
+
+* `gamma_figure`: the reality cubic Q12 Q13 Q23 and the charge magnitudes with
+  their L-infinity norm against gamma (Hogan & Schaub 2010, Figs. 5-7 and 9).
+* `trajectory_figure`: the craft orbits with the line joining them at several
+  instants (Figs. 8 and 10).
+* `separation_figure`: r12 and r23 against time, simulated and designed (Fig. 11).
+* `deviation_figure`: the departures from the design against time, forward run
+  and centred window, with the growth the Floquet multiplier predicts.
+"""
+
+import io
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from .linf import max_abs_charge
+from .shape import charge_magnitudes, products_on_line
+from .simulate import design_separations
+
+__all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "FIGURES"]
+
+_COLOURS = ("tab:blue", "tab:orange", "tab:green")
+
+
+def _png(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
+    return buf.getvalue()
+
+
+def _gamma_range(design):
+    roots = -design.nominal / design.null
+    points = np.concatenate([roots, [design.gamma, 0.0]])
+    lo, hi = points.min(), points.max()
+    pad = 0.35 * (hi - lo if hi > lo else abs(hi) or 1e-12)
+    return lo - pad, hi + pad
+
+
+def gamma_figure(design, bound=None, title=""):
+    """Reality cubic and charge magnitudes against gamma (``design``: a `ChargeDesign`; ``bound`` in C)."""
+    lo, hi = _gamma_range(design)
+    g = np.linspace(lo, hi, 4001)
+    q = products_on_line(design.nominal, design.null, g)
+    cubic = q[0] * q[1] * q[2]
+    ok = cubic > 0
+    mags = np.where(ok, charge_magnitudes(q), np.nan) * 1e6
+    linf = np.where(ok, max_abs_charge(design.nominal, design.null, g), np.nan) * 1e6
+    scale = design.max_abs_charge * 1e6
+    fig = Figure(figsize=(7.5, 7.0))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    ax1.plot(g, cubic, color="k")
+    ax1.axhline(0.0, color="0.5", lw=0.8)
+    ax1.fill_between(g, 0, 1, where=~ok, transform=ax1.get_xaxis_transform(), color="0.85", hatch="//",
+                     edgecolor="0.6", lw=0, label="imaginary charges")
+    ax1.axvline(0.0, color="0.5", ls=":", lw=0.8)
+    ax1.set_ylabel(r"$Q_{12}Q_{13}Q_{23}$ [C$^6$]")
+    ax1.set_title("(a) reality condition, Eq. (26)" + (f" - {title}" if title else ""))
+    ax1.legend(loc="best", fontsize=8)
+    for k in range(3):
+        ax2.plot(g, mags[k], color=_COLOURS[k], lw=1.2, label=f"$|q_{k + 1}|$")
+    ax2.plot(g, linf, color="k", lw=2.0, alpha=0.5, label=r"$L_\infty$")
+    cands = [c for c in design.eq29.candidates if c.admissible and lo <= c.gamma <= hi]
+    if cands:
+        ax2.plot([c.gamma for c in cands], [c.max_abs_charge * 1e6 for c in cands], "o", mfc="none", color="k",
+                 label="Eq. (29) candidates")
+    ax2.plot([design.gamma], [scale], "*", color="red", ms=12,
+             label=fr"optimum $\gamma$ = {design.gamma:.4g} C$^2$")
+    if bound is not None:
+        ax2.axhline(bound * 1e6, color="red", ls="--", lw=1.0, label=f"bound {bound * 1e6:.4g} uC")
+    ax2.fill_between(g, 0, 1, where=~ok, transform=ax2.get_xaxis_transform(), color="0.85", lw=0)
+    ax2.set_ylim(0.0, 4.0 * max(scale, 0 if bound is None else bound * 1e6))
+    ax2.set_xlabel(r"$\gamma$ [C$^2$]")
+    ax2.set_ylabel("charge magnitude [uC]")
+    ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)")
+    ax2.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def trajectory_figure(shape, trajectory, title="", lines=12):
+    """Orbits of the three craft over one period of ``trajectory``, joined at ``lines`` instants."""
+    sel = np.flatnonzero((trajectory.t >= 0) & (trajectory.t <= shape.period * (1 + 1e-9)))
+    pos = trajectory.positions[sel]
+    fig = Figure(figsize=(6.5, 6.5))
+    ax = fig.subplots()
+    for k in range(3):
+        ax.plot(pos[:, k, 0], pos[:, k, 1], color=_COLOURS[k], label=f"craft {k + 1} ({shape.masses[k]:g} kg)")
+    for i in np.linspace(0, sel.size - 1, lines, endpoint=False).astype(int):
+        ax.plot(pos[i, :, 0], pos[i, :, 1], "k-", lw=1.0)
+        ax.plot(pos[i, :, 0], pos[i, :, 1], "k.", ms=4)
+    ax.plot([0], [0], "k+", ms=10, label="centre of mass")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    kind = "elliptic" if shape.elliptic else "circular"
+    ax.set_title(f"{kind} invariant shape, one period" + (f" - {title}" if title else ""))
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def separation_figure(shape, trajectory, title=""):
+    """Simulated and designed separations r12 and r23 against time (in periods)."""
+    t = trajectory.t / shape.period
+    seps = trajectory.separations
+    design = design_separations(shape, trajectory.t)
+    fig = Figure(figsize=(7.5, 4.5))
+    ax = fig.subplots()
+    for k, name in enumerate(("r12", "r23")):
+        ax.plot(t, seps[:, k], color=_COLOURS[k], label=f"{name} simulated")
+        ax.plot(t, design[:, k], "k--", lw=0.8, label=f"{name} design" if k == 0 else None)
+    ax.set_xlabel("time [periods]")
+    ax.set_ylabel("separation [m]")
+    ax.set_title("separations, centred verification window" + (f" - {title}" if title else ""))
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _png(fig)
+
+
+def _errors(shape, traj):
+    seps = traj.separations
+    design = design_separations(shape, traj.t)
+    return (np.abs(seps[:, 1] / seps[:, 0] - shape.chi), traj.collinearity / shape.separations[0],
+            np.max(np.abs(seps - design), axis=1) / shape.separations[0])
+
+
+def deviation_figure(shape, verification, title=""):
+    """Departures from the design (log scale) against time, with the Floquet growth line."""
+    fig = Figure(figsize=(7.5, 4.8))
+    ax = fig.subplots()
+    names = ("|r23/r12 - chi|", "collinearity / r12", "separation error / r12")
+    floor = 1e-17
+    for traj, style, label in ((verification.window, "-", "centred window"),
+                               (verification.forward, ":", "forward run")):
+        if traj is None:
+            continue
+        for k, err in enumerate(_errors(shape, traj)):
+            ax.semilogy(traj.t / shape.period, np.maximum(err, floor), style, color=_COLOURS[k],
+                        label=f"{names[k]}, {label}")
+    mult = verification.stability.largest
+    if verification.forward is not None and mult > 1:
+        t = np.linspace(0, verification.periods, 50)
+        ref = _errors(shape, verification.forward)[0]
+        anchor = np.flatnonzero(verification.forward.t >= 0.5 * shape.period)
+        if anchor.size and ref[anchor[0]] > 0:
+            t0 = verification.forward.t[anchor[0]] / shape.period
+            ax.semilogy(t, ref[anchor[0]] * mult ** (t - t0), "k--", lw=0.8,
+                        label=f"Floquet growth x{mult:.3g} per period")
+    ax.set_ylim(floor, 10.0)
+    ax.set_xlabel("time [periods]")
+    ax.set_ylabel("relative departure")
+    ax.set_title("departures from the design" + (f" - {title}" if title else ""))
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+    return _png(fig)
+
+
+#: File name -> what it shows, as written by ``lincoulomb invariant --out``.
+FIGURES = {
+    "gamma.png": "reality cubic, charge magnitudes and L-infinity norm against gamma (Figs. 6, 7, 9)",
+    "trajectories.png": "orbits of the craft and the line joining them (Figs. 8, 10)",
+    "separations.png": "r12 and r23 against time, simulated and designed (Fig. 11)",
+    "deviations.png": "departures from the design against time, with the Floquet growth",
+}

@@ -1,0 +1,367 @@
+r"""Nonlinear verification of an invariant-shape design: Eq. (4) integrated with CasADi/CVODES.
+
+The state is the pair of relative vectors :math:`\mathbf s = \mathbf r_2 - \mathbf r_1`
+(r12) and :math:`\mathbf u = \mathbf r_3 - \mathbf r_2` (r23) and their rates, in units
+of the apoapsis separation r12 and of time :math:`1/n`, so every state is of order
+one and the shape ratio and collinearity are read directly from it. The centre
+of mass is fixed (Eq. 1); the inertial positions follow from the relative
+vectors and the masses. No gravity; optional Debye shielding of Eq. (4).
+
+The shape is open-loop unstable. A perturbation of the relative equilibrium
+grows like :math:`e^{\lambda t}`, :math:`\lambda \approx 1.8\,n` for the paper's
+example: a factor of about :math:`10^5` per period (`floquet_multipliers`). The
+rounding of the initial state and of the right-hand side (:math:`10^{-16}`) thus
+reaches order one after about three periods of forward integration, whatever the
+integrator and however well the equations are scaled; that growth measures the
+instability, not the design. `verify_design` therefore integrates the trajectory
+through the design state over a window of ``periods`` periods centred on it,
+forward and backward in time (backward = forward from the state with reversed
+velocities, the dynamics being time-reversible), which halves the exponent, and
+also reports the forward-only run period by period, with the growth rate the
+monodromy matrix predicts.
+"""
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+from scipy.optimize import newton
+
+from ..errors import SimulationError
+
+__all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
+           "floquet_multipliers", "relative_equilibrium_eigenvalues", "verify_design", "trajectory_deviations"]
+
+RTOL = 1e-12
+ATOL = 1e-14
+_COLLISION_FRACTION = 1e-3
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Sampled motion of the three craft (SI units, centre of mass at the origin).
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Time [s] (negative for the backward half of a centred window).
+    positions, velocities : ndarray (n, 3, 3)
+        Craft index, then x, y, z [m, m/s].
+    """
+
+    t: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+
+    @property
+    def separations(self):
+        """(r12, r23) at every sample [m], shape (n, 2)."""
+        s = self.positions[:, 1] - self.positions[:, 0]
+        u = self.positions[:, 2] - self.positions[:, 1]
+        return np.column_stack([np.linalg.norm(s, axis=1), np.linalg.norm(u, axis=1)])
+
+    @property
+    def collinearity(self):
+        """Distance of craft 2 from the line through craft 1 and 3 [m], |s x u| / |s + u|."""
+        s = self.positions[:, 1] - self.positions[:, 0]
+        u = self.positions[:, 2] - self.positions[:, 1]
+        return np.linalg.norm(np.cross(s, u), axis=1) / np.linalg.norm(s + u, axis=1)
+
+
+def initial_state(shape):
+    """Positions and velocities (3 x 3 each, SI) at periapsis, on the x axis, spinning about +z.
+
+    Craft i sits at its periapsis distance from the centre of mass with the
+    vis-viva speed of Eq. (32), perpendicular to the line.
+    """
+    x = shape.periapsis_positions
+    speeds = shape.periapsis_speeds
+    positions = np.zeros((3, 3))
+    velocities = np.zeros((3, 3))
+    positions[:, 0] = x
+    velocities[:, 1] = np.sign(x) * speeds
+    return positions, velocities
+
+
+def _units(shape):
+    return shape.separations[0], 1.0 / shape.mean_motion
+
+
+def _dynamics(shape, products):
+    """CasADi expression of Eq. (4) in the scaled relative state (s, u, s', u')."""
+    length, time = _units(shape)
+    m1, m2, m3 = shape.masses
+    kappa = shape.coulomb_constant * np.asarray(products, dtype=float) * time**2 / length**3
+    x = ca.SX.sym("x", 12)
+    s, u, sd, ud = x[0:3], x[3:6], x[6:9], x[9:12]
+
+    def pair(d, k):
+        r = ca.norm_2(d)
+        f = kappa[k] * d / r**3
+        if shape.debye_length is not None:
+            ratio = r * length / shape.debye_length
+            f = f * (1 + ratio) * ca.exp(-ratio)
+        return f
+
+    f12, f13, f23 = pair(s, 0), pair(s + u, 1), pair(u, 2)
+    a1 = -(f12 + f13) / m1
+    a2 = (f12 - f23) / m2
+    a3 = (f13 + f23) / m3
+    return x, ca.vertcat(sd, ud, a2 - a1, a3 - a2)
+
+
+def _scaled_state(shape, positions, velocities):
+    length, time = _units(shape)
+    s = (positions[1] - positions[0]) / length
+    u = (positions[2] - positions[1]) / length
+    sd = (velocities[1] - velocities[0]) * time / length
+    ud = (velocities[2] - velocities[1]) * time / length
+    return np.concatenate([s, u, sd, ud])
+
+
+def _inertial(shape, states):
+    """Positions and velocities (n, 3, 3) [SI] from scaled relative states (12, n)."""
+    length, time = _units(shape)
+    m1, m2, m3 = shape.masses
+    total = m1 + m2 + m3
+    out = []
+    for off, scale in ((0, length), (6, length / time)):
+        s, u = states[off:off + 3].T * scale, states[off + 3:off + 6].T * scale
+        r1 = -(m2 * s + m3 * (s + u)) / total
+        out.append(np.stack([r1, r1 + s, r1 + s + u], axis=1))
+    return out
+
+
+def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol=ATOL, state=None):
+    """Integrate Eq. (4) with CVODES from the design state (or ``state``) over ``duration`` [s].
+
+    Parameters
+    ----------
+    shape : InvariantShape
+    products : (Q12, Q13, Q23) [C^2]
+    duration : float
+        Integration time [s].
+    samples : int
+        Output intervals (``samples + 1`` points).
+    reverse : bool
+        Integrate backward in time (returned with negative times).
+    state : (positions, velocities), optional
+        Initial state (default `initial_state`).
+
+    Raises
+    ------
+    SimulationError
+        If CVODES fails, the state becomes non-finite, or two craft collide.
+    """
+    positions, velocities = initial_state(shape) if state is None else state
+    if reverse:
+        velocities = -velocities
+    x, rhs = _dynamics(shape, products)
+    _, time = _units(shape)
+    grid = np.linspace(0.0, duration / time, int(samples) + 1)
+    opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 200000}
+    solver = ca.integrator("invariant", "cvodes", {"x": x, "ode": rhs}, 0.0, grid, opts)
+    x0 = _scaled_state(shape, positions, velocities)
+    try:
+        states = np.array(solver(x0=x0)["xf"])
+    except RuntimeError as exc:
+        raise SimulationError(f"CVODES failed: {str(exc).splitlines()[-1]}") from None
+    if not np.all(np.isfinite(states)):
+        raise SimulationError("the state became non-finite")
+    pos, vel = _inertial(shape, states)
+    t = grid * time
+    if reverse:
+        t, vel = -t, -vel
+    traj = Trajectory(t, pos, vel)
+    seps = traj.separations
+    close = np.min(seps / np.asarray(shape.periapsis), axis=1) < _COLLISION_FRACTION
+    if close.any():
+        k = int(np.argmax(close))
+        raise SimulationError(f"craft collide at t = {t[k]:.6g} s ({t[k] / shape.period:.3g} periods)")
+    return traj
+
+
+def design_separations(shape, t):
+    r"""Design separations (r12, r23) at times ``t`` [s] after periapsis, shape (n, 2) [m].
+
+    Each separation is a Kepler radius :math:`a(1 - e\cos E)` with
+    :math:`E - e\sin E = n t` (Kepler's equation, solved with `scipy.optimize.newton`).
+    """
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    e = shape.eccentricity
+    apo, peri = np.asarray(shape.separations), np.asarray(shape.periapsis)
+    if e == 0.0:
+        return np.tile(apo, (t.size, 1))
+    mean_anomaly = np.angle(np.exp(1j * shape.mean_motion * t))  # wrapped to (-pi, pi]: r is 2 pi periodic
+    anomaly = newton(lambda E: E - e * np.sin(E) - mean_anomaly, mean_anomaly,
+                     fprime=lambda E: 1 - e * np.cos(E), tol=1e-14, maxiter=100)
+    return np.outer(1 - e * np.cos(anomaly), 0.5 * (apo + peri))
+
+
+def _energy_momentum(shape, products, traj):
+    m = np.asarray(shape.masses)
+    kinetic = 0.5 * np.einsum("i,nij,nij->n", m, traj.velocities, traj.velocities)
+    potential = np.zeros_like(kinetic)
+    for (i, j), q in zip(((0, 1), (0, 2), (1, 2)), products):
+        r = np.linalg.norm(traj.positions[:, j] - traj.positions[:, i], axis=1)
+        shield = 1.0 if shape.debye_length is None else np.exp(-r / shape.debye_length)
+        potential += shape.coulomb_constant * q * shield / r
+    momentum = np.einsum("i,nij->nj", m, np.cross(traj.positions, traj.velocities))
+    return kinetic + potential, momentum, kinetic
+
+
+def trajectory_deviations(shape, products, traj):
+    """Largest departures of a trajectory from the design, and the drift of its first integrals."""
+    seps = traj.separations
+    design = design_separations(shape, traj.t)
+    energy, momentum, kinetic = _energy_momentum(shape, products, traj)
+    h0 = np.linalg.norm(momentum[0])
+    return {
+        "max_ratio_error": float(np.max(np.abs(seps[:, 1] / seps[:, 0] - shape.chi))),
+        "max_collinearity_error_m": float(np.max(traj.collinearity)),
+        "max_separation_error_m": float(np.max(np.abs(seps - design))),
+        "separation_range_m": {"r12": [float(seps[:, 0].min()), float(seps[:, 0].max())],
+                               "r23": [float(seps[:, 1].min()), float(seps[:, 1].max())]},
+        "max_energy_drift_rel": float(np.max(np.abs(energy - energy[0])) / max(abs(energy[0]), kinetic[0])),
+        "max_angular_momentum_drift_rel": float(np.max(np.linalg.norm(momentum - momentum[0], axis=1)) / h0),
+    }
+
+
+def floquet_multipliers(shape, products, rtol=RTOL, atol=ATOL):
+    """Eigenvalues of the one-period monodromy matrix of the design orbit (scaled relative state).
+
+    The sensitivity of the CVODES flow to the initial state (forward
+    sensitivities through `casadi.jacobian`); for an invariant shape its
+    eigenvalues come in pairs (mu, 1/mu) plus the unit multipliers of the
+    symmetries. ``max |mu| > 1`` means the shape is unstable.
+    """
+    x, rhs = _dynamics(shape, products)
+    solver = ca.integrator("monodromy", "cvodes", {"x": x, "ode": rhs}, 0.0, 2.0 * math.pi,
+                           {"abstol": atol, "reltol": rtol, "max_num_steps": 200000})
+    x0 = ca.MX.sym("x0", 12)
+    jac = ca.Function("monodromy_matrix", [x0], [ca.jacobian(solver(x0=x0)["xf"], x0)])
+    try:
+        monodromy = np.array(jac(_scaled_state(shape, *initial_state(shape))))
+    except RuntimeError as exc:
+        raise SimulationError(f"CVODES sensitivity failed: {str(exc).splitlines()[-1]}") from None
+    return np.linalg.eigvals(monodromy)
+
+
+def relative_equilibrium_eigenvalues(shape, products):
+    """Eigenvalues of Eq. (4) linearized in the frame spinning at n (circular shapes), in units of n.
+
+    An independent check of `floquet_multipliers`: for a circular shape the
+    multipliers are exp(2 pi lambda).
+    """
+    x, rhs = _dynamics(shape, products)
+    omega = ca.DM([0.0, 0.0, 1.0])
+    r, v = x[0:6], x[6:12]
+    coriolis = ca.vertcat(*[-2 * ca.cross(omega, v[k:k + 3]) - ca.cross(omega, ca.cross(omega, r[k:k + 3]))
+                            for k in (0, 3)])
+    # in the spinning frame the state is (r, v_rel): inertial acceleration at zero relative velocity frozen
+    acc = ca.substitute(rhs[6:12], v, ca.DM.zeros(6))
+    rotating = ca.vertcat(v, acc + coriolis)
+    jac = ca.Function("spinning_jacobian", [x], [ca.jacobian(rotating, x)])
+    state = _scaled_state(shape, *initial_state(shape))
+    state[6:] = 0.0
+    return np.linalg.eigvals(np.array(jac(state)))
+
+
+@dataclass(frozen=True)
+class StabilityFigures:
+    """Open-loop stability of the design orbit."""
+
+    multipliers: np.ndarray
+    period: float
+
+    @property
+    def largest(self):
+        """Largest |Floquet multiplier|: growth of the worst perturbation per period."""
+        return float(np.max(np.abs(self.multipliers)))
+
+    @property
+    def growth_rate(self):
+        """ln(largest)/P [1/s]."""
+        return math.log(self.largest) / self.period
+
+    @property
+    def e_folding_time(self):
+        """1/growth_rate [s] (inf when stable)."""
+        return math.inf if self.growth_rate <= 0 else 1.0 / self.growth_rate
+
+    def to_dict(self):
+        return {"unstable": self.largest > 1.0 + 1e-6, "max_floquet_multiplier": self.largest,
+                "growth_rate_per_period": math.log(self.largest), "e_folding_time_s": self.e_folding_time,
+                "e_folding_time_periods": self.e_folding_time / self.period}
+
+
+@dataclass(frozen=True)
+class Verification:
+    """Results of `verify_design`: the centred window, the forward run, and the stability figures."""
+
+    periods: float
+    window: Trajectory
+    deviations: dict
+    forward: Trajectory | None
+    forward_deviations: list
+    forward_error: str | None
+    stability: StabilityFigures
+
+    def to_dict(self):
+        out = dict(self.deviations)
+        out["periods"] = self.periods
+        out["window_s"] = [float(self.window.t[0]), float(self.window.t[-1])]
+        out["integrator"] = {"solver": "cvodes", "rtol": RTOL, "atol": ATOL,
+                             "state": "relative vectors r12, r23 scaled by r12 (apoapsis) and 1/n"}
+        out["forward"] = {"periods": self.periods, "per_period": self.forward_deviations,
+                          "completed": self.forward_error is None, "error": self.forward_error}
+        out["stability"] = self.stability.to_dict()
+        return out
+
+
+def verify_design(shape, products, periods=3.0, samples_per_period=400):
+    """Integrate Eq. (4) from the design state and measure how well the shape holds.
+
+    Parameters
+    ----------
+    shape : InvariantShape
+    products : (Q12, Q13, Q23) [C^2]
+    periods : float
+        Length of the centred window, and of the forward-only run, in periods.
+    samples_per_period : int
+
+    Returns
+    -------
+    Verification
+
+    Raises
+    ------
+    SimulationError
+        If the centred integration fails (the forward-only run records its failure instead).
+    """
+    half = 0.5 * periods * shape.period
+    count = max(2, int(math.ceil(0.5 * periods * samples_per_period)))
+    fwd = integrate(shape, products, half, count)
+    bwd = integrate(shape, products, half, count, reverse=True)
+    window = Trajectory(np.concatenate([bwd.t[:0:-1], fwd.t]),
+                        np.concatenate([bwd.positions[:0:-1], fwd.positions]),
+                        np.concatenate([bwd.velocities[:0:-1], fwd.velocities]))
+    deviations = trajectory_deviations(shape, products, window)
+    forward, per_period, error = None, [], None
+    try:
+        forward = integrate(shape, products, periods * shape.period,
+                            max(2, int(math.ceil(periods * samples_per_period))))
+    except SimulationError as exc:
+        error = str(exc)
+    if forward is not None:
+        index = np.minimum((forward.t / shape.period).astype(int), int(math.ceil(periods)) - 1)
+        for k in range(int(math.ceil(periods))):
+            sel = np.flatnonzero(index == k)
+            part = Trajectory(forward.t[sel], forward.positions[sel], forward.velocities[sel])
+            d = trajectory_deviations(shape, products, part)
+            per_period.append({"period": k + 1, "max_ratio_error": d["max_ratio_error"],
+                               "max_collinearity_error_m": d["max_collinearity_error_m"],
+                               "max_separation_error_m": d["max_separation_error_m"]})
+    stability = StabilityFigures(floquet_multipliers(shape, products), shape.period)
+    return Verification(periods, window, deviations, forward, per_period, error, stability)
