@@ -119,3 +119,16 @@ def test_console_script_version_and_help():
     assert out.returncode == 0 and out.stdout.startswith("lincoulomb ")
     out = subprocess.run([sys.executable, "-m", "lincoulomb", "check", "--help"], capture_output=True, text=True)
     assert out.returncode == 0 and "--json" in out.stdout
+
+
+def test_unreadable_design_files_exit_2(capsys, tmp_path):
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"\xff\xfe\x00name")
+    for path, message in ((tmp_path, "is a directory"), (binary, "not UTF-8")):
+        code, out, err = run(capsys, "check", str(path))
+        assert code == 2 and message in err and err.count("\n") == 1
+
+
+def test_other_kinds_of_design_are_refused_by_check(capsys):
+    code, _, err = run(capsys, "check", str(DESIGNS / "schaub-kim-table1.toml"))
+    assert code == 2 and "not a two-craft tether design" in err
