@@ -6,6 +6,12 @@ of the apoapsis separation r12 and of time :math:`1/n`, so every state is of ord
 one and the shape ratio and collinearity are read directly from it. The centre
 of mass is fixed (Eq. 1); the inertial positions follow from the relative
 vectors and the masses. No gravity; optional Debye shielding of Eq. (4).
+A circular shape is integrated in the frame spinning with it, where the design
+is a fixed point: there the integrator's truncation error vanishes (with
+shielding it otherwise excites the instability a hundred times more than
+rounding does). An elliptic shape is integrated in the inertial frame; without
+shielding the inverse-square force keeps the computed motion homographic, so
+truncation errors stay in the neutral scale and phase directions.
 
 The shape is open-loop unstable. A perturbation of the relative equilibrium
 grows like :math:`e^{\lambda t}`, :math:`\lambda \approx 1.8\,n` for the paper's
@@ -33,8 +39,8 @@ from ..errors import SimulationError
 __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
            "floquet_multipliers", "relative_equilibrium_eigenvalues", "verify_design", "trajectory_deviations"]
 
-RTOL = 1e-12
-ATOL = 1e-14
+RTOL = 1e-13
+ATOL = 1e-15
 _COLLISION_FRACTION = 1e-3
 
 
@@ -88,8 +94,13 @@ def _units(shape):
     return shape.separations[0], 1.0 / shape.mean_motion
 
 
-def _dynamics(shape, products):
-    """CasADi expression of Eq. (4) in the scaled relative state (s, u, s', u')."""
+def _dynamics(shape, products, spin=0.0):
+    """CasADi expression of Eq. (4) in the scaled relative state (s, u, s', u').
+
+    ``spin`` is the rate (in units of n, about +z) of the frame the state is
+    written in: 0 for the inertial frame, +-1 for a frame in which a circular
+    shape is at rest, where Coriolis and centrifugal terms are added.
+    """
     length, time = _units(shape)
     m1, m2, m3 = shape.masses
     kappa = shape.coulomb_constant * np.asarray(products, dtype=float) * time**2 / length**3
@@ -108,32 +119,48 @@ def _dynamics(shape, products):
     a1 = -(f12 + f13) / m1
     a2 = (f12 - f23) / m2
     a3 = (f13 + f23) / m3
-    return x, ca.vertcat(sd, ud, a2 - a1, a3 - a2)
+    acc_s, acc_u = a2 - a1, a3 - a2
+    if spin:
+        def frame(r, v):  # -2 w z x v - w z x (w z x r)
+            return ca.vertcat(2 * spin * v[1] + spin**2 * r[0], -2 * spin * v[0] + spin**2 * r[1], 0)
+        acc_s, acc_u = acc_s + frame(s, sd), acc_u + frame(u, ud)
+    return x, ca.vertcat(sd, ud, acc_s, acc_u)
 
 
-def _scaled_state(shape, positions, velocities):
+def _spin_cross(spin, r):
+    """w z x r for rows of r (n, 3)."""
+    return spin * np.column_stack([-r[:, 1], r[:, 0], np.zeros(len(r))])
+
+
+def _scaled_state(shape, positions, velocities, spin=0.0):
     length, time = _units(shape)
-    s = (positions[1] - positions[0]) / length
-    u = (positions[2] - positions[1]) / length
-    sd = (velocities[1] - velocities[0]) * time / length
-    ud = (velocities[2] - velocities[1]) * time / length
-    return np.concatenate([s, u, sd, ud])
+    rel = np.array([positions[1] - positions[0], positions[2] - positions[1]]) / length
+    rel_v = np.array([velocities[1] - velocities[0], velocities[2] - velocities[1]]) * time / length
+    rel_v = rel_v - _spin_cross(spin, rel)
+    return np.concatenate([rel[0], rel[1], rel_v[0], rel_v[1]])
 
 
-def _inertial(shape, states):
-    """Positions and velocities (n, 3, 3) [SI] from scaled relative states (12, n)."""
+def _inertial(shape, states, tau, spin=0.0):
+    """Positions and velocities (n, 3, 3) [SI] from scaled relative states (12, n) at scaled times tau."""
     length, time = _units(shape)
     m1, m2, m3 = shape.masses
     total = m1 + m2 + m3
+    cos, sin = np.cos(spin * tau), np.sin(spin * tau)
+
+    def rotate(v):  # frame -> inertial, about z by spin * tau
+        return np.column_stack([cos * v[:, 0] - sin * v[:, 1], sin * v[:, 0] + cos * v[:, 1], v[:, 2]])
+
+    s, u = states[0:3].T, states[3:6].T
+    sd, ud = states[6:9].T + _spin_cross(spin, s), states[9:12].T + _spin_cross(spin, u)
     out = []
-    for off, scale in ((0, length), (6, length / time)):
-        s, u = states[off:off + 3].T * scale, states[off + 3:off + 6].T * scale
-        r1 = -(m2 * s + m3 * (s + u)) / total
-        out.append(np.stack([r1, r1 + s, r1 + s + u], axis=1))
+    for a, b, scale in ((s, u, length), (sd, ud, length / time)):
+        a, b = rotate(a) * scale, rotate(b) * scale
+        r1 = -(m2 * a + m3 * (a + b)) / total
+        out.append(np.stack([r1, r1 + a, r1 + a + b], axis=1))
     return out
 
 
-def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol=ATOL, state=None):
+def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol=ATOL, state=None, frame=None):
     """Integrate Eq. (4) with CVODES from the design state (or ``state``) over ``duration`` [s].
 
     Parameters
@@ -148,6 +175,12 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
         Integrate backward in time (returned with negative times).
     state : (positions, velocities), optional
         Initial state (default `initial_state`).
+    frame : {"inertial", "spinning"}, optional
+        Frame the equations are integrated in. By default a circular shape is
+        integrated in the frame spinning with it at n, where the design is a
+        fixed point (the integrator's truncation error vanishes there, leaving
+        only rounding to excite the unstable mode), an elliptic one in the
+        inertial frame. The output is inertial either way.
 
     Raises
     ------
@@ -157,19 +190,22 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
     positions, velocities = initial_state(shape) if state is None else state
     if reverse:
         velocities = -velocities
-    x, rhs = _dynamics(shape, products)
+    if frame is None:
+        frame = "inertial" if shape.elliptic else "spinning"
+    spin = 0.0 if frame == "inertial" else (-1.0 if reverse else 1.0)
+    x, rhs = _dynamics(shape, products, spin)
     _, time = _units(shape)
     grid = np.linspace(0.0, duration / time, int(samples) + 1)
     opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 200000}
     solver = ca.integrator("invariant", "cvodes", {"x": x, "ode": rhs}, 0.0, grid, opts)
-    x0 = _scaled_state(shape, positions, velocities)
+    x0 = _scaled_state(shape, positions, velocities, spin)
     try:
         states = np.array(solver(x0=x0)["xf"])
     except RuntimeError as exc:
         raise SimulationError(f"CVODES failed: {str(exc).splitlines()[-1]}") from None
     if not np.all(np.isfinite(states)):
         raise SimulationError("the state became non-finite")
-    pos, vel = _inertial(shape, states)
+    pos, vel = _inertial(shape, states, grid, spin)
     t = grid * time
     if reverse:
         t, vel = -t, -vel
@@ -251,21 +287,12 @@ def floquet_multipliers(shape, products, rtol=RTOL, atol=ATOL):
 def relative_equilibrium_eigenvalues(shape, products):
     """Eigenvalues of Eq. (4) linearized in the frame spinning at n (circular shapes), in units of n.
 
-    An independent check of `floquet_multipliers`: for a circular shape the
-    multipliers are exp(2 pi lambda).
+    An independent check of `floquet_multipliers` (which works in the inertial
+    frame): for a circular shape the multipliers are exp(2 pi lambda).
     """
-    x, rhs = _dynamics(shape, products)
-    omega = ca.DM([0.0, 0.0, 1.0])
-    r, v = x[0:6], x[6:12]
-    coriolis = ca.vertcat(*[-2 * ca.cross(omega, v[k:k + 3]) - ca.cross(omega, ca.cross(omega, r[k:k + 3]))
-                            for k in (0, 3)])
-    # in the spinning frame the state is (r, v_rel): inertial acceleration at zero relative velocity frozen
-    acc = ca.substitute(rhs[6:12], v, ca.DM.zeros(6))
-    rotating = ca.vertcat(v, acc + coriolis)
-    jac = ca.Function("spinning_jacobian", [x], [ca.jacobian(rotating, x)])
-    state = _scaled_state(shape, *initial_state(shape))
-    state[6:] = 0.0
-    return np.linalg.eigvals(np.array(jac(state)))
+    x, rhs = _dynamics(shape, products, spin=1.0)
+    jac = ca.Function("spinning_jacobian", [x], [ca.jacobian(rhs, x)])
+    return np.linalg.eigvals(np.array(jac(_scaled_state(shape, *initial_state(shape), spin=1.0))))
 
 
 @dataclass(frozen=True)
@@ -307,13 +334,15 @@ class Verification:
     forward_deviations: list
     forward_error: str | None
     stability: StabilityFigures
+    frame: str = "inertial"
 
     def to_dict(self):
         out = dict(self.deviations)
         out["periods"] = self.periods
         out["window_s"] = [float(self.window.t[0]), float(self.window.t[-1])]
         out["integrator"] = {"solver": "cvodes", "rtol": RTOL, "atol": ATOL,
-                             "state": "relative vectors r12, r23 scaled by r12 (apoapsis) and 1/n"}
+                             "state": "relative vectors r12, r23 scaled by r12 (apoapsis) and 1/n",
+                             "frame": self.frame}
         out["forward"] = {"periods": self.periods, "per_period": self.forward_deviations,
                           "completed": self.forward_error is None, "error": self.forward_error}
         out["stability"] = self.stability.to_dict()
@@ -364,4 +393,5 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
                                "max_collinearity_error_m": d["max_collinearity_error_m"],
                                "max_separation_error_m": d["max_separation_error_m"]})
     stability = StabilityFigures(floquet_multipliers(shape, products), shape.period)
-    return Verification(periods, window, deviations, forward, per_period, error, stability)
+    return Verification(periods, window, deviations, forward, per_period, error, stability,
+                        "inertial" if shape.elliptic else "spinning at n")
