@@ -157,6 +157,9 @@ class TetherDesign:
     requirements : Requirements
     max_abs_charge : float, optional
         Bound on every craft's |q| [C]; None for unbounded charges.
+    alternatives : tuple of str
+        Design files to compare this design with in its report (paths as given,
+        resolved against the design file's folder).
     """
 
     name: str
@@ -166,6 +169,7 @@ class TetherDesign:
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     requirements: Requirements = field(default_factory=Requirements)
     max_abs_charge: float | None = None
+    alternatives: tuple = ()
 
     def __post_init__(self):
         if self.max_abs_charge is not None:

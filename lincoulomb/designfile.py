@@ -28,6 +28,8 @@ Two-craft tether design (`load_tether_design`)::
     min_phase_margin_deg = 15.0
     [charge]                          # optional
     max_abs_uC = 1.47                 # bound on every craft's |q|
+    [report]                          # optional
+    alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
 """
 
 import contextlib
@@ -316,6 +318,18 @@ def _tether_from_dict(data, path):
     if charge is not None:
         bound = charge.number("max_abs_uC", required=True, positive=True) * 1e-6
         charge.finish()
+    alternatives = _alternatives(top.table("report"), path)
     top.finish()
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
-                        requirements=requirements, max_abs_charge=bound)
+                        requirements=requirements, max_abs_charge=bound, alternatives=alternatives)
+
+
+def _alternatives(t, path):
+    if t is None:
+        return ()
+    names = t.raw("alternatives", default=[])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise t.error("alternatives", f"must be a list of design file paths, got {names!r}")
+    t.finish()
+    # read when a report needs them, so a design file copied elsewhere still checks
+    return tuple(str(Path(n) if Path(n).is_absolute() else path.parent / n) for n in names)

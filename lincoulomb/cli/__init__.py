@@ -11,11 +11,11 @@ import sys
 
 from .. import __version__
 from ..errors import ParameterError, SimulationError
-from . import barycenter, check, compare, invariant, rootlocus, simulate
+from . import barycenter, check, compare, invariant, report, rootlocus, simulate
 
 __all__ = ["main"]
 
-COMMANDS = (check, simulate, rootlocus, compare, barycenter, invariant)
+COMMANDS = (report, check, simulate, rootlocus, compare, invariant, barycenter)
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 

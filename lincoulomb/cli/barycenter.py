@@ -1,21 +1,13 @@
 """``lincoulomb barycenter DESIGN.toml [--json] [--out DIR]``: CB-OEB deviations (Table 2, Figs. 1-2) and,
 if the design has a ``[momentum]`` section, angular momentum and the OEB sum of a charged formation."""
 
-import math
 from pathlib import Path
 
-from ..barycenter.momentum import oeb_scaling
-from ..barycenter.plots import fig1_deviations, fig2_rate_against_position, momentum_figure
-from ..barycenter.table2 import table2
+from ..barycenter.analysis import analyze_barycenter
 from ..designfile import load_design
 from ..output import dumps, write_bytes_atomic, write_text_atomic
 
 NAME = "barycenter"
-
-#: The total momentum may change by at most this fraction of one craft's Coulomb angular impulse.
-MOMENTUM_TOLERANCE = 1e-3
-#: Accepted range of the fitted growth exponent of the OEB sum (2 expected).
-EXPONENT_RANGE = (1.8, 2.2)
 
 FIGURES = {"fig1": "fig1_deviations.png", "fig2": "fig2_dRdot_vs_dR.png", "momentum": "momentum_oeb.png"}
 
@@ -30,29 +22,6 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     p.add_argument("--out", metavar="DIR", help="write the figures (PNG) and barycenter.json into DIR")
     p.set_defaults(run=run)
-
-
-def _momentum_dict(scaling):
-    runs = {f"{h.scale:g}": h.summary() for h in scaling.histories}
-    base = min(scaling.histories, key=lambda h: abs(math.log(h.scale)))
-    summary = base.summary()
-    ratio = summary["max_momentum_residual_kg_m2_s"] / summary["max_craft_coulomb_impulse_kg_m2_s"]
-    return {"reference_scale": base.scale, "reference_run": summary, "runs": runs,
-            "momentum_residual_over_craft_coulomb_impulse": ratio, "scaling": scaling.to_dict()}
-
-
-def _checks(momentum):
-    if momentum is None:
-        return []
-    ratio = momentum["momentum_residual_over_craft_coulomb_impulse"]
-    exps = momentum["scaling"]["oeb_sum_exponents"]
-    lo, hi = EXPONENT_RANGE
-    return [
-        {"name": "momentum_changes_only_by_gravity_torque", "value": ratio, "limit": MOMENTUM_TOLERANCE,
-         "passed": bool(ratio <= MOMENTUM_TOLERANCE)},
-        {"name": "oeb_sum_second_order", "value": [exps[k] for k in exps], "limit": list(EXPONENT_RANGE),
-         "passed": bool(all(lo <= v <= hi for v in exps.values()))},
-    ]
 
 
 def _g(x, spec=".5g"):
@@ -98,21 +67,13 @@ def render_text(design, result, momentum, checks):
 
 def run(args):
     design = load_design(args.design, "barycenter")
-    result = table2(design.chief_elements, design.masses, design.study, design.mu)
-    scaling = None if design.momentum is None else oeb_scaling(design.chief_elements, design.momentum, design.mu)
-    momentum = None if scaling is None else _momentum_dict(scaling)
-    checks = _checks(momentum)
-    passed = all(ch["passed"] for ch in checks)
-    out = {"design": design.name, "passed": passed, "chief": design.chief_dict(), "mu_m3_s2": design.mu,
-           **result.to_dict(), "momentum": momentum, "checks": checks, "figures": []}
+    analysis = analyze_barycenter(design)
+    out = {**analysis.to_dict(), "figures": []}
     if args.out:
         folder = Path(args.out)
-        figures = {"fig1": fig1_deviations(result), "fig2": fig2_rate_against_position(result)}
-        if scaling is not None:
-            figures["momentum"] = momentum_figure(scaling)
-        for key, png in figures.items():
+        for key, png in analysis.figures().items():
             write_bytes_atomic(folder / FIGURES[key], png)
             out["figures"].append(str(folder / FIGURES[key]))
         write_text_atomic(folder / "barycenter.json", dumps(out) + "\n")
-    print(dumps(out) if args.json else render_text(design, result, momentum, checks))
-    return 0 if passed else 1
+    print(dumps(out) if args.json else render_text(design, analysis.table, analysis.momentum, analysis.checks))
+    return 0 if analysis.passed else 1

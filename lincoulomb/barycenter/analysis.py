@@ -1,0 +1,79 @@
+"""Everything ``lincoulomb barycenter`` reports about a design, as one result object.
+
+`analyze_barycenter` runs the Table 2 study and, with a ``[momentum]`` section,
+the charged-formation integration and its OEB scaling, and checks the physics:
+the total momentum changes only by the gravity torque, and the OEB sum of the
+CB's osculating elements grows as the square of the separations.
+"""
+
+import math
+from dataclasses import dataclass
+
+from .momentum import oeb_scaling
+from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
+from .table2 import table2
+
+__all__ = ["MOMENTUM_TOLERANCE", "EXPONENT_RANGE", "BarycenterResult", "analyze_barycenter"]
+
+#: The total momentum may change by at most this fraction of one craft's Coulomb angular impulse.
+MOMENTUM_TOLERANCE = 1e-3
+#: Accepted range of the fitted growth exponent of the OEB sum (2 expected).
+EXPONENT_RANGE = (1.8, 2.2)
+
+
+def _momentum_dict(scaling):
+    runs = {f"{h.scale:g}": h.summary() for h in scaling.histories}
+    base = min(scaling.histories, key=lambda h: abs(math.log(h.scale)))
+    summary = base.summary()
+    ratio = summary["max_momentum_residual_kg_m2_s"] / summary["max_craft_coulomb_impulse_kg_m2_s"]
+    return {"reference_scale": base.scale, "reference_run": summary, "runs": runs,
+            "momentum_residual_over_craft_coulomb_impulse": ratio, "scaling": scaling.to_dict()}
+
+
+def _checks(momentum):
+    if momentum is None:
+        return []
+    ratio = momentum["momentum_residual_over_craft_coulomb_impulse"]
+    exps = momentum["scaling"]["oeb_sum_exponents"]
+    lo, hi = EXPONENT_RANGE
+    return [
+        {"name": "momentum_changes_only_by_gravity_torque", "value": ratio, "limit": MOMENTUM_TOLERANCE,
+         "passed": bool(ratio <= MOMENTUM_TOLERANCE)},
+        {"name": "oeb_sum_second_order", "value": [exps[k] for k in exps], "limit": list(EXPONENT_RANGE),
+         "passed": bool(all(lo <= v <= hi for v in exps.values()))},
+    ]
+
+
+@dataclass(frozen=True)
+class BarycenterResult:
+    """The Table 2 study, the momentum study (or None) and the physics checks of a design."""
+
+    design: object
+    table: object
+    scaling: object
+    momentum: dict | None
+    checks: list
+
+    @property
+    def passed(self):
+        return all(ch["passed"] for ch in self.checks)
+
+    def to_dict(self):
+        d = self.design
+        return {"design": d.name, "passed": self.passed, "chief": d.chief_dict(), "mu_m3_s2": d.mu,
+                **self.table.to_dict(), "momentum": self.momentum, "checks": self.checks}
+
+    def figures(self):
+        """PNG bytes by figure name: Figs. 1 and 2 and, with a momentum study, its figure."""
+        out = {"fig1": fig1_deviations(self.table), "fig2": fig2_rate_against_position(self.table)}
+        if self.scaling is not None:
+            out["momentum"] = momentum_figure(self.scaling)
+        return out
+
+
+def analyze_barycenter(design):
+    """Run the studies of a `BarycenterDesign`."""
+    table = table2(design.chief_elements, design.masses, design.study, design.mu)
+    scaling = None if design.momentum is None else oeb_scaling(design.chief_elements, design.momentum, design.mu)
+    momentum = None if scaling is None else _momentum_dict(scaling)
+    return BarycenterResult(design=design, table=table, scaling=scaling, momentum=momentum, checks=_checks(momentum))

@@ -1,0 +1,59 @@
+"""A report as plain data: sections of paragraphs, tables, equations and figures.
+
+The builders (`lincoulomb.report.tether`, `.invariant`, `.barycenter`) fill a
+`Report`; the renderers (`lincoulomb.report.render`) turn it into Markdown and
+self-contained HTML. Paragraph text may use `code` spans and **bold**, nothing more.
+"""
+
+from dataclasses import dataclass, field
+
+__all__ = ["Figure", "Table", "Equation", "Section", "Report"]
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A PNG figure: file name, bytes, and a caption that says what to look at."""
+
+    name: str
+    png: bytes
+    caption: str
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table: header cells and rows of cells (already formatted text)."""
+
+    headers: tuple
+    rows: tuple
+
+
+@dataclass(frozen=True)
+class Equation:
+    """A displayed equation in LaTeX (the subset matplotlib's mathtext renders)."""
+
+    latex: str
+
+
+@dataclass
+class Section:
+    """A titled section: a list of paragraphs (str), tables, equations and figures."""
+
+    title: str
+    blocks: list = field(default_factory=list)
+
+    def add(self, *blocks):
+        self.blocks.extend(blocks)
+        return self
+
+
+@dataclass
+class Report:
+    """A design report: title, provenance lines, sections and the metrics written beside it."""
+
+    title: str
+    provenance: list
+    sections: list
+    metrics: dict
+
+    def figures(self):
+        return [b for s in self.sections for b in s.blocks if isinstance(b, Figure)]

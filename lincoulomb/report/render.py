@@ -1,0 +1,92 @@
+"""Render a `Report` as GitHub Markdown (figures beside it) and as self-contained HTML.
+
+The HTML embeds every figure and equation as a base64 PNG (equations drawn with
+matplotlib's mathtext) and has its style inline: it opens offline and fetches nothing.
+"""
+
+import base64
+import html
+import io
+import re
+
+from matplotlib import mathtext
+
+from .document import Equation, Figure, Table
+
+__all__ = ["markdown", "html_page", "equation_png"]
+
+
+def _md_cell(text):
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def markdown(report):
+    """Markdown text of the report; figures are referenced by file name."""
+    out = [f"# {report.title}", ""]
+    out += [f"- {line}" for line in report.provenance] + [""]
+    for section in report.sections:
+        out += [f"## {section.title}", ""]
+        for block in section.blocks:
+            if isinstance(block, Figure):
+                out += [f"![{block.name}]({block.name})", "", f"*{block.caption}*", ""]
+            elif isinstance(block, Table):
+                out.append("| " + " | ".join(_md_cell(h) for h in block.headers) + " |")
+                out.append("|" + "|".join("---" for _ in block.headers) + "|")
+                out += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in block.rows]
+                out.append("")
+            elif isinstance(block, Equation):
+                out += ["$$", block.latex, "$$", ""]
+            else:
+                out += [str(block), ""]
+    return "\n".join(out).rstrip() + "\n"
+
+
+def equation_png(latex, dpi=110):
+    """PNG bytes of one equation drawn by matplotlib's mathtext."""
+    buffer = io.BytesIO()
+    mathtext.math_to_image(f"${latex}$", buffer, dpi=dpi, format="png")
+    return buffer.getvalue()
+
+
+def _inline(text):
+    text = html.escape(str(text))
+    text = re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+    return re.sub(r"\*\*([^*]+)\*\*", r"<strong>\1</strong>", text)
+
+
+def _img(png, alt):
+    data = base64.b64encode(png).decode("ascii")
+    return f'<img src="data:image/png;base64,{data}" alt="{html.escape(alt)}">'
+
+
+STYLE = """body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;
+margin:2em auto;padding:0 1em;color:#222;line-height:1.45}h1{border-bottom:2px solid #ccc}
+h2{border-bottom:1px solid #ddd;margin-top:2em}table{border-collapse:collapse;margin:1em 0;font-size:.9em}
+td,th{border:1px solid #ccc;padding:.3em .6em;text-align:left}th{background:#f3f3f3}
+figure{margin:1.5em 0}figure img{max-width:100%}figcaption{font-style:italic;color:#444}
+.eq{margin:1em 2em}code{background:#f4f4f4;padding:0 .2em}"""
+
+
+def html_page(report):
+    """A self-contained HTML page of the report."""
+    parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+             f"<title>{html.escape(report.title)}</title><style>{STYLE}</style></head><body>",
+             f"<h1>{html.escape(report.title)}</h1>", "<ul>"]
+    parts += [f"<li>{_inline(line)}</li>" for line in report.provenance]
+    parts.append("</ul>")
+    for section in report.sections:
+        parts.append(f"<h2>{html.escape(section.title)}</h2>")
+        for block in section.blocks:
+            if isinstance(block, Figure):
+                parts.append(f"<figure>{_img(block.png, block.name)}<figcaption>{_inline(block.caption)}"
+                             "</figcaption></figure>")
+            elif isinstance(block, Table):
+                parts.append("<table><tr>" + "".join(f"<th>{_inline(h)}</th>" for h in block.headers) + "</tr>")
+                parts += ["<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in row) + "</tr>" for row in block.rows]
+                parts.append("</table>")
+            elif isinstance(block, Equation):
+                parts.append(f'<div class="eq">{_img(equation_png(block.latex), block.latex)}</div>')
+            else:
+                parts.append(f"<p>{_inline(block)}</p>")
+    parts.append("</body></html>")
+    return "\n".join(parts) + "\n"

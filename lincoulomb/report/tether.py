@@ -1,0 +1,306 @@
+"""The report of a two-craft tether design (Natarajan & Schaub 2006).
+
+Every number comes from the library's analyses: `check_design`, `validate`,
+`root_locus_study`, `compare`, `saturation_study`; this module only arranges
+them into sections and says what each figure shows.
+"""
+
+import dataclasses
+
+import sympy as sp
+
+from ..check import check_design
+from ..compare import compare
+from ..designfile import load_tether_design
+from ..errors import DesignFileError
+from ..laws import PDLaw
+from ..nonlinear.residual import libration_residual
+from ..nonlinear.simulate import nonlinear_response
+from ..plots import response_figure, rootlocus_figure, saturation_figure
+from ..rootlocus import root_locus_study
+from ..saturation import saturation_study
+from ..symbolic import pd_characteristic_polynomial, reduce_positivity, to_sympy
+from ..validation import model_metrics, validate
+from .document import Equation, Figure, Section, Table
+
+__all__ = ["STEPS", "tether_sections"]
+
+#: Steps announced to the progress bar (the saturation step only with a charge bound).
+STEPS = 7
+
+
+def _f(value, spec=".4g", unit=""):
+    if value is None:
+        return "—"
+    if isinstance(value, bool):
+        return "pass" if value else "FAIL"
+    return f"{format(value, spec)}{unit}"
+
+
+def _polynomial_latex(coefficients, variable=r"\lambda"):
+    terms = []
+    degree = len(coefficients) - 1
+    for k, c in enumerate(coefficients):
+        power = degree - k
+        c = sp.factor(c)
+        if c == 0:
+            continue
+        text = sp.latex(c)
+        if isinstance(c, sp.Add):
+            text = rf"\left({text}\right)"
+        mono = "" if power == 0 else (variable if power == 1 else f"{variable}^{{{power}}}")
+        if text == "1" and mono:
+            text = ""
+        terms.append(f"{text} {mono}".strip())
+    return " + ".join(terms).replace("+ -", "- ")
+
+
+def _parameters(design):
+    f = design.formation
+    q1, q2 = f.reference_charges
+    rows = [
+        ("masses m1, m2", f"{f.m1:g} kg, {f.m2:g} kg"),
+        ("reference separation L_ref", f"{f.separation:g} m"),
+        ("orbit rate Ω", f"{f.orbit_rate:.6g} rad/s (period {f.orbit_period / 3600:.4f} h)"),
+        ("orbit radius r_c = (μ/Ω²)^(1/3)", f"{f.orbit_radius / 1e3:.6g} km"),
+        ("Coulomb constant k_c", f"{f.coulomb_constant:.4g} N m²/C²"),
+        ("Debye length", "none (vacuum)" if f.debye_length is None else f"{f.debye_length:g} m"),
+        ("Q_ref, Eq. (7)", f"{f.reference_charge_product * 1e12:.6g} μC²"),
+        ("reference charges q1, q2, Eqs. (21)-(22)", f"{q1 * 1e6:.5g} μC, {q2 * 1e6:.5g} μC"),
+        ("charge law", design.law.describe()),
+        ("initial state", f"δL = {design.initial.dL:g} m, ψ = {design.initial.psi:g} rad, θ = {design.initial.theta:g} "
+                          f"rad, rates {design.initial.dL_dot:g} m/s, {design.initial.psi_dot:g} rad/s, "
+                          f"{design.initial.theta_dot:g} rad/s"),
+        ("charge bound", "none" if design.max_abs_charge is None else f"|q| ≤ {design.max_abs_charge * 1e6:g} μC"),
+        ("simulation", f"{design.simulation.orbits:g} orbits, reference charge {design.simulation.reference_charge}, "
+                       + ("continuous control" if design.simulation.control_period is None
+                          else f"control held every {design.simulation.control_period:g} s")),
+    ]
+    return Section("Design and derived quantities").add(Table(("quantity", "value"), tuple(rows)))
+
+
+def _stability(design, check):
+    section = Section("Characteristic polynomial and Routh–Hurwitz conditions")
+    law = design.law
+    d = check.to_dict()
+    if isinstance(law, PDLaw):
+        symbolic = [to_sympy(c) for c in pd_characteristic_polynomial()]
+        section.add("The closed loop of the coupled ψ–δL motion under the PD law, derived in CasADi as "
+                    "det(λI − A_cl) in the nondimensional gains C1 = C̃1, C2 = C̃2 (Eq. 44):",
+                    Equation(_polynomial_latex(symbolic) + " = 0"))
+        routh = check.symbolic_routh
+        rows = []
+        degree = len(routh.first_column) - 1
+        for k, (entry, value) in enumerate(zip(routh.first_column, check.routh.first_column)):
+            rows.append((f"s^{degree - k}", str(sp.factor(sp.cancel(to_sympy(entry)))), f"{value:.6g}"))
+        section.add("First column of the Routh array, symbolic and at the design's gains:",
+                    Table(("row", "first-column entry", "value"), tuple(rows)))
+        section.add("All entries positive is equivalent to (Eq. 45):",
+                    Equation(r" \quad ".join(sp.latex(r) for r in reduce_positivity(routh.conditions))))
+        margin1, margin2 = law.c1 - 9.0, law.c2
+        section.add(f"The design's gains C̃1 = {law.c1:.6g} and C̃2 = {law.c2:.6g} stand {margin1:+.4g} and "
+                    f"{margin2:+.4g} from the boundaries C̃1 = 9 and C̃2 = 0: "
+                    f"**{d['routh_hurwitz']['verdict']}** ({'; '.join(d['routh_hurwitz']['reasons'])}).")
+    else:
+        section.add("Characteristic polynomial of the closed loop, highest power first: "
+                    + ", ".join(f"{c:.6g}" for c in check.polynomial) + ".")
+        section.add(Table(("Routh condition", "value"),
+                          tuple((c, f"{v:.6g}") for c, v in zip(check.symbolic_conditions(), check.routh.conditions))))
+        section.add(f"Verdict: **{d['routh_hurwitz']['verdict']}**.")
+    return section
+
+
+def _poles(design, check):
+    d = check.to_dict()
+    m = check.figures.margins
+    rows = tuple((f"{mode['pole_nd'][0]:+.5f} {mode['pole_nd'][1]:+.5f}j", f"{mode['damping']:.4f}",
+                  f"{mode['natural_frequency_nd']:.4f}", f"{mode['natural_frequency_rad_s']:.4e}")
+                 for mode in d["modes"])
+    section = Section("Closed-loop poles, damping and margins").add(
+        Table(("pole [Ω]", "damping", "ω_n [Ω]", "ω_n [rad/s]"), rows),
+        f"Slowest decay rate {d['min_decay_rate_nd']:.4f} Ω; 2 % settling of the linear response: δL "
+        f"{_f(d['settling_orbits_dL'], '.3f')} orbits, ψ {_f(d['settling_orbits_psi'], '.3f')} orbits.",
+        f"Loop broken at the charge input: gain margin {_f(m.gain_margin_db, '.2f')} dB (the open loop is "
+        f"unstable, so this is the gain reduction, by the factor {m.gain_margin_lower:.4g}, that destabilizes; "
+        f"no gain increase does), phase margin {_f(d['phase_margin_deg'], '.1f')}°, stability margin "
+        f"{_f(d['stability_margin'], '.3f')}.",
+        "The out-of-plane libration θ (poles ±2j Ω, 2Ω = "
+        f"{2 * design.formation.orbit_rate:.4e} rad/s) is uncontrollable by charge (Eq. 41a): it stays undamped.")
+    return section
+
+
+def _root_locus(study):
+    d, o = study.design, study.optimum
+    section = Section("Root-locus study")
+    section.add(Figure("rootlocus.png", rootlocus_figure(study),
+                       "Loci of the four coupled poles as n sweeps (9, 20] for several α (a), as α sweeps at "
+                       "the design's n (b, python-control), and the slowest decay rate over (n, α) (c). Look at "
+                       "where the design's poles (circles) sit against the optimum (stars): the optimum is the "
+                       "point where both pole pairs meet with equal real parts."))
+    rows = [("design", _f(d.n, ".6g"), _f(d.alpha, ".6g"), _f(d.c1, ".6g"), _f(d.c2, ".6g"),
+             f"{d.min_decay_rate_nd:.6f}", ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in d.poles_nd[::2])),
+            ("optimum (CasADi NLP)", f"{o.n:.6g}", f"{o.alpha:.6g}", f"{o.c1:.6g}", f"{o.c2:.6g}",
+             f"{o.min_decay_rate_nd:.6f}", ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in o.poles_nd[::2]))]
+    section.add(Table(("point", "n", "α", "C̃1", "C̃2", "slowest decay [Ω]", "poles (one of each pair)"), tuple(rows)))
+    section.add("The optimum is n = 12, α = 4/√3: the polynomial becomes (λ² + 2λ + 3)², a double pair at "
+                "−1 ± j√2. The slowest decay cannot exceed C̃2/4 (the mean real part of the poles), and equality "
+                "needs all four poles on one vertical line, which fixes C̃1 = 12 and C̃2 = 4.")
+    trend = study.to_dict()["mode_decay_rates"]
+    headers = ("α",) + tuple(f"n = {r['n']:g}" for r in next(iter(trend.values())))
+    rows = tuple((alpha,) + tuple(f"{r['slow_decay_rate_nd']:.3f} / {r['fast_decay_rate_nd']:.3f}" for r in rs)
+                 for alpha, rs in trend.items())
+    section.add("Slow / fast mode decay rates [Ω]: beyond n = 12 one mode speeds up while the other slows "
+                "(Natarajan & Schaub, Sec. IV).", Table(headers, rows))
+    return section
+
+
+def _validation(design, result, residuals, exact_metrics):
+    m = result.metrics
+    lin, nl = m.get("linear"), m.get("nonlinear")
+    section = Section("Linear against nonlinear")
+    responses = {k: getattr(result, k) for k in ("linear", "nonlinear") if getattr(result, k) is not None}
+    section.add(Figure("response.png", response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)"),
+                       "δL, ψ, θ and the charge q1 (Fig. 5 of the paper): solid linear model, dashed nonlinear "
+                       "inertial model (CasADi CVODES). Look at δL after one orbit: the linear one settles to "
+                       "zero, the nonlinear one keeps a small oscillation at 4Ω, driven by θ."))
+    rows = []
+    for key, label, spec in (("settling_orbits_dL", "2 % settling δL [orbits]", ".3f"),
+                             ("settling_orbits_psi", "2 % settling ψ [orbits]", ".3f"),
+                             ("final_orbit_ptp_dL_m", "last-orbit peak-to-peak δL [m]", ".3g"),
+                             ("final_orbit_mean_dL_m", "last-orbit mean δL [m]", ".3g"),
+                             ("max_abs_q_C", "peak |q| [μC]", ".5g"),
+                             ("theta_frequency_rad_s", "θ frequency [rad/s]", ".6g")):
+        scale = 1e6 if key == "max_abs_q_C" else 1.0
+        rows.append((label, _f(None if lin is None or lin[key] is None else lin[key] * scale, spec),
+                     _f(None if nl is None or nl[key] is None else nl[key] * scale, spec)))
+    section.add(Table(("figure", "linear", "nonlinear"), tuple(rows)))
+    if "max_abs_diff_dL_m" in m:
+        section.add(f"Largest difference between the models: δL {m['max_abs_diff_dL_m']:.3g} m, ψ "
+                    f"{m['max_abs_diff_psi_rad']:.3g} rad, θ {m['max_abs_diff_theta_rad']:.3g} rad.")
+    section.add("**Why the nonlinear δL does not settle.** The paper attributes the residual to Q_ref being only "
+                "the linearized equilibrium. The exact nadir equilibrium differs from Q_ref by "
+                f"{m['exact_equilibrium']['relative_difference_from_Q_ref']:.3g} (relative); the residual comes "
+                "instead from the uncontrollable θ libration, which forces x″ by −4θ₀² cos 4τ and ψ″ by "
+                "−2θ₀² sin 4τ at second order. The table varies θ(0) and the reference charge:")
+    rows = tuple((f"{theta:g}", reference, f"{measured:.4g}", f"{predicted:.4g}")
+                 for theta, reference, measured, predicted in residuals)
+    section.add(Table(("θ(0) [rad]", "reference charge", "measured last-orbit ptp δL [m]",
+                       "second-order prediction [m]"), rows))
+    if nl is not None:
+        ex = m["exact_equilibrium"]
+        section.add(f"Exact equilibrium: Q = {ex['charge_product_C2'] * 1e12:.12g} μC², "
+                    f"{ex['relative_difference_from_Q_ref']:+.3g} relative to Q_ref, formation rate "
+                    f"{ex['relative_rate_difference']:+.3g} relative to Ω. Running the loop about it gives a "
+                    f"last-orbit ptp δL of {exact_metrics['final_orbit_ptp_dL_m']:.6g} m against "
+                    f"{nl['final_orbit_ptp_dL_m']:.6g} m with Q_ref. (With θ(0) = 0 what remains after "
+                    f"{design.simulation.orbits:g} orbits is the decaying transient.)")
+    return section
+
+
+def _saturation(design, study):
+    s = study.to_dict()
+    section = Section("Charge bound and allocation")
+    section.add(Figure("saturation.png", saturation_figure(study, f"{design.name}: |q| ≤ "
+                                                                  f"{design.max_abs_charge * 1e6:g} μC"),
+                       "δL, ψ and the charge product with bounded charges: thin lines what the law commands, thick "
+                       "lines what the bounded charges achieve. Look at the first half orbit, where the command "
+                       "asks for more attraction than q_max² gives."))
+    rows = (("time saturated (linear / nonlinear)", f"{s['saturated_fraction_linear']:.2%} / "
+             f"{_f(s['saturated_fraction_nonlinear'], '.2%')}"),
+            ("design's manoeuvre converges (nonlinear)", "yes" if s["design_converges"] else "no"),
+            ("static capture limit L_max − L_ref", f"{s['capture_dL_m']:.4g} m"),
+            ("largest converging δL(0)", f"{s['largest_converging_dL_m']:.4g} m"),
+            ("smallest converging δL(0)", f"{s['smallest_converging_dL_m']:.4g} m"),
+            ("largest converging ψ(0)", f"{s['largest_converging_psi_rad']:.4g} rad"))
+    section.add(Table(("figure", "value"), rows))
+    section.add("Limits by bisection over nonlinear simulations of "
+                f"{s['bisection_orbits']:g} orbits (converged: back to the unsaturated steady state on the last "
+                "orbit). Continuous control applies the two-craft allocation in closed form (q1 = −q2 = "
+                "min(√|Q|, q_max)), which the OSQP allocator reproduces; sampled control calls the OSQP "
+                "allocator at every step.")
+    return section
+
+
+def _comparison(rows):
+    headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
+               "nl residual δL [m]", "peak |q| [μC]", "LQ cost", "requirements")
+    table = tuple((r["name"], _f(r["min_decay_rate_nd"], ".4f"), _f(r["min_damping"], ".3f"),
+                   _f(r["gain_margin_db"], ".2f"), _f(r["phase_margin_deg"], ".1f"),
+                   _f(r["settling_orbits_linear_dL"], ".3f"), _f(r["settling_orbits_nonlinear_psi"], ".3f"),
+                   _f(r["nonlinear_final_ptp_dL_m"], ".3g"), _f(r["peak_abs_q_uC"], ".4f"), _f(r["lq_cost"], ".4g"),
+                   "pass" if r["passed"] else "FAIL: " + ", ".join(r["failed"])) for r in rows)
+    return Section("Comparison with the alternatives").add(
+        "The design, the alternatives its file names, and the built-in candidates (the paper's PD law, the "
+        "root-locus optimum, LQR by Bryson's rule, the PD law best under the first LQR's cost) on the same "
+        "formation and initial state. Settling in orbits, — where a history does not settle within the run; the "
+        "LQ cost uses the first LQR's weights.", Table(headers, table))
+
+
+def _requirements(check, extra):
+    rows = tuple((r.name, _f(r.value, ".4g") if not isinstance(r.value, str) else r.value,
+                  _f(r.limit, ".4g") if not isinstance(r.limit, str) else r.limit, "pass" if r.passed else "FAIL",
+                  r.detail) for r in check.requirements) + extra
+    passed = all(row[3] == "pass" for row in rows)
+    return Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
+                                       f"**{'All requirements hold.' if passed else 'The design fails.'}**"), passed
+
+
+def tether_sections(design, progress):
+    """Sections and metrics of a two-craft report."""
+    progress.step("stability check")
+    check = check_design(design)
+    progress.step("linear and nonlinear simulation")
+    result = validate(design)
+    progress.step("residual study")
+    residuals = []
+    exact_metrics = None
+    for theta in sorted({0.0, 0.5 * abs(design.initial.theta), abs(design.initial.theta)}):
+        for reference in ("linearized", "exact"):
+            trial = dataclasses.replace(
+                design, initial=dataclasses.replace(design.initial, theta=theta, theta_dot=0.0),
+                simulation=dataclasses.replace(design.simulation, reference_charge=reference))
+            measured = model_metrics(nonlinear_response(trial))
+            residuals.append((theta, reference, measured["final_orbit_ptp_dL_m"],
+                              libration_residual(design.law, theta).dL_peak_to_peak(design.formation.separation)))
+            if reference == "exact" and theta == abs(design.initial.theta) and design.initial.theta_dot == 0:
+                exact_metrics = measured
+    if exact_metrics is None:
+        exact_metrics = model_metrics(nonlinear_response(dataclasses.replace(
+            design, simulation=dataclasses.replace(design.simulation, reference_charge="exact"))))
+    progress.step("root-locus study")
+    study = root_locus_study(design.law)
+    progress.step("comparison with the alternatives")
+    designs = [(design.name, design)]
+    for path in design.alternatives:
+        try:
+            designs.append((path, load_tether_design(path)))
+        except DesignFileError as exc:
+            raise DesignFileError("report.alternatives", f"{path}: {exc.message}") from None
+    rows = compare(designs)
+    saturation = None
+    extra = ()
+    if design.max_abs_charge is not None:
+        progress.step("saturation study")
+        saturation = saturation_study(design)
+        extra = (("converges with bounded charges", "yes" if saturation.converged else "no", "yes",
+                  "pass" if saturation.converged else "FAIL", "nonlinear simulation"),)
+    progress.step("figures")
+    requirements, passed = _requirements(check, extra)
+    sections = [_parameters(design), _stability(design, check), _poles(design, check), _root_locus(study),
+                _validation(design, result, residuals, exact_metrics)]
+    if saturation is not None:
+        sections.append(_saturation(design, saturation))
+    sections += [_comparison(rows), requirements]
+    metrics = {
+        "kind": "tether",
+        "passed": passed,
+        "check": check.to_dict(),
+        "simulation": result.metrics,
+        "residual_study": [{"theta_rad": t, "reference_charge": r, "final_orbit_ptp_dL_m": m,
+                            "predicted_ptp_dL_m": p} for t, r, m, p in residuals],
+        "exact_reference": exact_metrics,
+        "rootlocus": study.to_dict(),
+        "comparison": rows,
+        "saturation": None if saturation is None else saturation.to_dict(),
+    }
+    return sections, metrics

@@ -1,0 +1,122 @@
+import io
+import json
+import re
+
+import numpy as np
+import pytest
+
+import lincoulomb as lc
+from lincoulomb.cli import main
+from lincoulomb.report import build
+from lincoulomb.report.progress import Progress
+
+from conftest import DESIGNS
+
+PAPER = DESIGNS / "natarajan2006.toml"
+
+
+@pytest.fixture(scope="module")
+def paper_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reports") / "natarajan2006"
+    assert main(["report", str(PAPER), "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_report_files_and_numbers(paper_report):
+    files = {p.name for p in paper_report.iterdir()}
+    assert {"report.md", "report.html", "metrics.json", "response.png", "rootlocus.png"} <= files
+    metrics = json.loads((paper_report / "metrics.json").read_text())
+    design = lc.load_tether_design(PAPER)
+    check = lc.check_design(design).to_dict()
+    assert metrics["passed"] is True and metrics["kind"] == "tether"
+    assert metrics["check"]["reference_charge_product_C2"] * 1e12 == pytest.approx(-2.07911, abs=5e-6)
+    np.testing.assert_allclose(metrics["check"]["closed_loop_poles_nd"], check["closed_loop_poles_nd"])
+    assert metrics["rootlocus"]["optimum"]["c2"] == pytest.approx(4.0, abs=1e-6)
+    assert metrics["simulation"]["nonlinear"]["final_orbit_ptp_dL_m"] == pytest.approx(0.078, abs=0.005)
+    names = [r["name"] for r in metrics["comparison"]]
+    assert names[:4] == ["natarajan2006", "natarajan2006-optimum", "natarajan2006-lqr", "natarajan2006-saturated"]
+    import hashlib
+    assert metrics["design_sha256"] == hashlib.sha256(PAPER.read_bytes()).hexdigest()
+    assert set(metrics["software"]) >= {"python", "lincoulomb", "casadi", "control", "osqp", "numpy"}
+
+
+def test_markdown_references_its_figures_with_captions(paper_report):
+    text = (paper_report / "report.md").read_text()
+    figures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
+    assert set(figures) == {"response.png", "rootlocus.png"}
+    for name in figures:
+        assert (paper_report / name).read_bytes()[:4] == b"\x89PNG"
+        assert re.search(rf"\]\({re.escape(name)}\)\n\n\*[^*]+Look at", text)
+    assert "C_{1} > 9" in text and "-2.07911 μC²" in text
+
+
+def test_html_is_self_contained(paper_report):
+    page = (paper_report / "report.html").read_text()
+    assert not re.search(r"(src|href)\s*=\s*[\"'](?!data:)", page)
+    assert "<script" not in page and "@import" not in page
+    assert page.count('src="data:image/png;base64,') >= 4      # two figures and the equations
+
+
+def test_same_design_gives_the_same_metrics(paper_report, tmp_path):
+    out = tmp_path / "again"
+    assert main(["report", str(PAPER), "--out", str(out), "--quiet"]) == 0
+    assert (out / "metrics.json").read_bytes() == (paper_report / "metrics.json").read_bytes()
+
+
+def test_interrupted_report_keeps_the_previous_one(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "rep"
+    assert main(["report", str(DESIGNS / "schaub-kim-table1.toml"), "--out", str(out), "--quiet"]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def boom(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(build, "html_page", boom)
+    assert main(["report", str(DESIGNS / "schaub-kim-table1.toml"), "--out", str(out), "--quiet"]) == 130
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]          # no half-built directory left
+
+
+def test_invariant_and_barycenter_reports(tmp_path):
+    out = tmp_path / "inv"
+    assert main(["report", str(DESIGNS / "hogan2010-circular.toml"), "--out", str(out), "--quiet"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    np.testing.assert_allclose(metrics["charges_uC"], [13.794, -13.794, 2.249], atol=5e-4)    # Table 2
+    assert "13.7937" in (out / "report.md").read_text()
+    out = tmp_path / "bary"
+    assert main(["report", str(DESIGNS / "schaub-kim-table1.toml"), "--out", str(out), "--quiet"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    rows = {r["element"]: r for r in metrics["rows"]}
+    assert rows["argp"]["dR_m"] == pytest.approx(7.4125e-2, rel=1e-4)                         # Table 2
+    assert (out / "fig1_deviations.png").exists()
+
+
+def test_progress_bar_only_on_a_terminal():
+    class Stream(io.StringIO):
+        def __init__(self, tty):
+            super().__init__()
+            self.tty = tty
+
+        def isatty(self):
+            return self.tty
+
+    for tty, quiet, drawn in ((True, False, True), (False, False, False), (True, True, False)):
+        stream = Stream(tty)
+        bar = Progress(3, enabled=False if quiet else None, stream=stream)
+        for label in ("a", "b", "c"):
+            bar.step(label)
+        bar.close()
+        assert bool(stream.getvalue()) == drawn
+        if drawn:
+            assert "3/3" in stream.getvalue()
+
+
+def test_report_bad_input(tmp_path, capsys):
+    assert main(["report", str(tmp_path / "missing.toml")]) == 2
+    assert main(["report", str(PAPER), str(PAPER), "--out", str(tmp_path / "x")]) == 2
+    text = PAPER.read_text().replace('"natarajan2006-lqr.toml"', '"nowhere.toml"')
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    assert main(["report", str(bad), "--out", str(tmp_path / "y"), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "report.alternatives" in err and not (tmp_path / "y").exists()
