@@ -85,7 +85,8 @@ def test_shape_condition_matches_eq9_and_equal_mass_eq12():
                     (chi * m[2] - m[0]) * chi**2 / (m[0] * m[2]),
                     -(m[1] + m[2] + chi * m[2]) * (1 + chi) ** 2 / (m[1] * m[2])])
     assert row == pytest.approx(eq9, rel=1e-14)
-    eq12 = np.array([2 * chi**5 + 5 * chi**4 + 4 * chi**3 + chi**2, chi**3 - chi**2, -chi**3 - 4 * chi**2 - 5 * chi - 2])
+    eq12 = np.array([2 * chi**5 + 5 * chi**4 + 4 * chi**3 + chi**2, chi**3 - chi**2,
+                     -chi**3 - 4 * chi**2 - 5 * chi - 2])
     assert shape_condition_row((2.0, 2.0, 2.0), chi) * 2.0 == pytest.approx(eq12, rel=1e-14)
     # Eq. (14): both rows of the equal-mass null space annihilate Eq. (12)
     n14 = np.array([[(2 + chi) / (chi**2 * (1 + 2 * chi)), 0, 1],

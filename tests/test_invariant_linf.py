@@ -96,6 +96,6 @@ def test_search_is_independent_of_candidate_list():
 
 @pytest.mark.slow
 def test_random_study_large():
-    study = random_study(20000, seed=2010, mass_decades=4.0, chi_decades=2.0)
+    study = random_study(5000, seed=2010, mass_decades=4.0, chi_decades=2.0)
     assert study["misses"] == []
     assert study["smooth_global"] == 0

@@ -52,8 +52,8 @@ def render_text(result):
         lines.append(f"  verification (CVODES, {v['periods']:g} periods centred on the design state): "
                      f"|r23/r12 - chi| <= {v['max_ratio_error']:.3g}, collinearity <= "
                      f"{v['max_collinearity_error_m']:.3g} m, separation error <= {v['max_separation_error_m']:.3g} m")
-        lines.append(f"    r12 in [{v['separation_range_m']['r12'][0]:.6g}, {v['separation_range_m']['r12'][1]:.6g}] m, "
-                     f"r23 in [{v['separation_range_m']['r23'][0]:.6g}, {v['separation_range_m']['r23'][1]:.6g}] m; "
+        (a12, b12), (a23, b23) = v["separation_range_m"]["r12"], v["separation_range_m"]["r23"]
+        lines.append(f"    r12 in [{a12:.6g}, {b12:.6g}] m, r23 in [{a23:.6g}, {b23:.6g}] m; "
                      f"energy drift {v['max_energy_drift_rel']:.2g}")
         lines.append("    forward run, largest |r23/r12 - chi| per period: "
                      + ", ".join(f"{p['max_ratio_error']:.2g}" for p in v["forward"]["per_period"])

@@ -5,7 +5,13 @@ Hogan & Schaub (2010), Sec. III.C. Along the solution line
 cubic :math:`Q_{12}Q_{13}Q_{23}` is positive (Eq. 26): with :math:`N` of Eq. (24)
 its leading coefficient :math:`-(1+\chi)^2/\chi^4` is negative, so the admissible
 set is :math:`(-\infty, \rho_1) \cup (\rho_2, \rho_3)` with :math:`\rho_k = -\hat Q_k / N_k`
-the sorted roots (each root is where one product vanishes).
+the sorted roots (each root is where one product vanishes). The first root is
+always that of Q13: where Q13 = 0 the mu1 row gives :math:`Q_{12} = -\mu_1 M^2 m_1 /
+(k_c (m_2 + (1+\chi) m_3)^2) < 0` and the shape row :math:`Q_{23} = -A Q_{12}/C < 0`
+(A > 0 > C in Eq. 18); both grow with gamma, so they vanish later. On
+:math:`(-\infty, \rho_{13})` craft 2 carries the odd sign (it attracts both others) and
+:math:`|q_2| \to \infty` at the right end; on the bounded interval craft 1 or craft 3
+does, and the charge of the craft whose products vanish at an end grows without bound there.
 
 Two independent ways to find the gamma minimizing :math:`\max_i |q_i|`:
 
