@@ -7,7 +7,7 @@ integrating Eq. (4) with CasADi/CVODES.
 
 >>> from lincoulomb.invariant import InvariantShape, design_charges
 >>> d = design_charges(InvariantShape((100, 75, 50), (50, 25), 4 * 3600))
->>> [round(q * 1e6, 3) for q in d.charges]                 # Table 2, uC
+>>> (d.charges * 1e6).round(3).tolist()                 # Table 2, uC
 [13.794, -13.794, 2.249]
 
 Modules: `shape` (the physics, pure functions citing the paper's equations),

@@ -92,7 +92,7 @@ class InvariantShape:
     Examples
     --------
     >>> s = InvariantShape((100, 75, 50), (50, 25), 4 * 3600)
-    >>> s.chi, [round(a, 3) for a in s.semi_major_axes]
+    >>> s.chi, s.semi_major_axes.round(3).tolist()
     (0.5, [33.333, 16.667, 41.667])
     """
 
@@ -293,7 +293,7 @@ def charge_design(masses, chi, a1, mean_motion, coulomb_constant=COULOMB_CONSTAN
     Table 2 (circular case):
 
     >>> d = charge_design((100, 75, 50), 0.5, 100 / 3, math.pi / 7200)
-    >>> [round(q * 1e6, 3) for q in d.charges]
+    >>> (d.charges * 1e6).round(3).tolist()
     [13.794, -13.794, 2.249]
     """
     masses = tuple(float(m) for m in masses)

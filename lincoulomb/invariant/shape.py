@@ -83,7 +83,7 @@ def craft_positions(masses, r12, chi):
     --------
     Table 1 (100, 75, 50 kg; r12 = 50 m, chi = 0.5): a = 33.3, 16.6, 41.6 m.
 
-    >>> [round(abs(x), 4) for x in craft_positions((100, 75, 50), 50.0, 0.5)]
+    >>> abs(craft_positions((100, 75, 50), 50.0, 0.5)).round(4).tolist()
     [33.3333, 16.6667, 41.6667]
     """
     m1, m2, m3 = masses
