@@ -12,28 +12,13 @@ import numpy as np
 import sympy as sp
 
 from .laws import PDLaw
+from .requirements import RequirementResult
 from .linear import IN_PLANE, closed_loop
 from .routh import routh_array
 from .stability import stability_figures
-from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols, readable, \
-    reduce_positivity, to_sympy
+from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols, reduce_positivity
 
-__all__ = ["RequirementResult", "CheckResult", "check_design", "closed_loop_polynomial"]
-
-
-@dataclass(frozen=True)
-class RequirementResult:
-    """One requirement: its measured value, its limit and whether it holds."""
-
-    name: str
-    value: object
-    limit: object
-    passed: bool
-    detail: str = ""
-
-    def to_dict(self):
-        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
-                "detail": self.detail}
+__all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
 
 def closed_loop_polynomial(law):

@@ -24,7 +24,8 @@ __all__ = ["debye_factor"]
 def debye_factor(distance, debye_length=None):
     r"""Shielding factor :math:`(1 + r/\lambda_d) e^{-r/\lambda_d}` of the Coulomb force (1 without shielding).
 
-    Works on floats, NumPy arrays and CasADi expressions.
+    Works on floats, NumPy arrays (an array of ones without shielding) and
+    CasADi expressions.
 
     >>> round(float(debye_factor(25.0, 100.0)), 6)
     0.973501
@@ -32,7 +33,9 @@ def debye_factor(distance, debye_length=None):
     1.0
     """
     if debye_length is None:
-        return 1.0
+        if isinstance(distance, (ca.SX, ca.MX, ca.DM)) or np.ndim(distance) == 0:
+            return 1.0
+        return np.ones_like(np.asarray(distance, dtype=float))
     ratio = distance / debye_length
     if isinstance(distance, (ca.SX, ca.MX, ca.DM)):
         return (1 + ratio) * ca.exp(-ratio)

@@ -5,11 +5,13 @@ import math
 import numpy as np
 import pytest
 
+from lincoulomb.coulomb import debye_factor
+
 from lincoulomb.errors import ParameterError
 from lincoulomb.invariant import InvariantShape, design_charges
 from lincoulomb.invariant.linf import eq29_gammas, equal_magnitude_gammas
 from lincoulomb.invariant.shape import (charge_magnitudes, coulomb_accelerations, effective_mu, mu1_row,
-                                        null_vector, shape_condition_row, shielding_factor, system_matrix)
+                                        null_vector, shape_condition_row, system_matrix)
 
 MASSES = (100.0, 75.0, 50.0)
 PERIOD = 4 * 3600.0
@@ -143,7 +145,7 @@ def test_debye_compensation_balances_shielded_forces():
     x = shape.apoapsis_positions
     acc = coulomb_accelerations(MASSES, x, d.products, debye_length=100.0)[:, 0]
     assert acc == pytest.approx(-shape.mean_motion**2 * x, rel=1e-13)
-    assert shielding_factor(25.0, 100.0) == pytest.approx(1.25 * math.exp(-0.25), rel=1e-15)
+    assert debye_factor(25.0, 100.0) == pytest.approx(1.25 * math.exp(-0.25), rel=1e-15)
     assert d.max_abs_charge > design_charges(CIRCULAR).max_abs_charge
 
 

@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from ..designfile import load_tether_design
-from ..output import dumps, write_bytes_atomic, write_text_atomic
+from ..output import dumps, write_bytes_atomic
 from ..plots import response_figure, saturation_figure
 from ..saturation import saturation_study
 from ..validation import MODELS, validate

@@ -17,7 +17,7 @@ the open-loop stability), `analysis` (the result of ``lincoulomb invariant``),
 `plots` (figures) and `designfile` (the ``[shape]`` design files).
 """
 
-from .analysis import InvariantResult, Requirement, analyze_invariant
+from .analysis import InvariantResult, analyze_invariant
 from .design import (ChargeBound, ChargeDesign, InvariantDesign, InvariantShape, VerificationSettings,
                      charge_bound, charge_design, design_charges)
 from .designfile import invariant_from_dict, load_invariant_design
@@ -31,6 +31,6 @@ __all__ = [
     "candidate_minimum", "bracketing_minimum", "eq29_gammas", "random_study",
     "Trajectory", "Verification", "integrate", "verify_design", "floquet_multipliers",
     "relative_equilibrium_eigenvalues",
-    "InvariantResult", "Requirement", "analyze_invariant",
+    "InvariantResult", "analyze_invariant",
     "invariant_from_dict", "load_invariant_design",
 ]

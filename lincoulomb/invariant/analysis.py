@@ -9,26 +9,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..requirements import RequirementResult
 from .design import charge_bound, design_charges
 from .shape import effective_mu
 from .simulate import initial_state, verify_design
 
-__all__ = ["Requirement", "InvariantResult", "analyze_invariant"]
-
-
-@dataclass(frozen=True)
-class Requirement:
-    """One verdict: measured value, limit, and whether it holds."""
-
-    name: str
-    value: object
-    limit: object
-    passed: bool
-    detail: str = ""
-
-    def to_dict(self):
-        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
-                "detail": self.detail}
+__all__ = ["InvariantResult", "analyze_invariant"]
 
 
 @dataclass(frozen=True)
@@ -124,7 +110,7 @@ def analyze_invariant(design, simulate=True):
     bound = None
     if design.max_abs_charge is not None:
         bound = charge_bound(charges, design.max_abs_charge)
-        requirements.append(Requirement("max_abs_charge_uC", bound.required * 1e6, bound.bound * 1e6,
+        requirements.append(RequirementResult("max_abs_charge_uC", bound.required * 1e6, bound.bound * 1e6,
                                         bound.satisfied, bound.message()))
     verification = None
     if simulate:
@@ -142,5 +128,5 @@ def analyze_invariant(design, simulate=True):
             unit = "" if key == "max_ratio_error" else " m"
             detail = "" if ok else (f"{label} reaches {dev[key]:.3g}{unit} over the {settings.periods:g}-period "
                                     f"window, limit {limit:.3g}{unit}{note}")
-            requirements.append(Requirement(key, dev[key], limit, ok, detail))
+            requirements.append(RequirementResult(key, dev[key], limit, ok, detail))
     return InvariantResult(design, charges, bound, verification, tuple(requirements))

@@ -27,10 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..constants import COULOMB_CONSTANT
+from ..coulomb import debye_factor
 from ..errors import ParameterError
+from ..formation import check_positive
 from . import linf
 from .shape import (charges_from_products, craft_positions, mean_motion, nominal_products, null_vector,
-                    products_on_line, semi_major_axis, shape_ratio, shielding_factor, system_matrix,
+                    products_on_line, semi_major_axis, shape_ratio, system_matrix,
                     vis_viva_speed)
 
 __all__ = ["InvariantShape", "ChargeDesign", "ChargeBound", "VerificationSettings", "InvariantDesign",
@@ -43,16 +45,6 @@ CHI_RTOL = 1e-9
 AGREEMENT_RTOL = 1e-6
 
 
-def _positive(field, value):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(field, f"must be a number, got {value!r}") from None
-    if not math.isfinite(value) or value <= 0.0:
-        raise ParameterError(field, f"must be positive and finite, got {value!r}")
-    return value
-
-
 def _positive_tuple(field, values, count):
     try:
         values = tuple(values)
@@ -60,7 +52,7 @@ def _positive_tuple(field, values, count):
         raise ParameterError(field, f"must be a sequence of {count} numbers, got {values!r}") from None
     if len(values) != count:
         raise ParameterError(field, f"must have {count} values, got {len(values)}")
-    return tuple(_positive(field, v) for v in values)
+    return tuple(check_positive(field, v) for v in values)
 
 
 @dataclass(frozen=True)
@@ -107,10 +99,10 @@ class InvariantShape:
         set_ = object.__setattr__
         set_(self, "masses", _positive_tuple("masses", self.masses, 3))
         set_(self, "separations", _positive_tuple("separations", self.separations, 2))
-        set_(self, "period", _positive("period", self.period))
-        set_(self, "coulomb_constant", _positive("coulomb_constant", self.coulomb_constant))
+        set_(self, "period", check_positive("period", self.period))
+        set_(self, "coulomb_constant", check_positive("coulomb_constant", self.coulomb_constant))
         if self.debye_length is not None:
-            set_(self, "debye_length", _positive("debye_length", self.debye_length))
+            set_(self, "debye_length", check_positive("debye_length", self.debye_length))
         if self.periapsis_separations is not None:
             peri = _positive_tuple("periapsis_separations", self.periapsis_separations, 2)
             apo = self.separations
@@ -195,7 +187,7 @@ class InvariantShape:
         """Shielding factors g_ij of (Q12, Q13, Q23) used in the charge design (1 when not compensated)."""
         if not self.shielding_compensated:
             return np.ones(3)
-        return shielding_factor(self.pair_distances, self.debye_length)
+        return debye_factor(self.pair_distances, self.debye_length)
 
 
 @dataclass(frozen=True)
@@ -357,7 +349,7 @@ class ChargeBound:
 
 def charge_bound(design, bound):
     """Check a largest-charge limit ``bound`` [C] against a `ChargeDesign`."""
-    bound = _positive("max_abs_charge", bound)
+    bound = check_positive("max_abs_charge", bound)
     required = design.max_abs_charge
     intervals = tuple(linf.bound_intervals(design.nominal, design.null, bound)) if required <= bound else ()
     return ChargeBound(bound, required, intervals)
@@ -389,14 +381,14 @@ class VerificationSettings:
     max_separation_error: float | None = None
 
     def __post_init__(self):
-        object.__setattr__(self, "periods", _positive("periods", self.periods))
+        object.__setattr__(self, "periods", check_positive("periods", self.periods))
         if isinstance(self.samples_per_period, bool) or not isinstance(self.samples_per_period, int) \
                 or self.samples_per_period < 8:
             raise ParameterError("samples_per_period", f"must be an integer >= 8, got {self.samples_per_period!r}")
-        object.__setattr__(self, "max_ratio_error", _positive("max_ratio_error", self.max_ratio_error))
+        object.__setattr__(self, "max_ratio_error", check_positive("max_ratio_error", self.max_ratio_error))
         for name in ("max_collinearity_error", "max_separation_error"):
             if getattr(self, name) is not None:
-                object.__setattr__(self, name, _positive(name, getattr(self, name)))
+                object.__setattr__(self, name, check_positive(name, getattr(self, name)))
 
     def limits(self, shape):
         """(ratio, collinearity [m], separation [m]) limits for ``shape``, defaults filled in."""
@@ -417,4 +409,4 @@ class InvariantDesign:
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
-            object.__setattr__(self, "max_abs_charge", _positive("max_abs_charge", self.max_abs_charge))
+            object.__setattr__(self, "max_abs_charge", check_positive("max_abs_charge", self.max_abs_charge))

@@ -9,11 +9,10 @@
   and centred window, with the growth the Floquet multiplier predicts.
 """
 
-import io
-
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..plots import png_bytes
 from .linf import max_abs_charge
 from .shape import charge_magnitudes, products_on_line
 from .simulate import design_separations
@@ -21,12 +20,6 @@ from .simulate import design_separations
 __all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "FIGURES"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green")
-
-
-def _png(fig):
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120)
-    return buf.getvalue()
 
 
 def _gamma_range(design):
@@ -75,7 +68,7 @@ def gamma_figure(design, bound=None, title=""):
     ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)")
     ax2.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def trajectory_figure(shape, trajectory, title="", lines=12):
@@ -97,7 +90,7 @@ def trajectory_figure(shape, trajectory, title="", lines=12):
     ax.set_title(f"{kind} invariant shape, one period" + (f" - {title}" if title else ""))
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def separation_figure(shape, trajectory, title=""):
@@ -115,7 +108,7 @@ def separation_figure(shape, trajectory, title=""):
     ax.set_title("separations, centred verification window" + (f" - {title}" if title else ""))
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    return _png(fig)
+    return png_bytes(fig)
 
 
 def _errors(shape, traj):
@@ -153,7 +146,7 @@ def deviation_figure(shape, verification, title=""):
     ax.set_title("departures from the design" + (f" - {title}" if title else ""))
     ax.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
-    return _png(fig)
+    return png_bytes(fig)
 
 
 #: File name -> what it shows, as written by ``lincoulomb invariant --out``.

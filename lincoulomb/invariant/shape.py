@@ -36,12 +36,12 @@ import math
 import numpy as np
 
 from ..constants import COULOMB_CONSTANT
+from ..coulomb import debye_factor
 
 __all__ = [
     "PAIRS",
     "shape_ratio",
     "craft_positions",
-    "shielding_factor",
     "shape_condition_row",
     "mu1_row",
     "system_matrix",
@@ -94,21 +94,6 @@ def craft_positions(masses, r12, chi):
     return np.array([x1, x2, x3])
 
 
-def shielding_factor(distance, debye_length=None):
-    r"""Debye shielding of the Coulomb force, :math:`(1 + r/\lambda_d) e^{-r/\lambda_d}` (1 when unshielded).
-
-    The field of the potential of Eq. (2), :math:`E = -\nabla\phi`, as in Eq. (4)
-    with the sign of the printed exponent corrected (shielding weakens the force).
-
-    >>> round(float(shielding_factor(25.0, 100.0)), 6)
-    0.973501
-    """
-    if debye_length is None:
-        return np.ones_like(np.asarray(distance, dtype=float))
-    ratio = np.asarray(distance, dtype=float) / debye_length
-    return (1.0 + ratio) * np.exp(-ratio)
-
-
 def shape_condition_row(masses, chi):
     r"""Coefficients of (Q12, Q13, Q23) in the shape condition (Eq. 18, equivalently Eq. 9).
 
@@ -153,7 +138,7 @@ def mu1_row(masses, chi, coulomb_constant=COULOMB_CONSTANT):
 def system_matrix(masses, chi, coulomb_constant=COULOMB_CONSTANT, shielding=(1.0, 1.0, 1.0)):
     r"""The 2x3 matrix :math:`[X_*]` of Eq. (22), rows Eq. (18) and Eq. (21).
 
-    ``shielding`` holds the Debye factors :math:`g_{ij}` (`shielding_factor`) of
+    ``shielding`` holds the Debye factors :math:`g_{ij}` (`lincoulomb.coulomb.debye_factor`) of
     the three pairs at fixed separations; they scale the columns, so the physical
     products solve :math:`[X_*]\,\mathrm{diag}(g)\,Q = b`. It is (1, 1, 1) for
     the paper's unshielded model.
@@ -248,7 +233,7 @@ def coulomb_accelerations(masses, positions, products, coulomb_constant=COULOMB_
     for (i, j), q in zip(PAIRS, products):
         d = r[i] - r[j]
         dist = np.linalg.norm(d)
-        f = coulomb_constant * q * shielding_factor(dist, debye_length) * d / dist**3
+        f = coulomb_constant * q * debye_factor(dist, debye_length) * d / dist**3
         acc[i] += f / masses[i]
         acc[j] -= f / masses[j]
     return acc
