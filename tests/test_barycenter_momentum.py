@@ -5,7 +5,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from lincoulomb.barycenter.elements import state_to_elements
-from lincoulomb.barycenter.momentum import (J2_EARTH, R_EARTH, ChargedFormation, initial_relative_states,
+from lincoulomb.constants import J2_EARTH, R_EARTH
+from lincoulomb.barycenter.momentum import (ChargedFormation, initial_relative_states,
                                             oeb_scaling, simulate_formation)
 from lincoulomb.constants import MU_EARTH
 from lincoulomb.errors import ParameterError

@@ -38,18 +38,14 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..constants import COULOMB_CONSTANT, MU_EARTH
+from ..constants import COULOMB_CONSTANT, J2_EARTH, MU_EARTH, R_EARTH
 from ..coulomb import debye_factor
 from ..errors import ParameterError, SimulationError
 from .deviation import check_masses, element_barycenter_residual
 from .elements import ELEMENT_NAMES, check_elements, element_differences, elements_to_state, state_to_elements
 
-__all__ = ["J2_EARTH", "R_EARTH", "ChargedFormation", "FormationHistory", "ScalingResult",
+__all__ = ["ChargedFormation", "FormationHistory", "ScalingResult",
            "initial_relative_states", "charges_at", "simulate_formation", "oeb_scaling"]
-
-#: Earth's second zonal harmonic (EGM96) and equatorial radius [m] (WGS-84).
-J2_EARTH = 1.08262668e-3
-R_EARTH = 6378137.0
 
 #: The run fails if two craft come closer than this fraction of their smallest initial separation.
 COLLISION_FRACTION = 0.01

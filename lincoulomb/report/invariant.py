@@ -58,8 +58,9 @@ def invariant_sections(design, progress):
             f"separation error ≤ {vd['max_separation_error_m']:.3g} m, relative energy drift "
             f"{vd['max_energy_drift_rel']:.2g}. The shape is open-loop "
             f"{'unstable' if s['unstable'] else 'not unstable'}: Floquet multiplier {s['max_floquet_multiplier']:.4g} "
-            f"per period (e-folding time {s['e_folding_time_periods']:.3g} periods), so the deviations measure the "
-            "integration and the design together, and a mission needs feedback.",
+            f"per period (e-folding time {s['e_folding_time_periods']:.3g} periods): any departure, even round-off, "
+            "grows at that rate, so the check integrates a window centred on the design state (forward and "
+            "backward) and a mission needs feedback to hold the shape.",
             Figure("trajectories.png", trajectory_figure(shape, v.window, design.name),
                    "The craft orbits about the centre of mass with the line joining them at several instants "
                    "(Figs. 8 and 10). Look at the lines: the three craft stay collinear."),
