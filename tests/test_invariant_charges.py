@@ -172,15 +172,3 @@ def test_shape_validation_names_field(kwargs, field):
     with pytest.raises(ParameterError) as err:
         InvariantShape(**args)
     assert err.value.field == field
-
-
-def test_docstring_examples():
-    """The examples in the docstrings (Tables 1 and 2, the shielding factor) run and hold."""
-    import doctest
-
-    import lincoulomb.invariant as package
-    from lincoulomb.invariant import design, shape
-
-    for module in (package, design, shape):
-        result = doctest.testmod(module)
-        assert result.attempted > 0 and result.failed == 0

@@ -26,6 +26,10 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def _orbits(value):
+    return "not settled" if value is None else f"{value:.3f}"
+
+
 def run(args):
     design = load_tether_design(args.design)
     if args.orbits is not None and not args.orbits > 0:
@@ -51,7 +55,8 @@ def run(args):
         print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out}")
         for name in models:
             mm = m[name]
-            print(f"  {name:<9} settling dL {mm['settling_orbits_dL']} psi {mm['settling_orbits_psi']} orbits; "
+            print(f"  {name:<9} settling dL {_orbits(mm['settling_orbits_dL'])} psi "
+                  f"{_orbits(mm['settling_orbits_psi'])} orbits; "
                   f"final-orbit ptp dL {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| {mm['max_abs_q_C'] * 1e6:.4g} uC")
         if "max_abs_diff_dL_m" in m:
             print(f"  max |dL linear - dL nonlinear| = {m['max_abs_diff_dL_m']:.3g} m; predicted libration "

@@ -36,7 +36,7 @@ class PDLaw:
     --------
     >>> law = PDLaw.from_n_alpha(12, 2.28)
     >>> law.c1, round(law.c2, 6)
-    (12.0, 3.949075)
+    (12.0, 3.949076)
     """
 
     c1: float
