@@ -90,7 +90,7 @@ class ChargeAllocator:
     q_max : float
         Charge bound [C].
     epsilon : float
-        Levenberg-Marquardt damping of the steps (relative to the product error).
+        Levenberg-Marquardt damping of the steps, in the allocator's units (q_max = 1).
     tol : float
         Convergence and feasibility tolerance on the products, relative to q_max^2.
     max_iterations : int
@@ -148,17 +148,7 @@ class ChargeAllocator:
             q = np.full(self.n, 1e-3)
         return np.clip(q, -1.0, 1.0)
 
-    def solve(self, products):
-        """Charges for commanded products (M values in the order of `pairs_of`) [C^2]."""
-        target = np.asarray(products, dtype=float).ravel() / self.q_max**2
-        if target.size != len(self.pairs):
-            raise ParameterError("products", f"must have {len(self.pairs)} values for {self.n} craft")
-        q = self._previous
-        if not np.any(target):
-            q = np.zeros(self.n)          # all charges off: exact, and Gauss-Newton is singular there
-        elif q is None or np.any(np.sign(self._products(q)) * np.sign(target) <= 0):
-            q = self._start(target)
-        q = q.copy()
+    def _iterate(self, q, target):
         iterations = 0
         for iterations in range(1, self.max_iterations + 1):
             j = self._jacobian(q)
@@ -174,8 +164,31 @@ class ChargeAllocator:
             q = np.clip(q + step, -1.0, 1.0)
             if np.max(np.abs(step)) < 1e-13:
                 break
+        return q, iterations
+
+    def solve(self, products):
+        """Charges for commanded products (M values in the order of `pairs_of`) [C^2]."""
+        target = np.asarray(products, dtype=float).ravel() / self.q_max**2
+        if target.size != len(self.pairs):
+            raise ParameterError("products", f"must have {len(self.pairs)} values for {self.n} craft")
+        start = self._previous
+        if not np.any(target):
+            start = np.zeros(self.n)          # all charges off: exact, and Gauss-Newton is singular there
+        elif start is None or np.any(np.sign(self._products(start)) * np.sign(target) <= 0):
+            start = self._start(target)
+        q, iterations = self._iterate(start.copy(), target)
+
+        def error(x):
+            return np.max(np.abs(self._products(x) - target))
+
+        if error(q) > 10 * self.tol and start is self._previous:
+            # the warm start led astray (a local minimum): try the equal-magnitude start, keep the better
+            q2, more = self._iterate(self._start(target), target)
+            iterations += more
+            if error(q2) < error(q):
+                q = q2
         self._previous = q
         achieved = self._products(q)
-        feasible = bool(np.max(np.abs(achieved - target)) <= 10 * self.tol)
+        feasible = bool(error(q) <= 10 * self.tol)
         return AllocationResult(charges=q * self.q_max, products=achieved * self.q_max**2, feasible=feasible,
                                 saturated=np.abs(q) >= 1.0 - 1e-9, iterations=iterations)

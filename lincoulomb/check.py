@@ -14,6 +14,7 @@ import sympy as sp
 from .laws import PDLaw
 from .requirements import RequirementResult
 from .linear import IN_PLANE, closed_loop
+from .nonlinear.equilibrium import reference_equilibrium
 from .routh import routh_array
 from .stability import stability_figures
 from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols, reduce_positivity
@@ -142,6 +143,11 @@ def _requirements(design, routh, figures, violated):
         rate = figures.min_decay_rate_nd
         rows.append(RequirementResult("min_decay_rate_nd", rate, req.min_decay_rate_nd,
                                       rate >= req.min_decay_rate_nd))
+    if design.max_abs_charge is not None:
+        q_eq = abs(reference_equilibrium(design.formation, design.simulation.reference_charge).charge_product) ** 0.5
+        rows.append(RequirementResult("charge_bound_holds_equilibrium", design.max_abs_charge * 1e6, q_eq * 1e6,
+                                      design.max_abs_charge >= q_eq,
+                                      "the bound [uC] must reach the equal-magnitude equilibrium charge [uC]"))
     if req.max_settling_orbits is not None:
         times = [figures.settling_orbits_dL, figures.settling_orbits_psi]
         value = None if None in times else max(times)

@@ -164,6 +164,13 @@ class Table:
             raise self.error(name, f"values must be positive, got {value!r}")
         return out
 
+    def design_name(self, name="name"):
+        """The design's name: it names output folders, so it must be a plain file name."""
+        value = self.string(name, required=True)
+        if not value.strip() or value in (".", "..") or any(c in value for c in "/\\\0") or value.startswith("."):
+            raise self.error(name, f"must be a plain file name (no path separators, not empty or hidden), got {value!r}")
+        return value
+
     def one_of(self, *names):
         """Name of the single key present among ``names``; error if none or several."""
         present = [n for n in names if n in self.data]
@@ -308,7 +315,7 @@ def _requirements(t):
 
 def _tether_from_dict(data, path):
     top = Table(data)
-    name = top.string("name", required=True)
+    name = top.design_name()
     formation = _formation(top.table("formation", required=True))
     law = _law(top.table("control", required=True), formation)
     initial, settings = _simulation(top.table("simulation", required=True))

@@ -125,6 +125,13 @@ class TwoCraftFormation:
             object.__setattr__(self, field, check_positive(field, getattr(self, field)))
         if self.debye_length is not None:
             object.__setattr__(self, "debye_length", check_positive("debye_length", self.debye_length))
+        try:
+            derived = (self.reference_charge_product, self.orbit_radius, self.coulomb_constant / self.separation**2)
+        except (OverflowError, ZeroDivisionError):
+            derived = (math.nan,)
+        if not all(math.isfinite(v) and v != 0.0 for v in derived):
+            raise ParameterError("separation", "with this orbit rate and these masses the reference charge "
+                                               "product or orbit radius is not a finite number")
 
     @classmethod
     def from_orbit_radius(cls, m1, m2, separation, orbit_radius, coulomb_constant=COULOMB_CONSTANT,

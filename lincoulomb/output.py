@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import ParameterError
+
 __all__ = ["jsonable", "dumps", "write_text_atomic", "write_bytes_atomic", "atomic_directory", "table_markdown",
            "table_csv"]
 
@@ -71,13 +73,21 @@ def write_text_atomic(path, text):
 
 
 @contextlib.contextmanager
-def atomic_directory(path):
+def atomic_directory(path, marker="metrics.json"):
     """Build a directory beside ``path`` and move it into place only if the block succeeds.
 
     Yields the temporary directory to write into. On success the previous
     ``path`` (if any) is replaced as a whole; on failure it is left untouched.
+    Only an empty directory or an earlier output (one holding ``marker``) is
+    ever replaced: anything else at ``path`` is a `ParameterError` on ``--out``
+    and nothing is written.
     """
-    path = Path(path)
+    path = Path(path).resolve()
+    if path.exists():
+        if not path.is_dir():
+            raise ParameterError("--out", f"{path} exists and is not a directory")
+        if any(path.iterdir()) and not (path / marker).is_file():
+            raise ParameterError("--out", f"{path} holds other files (no {marker}); refusing to replace it")
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
     os.chmod(tmp, 0o777 & ~_umask())         # mkdtemp makes 0700

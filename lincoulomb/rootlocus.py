@@ -76,8 +76,11 @@ def max_real_part_quartic(a, b, c, d):
     quartic is y^4 + p y^2 + q y + r = (y^2 + u^{1/2} y + t)(y^2 - u^{1/2} y + v),
     where u >= 0 is the largest root of the resolvent cubic
     u^3 + 2p u^2 + (p^2 - 4r) u - q^2 (Cardano, polished by two Newton steps).
-    All in real arithmetic, so a million quartics take well under a second; the
-    tests check it against python-control's poles on random and boundary cases.
+    All in real arithmetic, so a million quartics take about a second. Where the
+    factorization is ill-conditioned (two pole pairs with nearly equal real parts,
+    s = u^{1/2} small) those few points come from NumPy eigenvalues instead; q = 0
+    is the biquadratic, solved directly. The tests check it against
+    python-control's poles on random, structured and degenerate cases.
     """
     a, b, c, d = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a, b, c, d)))
     shape = a.shape
@@ -106,12 +109,23 @@ def max_real_part_quartic(a, b, c, d):
     with np.errstate(all="ignore"):
         qs = np.where(s > 0, q / s, 0.0)
     y = np.maximum(_max_re_quadratic(s, (p + u - qs) / 2), _max_re_quadratic(-s, (p + u + qs) / 2))
-    flat = s <= 1e-6 * np.sqrt(1 + np.abs(p))      # biquadratic: y^4 + p y^2 + r
-    if np.any(flat):
-        idx = np.nonzero(flat)
+    scale = np.abs(p) ** 0.5 + np.abs(q) ** (1 / 3) + np.abs(r) ** 0.25 + 1e-300
+    exact_biquadratic = np.abs(q) <= 1e-14 * scale**3                  # y^4 + p y^2 + r, solved directly
+    if np.any(exact_biquadratic):
+        idx = np.nonzero(exact_biquadratic)
         z = np.sqrt((p[idx]**2 - 4 * r[idx]).astype(complex))
         y2 = np.stack([np.sqrt(-(p[idx] + z) / 2 + 0j), np.sqrt(-(p[idx] - z) / 2 + 0j)])
         y[idx] = np.abs(y2.real).max(axis=0)
+    # two pairs with nearly equal real parts make q / s ill-conditioned: take those few from eigenvalues
+    # (a near-multiple root of the resolvent cubic, i.e. a tiny discriminant, signals the same)
+    near_multiple = np.abs(disc) < 1e-6 * (big_q**2 / 4 + np.abs(big_p) ** 3 / 27 + 1e-300)
+    ill = ((s <= 1e-3 * scale) | near_multiple) & ~exact_biquadratic
+    if np.any(ill):
+        idx = np.flatnonzero(ill)
+        companion = np.zeros((idx.size, 4, 4))
+        companion[:, 0, :] = -np.stack([a[idx], b[idx], c[idx], d[idx]], axis=1)
+        companion[:, 1, 0] = companion[:, 2, 1] = companion[:, 3, 2] = 1.0
+        y[idx] = np.linalg.eigvals(companion).real.max(axis=1) + a[idx] / 4
     return (y - a / 4).reshape(shape)
 
 

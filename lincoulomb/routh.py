@@ -16,9 +16,14 @@ Degenerate arrays are handled explicitly, never by dividing by zero:
   replaced by the derivative of the auxiliary polynomial built from the row above
   and the test goes on. No sign change afterwards means roots on the imaginary
   axis (marginal); a second row of zeros means repeated imaginary roots (unstable);
-* a zero leading element in a non-zero row is replaced by a small positive
-  epsilon; sign changes then count right-half-plane roots, and none means roots on
-  the imaginary axis (marginal).
+* a zero leading element in a non-zero row: the polynomial is multiplied by
+  (s + a), a > 0, which adds one left-half-plane root and keeps all others, and
+  the test restarts (a small positive epsilon is the last resort); sign changes
+  then count right-half-plane roots.
+
+Numeric entries whose value is below 1e-10 of the terms that formed them
+(`ZERO_RTOL`) count as exact zeros, so roots within about that relative
+distance of the imaginary axis are reported as marginal.
 
 Symbolic coefficients (CasADi SX) give the first column as expressions and the
 stability conditions ``first_column[k] > 0`` as CasADi expressions and Functions.
@@ -36,8 +41,10 @@ __all__ = ["RouthArray", "routh_array", "routh_hurwitz", "count_sign_changes"]
 
 #: Relative size below which a Routh entry counts as an exact zero (cancellation-aware).
 ZERO_RTOL = 1e-10
-#: Epsilon used in place of a zero leading element, relative to the row scale.
-EPSILON = 1e-8
+#: Epsilon used in place of a zero leading element (last resort), relative to the smallest non-zero entry.
+EPSILON = 1e-12
+#: Factors a of (s + a) tried, in order, to remove a zero leading element.
+SHIFT_FACTORS = (1.0, 2.718281828459045, 0.5, 7.38905609893065, 0.1)
 
 
 def _is_symbolic(values):
@@ -172,6 +179,56 @@ def routh_hurwitz(coefficients):
     return routh_array(coefficients).verdict
 
 
+@dataclass
+class _Table:
+    rows: list
+    zero_rows: int = 0
+    zero_lead: int | None = None      # power of the first row with a zero leading element, if stopped there
+    epsilon_used: bool = False
+    reasons: list = field(default_factory=list)
+
+
+def _numeric_table(c, epsilon=False):
+    """Routh rows of a polynomial with a non-zero constant term; stops at a zero leading element unless
+    ``epsilon``, in which case that element becomes epsilon times the smallest non-zero entry so far."""
+    degree = c.size - 1
+    if degree == 0:
+        return _Table(rows=[[c[0]]])
+    table = _Table(rows=list(_first_two_rows(list(c))))
+    rows = table.rows
+    k = 1
+    while True:
+        row = rows[k]
+        power = degree - k
+        if all(v == 0.0 for v in row):
+            table.zero_rows += 1
+            aux_degree = power + 1
+            table.reasons.append(f"row s^{power} is all zeros: roots symmetric about the origin; replaced by "
+                                 f"the derivative of the auxiliary polynomial of row s^{aux_degree}")
+            row = _aux_derivative(rows[k - 1], aux_degree)
+            rows[k] = row
+        if row[0] == 0.0:
+            if not epsilon:
+                table.zero_lead = power
+                return table
+            table.epsilon_used = True
+            smallest = min(abs(v) for r in rows for v in r if v != 0.0)
+            row[0] = EPSILON * smallest
+        if power == 0:
+            return table
+        above = rows[k - 1]
+        new = []
+        for j in range(len(row)):
+            a_next = above[j + 1] if j + 1 < len(above) else 0.0
+            b_next = row[j + 1] if j + 1 < len(row) else 0.0
+            num = row[0] * a_next - above[0] * b_next
+            scale = (abs(row[0] * a_next) + abs(above[0] * b_next)) / abs(row[0])
+            value = num / row[0]
+            new.append(0.0 if abs(value) <= ZERO_RTOL * scale else value)
+        rows.append(new)
+        k += 1
+
+
 def _numeric_routh(c):
     if c.size == 0 or not np.all(np.isfinite(c)):
         raise ValueError("polynomial coefficients must be finite")
@@ -188,44 +245,23 @@ def _numeric_routh(c):
         origin_roots += 1
     if origin_roots:
         reasons.append(f"{origin_roots} root(s) at the origin (zero constant coefficient)")
-    degree = c.size - 1
-    if degree == 0:
-        rows, column = [[c[0]]], [c[0]]
-    else:
-        rows = list(_first_two_rows(list(c)))
-    zero_rows = 0
-    epsilon_used = False
-    if degree > 0:
-        k = 1
-        while True:
-            row = rows[k]
-            power = degree - k
-            if all(v == 0.0 for v in row):
-                zero_rows += 1
-                aux_degree = power + 1
-                reasons.append(f"row s^{power} is all zeros: roots symmetric about the origin; "
-                               f"replaced by the derivative of the auxiliary polynomial of row s^{aux_degree}")
-                row = _aux_derivative(rows[k - 1], aux_degree)
-                rows[k] = row
-            if row[0] == 0.0:
-                epsilon_used = True
-                scale = max(abs(v) for v in row) if any(row) else 1.0
-                row[0] = EPSILON * scale
-                reasons.append(f"zero leading element in row s^{power}: replaced by epsilon > 0")
-            if power == 0:
+    table = _numeric_table(c)
+    if table.zero_lead is not None:
+        # a zero leading element in a non-zero row: multiplying by (s + a), a > 0, adds a root at -a and keeps
+        # every other root, and almost always removes the zero; epsilon only if it does not
+        power = table.zero_lead
+        for a in SHIFT_FACTORS:
+            retry = _numeric_table(np.convolve(c, [1.0, a]))
+            if retry.zero_lead is None:
+                reasons.append(f"zero leading element in row s^{power}: the polynomial was multiplied by "
+                               f"(s + {a:g}), which keeps its right-half-plane and imaginary-axis roots")
+                table = retry
                 break
-            above = rows[k - 1]
-            new = []
-            for j in range(len(row)):
-                a_next = above[j + 1] if j + 1 < len(above) else 0.0
-                b_next = row[j + 1] if j + 1 < len(row) else 0.0
-                num = row[0] * a_next - above[0] * b_next
-                scale = (abs(row[0] * a_next) + abs(above[0] * b_next)) / abs(row[0])
-                value = num / row[0]
-                new.append(0.0 if abs(value) <= ZERO_RTOL * scale else value)
-            rows.append(new)
-            k += 1
-        column = [r[0] for r in rows]
+        else:
+            table = _numeric_table(c, epsilon=True)
+            reasons.append(f"zero leading element in row s^{power}: replaced by epsilon > 0")
+    reasons.extend(table.reasons)
+    rows, column, zero_rows = table.rows, [r[0] for r in table.rows], table.zero_rows
     rhp = count_sign_changes(column)
     if rhp:
         verdict = "unstable"
@@ -233,7 +269,7 @@ def _numeric_routh(c):
     elif zero_rows > 1 or origin_roots > 1:
         verdict = "unstable"
         reasons.append("repeated roots on the imaginary axis")
-    elif zero_rows or epsilon_used or origin_roots:
+    elif zero_rows or table.epsilon_used or origin_roots:
         verdict = "marginal"
         reasons.append("no right-half-plane roots, but roots on the imaginary axis")
     else:

@@ -63,12 +63,12 @@ def _converges_from(design, field, value):
 def bisect_initial(design, field, limit, iterations=24):
     """Largest |value| of ``design.initial.<field>`` in the direction of ``limit`` that still converges.
 
-    Bisection between 0 (must converge) and ``limit``; returns (value, bracket),
-    the bracket being (last converging, first failing) values, or (limit, None)
-    when even ``limit`` converges.
+    Bisection between 0 and ``limit``; returns (value, bracket), the bracket
+    being (last converging, first failing) values, (limit, None) when even
+    ``limit`` converges, and (None, None) when not even 0 does.
     """
     if not _converges_from(design, field, 0.0):
-        raise ParameterError(field, "the saturated loop does not converge even from zero initial error")
+        return None, None
     if _converges_from(design, field, limit):
         return limit, None
     good, bad = 0.0, limit
@@ -93,11 +93,11 @@ class SaturationStudy:
     saturated_fraction_linear: float
     saturated_fraction_nonlinear: float | None
     capture_dL_m: float
-    largest_dL_m: float
+    largest_dL_m: float | None
     largest_dL_bracket: tuple | None
-    smallest_dL_m: float
+    smallest_dL_m: float | None
     smallest_dL_bracket: tuple | None
-    largest_psi_rad: float
+    largest_psi_rad: float | None
     largest_psi_bracket: tuple | None
 
     def to_dict(self):
@@ -126,7 +126,9 @@ def saturation_study(design, orbits=None):
     """Simulate a bounded-charge design and find how far its initial errors may go.
 
     The positive and negative dL limits are searched with psi and theta at
-    their design values, the psi limit with the design's dL.
+    their design values, the psi limit with the design's dL. A limit is None
+    when the loop does not converge even from a zero error in that variable
+    (a bound below the equilibrium charge, or an unstable law).
 
     Raises
     ------

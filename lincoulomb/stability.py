@@ -43,12 +43,14 @@ class Margins:
     phase_margin_deg : float
         Phase margin [deg] at the gain crossover of smallest |margin|; inf if no crossover.
     stability_margin : float
-        Smallest distance of the Nyquist curve from -1.
+        Smallest distance of the Nyquist curve from -1 (including its limit 1 at
+        high frequency).
     phase_crossover_nd, gain_crossover_nd : float
         Frequencies [Omega] of the two margins (nan if absent).
     gain_margin_lower, gain_margin_upper : float
         The stable interval of loop-gain factors around 1 (0 and inf when unbounded),
-        from all phase crossovers, each checked on the closed-loop poles.
+        from all phase crossovers, each checked by the Routh test; nan when the
+        closed loop is not stable at unit gain.
     """
 
     gain_margin: float
@@ -114,7 +116,7 @@ def loop_margins(law):
     def stable(g):
         return routh_array(open_poly + g * delta).verdict == "stable"
 
-    lower, upper = 0.0, np.inf
+    lower, upper = (0.0, np.inf) if stable(1.0) else (np.nan, np.nan)
     if stable(1.0):
         for g in np.sort(np.asarray(gms, dtype=float)):
             if not np.isfinite(g) or g <= 0:
@@ -125,6 +127,11 @@ def loop_margins(law):
                     lower = max(lower, g)
                 else:
                     upper = min(upper, g)
+    # python-control reports local minima of |1 + L| only; the loop is strictly proper, so |1 + L| -> 1 at
+    # high frequency, and a dense sweep catches a minimum between its samples
+    w = np.logspace(-3, 4, 4000)
+    sweep = np.abs(1.0 + np.asarray(loop(1j * w)).ravel())
+    sm = min(float(sm), float(sweep.min()), 1.0)
     return Margins(gain_margin=float(gm), phase_margin_deg=float(pm), stability_margin=float(sm),
                    phase_crossover_nd=float(wpc), gain_crossover_nd=float(wgc),
                    gain_margin_lower=float(lower), gain_margin_upper=float(upper))

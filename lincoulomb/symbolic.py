@@ -134,7 +134,8 @@ def reduce_positivity(expressions):
     Each expression is factored; a condition whose odd-power factors are all
     already known positive is implied and dropped; one with a single unknown
     factor asserts that factor's sign; linear one-symbol conditions on the same
-    symbol are merged into the tightest bound. Returns SymPy relationals
+    symbol are merged into the tightest bound; a factor of even power becomes
+    "factor != 0". Returns SymPy relationals
     (``[C1 > 9, C2 > 0]`` for Natarajan & Schaub's Eq. 44, i.e. Eq. 45), or
     ``[False]`` when the conditions contradict each other. Each step is an
     equivalence under the earlier conditions, so the result is equivalent to the input.
@@ -146,6 +147,8 @@ def reduce_positivity(expressions):
         num, den = sp.fraction(sp.cancel(e))
         const, factors = sp.factor_list(num * den)   # sign(num/den) = sign(num*den)
         odd = [f for f, power in factors if power % 2 == 1]
+        # an even power is positive except where it vanishes, which the condition excludes
+        kept += [sp.Ne(f, 0) for f, power in factors if power % 2 == 0 and f.free_symbols]
         unknown = [f for f in odd if not any(sp.simplify(f - k) == 0 for k in known)]
         sign = 1 if const > 0 else -1
         if not unknown:

@@ -14,6 +14,7 @@ from .nonlinear.equilibrium import exact_equilibrium, reference_equilibrium
 from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response
 from .response import linear_response
+from .stability import coupled_poles
 
 __all__ = ["MODELS", "Validation", "validate", "model_metrics", "oscillation_frequency"]
 
@@ -84,7 +85,8 @@ def validate(design, models=MODELS, orbits=None):
     exact = exact_equilibrium(formation)
     q_ref = formation.reference_charge_product
     amplitude = theta_amplitude(design.initial, formation.orbit_rate)
-    residual = libration_residual(design.law, amplitude)
+    # the steady forced response exists only for a stable loop
+    residual = libration_residual(design.law, amplitude) if coupled_poles(design.law).real.max() < 0 else None
     metrics = {
         "design": design.name,
         "models": [m for m in MODELS if m in models],
@@ -100,8 +102,8 @@ def validate(design, models=MODELS, orbits=None):
         },
         "libration_residual": {
             "theta_amplitude_rad": amplitude,
-            "predicted_ptp_dL_m": residual.dL_peak_to_peak(formation.separation),
-            "predicted_amplitude_psi_rad": residual.psi_amplitude,
+            "predicted_ptp_dL_m": None if residual is None else residual.dL_peak_to_peak(formation.separation),
+            "predicted_amplitude_psi_rad": None if residual is None else residual.psi_amplitude,
             "frequency_rad_s": 4.0 * formation.orbit_rate,
         },
     }

@@ -64,3 +64,11 @@ def test_bad_allocator_arguments():
         ChargeAllocator(2, -1.0)
     with pytest.raises(ValueError, match="products"):
         ChargeAllocator(3, Q_MAX).solve([1e-12])
+
+
+def test_a_misleading_warm_start_is_recovered():
+    allocator = ChargeAllocator(3, 1.0)
+    allocator.solve([0.0024 * -0.219, 0.0024 * -0.122, -0.219 * -0.122])       # previous charges
+    result = allocator.solve([-0.001885, -0.528491, 0.002597])
+    assert result.feasible
+    np.testing.assert_allclose(result.products, [-0.001885, -0.528491, 0.002597], rtol=1e-8)

@@ -132,3 +132,22 @@ def test_unreadable_design_files_exit_2(capsys, tmp_path):
 def test_other_kinds_of_design_are_refused_by_check(capsys):
     code, _, err = run(capsys, "check", str(DESIGNS / "schaub-kim-table1.toml"))
     assert code == 2 and "not a two-craft tether design" in err
+
+
+@pytest.mark.parametrize("name", ["", "../x", "a/b", ".hidden", "."])
+def test_design_names_that_are_not_plain_file_names_exit_2(capsys, write_design, name):
+    code, _, err = run(capsys, "check", str(write_design(PAPER.replace('name = "natarajan2006"', f'name = "{name}"'))))
+    assert code == 2 and "name: must be a plain file name" in err
+
+
+def test_charge_bound_below_the_equilibrium_fails(capsys, write_design):
+    code, out, _ = run(capsys, "check", str(write_design(PAPER + "\n[charge]\nmax_abs_uC = 1.0\n")), "--json")
+    rows = {r["name"]: r for r in json.loads(out)["requirements"]}
+    assert code == 1 and not rows["charge_bound_holds_equilibrium"]["passed"]
+    assert rows["charge_bound_holds_equilibrium"]["limit"] == pytest.approx(1.4419, abs=1e-4)
+
+
+def test_unstable_design_has_no_gain_margin_interval(capsys, write_design):
+    text = PAPER.replace("n = 12.0\nalpha = 2.28", "c1 = 12.0\nc2 = -1.0")
+    code, out, _ = run(capsys, "check", str(write_design(text)), "--json")
+    assert code == 1 and json.loads(out)["gain_margin_interval"] == [None, None]

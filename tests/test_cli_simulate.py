@@ -73,3 +73,29 @@ def test_simulate_bad_design_keys_exit_2(tmp_path, capsys, write_design, replace
     code = main(["simulate", str(path), "--out", str(tmp_path / "x")])
     err = capsys.readouterr().err
     assert code == 2 and field in err and err.count("\n") == 1
+
+
+def test_one_model_after_both_removes_the_other_models_file(tmp_path, capsys):
+    out = tmp_path / "sim"
+    assert main(["simulate", str(PAPER), "--out", str(out), "--orbits", "1"]) == 0
+    assert main(["simulate", str(PAPER), "--model", "linear", "--out", str(out), "--orbits", "1"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["linear.csv", "metrics.json", "response.png"]
+
+
+def test_unstable_design_predicts_no_residual(tmp_path, capsys, write_design):
+    text = PAPER.read_text().replace("n = 12.0\nalpha = 2.28", "c1 = 12.0\nc2 = -0.2")
+    assert main(["simulate", str(write_design(text)), "--out", str(tmp_path / "u"), "--orbits", "1", "--json"]) == 0
+    metrics = json.loads(capsys.readouterr().out)
+    assert metrics["libration_residual"]["predicted_ptp_dL_m"] is None
+
+
+@pytest.mark.parametrize("args", [["--orbits", "inf"], ["--orbits", "nan"]])
+def test_non_finite_orbits_exit_2(tmp_path, capsys, args):
+    assert main(["simulate", str(PAPER), "--out", str(tmp_path / "x"), *args]) == 2
+
+
+def test_output_path_that_is_a_file_exits_2(tmp_path, capsys):
+    target = tmp_path / "file"
+    target.write_text("keep")
+    assert main(["simulate", str(PAPER), "--out", str(target), "--orbits", "1"]) == 2
+    assert target.read_text() == "keep"

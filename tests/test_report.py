@@ -120,3 +120,12 @@ def test_report_bad_input(tmp_path, capsys):
     assert main(["report", str(bad), "--out", str(tmp_path / "y"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "report.alternatives" in err and not (tmp_path / "y").exists()
+
+
+def test_report_never_replaces_a_directory_that_is_not_a_report(tmp_path, capsys):
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    (folder / "thesis.tex").write_text("precious")
+    assert main(["report", str(PAPER), "--out", str(folder), "--quiet"]) == 2
+    assert (folder / "thesis.tex").read_text() == "precious"
+    assert "refusing to replace" in capsys.readouterr().err

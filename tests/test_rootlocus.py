@@ -99,3 +99,17 @@ def test_rootlocus_cli_json(tmp_path, capsys):
     assert d["design"]["alpha"] == 2.28
     assert (tmp_path / "rootlocus.png").stat().st_size > 10000
     assert json.loads((tmp_path / "rootlocus.json").read_text()) == d
+
+
+def test_closed_form_quartic_on_nearly_repeated_pairs():
+    # two pole pairs with nearly equal real parts and frequencies: the ill-conditioned corner
+    n = 3000
+    sigma = RNG.uniform(-3, 3, n)
+    omega = RNG.uniform(0.1, 3, n)
+    d_omega = 10 ** RNG.uniform(-8, 0, n)
+    d_sigma = 10 ** RNG.uniform(-9, -1, n) * RNG.choice([-1, 1, 0], n)
+    coeffs = np.array([np.real(np.poly([complex(s, w), complex(s, -w), complex(s + ds, w + dw),
+                                        complex(s + ds, -w - dw)]))[1:]
+                       for s, w, ds, dw in zip(sigma, omega, d_sigma, d_omega)])
+    got = max_real_part_quartic(*coeffs.T)
+    np.testing.assert_allclose(got, np.maximum(sigma, sigma + d_sigma), atol=1e-6)

@@ -93,7 +93,8 @@ def test_routh_counts_right_half_plane_roots():
     ([1, 0, 2, 0, 1], "unstable", "repeated"),         # (s^2+1)^2
     ([1, 2, 0], "marginal", "origin"),                 # s (s + 2)
     ([1, 0, 0], "unstable", "repeated"),               # s^2
-    ([1, 1, 2, 2, 3], "unstable", "epsilon"),          # zero leading element in s^2 row
+    ([1, 1, 2, 2, 3], "unstable", "zero leading element"),   # in the s^2 row
+    ([1, 0, 3e8, 3e12], "unstable", "zero leading element"),  # [1, 0, 3, 3] in time units 1e-4
     ([1, 1, 1, 1], "marginal", "all zeros"),           # (s + 1)(s^2 + 1)
     ([2, 4, 8, 0, 0, 0], "unstable", "origin"),
 ])
@@ -123,3 +124,21 @@ def test_symbolic_generic_cubic():
     for _ in range(200):
         x = RNG.uniform(-3, 3, 3)
         assert bool(f(*x)) == bool(np.all(np.roots([1, *x]).real < 0))
+
+
+def test_verdict_does_not_depend_on_the_time_unit():
+    # p(s) and p(s / w) w^n have the same roots up to the factor w: same verdict
+    for _ in range(400):
+        base = RNG.integers(-3, 4, size=RNG.integers(3, 7)).astype(float)
+        base[0] = 1.0
+        if base[-1] == 0:
+            base[-1] = 1.0
+        n = base.size - 1
+        verdicts = {routh_array(base * w ** np.arange(n + 1)).verdict for w in (1e-4, 1.0, 1e4)}
+        assert len(verdicts) == 1, (base, verdicts)
+
+
+def test_even_powers_keep_their_nonzero_condition():
+    c1, c2 = pd_gain_symbols()
+    r = routh_array([1, c1, (c2 - 1) ** 2])
+    assert r.reduced_conditions() == ["C1 > 0", "Ne(C2 - 1, 0)"]

@@ -164,7 +164,7 @@ def barycenter_from_dict(data, path=None):
         Naming the offending key (``chief.e: must be below 1 ...``).
     """
     top = Table(data)
-    name = top.string("name", required=True)
+    name = top.design_name()
     chief, mu = _chief(top.table("chief", required=True))
     craft = top.table("craft", required=True)
     masses = craft.numbers("masses_kg", required=True, min_count=2, positive=True)

@@ -52,6 +52,10 @@ def main(argv=None):
     except SimulationError as exc:
         print(f"lincoulomb {args.command}: simulation failed: {exc}", file=sys.stderr)
         return EXIT_FAILED
+    except OSError as exc:  # an output path that cannot be written
+        where = exc.filename or "output"
+        print(f"lincoulomb {args.command}: error: {where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print(f"lincoulomb {args.command}: interrupted", file=sys.stderr)
         return 130

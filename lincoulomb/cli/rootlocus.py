@@ -1,8 +1,10 @@
 """``lincoulomb rootlocus DESIGN.toml [--json] [--out DIR]``: the gain study of Sec. IV and Fig. 4."""
 
+import math
 from pathlib import Path
 
 from ..designfile import load_tether_design
+from ..errors import ParameterError
 from ..output import dumps, write_bytes_atomic
 from ..plots import rootlocus_figure
 from ..rootlocus import root_locus_study
@@ -25,6 +27,9 @@ def add_parser(sub):
 
 
 def run(args):
+    for alpha in args.alpha or ():
+        if not (math.isfinite(alpha) and abs(alpha) <= 1e3):
+            raise ParameterError("--alpha", f"must be finite and at most 1000 in magnitude, got {alpha!r}")
     design = load_tether_design(args.design)
     study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
     result = study.to_dict()

@@ -1,14 +1,19 @@
 """``lincoulomb simulate DESIGN.toml``: linear and nonlinear responses, CSV, metrics and a Fig. 5 plot."""
 
+import math
 from pathlib import Path
 
 from ..designfile import load_tether_design
+from ..errors import ParameterError
 from ..output import dumps, write_bytes_atomic
 from ..plots import response_figure, saturation_figure
 from ..saturation import saturation_study
 from ..validation import MODELS, validate
 
 NAME = "simulate"
+
+#: Every file the command may write into its directory.
+OUTPUTS = {"linear.csv", "nonlinear.csv", "response.png", "saturation.png", "metrics.json"}
 
 
 def add_parser(sub):
@@ -32,22 +37,23 @@ def _orbits(value):
 
 def run(args):
     design = load_tether_design(args.design)
-    if args.orbits is not None and not args.orbits > 0:
-        from ..errors import ParameterError
-        raise ParameterError("--orbits", f"must be positive, got {args.orbits!r}")
+    if args.orbits is not None and not (math.isfinite(args.orbits) and 0 < args.orbits <= 1000):
+        raise ParameterError("--orbits", f"must be positive, finite and at most 1000, got {args.orbits!r}")
     models = MODELS if args.model == "both" else (args.model,)
     result = validate(design, models, args.orbits)
     out = args.out if args.out is not None else Path("out") / design.name
     responses = {name: getattr(result, name) for name in models}
     files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
     files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
-    if design.max_abs_charge is not None:
+    if design.max_abs_charge is not None and "nonlinear" in models:
         study = saturation_study(design, args.orbits)
         result.metrics["saturation"] = study.to_dict()
         files["saturation.png"] = saturation_figure(study, f"{design.name}: |q| ≤ {design.max_abs_charge * 1e6:.4g} μC")
     files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
     for name, data in files.items():  # everything computed first; each file replaced atomically
         write_bytes_atomic(out / name, data)
+    for stale in OUTPUTS - set(files):  # an earlier run's file that this run does not describe
+        (out / stale).unlink(missing_ok=True)
     if args.json:
         print(dumps(result.metrics))
     else:
@@ -59,6 +65,8 @@ def run(args):
                   f"{_orbits(mm['settling_orbits_psi'])} orbits; "
                   f"final-orbit ptp dL {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| {mm['max_abs_q_C'] * 1e6:.4g} uC")
         if "max_abs_diff_dL_m" in m:
-            print(f"  max |dL linear - dL nonlinear| = {m['max_abs_diff_dL_m']:.3g} m; predicted libration "
-                  f"residual ptp {m['libration_residual']['predicted_ptp_dL_m']:.3g} m")
+            predicted = m["libration_residual"]["predicted_ptp_dL_m"]
+            print(f"  max |dL linear - dL nonlinear| = {m['max_abs_diff_dL_m']:.3g} m"
+                  + ("; the closed loop is unstable" if predicted is None
+                     else f"; predicted libration residual ptp {predicted:.3g} m"))
     return 0

@@ -59,7 +59,7 @@ def _build(cls, *args, **kwargs):
 def invariant_from_dict(data, path=None):
     """Validate a parsed invariant-shape design file and return its `InvariantDesign`."""
     top = Table(data)
-    name = top.string("name", required=True)
+    name = top.design_name()
 
     f = top.table("formation", required=True)
     masses = f.numbers("masses_kg", required=True, count=3, positive=True)

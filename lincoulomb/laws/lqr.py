@@ -74,6 +74,8 @@ class LQRLaw:
         except (ValueError, np.linalg.LinAlgError) as exc:
             raise ParameterError("q_diag", f"no stabilizing LQR solution for these weights ({exc})") from None
         k = np.asarray(k).ravel()
+        if not np.all(np.isfinite(k)) or not np.all(np.isfinite(s)):
+            raise ParameterError("q_diag", "the weights give a non-finite LQR gain (scale them down)")
         if np.max(np.linalg.eigvals(a - b @ k[None, :]).real) >= 0:
             raise ParameterError("q_diag", "the weights leave an unstable mode undetected (weight psi or x)")
         return cls(q_diag, r, tuple(float(v) for v in k), tuple(tuple(float(v) for v in row) for row in s))

@@ -16,7 +16,11 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["PDLaw"]
+__all__ = ["PDLaw", "MAX_GAIN"]
+
+#: Largest magnitude of a nondimensional gain: far beyond any useful design, and it keeps the
+#: closed-loop matrices well inside floating point.
+MAX_GAIN = 1e6
 
 
 @dataclass(frozen=True)
@@ -53,18 +57,19 @@ class PDLaw:
                 value = float(value)
             except (TypeError, ValueError):
                 raise ParameterError(field, f"must be a number, got {value!r}") from None
-            if not math.isfinite(value):
-                raise ParameterError(field, f"must be finite, got {value!r}")
+            if not math.isfinite(value) or abs(value) > MAX_GAIN:
+                raise ParameterError(field, f"must be finite and at most {MAX_GAIN:g} in magnitude, got {value!r}")
             object.__setattr__(self, field, value)
 
     @classmethod
     def from_n_alpha(cls, n, alpha):
         r"""Gains C~1 = n, C~2 = alpha sqrt(n - 9) (Eqs. 46-47); requires n > 9."""
         n, alpha = float(n), float(alpha)
-        if not math.isfinite(n) or n <= 9.0:
-            raise ParameterError("n", f"must be greater than 9 in the (n, alpha) form (Eq. 46), got {n!r}")
-        if not math.isfinite(alpha):
-            raise ParameterError("alpha", f"must be finite, got {alpha!r}")
+        if not math.isfinite(n) or n <= 9.0 or n > MAX_GAIN:
+            raise ParameterError("n", f"must be greater than 9 in the (n, alpha) form (Eq. 46) and at most "
+                                      f"{MAX_GAIN:g}, got {n!r}")
+        if not math.isfinite(alpha) or abs(alpha) * math.sqrt(n - 9.0) > MAX_GAIN:
+            raise ParameterError("alpha", f"must be finite, with alpha sqrt(n - 9) at most {MAX_GAIN:g}, got {alpha!r}")
         return cls(n, alpha * math.sqrt(n - 9.0), n, alpha)
 
     @property

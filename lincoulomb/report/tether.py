@@ -6,7 +6,9 @@ them into sections and says what each figure shows.
 """
 
 import dataclasses
+from pathlib import Path
 
+import numpy as np
 import sympy as sp
 
 from ..check import check_design
@@ -110,9 +112,27 @@ def _stability(design, check):
     return section
 
 
+def _margin_sentence(check):
+    m = check.figures.margins
+    d = check.to_dict()
+    if not np.isfinite(m.gain_margin_lower):
+        return ("The closed loop is not asymptotically stable, so the crossings below are no margins: gain "
+                f"{_f(m.gain_margin_db, '.2f')} dB, phase {_f(d['phase_margin_deg'], '.1f')}° at the crossovers.")
+    parts = []
+    if m.gain_margin_lower > 0:
+        parts.append(f"reducing the loop gain by the factor {m.gain_margin_lower:.4g} destabilizes (the open loop "
+                     "is unstable)")
+    if np.isfinite(m.gain_margin_upper):
+        parts.append(f"increasing it by the factor {m.gain_margin_upper:.4g} destabilizes")
+    if not parts:
+        parts.append("no change of the loop gain destabilizes")
+    return (f"Loop broken at the charge input: gain margin {_f(m.gain_margin_db, '.2f')} dB ("
+            + "; ".join(parts) + f"), phase margin {_f(d['phase_margin_deg'], '.1f')}°, stability margin "
+            f"{_f(d['stability_margin'], '.3f')}.")
+
+
 def _poles(design, check):
     d = check.to_dict()
-    m = check.figures.margins
     rows = tuple((f"{mode['pole_nd'][0]:+.5f} {mode['pole_nd'][1]:+.5f}j", f"{mode['damping']:.4f}",
                   f"{mode['natural_frequency_nd']:.4f}", f"{mode['natural_frequency_rad_s']:.4e}")
                  for mode in d["modes"])
@@ -120,10 +140,7 @@ def _poles(design, check):
         Table(("pole [Ω]", "damping", "ω_n [Ω]", "ω_n [rad/s]"), rows),
         f"Slowest decay rate {d['min_decay_rate_nd']:.4f} Ω; 2 % settling of the linear response: δL "
         f"{_f(d['settling_orbits_dL'], '.3f')} orbits, ψ {_f(d['settling_orbits_psi'], '.3f')} orbits.",
-        f"Loop broken at the charge input: gain margin {_f(m.gain_margin_db, '.2f')} dB (the open loop is "
-        f"unstable, so this is the gain reduction, by the factor {m.gain_margin_lower:.4g}, that destabilizes; "
-        f"no gain increase does), phase margin {_f(d['phase_margin_deg'], '.1f')}°, stability margin "
-        f"{_f(d['stability_margin'], '.3f')}.",
+        _margin_sentence(check),
         "The out-of-plane libration θ (poles ±2j Ω, 2Ω = "
         f"{2 * design.formation.orbit_rate:.4e} rad/s) is uncontrollable by charge (Eq. 41a): it stays undamped.")
     return section
@@ -203,16 +220,19 @@ def _saturation(design, study):
     section.add(Figure("saturation.png", saturation_figure(study, f"{design.name}: |q| ≤ "
                                                                   f"{design.max_abs_charge * 1e6:g} μC"),
                        "δL, ψ and the charge product with bounded charges: thin lines what the law commands, thick "
-                       "lines what the bounded charges achieve. Look at the first half orbit, where the command "
-                       "asks for more attraction than q_max² gives."))
+                       "lines what the bounded charges achieve. Look at the start and at the dotted bound −q_max²: "
+                       "where the command asks for more attraction, the achieved product sits on the bound, and "
+                       "the saturated fraction of the run is in the table below."))
     rows = (("time saturated (linear / nonlinear)", f"{s['saturated_fraction_linear']:.2%} / "
              f"{_f(s['saturated_fraction_nonlinear'], '.2%')}"),
             ("design's manoeuvre converges (nonlinear)", "yes" if s["design_converges"] else "no"),
             ("static capture limit L_max − L_ref", f"{s['capture_dL_m']:.4g} m"),
-            ("largest converging δL(0)", f"{s['largest_converging_dL_m']:.4g} m"),
-            ("smallest converging δL(0)", f"{s['smallest_converging_dL_m']:.4g} m"),
-            ("largest converging ψ(0)", f"{s['largest_converging_psi_rad']:.4g} rad"))
+            ("largest converging δL(0)", _f(s["largest_converging_dL_m"], ".4g", " m")),
+            ("smallest converging δL(0)", _f(s["smallest_converging_dL_m"], ".4g", " m")),
+            ("largest converging ψ(0)", _f(s["largest_converging_psi_rad"], ".4g", " rad")))
     section.add(Table(("figure", "value"), rows))
+    section.add("— means the loop does not converge even from a zero error: the bound cannot hold the "
+                "equilibrium or the law is unstable.")
     section.add("Limits by bisection over nonlinear simulations of "
                 f"{s['bisection_orbits']:g} orbits (converged: back to the unsaturated steady state on the last "
                 "orbit). Continuous control applies the two-craft allocation in closed form (q1 = −q2 = "
@@ -273,7 +293,7 @@ def tether_sections(design, progress):
     designs = [(design.name, design)]
     for path in design.alternatives:
         try:
-            designs.append((path, load_tether_design(path)))
+            designs.append((Path(path).name, load_tether_design(path)))   # the name keeps metrics path-free
         except DesignFileError as exc:
             raise DesignFileError("report.alternatives", f"{path}: {exc.message}") from None
     rows = compare(designs)
