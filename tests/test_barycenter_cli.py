@@ -81,3 +81,24 @@ def test_bad_input_exits_2_naming_the_field(capsys, write_design, old, new, fiel
 def test_missing_chief_is_not_a_barycenter_design(capsys):
     code, _, err = run(capsys, "barycenter", str(DESIGNS / "natarajan2006.toml"))
     assert code == 2 and "is a two-craft tether design" in err and "orbit-element barycenter design" in err
+
+
+def test_uncharged_equatorial_formation_is_no_internal_error(tmp_path, capsys):
+    # zero charges leave no Coulomb impulse to compare with; an equatorial chief leaves i, raan and argp
+    # singular: neither is a bug in the design, and neither may crash or fail the physics checks
+    text = (DESIGNS / "schaub-kim-table1.toml").read_text().replace("i_deg = 51.7", "i_deg = 0.0")
+    text = text.replace("charges_C = [4.0e-6, -3.0e-6, 3.6e-6]", "charges_C = [0.0, 0.0, 0.0]")
+    path = tmp_path / "flat.toml"
+    path.write_text(text)
+    code = main(["barycenter", str(path), "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0, out["checks"]
+    assert "raan" in out["checks"][1]["detail"]
+
+
+def test_duplicate_scales_exit_2(tmp_path, capsys):
+    text = (DESIGNS / "schaub-kim-table1.toml").read_text().replace("scales = [0.5, 1.0, 2.0, 4.0]", "scales = [1.0, 1.0]")
+    path = tmp_path / "dup.toml"
+    path.write_text(text)
+    assert main(["barycenter", str(path)]) == 2
+    assert "scales" in capsys.readouterr().err

@@ -123,3 +123,14 @@ def test_long_window_fails_on_the_instability_not_the_integrator(capsys, write_d
     """40 periods: the unstable shape drifts away (exit 1), and the message says why."""
     code, _, err = run(capsys, "invariant", write_design(CIRCULAR.replace("periods = 3.0", "periods = 40.0")))
     assert code == 1 and "open-loop unstable" in err and "Floquet multiplier" in err
+
+
+def test_highly_eccentric_shape_is_verified_against_a_converged_kepler_solution(tmp_path, capsys):
+    # e = 0.984: the reference separations need a Kepler solver that converges there
+    path = tmp_path / "ecc.toml"
+    path.write_text('name = "ecc"\n[formation]\nmasses_kg = [1.0, 1000.0, 0.01]\n[shape]\n'
+                    'separations_m = [50.0, 25.0]\nperiapsis_separations_m = [0.4, 0.2]\nperiod_s = 14400.0\n')
+    assert main(["invariant", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["eccentricity"] == pytest.approx(0.984, abs=1e-3)
+    assert out["verification"]["max_separation_error_m"] < 1e-3

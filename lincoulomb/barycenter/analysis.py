@@ -25,22 +25,40 @@ def _momentum_dict(scaling):
     runs = {f"{h.scale:g}": h.summary() for h in scaling.histories}
     base = min(scaling.histories, key=lambda h: abs(math.log(h.scale)))
     summary = base.summary()
-    ratio = summary["max_momentum_residual_kg_m2_s"] / summary["max_craft_coulomb_impulse_kg_m2_s"]
+    impulse = summary["max_craft_coulomb_impulse_kg_m2_s"]
+    ratio = summary["max_momentum_residual_kg_m2_s"] / impulse if impulse > 0 else None   # None: no charges act
     return {"reference_scale": base.scale, "reference_run": summary, "runs": runs,
             "momentum_residual_over_craft_coulomb_impulse": ratio, "scaling": scaling.to_dict()}
 
 
-def _checks(momentum):
+def _undefined_elements(chief):
+    """Elements that are singular for this chief: an equatorial orbit leaves the node undefined (and i is
+    the length of a tilt vector, not smooth there); a circular one leaves periapsis undefined (and e is
+    the length of the eccentricity vector)."""
+    undefined = set()
+    if abs(math.sin(chief[2])) < 1e-6:
+        undefined |= {"i", "raan", "argp"}
+    if chief[1] < 1e-6:
+        undefined |= {"e", "argp", "M"}
+    return undefined
+
+
+def _checks(momentum, chief):
     if momentum is None:
         return []
     ratio = momentum["momentum_residual_over_craft_coulomb_impulse"]
     exps = momentum["scaling"]["oeb_sum_exponents"]
+    undefined = _undefined_elements(chief)
+    checked = {k: v for k, v in exps.items() if k not in undefined}
     lo, hi = EXPONENT_RANGE
     return [
         {"name": "momentum_changes_only_by_gravity_torque", "value": ratio, "limit": MOMENTUM_TOLERANCE,
-         "passed": bool(ratio <= MOMENTUM_TOLERANCE)},
-        {"name": "oeb_sum_second_order", "value": [exps[k] for k in exps], "limit": list(EXPONENT_RANGE),
-         "passed": bool(all(lo <= v <= hi for v in exps.values()))},
+         "passed": bool(ratio is None or ratio <= MOMENTUM_TOLERANCE),
+         "detail": "no Coulomb impulse: the charges are zero" if ratio is None else ""},
+        {"name": "oeb_sum_second_order", "value": [round(float(v), 6) for v in checked.values()],
+         "limit": list(EXPONENT_RANGE), "passed": bool(all(lo <= v <= hi for v in checked.values())),
+         "detail": ("" if not undefined else "not checked (undefined for this chief): "
+                    + ", ".join(sorted(undefined)))},
     ]
 
 
@@ -76,4 +94,5 @@ def analyze_barycenter(design):
     table = table2(design.chief_elements, design.masses, design.study, design.mu)
     scaling = None if design.momentum is None else oeb_scaling(design.chief_elements, design.momentum, design.mu)
     momentum = None if scaling is None else _momentum_dict(scaling)
-    return BarycenterResult(design=design, table=table, scaling=scaling, momentum=momentum, checks=_checks(momentum))
+    return BarycenterResult(design=design, table=table, scaling=scaling, momentum=momentum,
+                            checks=_checks(momentum, design.chief_elements))

@@ -8,10 +8,7 @@ and a state an array whose last axis holds (R [m], Rdot [m/s]) in the inertial f
 Every function is vectorized over the leading axes. The map of Eq. (40),
 :math:`X = \Gamma(\boldsymbol\alpha)`, is `elements_to_state`; `state_to_elements` inverts it.
 
-Kepler's equation :math:`M = E - e\sin E` is solved with SciPy's vectorized Newton solver
-(Halley steps, Danby's starter, a convergence flag per element and a residual check),
-because the derivative :math:`1 - e\cos E \ge 1 - e > 0` keeps the iteration well defined
-for every elliptic orbit; an unconverged element raises `SimulationError`.
+Kepler's equation is solved by `lincoulomb.kepler.kepler_eccentric_anomaly`.
 
 `state_offset` evaluates :math:`\Gamma(\boldsymbol\alpha + \delta\boldsymbol\alpha) -
 \Gamma(\boldsymbol\alpha)` directly from the element differences, so offsets of a few hundred
@@ -19,13 +16,11 @@ metres on a 7000 km orbit keep their full relative precision (a plain difference
 states would keep only about 9 of its 16 digits).
 """
 
-import warnings
-
 import numpy as np
-from scipy.optimize import newton
 
 from ..constants import MU_EARTH
-from ..errors import ParameterError, SimulationError
+from ..errors import ParameterError
+from ..kepler import _EPS, _newton, kepler_eccentric_anomaly, wrap_angle
 
 __all__ = [
     "ELEMENT_NAMES", "ANGLE_ELEMENTS",
@@ -40,15 +35,6 @@ ELEMENT_NAMES = ("a", "e", "i", "raan", "argp", "M")
 
 #: Which elements are angles (differences of these are wrapped to (-pi, pi]).
 ANGLE_ELEMENTS = np.array([False, False, True, True, True, True])
-
-_EPS = np.finfo(float).eps
-
-
-def wrap_angle(angle):
-    """Angle(s) wrapped to (-pi, pi]."""
-    angle = np.asarray(angle, dtype=float)
-    return np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
-
 
 def element_differences(elements, reference):
     """``elements - reference`` with the angle differences wrapped to (-pi, pi]."""
@@ -68,73 +54,6 @@ def check_elements(elements, field="elements"):
     if np.any((el[..., 1] < 0) | (el[..., 1] >= 1)):
         raise ParameterError(f"{field}.e", "eccentricity must be in [0, 1) (elliptic orbits only)")
     return el
-
-
-def _newton(func, fprime, fprime2, x0, args, tol, what):
-    """SciPy Newton/Halley on an array of independent scalar equations; raise if any fails."""
-    x0 = np.asarray(x0, dtype=float)
-    flat = x0.ravel()
-    flat_args = tuple(np.broadcast_to(a, x0.shape).ravel() for a in args)
-    if flat.size == 0:
-        return x0.copy()
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
-        try:
-            root, converged = _scipy_newton(func, fprime, fprime2, flat, flat_args, tol)
-        except RuntimeError as exc:  # SciPy raises when every element fails
-            raise SimulationError(f"{what} did not converge: {exc}") from None
-    if not np.all(converged) or not np.all(np.isfinite(root)):
-        raise SimulationError(f"{what} did not converge for {np.count_nonzero(~converged)} of {flat.size} values")
-    return root.reshape(x0.shape)
-
-
-def _scipy_newton(func, fprime, fprime2, flat, flat_args, tol):
-    """`scipy.optimize.newton` returning (roots, converged) for one or many equations."""
-    if flat.size == 1:
-        root, info = newton(func, flat[0], fprime, args=tuple(a[0] for a in flat_args), tol=tol,
-                            maxiter=50, fprime2=fprime2, full_output=True, disp=False)
-        return np.array([root]), np.array([info.converged])
-    root, converged, _ = newton(func, flat, fprime, args=flat_args, tol=tol, maxiter=50, fprime2=fprime2,
-                                full_output=True)
-    return root, converged
-
-
-def _kepler(E, M, e):
-    return E - e * np.sin(E) - M
-
-
-def _kepler_d1(E, M, e):
-    return 1.0 - e * np.cos(E)
-
-
-def _kepler_d2(E, M, e):
-    return e * np.sin(E)
-
-
-def kepler_eccentric_anomaly(M, e):
-    r"""Eccentric anomaly E solving Kepler's equation :math:`M = E - e \sin E` (0 <= e < 1).
-
-    Halley iterations (`scipy.optimize.newton` with ``fprime2``) from Danby's starter
-    :math:`E_0 = M + 0.85\,e\,\mathrm{sign}(\sin M)`, with M reduced to (-pi, pi]; the
-    revolution count of M is restored on return, so E - M is periodic.
-
-    Examples
-    --------
-    Vallado (2013), Example 2-1: M = 235.4 deg, e = 0.4 gives E = 220.512074767522 deg.
-
-    >>> round(float(np.degrees(kepler_eccentric_anomaly(np.radians(235.4), 0.4))) % 360, 9)
-    220.512074768
-    """
-    M, e = np.broadcast_arrays(np.asarray(M, dtype=float), np.asarray(e, dtype=float))
-    Mw = wrap_angle(M)
-    E0 = Mw + 0.85 * e * np.sign(np.sin(Mw))
-    # Newton's step is |residual| / (1 - e cos E): allow for that conditioning in the step tolerance
-    tol = 4.0 * np.pi * _EPS / (1.0 - float(np.max(e, initial=0.0)))
-    E = _newton(_kepler, _kepler_d1, _kepler_d2, E0, (Mw, e), tol, "Kepler's equation")
-    residual = np.abs(_kepler(E, Mw, e))
-    if np.any(residual > 64.0 * _EPS * (1.0 + np.abs(Mw))):
-        raise SimulationError("Kepler's equation: residual above round-off after convergence")
-    return E + (M - Mw)
 
 
 def true_from_eccentric(E, e):

@@ -135,8 +135,9 @@ class ChargedFormation:
         if self.debye_length is not None and not self.debye_length > 0:
             raise ParameterError("debye_length", f"must be positive, got {self.debye_length!r}")
         scales = np.asarray(self.scales, dtype=float)
-        if scales.ndim != 1 or scales.size < 2 or np.any(scales <= 0) or not np.all(np.isfinite(scales)):
-            raise ParameterError("scales", "need at least two positive scale factors")
+        if (scales.ndim != 1 or np.unique(scales).size < 2 or np.any(scales <= 0)
+                or not np.all(np.isfinite(scales))):
+            raise ParameterError("scales", "need at least two distinct positive, finite scale factors")
         object.__setattr__(self, "scales", tuple(float(s) for s in scales))
         if not self.coulomb_constant > 0:
             raise ParameterError("coulomb_constant", "must be positive")

@@ -37,7 +37,7 @@ def fig1_deviations(result):
     ax2.set_ylabel("ΔṘ [μm/s]  (dashed)")
     ax.grid(True, alpha=0.3)
     ax.legend(title="varied element", loc="upper left", fontsize=8)
-    ax.set_title("CB-OEB deviations, two craft (Schaub & Kim 2004, Fig. 1)")
+    ax.set_title(f"CB-OEB deviations, {len(result.masses)} craft (Schaub & Kim 2004, Fig. 1)")
     return png_bytes(fig)
 
 

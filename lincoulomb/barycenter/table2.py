@@ -337,9 +337,15 @@ def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
         delta_max = difference_for_separation(oeb, k, study.max_separation, m, study.sizing, mu)
         if name == "e" and not 0 <= oeb[1] + delta_max * pattern.min() < oeb[1] + delta_max * pattern.max() < 1:
             raise ParameterError("chief.e", f"the eccentricity differences +-{delta_max:.3g} of the e row leave "
-                                            f"[0, 1) around e = {oeb[1]:.3g}; use a smaller max_separation")
+                                            f"[0, 1) around e = {oeb[1]:.3g}: the e row needs e above "
+                                            f"{delta_max * abs(pattern.min()):.3g} (or a smaller "
+                                            "study.max_separation_m)")
         deltas = fractions * delta_max
-        exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
+        try:
+            exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
+        except ParameterError as exc:       # a difference that leaves the elliptic orbits
+            raise ParameterError("study.max_separation_m", f"too large for this chief: the {name} row "
+                                                           f"{exc.message}") from None
         sweep = DeviationSweep(name, fractions * study.max_separation, deltas, exact[:, 0], exact[:, 1],
                                approx[:, 0], approx[:, 1], floor)
         sweeps.append(sweep)

@@ -308,8 +308,16 @@ def charge_design(masses, chi, a1, mean_motion, coulomb_constant=COULOMB_CONSTAN
 
 def design_charges(shape):
     """The `ChargeDesign` of an `InvariantShape` (craft 1's orbit from the separations and period)."""
-    return charge_design(shape.masses, shape.chi, shape.semi_major_axes[0], shape.mean_motion,
-                         shape.coulomb_constant, shape.design_shielding)
+    with np.errstate(all="ignore"):
+        try:
+            design = charge_design(shape.masses, shape.chi, shape.semi_major_axes[0], shape.mean_motion,
+                                   shape.coulomb_constant, shape.design_shielding)
+        except (OverflowError, ValueError, ZeroDivisionError):
+            design = None
+    if design is None or not np.all(np.isfinite(design.charges)) or not np.all(np.isfinite(design.products)):
+        raise ParameterError("shape", "these masses, separations and period give no finite charges "
+                                      "(values far outside any formation)")
+    return design
 
 
 @dataclass(frozen=True)

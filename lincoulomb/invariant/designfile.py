@@ -84,7 +84,12 @@ def invariant_from_dict(data, path=None):
     sim = top.table("simulation")
     if sim is not None:
         settings["periods"] = sim.number("periods", default=3.0, positive=True)
+        if settings["periods"] > 100:
+            raise sim.error("periods", f"must be at most 100 (the open-loop instability makes longer windows "
+                                       f"meaningless), got {settings['periods']!r}")
         settings["samples_per_period"] = sim.integer("samples_per_period", default=400, minimum=8)
+        if settings["samples_per_period"] > 100000:
+            raise sim.error("samples_per_period", f"must be at most 100000, got {settings['samples_per_period']!r}")
         sim.finish()
     req = top.table("requirements")
     if req is not None:

@@ -14,8 +14,9 @@ shielding the inverse-square force keeps the computed motion homographic, so
 truncation errors stay in the neutral scale and phase directions.
 
 The shape is open-loop unstable. A perturbation of the relative equilibrium
-grows like :math:`e^{\lambda t}`, :math:`\lambda \approx 1.8\,n` for the paper's
-example: a factor of about :math:`10^5` per period (`floquet_multipliers`). The
+grows like :math:`e^{\lambda t}`, :math:`\lambda = 2.384\,n` for the paper's
+example (1.83 n with the nominal products): a factor of about :math:`3 \times 10^6` per
+period (`floquet_multipliers`). The
 rounding of the initial state and of the right-hand side (:math:`10^{-16}`) thus
 reaches order one after about three periods of forward integration, whatever the
 integrator and however well the equations are scaled; that growth measures the
@@ -32,9 +33,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-from scipy.optimize import newton
 
 from ..errors import SimulationError
+from ..kepler import kepler_eccentric_anomaly
 
 __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
            "floquet_multipliers", "relative_equilibrium_eigenvalues", "verify_design", "trajectory_deviations"]
@@ -222,16 +223,14 @@ def design_separations(shape, t):
     r"""Design separations (r12, r23) at times ``t`` [s] after periapsis, shape (n, 2) [m].
 
     Each separation is a Kepler radius :math:`a(1 - e\cos E)` with
-    :math:`E - e\sin E = n t` (Kepler's equation, solved with `scipy.optimize.newton`).
+    :math:`E - e\sin E = n t` (Kepler's equation, `lincoulomb.kepler.kepler_eccentric_anomaly`).
     """
     t = np.atleast_1d(np.asarray(t, dtype=float))
     e = shape.eccentricity
     apo, peri = np.asarray(shape.separations), np.asarray(shape.periapsis)
     if e == 0.0:
         return np.tile(apo, (t.size, 1))
-    mean_anomaly = np.angle(np.exp(1j * shape.mean_motion * t))  # wrapped to (-pi, pi]: r is 2 pi periodic
-    anomaly = newton(lambda E: E - e * np.sin(E) - mean_anomaly, mean_anomaly,
-                     fprime=lambda E: 1 - e * np.cos(E), tol=1e-14, maxiter=100)
+    anomaly = kepler_eccentric_anomaly(shape.mean_motion * t, e)
     return np.outer(1 - e * np.cos(anomaly), 0.5 * (apo + peri))
 
 

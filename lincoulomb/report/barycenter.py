@@ -51,16 +51,25 @@ def barycenter_sections(design, progress):
         sections.append(Section("Momentum and the OEB under charging").add(
             f"Charged formation integrated with CasADi: |H0| = {s['H0_kg_m2_s']:.6e} kg m²/s; largest "
             f"|H − H0 − ∫τ_g| = {s['max_momentum_residual_kg_m2_s']:.3e} against a single craft's Coulomb angular "
-            f"impulse of {s['max_craft_coulomb_impulse_kg_m2_s']:.3e}: the Coulomb forces are internal.",
+            f"impulse of {s['max_craft_coulomb_impulse_kg_m2_s']:.3e}"
+            + (": the Coulomb forces are internal." if result.checks and result.checks[0]["passed"]
+               else ": the momentum check fails."),
             Table(("element", "OEB-sum growth exponent", "element-difference exponent"),
                   tuple((NAMES.get(k, k), f"{sc['oeb_sum_exponents'][k]:.3f}",
                          f"{sc['element_difference_exponents'][k]:.3f}") for k in sc["oeb_sum_exponents"])),
             Figure("momentum_oeb.png", figures["momentum"],
                    "Angular momentum against the gravity impulse, and the mass-weighted element sum against the "
-                   "separation scale. Look at the exponent 2: the OEB sum vanishes to first order.")))
-    rows = tuple((ch["name"], str(ch["value"]), str(ch["limit"]), "pass" if ch["passed"] else "FAIL")
-                 for ch in d["checks"])
-    sections.append(Section("Requirements").add(Table(("check", "value", "limit", "result"), rows) if rows else
+                   "separation scale. Look at the exponent: "
+                   + ("2, so the OEB sum vanishes to first order." if result.passed
+                      else "it departs from 2 here, see the checks below."))))
+    def fmt(value):
+        if isinstance(value, (list, tuple)):
+            return ", ".join(fmt(v) for v in value)
+        return "—" if value is None else (f"{value:.4g}" if isinstance(value, float) else str(value))
+
+    rows = tuple((ch["name"], fmt(ch["value"]), fmt(ch["limit"]), "pass" if ch["passed"] else "FAIL",
+                  ch.get("detail", "")) for ch in d["checks"])
+    sections.append(Section("Requirements").add(Table(("check", "value", "limit", "result", "detail"), rows) if rows else
                                                 "No physics checks (the design has no [momentum] section).",
                                                 f"**{'All checks hold.' if result.passed else 'A check fails.'}**"))
     return sections, {"kind": "barycenter", **d}

@@ -52,6 +52,7 @@ def invariant_sections(design, progress):
     if v is not None:
         vd = d["verification"]
         s = vd["stability"]
+        ok = all(r["passed"] for r in d["requirements"] if r["name"].startswith("max_"))
         sections.append(Section("Nonlinear verification").add(
             f"CasADi CVODES integration of Eq. (4) over {vd['periods']:g} periods centred on the design state: "
             f"|r23/r12 − χ| ≤ {vd['max_ratio_error']:.3g}, collinearity error ≤ {vd['max_collinearity_error_m']:.3g} m, "
@@ -63,9 +64,11 @@ def invariant_sections(design, progress):
             "backward) and a mission needs feedback to hold the shape.",
             Figure("trajectories.png", trajectory_figure(shape, v.window, design.name),
                    "The craft orbits about the centre of mass with the line joining them at several instants "
-                   "(Figs. 8 and 10). Look at the lines: the three craft stay collinear."),
+                   "(Figs. 8 and 10). Look at the lines: "
+                   + ("the three craft stay collinear." if ok else "the craft leave the line (the check fails).")),
             Figure("separations.png", separation_figure(shape, v.window, design.name),
-                   "r12 and r23 against time, simulated against designed. Look at the ratio: r23 follows r12 by χ."),
+                   "r12 and r23 against time, simulated against designed. Look at the ratio: "
+                   + ("r23 follows r12 by χ." if ok else "it departs from χ (the check fails).")),
             Figure("deviations.png", deviation_figure(shape, v, design.name),
                    "Departures from the design against time with the growth the Floquet multiplier predicts. Look "
                    "at their slope: it is the open-loop instability, not an integration error.")))
