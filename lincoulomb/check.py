@@ -12,7 +12,7 @@ import numpy as np
 import sympy as sp
 
 from .laws import PDLaw
-from .requirements import RequirementResult
+from .requirements import RequirementResult, Verdict
 from .linear import IN_PLANE, closed_loop
 from .nonlinear.equilibrium import reference_equilibrium
 from .routh import routh_array
@@ -32,7 +32,7 @@ def closed_loop_polynomial(law):
 
 
 @dataclass(frozen=True)
-class CheckResult:
+class CheckResult(Verdict):
     """Everything ``lincoulomb check`` reports about a design."""
 
     design: object
@@ -41,14 +41,6 @@ class CheckResult:
     symbolic_routh: object
     figures: object
     requirements: tuple
-
-    @property
-    def passed(self):
-        return all(r.passed for r in self.requirements)
-
-    @property
-    def failures(self):
-        return [r for r in self.requirements if not r.passed]
 
     def symbolic_conditions(self):
         """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""

@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass
 
-__all__ = ["RequirementResult"]
+__all__ = ["RequirementResult", "Verdict"]
 
 
 @dataclass(frozen=True)
@@ -18,3 +18,15 @@ class RequirementResult:
     def to_dict(self):
         return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
                 "detail": self.detail}
+
+
+class Verdict:
+    """Mixin for results with a ``requirements`` tuple of `RequirementResult`."""
+
+    @property
+    def passed(self):
+        return all(r.passed for r in self.requirements)
+
+    @property
+    def failures(self):
+        return [r for r in self.requirements if not r.passed]

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..requirements import RequirementResult
+from ..requirements import RequirementResult, Verdict
 from .design import charge_bound, design_charges
 from .shape import effective_mu
 from .simulate import initial_state, verify_design
@@ -18,7 +18,7 @@ __all__ = ["InvariantResult", "analyze_invariant"]
 
 
 @dataclass(frozen=True)
-class InvariantResult:
+class InvariantResult(Verdict):
     """Charge design, bound check and nonlinear verification of an `InvariantDesign`."""
 
     design: object
@@ -26,14 +26,6 @@ class InvariantResult:
     bound: object
     verification: object
     requirements: tuple
-
-    @property
-    def passed(self):
-        return all(r.passed for r in self.requirements)
-
-    @property
-    def failures(self):
-        return [r for r in self.requirements if not r.passed]
 
     def to_dict(self):
         shape, d = self.design.shape, self.charges
