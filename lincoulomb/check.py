@@ -7,6 +7,7 @@ JSON of ``lincoulomb check --json``.
 """
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import sympy as sp
@@ -17,7 +18,7 @@ from .linear import IN_PLANE, closed_loop
 from .nonlinear.equilibrium import reference_equilibrium
 from .routh import routh_array
 from .stability import stability_figures
-from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols, reduce_positivity
+from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
@@ -55,7 +56,7 @@ class CheckResult(Verdict):
             return []
         law = self.design.law
         c1, c2 = sp.Symbol("C1"), sp.Symbol("C2")
-        reduced = reduce_positivity(self.symbolic_routh.conditions)
+        reduced = self.symbolic_routh.reduced
         return [str(r) for r in reduced if not bool(r.subs({c1: law.c1, c2: law.c2}))]
 
     def to_dict(self):
@@ -150,6 +151,12 @@ def _requirements(design, routh, figures, violated):
     return tuple(rows)
 
 
+@lru_cache(maxsize=1)
+def pd_routh_array():
+    """The symbolic Routh array of Eq. (44) in (C1, C2), built once: it is the same for every PD design."""
+    return routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
+
+
 def check_design(design):
     """Run the stability check of a `lincoulomb.design.TetherDesign`.
 
@@ -160,9 +167,7 @@ def check_design(design):
     law = design.law
     polynomial = closed_loop_polynomial(law)
     routh = routh_array(polynomial)
-    symbolic = None
-    if isinstance(law, PDLaw):
-        symbolic = routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
+    symbolic = pd_routh_array() if isinstance(law, PDLaw) else None
     figures = stability_figures(design)
     partial = CheckResult(design, polynomial, routh, symbolic, figures, ())
     violated = partial.violated_conditions()

@@ -31,6 +31,7 @@ Natarajan & Schaub (2006) apply this to Eq. (44) to obtain Eq. (45).
 """
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
@@ -113,12 +114,17 @@ class RouthArray:
         """Each condition as text, simplified: ``["C2 > 0", "C1 - 5 > 0", "12*C2/(C1 - 5) > 0", ...]``."""
         return [f"{readable(c)} > 0" for c in self.conditions]
 
-    def reduced_conditions(self):
-        """The conjunction of the conditions in its simplest form, e.g. ``["C1 > 9", "C2 > 0"]``.
+    @cached_property
+    def reduced(self):
+        """The conjunction of the conditions in its simplest form, as SymPy relationals (computed once).
 
         See `lincoulomb.symbolic.reduce_positivity`.
         """
-        return [str(r) for r in reduce_positivity(self.conditions)]
+        return reduce_positivity(self.conditions)
+
+    def reduced_conditions(self):
+        """`reduced` as text, e.g. ``["C1 > 9", "C2 > 0"]``."""
+        return [str(r) for r in self.reduced]
 
 
 def count_sign_changes(values):

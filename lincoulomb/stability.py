@@ -25,10 +25,6 @@ class Mode:
     natural_frequency: float
     damping: float
 
-    @property
-    def decay_rate(self):
-        return -self.pole.real
-
 
 @dataclass(frozen=True)
 class Margins:

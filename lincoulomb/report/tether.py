@@ -21,7 +21,7 @@ from ..nonlinear.simulate import nonlinear_response
 from ..plots import response_figure, rootlocus_figure, saturation_figure
 from ..rootlocus import root_locus_study
 from ..saturation import saturation_study
-from ..symbolic import pd_characteristic_polynomial, reduce_positivity, to_sympy
+from ..symbolic import pd_characteristic_polynomial, to_sympy
 from ..validation import model_metrics, validate
 from .document import Equation, Figure, Section, Table
 
@@ -98,7 +98,7 @@ def _stability(design, check):
         section.add("First column of the Routh array, symbolic and at the design's gains:",
                     Table(("row", "first-column entry", "value"), tuple(rows)))
         section.add("All entries positive is equivalent to (Eq. 45):",
-                    Equation(r" \quad ".join(sp.latex(r) for r in reduce_positivity(routh.conditions))))
+                    Equation(r" \quad ".join(sp.latex(r) for r in routh.reduced)))
         margin1, margin2 = law.c1 - 9.0, law.c2
         section.add(f"The design's gains C̃1 = {law.c1:.6g} and C̃2 = {law.c2:.6g} stand {margin1:+.4g} and "
                     f"{margin2:+.4g} from the boundaries C̃1 = 9 and C̃2 = 0: "
