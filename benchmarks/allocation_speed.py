@@ -14,7 +14,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
-from lincoulomb.allocation import ChargeAllocator, pairs_of
+from lincoulomb.core.allocation import ChargeAllocator, pairs_of
 
 STEPS = 200
 Q_MAX = 2e-6

@@ -17,8 +17,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import lincoulomb as lc
-from lincoulomb.nonlinear import initial_state, linearized_equilibrium, nonlinear_response
-from lincoulomb.nonlinear.simulate import _tether_simulator
+from lincoulomb.tether.nonlinear import initial_state, linearized_equilibrium, nonlinear_response
+from lincoulomb.tether.nonlinear.simulate import _tether_simulator
 
 TARGET = 1e-6          # m, largest |dL error| over 5 orbits
 ORBITS = 5.0

@@ -14,7 +14,7 @@ import control as ct
 import numpy as np
 
 from lincoulomb import PDLaw, closed_loop
-from lincoulomb.rootlocus import decay_rate_grid
+from lincoulomb.tether.rootlocus import decay_rate_grid
 
 N = 1000
 SUBSAMPLE = 2000

@@ -7,28 +7,18 @@ The two-craft Coulomb tether of Natarajan & Schaub (2006):
 >>> law = lc.PDLaw.from_n_alpha(12, 2.28)
 >>> lc.routh_array(lc.pd_characteristic_polynomial(law.c1, law.c2)).verdict
 'stable'
+
+Importing the package loads nothing heavy: each name below loads its module
+(and python-control, CasADi, SymPy or OSQP) on first use. The capabilities are
+the subpackages `tether`, `invariant` and `barycenter`; `core` holds what they
+share, `lti` the generic linear-control tools, `designs` the design-file kinds,
+`report` and `cli` the shells.
 """
 
-from importlib.metadata import PackageNotFoundError, version as _version
-
-from .check import check_design
-from .design import InitialState, Requirements, SimulationSettings, TetherDesign
-from .designfile import load_design, load_tether_design
-from .errors import DesignFileError, LincoulombError, ParameterError, SimulationError
-from .formation import TwoCraftFormation, equal_magnitude_charges, reference_charge_product
-from .laws import PDLaw
-from .linear import canonical_model, closed_loop, dimensional_model, nondimensionalize
-from .response import linear_response
-from .routh import routh_array
-from .stability import stability_figures
-from .symbolic import pd_characteristic_polynomial
-
-try:
-    __version__ = _version("lincoulomb")
-except PackageNotFoundError:  # running from a source tree
-    __version__ = "0.0.0+unknown"
+from .core.lazy import lazy_exports
 
 __all__ = [
+    "__version__",
     "TwoCraftFormation", "reference_charge_product", "equal_magnitude_charges",
     "PDLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign",
     "dimensional_model", "canonical_model", "nondimensionalize", "closed_loop",
@@ -36,3 +26,30 @@ __all__ = [
     "check_design", "load_design", "load_tether_design",
     "LincoulombError", "ParameterError", "DesignFileError", "SimulationError",
 ]
+
+lazy_exports(__name__, globals(), {
+    "__version__": "core.version",
+    "TwoCraftFormation": "tether.formation",
+    "reference_charge_product": "tether.formation",
+    "equal_magnitude_charges": "tether.formation",
+    "PDLaw": "tether.laws",
+    "InitialState": "tether.params",
+    "SimulationSettings": "tether.params",
+    "Requirements": "tether.params",
+    "TetherDesign": "tether.params",
+    "dimensional_model": "tether.linear",
+    "canonical_model": "tether.linear",
+    "nondimensionalize": "tether.linear",
+    "closed_loop": "tether.linear",
+    "pd_characteristic_polynomial": "lti.symbolic",
+    "routh_array": "lti.routh",
+    "stability_figures": "tether.stability",
+    "linear_response": "tether.response",
+    "check_design": "tether.check",
+    "load_design": "designs",
+    "load_tether_design": "designs",
+    "LincoulombError": "core.errors",
+    "ParameterError": "core.errors",
+    "DesignFileError": "core.errors",
+    "SimulationError": "core.errors",
+})

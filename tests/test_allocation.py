@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from lincoulomb.allocation import ChargeAllocator, pairs_of, two_craft_charges
+from lincoulomb.core.allocation import ChargeAllocator, pairs_of, two_craft_charges
 
 RNG = np.random.default_rng(17)
 Q_MAX = 2e-6

@@ -6,8 +6,8 @@ import pytest
 
 from lincoulomb.barycenter.designfile import BarycenterDesign
 from lincoulomb.cli import main
-from lincoulomb.designfile import load_design
-from lincoulomb.errors import DesignFileError
+from lincoulomb.designs import load_design
+from lincoulomb.core.errors import DesignFileError
 
 from conftest import DESIGNS
 

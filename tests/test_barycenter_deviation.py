@@ -7,7 +7,7 @@ from lincoulomb.barycenter.deviation import (approximate_deviation, barycenter_d
                                              deviation_constants, element_barycenter_residual,
                                              orbit_element_barycenter, second_order_deviation, state_hessian)
 from lincoulomb.barycenter.elements import elements_to_state, state_to_elements, true_anomaly
-from lincoulomb.errors import ParameterError
+from lincoulomb.core.errors import ParameterError
 
 DEG = np.pi / 180
 TABLE1 = np.array([6739.6e3, 9e-4, 51.7 * DEG, 14.6 * DEG, -33.0 * DEG, -19.0 * DEG])

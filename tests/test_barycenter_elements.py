@@ -6,7 +6,7 @@ import pytest
 
 from lincoulomb.barycenter.elements import (element_differences, elements_to_state, kepler_eccentric_anomaly,
                                             mean_anomaly, state_offset, state_to_elements, true_anomaly)
-from lincoulomb.errors import ParameterError
+from lincoulomb.core.errors import ParameterError
 
 DEG = np.pi / 180
 MU_VALLADO = 398600.4418e9

@@ -5,11 +5,11 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from lincoulomb.barycenter.elements import state_to_elements
-from lincoulomb.constants import J2_EARTH, R_EARTH
+from lincoulomb.core.constants import J2_EARTH, R_EARTH
 from lincoulomb.barycenter.momentum import (ChargedFormation, initial_relative_states,
                                             oeb_scaling, simulate_formation)
-from lincoulomb.constants import MU_EARTH
-from lincoulomb.errors import ParameterError
+from lincoulomb.core.constants import MU_EARTH
+from lincoulomb.core.errors import ParameterError
 
 DEG = np.pi / 180
 TABLE1 = np.array([6739.6e3, 9e-4, 51.7 * DEG, 14.6 * DEG, -33.0 * DEG, -19.0 * DEG])

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from lincoulomb.barycenter.elements import elements_to_state
-from lincoulomb.barycenter.table2 import (PAPER_TABLE2, DeviationStudy, difference_for_separation, max_separation,
+from lincoulomb.barycenter.table2_study import (PAPER_TABLE2, DeviationStudy, difference_for_separation, max_separation,
                                           table2)
-from lincoulomb.errors import ParameterError
+from lincoulomb.core.errors import ParameterError
 
 DEG = np.pi / 180
 TABLE1 = np.array([6739.6e3, 9e-4, 51.7 * DEG, 14.6 * DEG, -33.0 * DEG, -19.0 * DEG])

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from lincoulomb import ParameterError, TwoCraftFormation
-from lincoulomb.constants import MU_EARTH
-from lincoulomb.formation import equal_magnitude_charges, reference_charge_product
+from lincoulomb.core.constants import MU_EARTH
+from lincoulomb.tether.formation import equal_magnitude_charges, reference_charge_product
 
 TABLE1 = dict(m1=150.0, m2=150.0, separation=25.0, orbit_rate=7.2915e-5)
 

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from lincoulomb.coulomb import debye_factor
+from lincoulomb.core.coulomb import debye_factor
 
-from lincoulomb.errors import ParameterError
+from lincoulomb.core.errors import ParameterError
 from lincoulomb.invariant import InvariantShape, design_charges
 from lincoulomb.invariant.linf import eq29_gammas, equal_magnitude_gammas
 from lincoulomb.invariant.shape import (charge_magnitudes, coulomb_accelerations, effective_mu, mu1_row,

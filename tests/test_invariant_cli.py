@@ -109,7 +109,7 @@ def test_other_design_kind_is_bad_input(capsys):
 
 def test_simulation_failure_exits_1(capsys, monkeypatch):
     import lincoulomb.invariant.analysis as analysis
-    from lincoulomb.errors import SimulationError
+    from lincoulomb.core.errors import SimulationError
 
     def failing(*args, **kwargs):
         raise SimulationError("craft collide at t = 1 s")

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from lincoulomb.errors import SimulationError
+from lincoulomb.core.errors import SimulationError
 from lincoulomb.invariant import (InvariantShape, design_charges, floquet_multipliers, integrate,
                                   relative_equilibrium_eigenvalues, verify_design)
 from lincoulomb.invariant.simulate import design_separations, initial_state, trajectory_deviations

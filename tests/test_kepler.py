@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from lincoulomb.kepler import kepler_eccentric_anomaly
+from lincoulomb.core.kepler import kepler_eccentric_anomaly
 
 RNG = np.random.default_rng(9)
 

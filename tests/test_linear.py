@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from lincoulomb import PDLaw, TwoCraftFormation, canonical_model, closed_loop, dimensional_model, nondimensionalize
-from lincoulomb.linear import in_plane, state_scaling, uncontrollable_modes
+from lincoulomb.tether.linear import in_plane, state_scaling, uncontrollable_modes
 
 RNG = np.random.default_rng(20260)
 

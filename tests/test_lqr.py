@@ -6,8 +6,8 @@ from scipy.optimize import minimize
 
 import lincoulomb as lc
 from lincoulomb.cli import main
-from lincoulomb.laws import LQRLaw, best_pd_gains, lq_cost
-from lincoulomb.stability import loop_margins
+from lincoulomb.tether.laws import LQRLaw, best_pd_gains, lq_cost
+from lincoulomb.tether.stability import loop_margins
 
 from conftest import DESIGNS
 

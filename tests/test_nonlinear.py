@@ -8,9 +8,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import lincoulomb as lc
-from lincoulomb.coulomb import debye_factor
-from lincoulomb.design import SimulationSettings
-from lincoulomb.nonlinear import (exact_equilibrium, initial_state, integrate, linearized_equilibrium,
+from lincoulomb.core.coulomb import debye_factor
+from lincoulomb.tether.params import SimulationSettings
+from lincoulomb.tether.nonlinear import (exact_equilibrium, initial_state, integrate, linearized_equilibrium,
                                   nonlinear_response, tether_model)
 
 RNG = np.random.default_rng(3)

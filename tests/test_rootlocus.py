@@ -6,7 +6,7 @@ import pytest
 
 from lincoulomb import PDLaw, closed_loop
 from lincoulomb.cli import main
-from lincoulomb.rootlocus import (decay_rate_grid, gain_point, loci_over_alpha, loci_over_n, max_real_part_quartic,
+from lincoulomb.tether.rootlocus import (decay_rate_grid, gain_point, loci_over_alpha, loci_over_n, max_real_part_quartic,
                                   mode_decay_rates, optimal_pd_gains, pd_poles)
 
 from conftest import DESIGNS

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from lincoulomb import PDLaw, closed_loop, pd_characteristic_polynomial, routh_array
-from lincoulomb.symbolic import pd_gain_symbols, readable
+from lincoulomb.lti.symbolic import pd_gain_symbols, readable
 
 RNG = np.random.default_rng(44)
 

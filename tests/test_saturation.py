@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import lincoulomb as lc
-from lincoulomb.nonlinear import nonlinear_response
-from lincoulomb.saturation import capture_separation, converges, saturation_study
+from lincoulomb.tether.nonlinear import nonlinear_response
+from lincoulomb.tether.saturation import capture_separation, converges, saturation_study
 
 from conftest import DESIGNS
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from lincoulomb import PDLaw, routh_array
-from lincoulomb.response import settling_time
-from lincoulomb.stability import coupled_poles, loop_margins, loop_transfer, modes, stability_figures
+from lincoulomb.tether.response import settling_time
+from lincoulomb.tether.stability import coupled_poles, loop_margins, loop_transfer, modes, stability_figures
 
 RNG = np.random.default_rng(7)
 

@@ -4,9 +4,9 @@ import dataclasses
 
 import pytest
 
-from lincoulomb.nonlinear import nonlinear_response
-from lincoulomb.nonlinear.residual import libration_residual
-from lincoulomb.validation import model_metrics, validate
+from lincoulomb.tether.nonlinear import nonlinear_response
+from lincoulomb.tether.nonlinear.residual import libration_residual
+from lincoulomb.tether.validation import model_metrics, validate
 
 W = 7.2915e-5
 

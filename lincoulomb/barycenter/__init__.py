@@ -4,7 +4,7 @@
   cancellation-free state offsets.
 * `deviation`: Cartesian barycenter (Eqs. 2-3), orbit-element barycenter (Eq. 30), their
   deviation exactly (Eq. 45) and to second order (Eqs. 46-48, Appendix Eqs. 52-63).
-* `table2`: Table 2 and Figs. 1-2.
+* `table2_study`: Table 2 and Figs. 1-2.
 * `momentum`: CasADi integration of an N-craft charged formation; angular momentum and the
   OEB sum of the CB's osculating elements.
 
@@ -15,22 +15,68 @@
 0.07413
 """
 
-from .designfile import BarycenterDesign, barycenter_from_dict
-from .deviation import (approximate_deviation, barycenter_deviation, cartesian_barycenter, deviation_constants,
-                        element_barycenter_residual, orbit_element_barycenter, second_order_deviation,
-                        state_hessian)
-from .elements import (ELEMENT_NAMES, element_differences, elements_to_state, kepler_eccentric_anomaly,
-                       mean_anomaly, rotation_matrix, state_offset, state_to_elements, true_anomaly)
-from .momentum import ChargedFormation, FormationHistory, ScalingResult, oeb_scaling, simulate_formation
-from .table2 import PAPER_TABLE2, DeviationStudy, Table2Result, difference_for_separation, table2
+from ..core.lazy import lazy_exports
 
 __all__ = [
-    "ELEMENT_NAMES", "kepler_eccentric_anomaly", "true_anomaly", "mean_anomaly", "rotation_matrix",
-    "elements_to_state", "state_to_elements", "state_offset", "element_differences",
-    "cartesian_barycenter", "orbit_element_barycenter", "element_barycenter_residual",
-    "barycenter_deviation", "state_hessian", "second_order_deviation", "deviation_constants",
+    "ELEMENT_NAMES",
+    "kepler_eccentric_anomaly",
+    "true_anomaly",
+    "mean_anomaly",
+    "rotation_matrix",
+    "elements_to_state",
+    "state_to_elements",
+    "state_offset",
+    "element_differences",
+    "cartesian_barycenter",
+    "orbit_element_barycenter",
+    "element_barycenter_residual",
+    "barycenter_deviation",
+    "state_hessian",
+    "second_order_deviation",
+    "deviation_constants",
     "approximate_deviation",
-    "PAPER_TABLE2", "DeviationStudy", "Table2Result", "difference_for_separation", "table2",
-    "ChargedFormation", "FormationHistory", "ScalingResult", "simulate_formation", "oeb_scaling",
-    "BarycenterDesign", "barycenter_from_dict",
+    "PAPER_TABLE2",
+    "DeviationStudy",
+    "Table2Result",
+    "difference_for_separation",
+    "table2",
+    "ChargedFormation",
+    "FormationHistory",
+    "ScalingResult",
+    "simulate_formation",
+    "oeb_scaling",
+    "BarycenterDesign",
+    "barycenter_from_dict",
 ]
+
+lazy_exports(__name__, globals(), {
+    "ELEMENT_NAMES": "elements",
+    "kepler_eccentric_anomaly": "elements",
+    "true_anomaly": "elements",
+    "mean_anomaly": "elements",
+    "rotation_matrix": "elements",
+    "elements_to_state": "elements",
+    "state_to_elements": "elements",
+    "state_offset": "elements",
+    "element_differences": "elements",
+    "cartesian_barycenter": "deviation",
+    "orbit_element_barycenter": "deviation",
+    "element_barycenter_residual": "deviation",
+    "barycenter_deviation": "deviation",
+    "state_hessian": "deviation",
+    "second_order_deviation": "deviation",
+    "deviation_constants": "deviation",
+    "approximate_deviation": "deviation",
+    "PAPER_TABLE2": "table2_study",
+    "DeviationStudy": "table2_study",
+    "Table2Result": "table2_study",
+    "difference_for_separation": "table2_study",
+    "table2": "table2_study",
+    "ChargedFormation": "momentum",
+    "FormationHistory": "momentum",
+    "ScalingResult": "momentum",
+    "simulate_formation": "momentum",
+    "oeb_scaling": "momentum",
+    "BarycenterDesign": "designfile",
+    "barycenter_from_dict": "designfile",
+})

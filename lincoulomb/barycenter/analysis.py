@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from .momentum import oeb_scaling
 from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
-from .table2 import table2
+from .table2_study import table2
 
 __all__ = ["MOMENTUM_TOLERANCE", "EXPONENT_RANGE", "BarycenterResult", "analyze_barycenter"]
 

@@ -1,6 +1,6 @@
 """Barycenter design files (``[chief]`` table): TOML dict in, `BarycenterDesign` out.
 
-`lincoulomb.designfile.load_design` dispatches here when a design has a ``[chief]`` table::
+`lincoulomb.designs.load_design` dispatches here when a design has a ``[chief]`` table::
 
     name = "schaub-kim-table1"
     [chief]                      # the OEB / chief orbit (Table 1)
@@ -34,81 +34,61 @@
 """
 
 import math
-from dataclasses import dataclass
 
-import numpy as np
+from ..core.constants import COULOMB_CONSTANT, MU_EARTH, R_EARTH
+from ..core.designfile import DesignKind, Table, context
+from .params import SIZING_RULES, BarycenterDesign, ChargedFormation, DeviationStudy
 
-from ..constants import COULOMB_CONSTANT, MU_EARTH
-from ..designfile import Table, context
-from .momentum import ChargedFormation
-from .table2 import SIZING_RULES, DeviationStudy
-
-__all__ = ["BarycenterDesign", "barycenter_from_dict"]
+__all__ = ["KIND", "BarycenterDesign", "barycenter_from_dict"]
 
 
-@dataclass(frozen=True)
-class BarycenterDesign:
-    """A validated barycenter design.
+#: Largest deviation-study steps, integration samples, craft and scales.
+MAX_STEPS = 1000
+MAX_SAMPLES = 100_000
+MAX_CRAFT = 50
 
-    Attributes
-    ----------
-    name : str
-    chief : tuple
-        OEB (chief) elements (a [m], e, i, raan, argp, M [rad]).
-    masses : tuple
-        Craft masses of the deviation study [kg].
-    study : DeviationStudy
-    momentum : ChargedFormation or None
-    mu : float
-        Gravitational parameter [m^3/s^2].
-    """
-
-    name: str
-    chief: tuple
-    masses: tuple
-    study: DeviationStudy
-    momentum: ChargedFormation | None = None
-    mu: float = MU_EARTH
-
-    @property
-    def chief_elements(self):
-        return np.array(self.chief, dtype=float)
-
-    def chief_dict(self):
-        a, e, i, raan, argp, M = self.chief
-        return {"a_m": a, "e": e, "i_deg": math.degrees(i), "raan_deg": math.degrees(raan),
-                "argp_deg": math.degrees(argp), "M_deg": math.degrees(M)}
+TOP_KEYS = ("name", "chief", "craft", "study", "momentum")
+CHIEF_KEYS = ("a_m", "e", "i_deg", "raan_deg", "argp_deg", "M_deg", "mu_m3_s2")
+STUDY_KEYS = ("max_separation_m", "steps", "sizing", "eval_M_deg")
+MOMENTUM_KEYS = ("masses_kg", "positions_m", "velocities_m_s", "charges_C", "charge_periods_s", "charge_phases_deg",
+                 "orbits", "samples", "j2", "debye_length_m", "scales", "coulomb_constant")
+_STUDY = {"max_separation": "max_separation_m", "steps": "steps", "sizing": "sizing", "eval_M": "eval_M_deg"}
+_MOMENTUM = {"masses": "masses_kg", "positions": "positions_m", "velocities": "velocities_m_s",
+             "charge_amplitudes": "charges_C", "charge_periods": "charge_periods_s",
+             "charge_phases": "charge_phases_deg", "orbits": "orbits", "samples": "samples",
+             "debye_length": "debye_length_m", "scales": "scales", "coulomb_constant": "coulomb_constant"}
+_ANGLE = {"minimum": -1e6, "maximum": 1e6}
 
 
 def _chief(t):
-    a = t.number("a_m", required=True, positive=True)
+    a = t.number("a_m", required=True, minimum=1e3, maximum=1e12)
     e = t.number("e", required=True, nonnegative=True)
     if e >= 1:
         raise t.error("e", f"must be below 1 (elliptic orbits only), got {e!r}")
-    inc = t.number("i_deg", required=True)
-    if not 0 <= inc <= 180:
-        raise t.error("i_deg", f"must be in [0, 180], got {inc!r}")
-    angles = [t.number(k, required=True) for k in ("raan_deg", "argp_deg", "M_deg")]
-    mu = t.number("mu_m3_s2", default=MU_EARTH, positive=True)
-    t.finish()
+    inc = t.number("i_deg", required=True, minimum=0.0, maximum=180.0)
+    angles = [t.number(k, required=True, **_ANGLE) for k in ("raan_deg", "argp_deg", "M_deg")]
+    mu = t.number("mu_m3_s2", minimum=1.0, maximum=1e21)
+    if mu is None:
+        mu = MU_EARTH
+        if a * (1.0 - e) < R_EARTH:
+            raise t.error("a_m", f"gives a periapsis radius a (1 - e) = {a * (1 - e):.6g} m inside the Earth "
+                                 f"(radius {R_EARTH:g} m)")
     return (a, e, math.radians(inc), *(math.radians(x) for x in angles)), mu
 
 
-def _study(t):
+def _study(t, chief):
     if t is None:
         return DeviationStudy()
-    eval_M = t.number("eval_M_deg")
-    with context(t.prefix):
-        study = DeviationStudy(
-            max_separation=t.number("max_separation_m", default=1000.0, positive=True),
-            steps=t.integer("steps", default=10, minimum=1),
+    eval_M = t.number("eval_M_deg", **_ANGLE)
+    with context(t, _STUDY):
+        return DeviationStudy(
+            max_separation=t.number("max_separation_m", default=1000.0, positive=True, maximum=0.01 * chief[0]),
+            steps=t.integer("steps", default=10, minimum=1, maximum=MAX_STEPS),
             sizing=t.string("sizing", default="paper", choices=SIZING_RULES),
             eval_M=None if eval_M is None else math.radians(eval_M))
-    t.finish()
-    return study
 
 
-def _vectors(t, name, count, required=False):
+def _vectors(t, name, count, limit, required=False):
     value = t.raw(name, required)
     if value is None:
         return None
@@ -117,42 +97,33 @@ def _vectors(t, name, count, required=False):
         raise t.error(name, f"must be a list of {count} [x, y, z] vectors (one per craft)")
     for row in value:
         for c in row:
-            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-                raise t.error(name, f"components must be finite numbers, got {c!r}")
+            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c) or abs(c) > limit:
+                raise t.error(name, f"components must be finite numbers of magnitude at most {limit:g}, got {c!r}")
     return tuple(tuple(float(c) for c in row) for row in value)
-
-
-def _boolean(t, name, default):
-    value = t.raw(name, default=default)
-    if not isinstance(value, bool):
-        raise t.error(name, f"must be true or false, got {value!r}")
-    return value
 
 
 def _momentum(t):
     if t is None:
         return None
-    masses = t.numbers("masses_kg", required=True, min_count=2, positive=True)
+    masses = t.numbers("masses_kg", required=True, min_count=2, max_count=MAX_CRAFT, minimum=1e-3, maximum=1e9)
     n = len(masses)
-    positions = _vectors(t, "positions_m", n, required=True)
-    velocities = _vectors(t, "velocities_m_s", n)
-    charges = t.numbers("charges_C", required=True, count=n)
-    periods = t.numbers("charge_periods_s", required=True, count=n, positive=True)
-    phases = t.numbers("charge_phases_deg", count=n)
-    scales = t.numbers("scales", min_count=2, positive=True)
-    with context(t.prefix):
-        formation = ChargedFormation(
+    positions = _vectors(t, "positions_m", n, 1e6, required=True)
+    velocities = _vectors(t, "velocities_m_s", n, 1e3)
+    charges = t.numbers("charges_C", required=True, count=n, minimum=-1.0, maximum=1.0)
+    periods = t.numbers("charge_periods_s", required=True, count=n, minimum=1.0, maximum=1e12)
+    phases = t.numbers("charge_phases_deg", count=n, **_ANGLE)
+    scales = t.numbers("scales", min_count=2, max_count=20, minimum=1e-3, maximum=1e3)
+    with context(t, _MOMENTUM):
+        return ChargedFormation(
             masses=tuple(masses), positions=positions, velocities=velocities, charge_amplitudes=tuple(charges),
             charge_periods=tuple(periods),
             charge_phases=None if phases is None else tuple(math.radians(p) for p in phases),
-            orbits=t.number("orbits", default=1.0, positive=True),
-            samples=t.integer("samples", default=201, minimum=2),
-            j2=_boolean(t, "j2", False),
-            debye_length=t.number("debye_length_m", positive=True),
+            orbits=t.number("orbits", default=1.0, positive=True, maximum=100.0),
+            samples=t.integer("samples", default=201, minimum=2, maximum=MAX_SAMPLES),
+            j2=t.boolean("j2", False),
+            debye_length=t.number("debye_length_m", minimum=1e-3, maximum=1e30),
             scales=(0.5, 1.0, 2.0, 4.0) if scales is None else tuple(scales),
-            coulomb_constant=t.number("coulomb_constant", default=COULOMB_CONSTANT, positive=True))
-    t.finish()
-    return formation
+            coulomb_constant=t.number("coulomb_constant", default=COULOMB_CONSTANT, minimum=1e9, maximum=1e11))
 
 
 def barycenter_from_dict(data, path=None):
@@ -160,16 +131,21 @@ def barycenter_from_dict(data, path=None):
 
     Raises
     ------
-    lincoulomb.errors.DesignFileError
+    lincoulomb.core.errors.DesignFileError
         Naming the offending key (``chief.e: must be below 1 ...``).
     """
-    top = Table(data)
+    top = Table(data, "", TOP_KEYS)
     name = top.design_name()
-    chief, mu = _chief(top.table("chief", required=True))
-    craft = top.table("craft", required=True)
-    masses = craft.numbers("masses_kg", required=True, min_count=2, positive=True)
-    craft.finish()
-    study = _study(top.table("study"))
-    momentum = _momentum(top.table("momentum"))
-    top.finish()
+    chief, mu = _chief(top.table("chief", CHIEF_KEYS, required=True))
+    craft = top.table("craft", ("masses_kg",), required=True)
+    masses = craft.numbers("masses_kg", required=True, min_count=2, max_count=MAX_CRAFT, minimum=1e-3, maximum=1e9)
+    study = _study(top.table("study", STUDY_KEYS), chief)
+    momentum = _momentum(top.table("momentum", MOMENTUM_KEYS))
     return BarycenterDesign(name=name, chief=chief, masses=tuple(masses), study=study, momentum=momentum, mu=mu)
+
+
+def _is_barycenter(data):
+    return "chief" in data
+
+
+KIND = DesignKind("barycenter", "orbit-element barycenter", _is_barycenter, barycenter_from_dict)

@@ -25,28 +25,17 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..constants import MU_EARTH
-from ..errors import ParameterError
+from ..core.constants import MU_EARTH
+from ..core.errors import ParameterError
+from .params import check_masses
 from .elements import (ANGLE_ELEMENTS, check_elements, element_differences, state_offset, true_anomaly,
                        wrap_angle)
 
 __all__ = [
-    "check_masses", "cartesian_barycenter", "orbit_element_barycenter", "element_barycenter_residual",
+    "cartesian_barycenter", "orbit_element_barycenter", "element_barycenter_residual",
     "barycenter_deviation", "state_hessian", "second_order_deviation", "deviation_constants",
     "approximate_deviation",
 ]
-
-
-def check_masses(masses, count=None, field="masses"):
-    """Masses as a float array; `ParameterError` unless there are at least two, all positive and finite."""
-    m = np.asarray(masses, dtype=float)
-    if m.ndim != 1 or m.size < 2:
-        raise ParameterError(field, f"need at least two craft, got {m.size}")
-    if count is not None and m.size != count:
-        raise ParameterError(field, f"must have one value per craft ({count}), got {m.size}")
-    if not np.all(np.isfinite(m)) or np.any(m <= 0):
-        raise ParameterError(field, "masses must be positive and finite")
-    return m
 
 
 def cartesian_barycenter(states, masses):

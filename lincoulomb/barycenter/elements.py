@@ -18,9 +18,9 @@ states would keep only about 9 of its 16 digits).
 
 import numpy as np
 
-from ..constants import MU_EARTH
-from ..errors import ParameterError
-from ..kepler import _EPS, _newton, kepler_eccentric_anomaly, wrap_angle
+from ..core.constants import MU_EARTH
+from ..core.errors import ParameterError
+from ..core.kepler import _EPS, _newton, kepler_eccentric_anomaly, wrap_angle
 
 __all__ = [
     "ELEMENT_NAMES", "ANGLE_ELEMENTS",

@@ -38,10 +38,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..constants import COULOMB_CONSTANT, J2_EARTH, MU_EARTH, R_EARTH
-from ..coulomb import debye_factor
-from ..errors import ParameterError, SimulationError
-from .deviation import check_masses, element_barycenter_residual
+from ..core.constants import COULOMB_CONSTANT, J2_EARTH, MU_EARTH, R_EARTH
+from ..core.coulomb import debye_factor
+from ..core.errors import ParameterError, SimulationError
+from .deviation import element_barycenter_residual
+from .params import ChargedFormation
 from .elements import ELEMENT_NAMES, check_elements, element_differences, elements_to_state, state_to_elements
 
 __all__ = ["ChargedFormation", "FormationHistory", "ScalingResult",
@@ -49,102 +50,6 @@ __all__ = ["ChargedFormation", "FormationHistory", "ScalingResult",
 
 #: The run fails if two craft come closer than this fraction of their smallest initial separation.
 COLLISION_FRACTION = 0.01
-
-
-def _vectors(field_name, values, count):
-    v = np.asarray(values, dtype=float)
-    if v.shape != (count, 3):
-        raise ParameterError(field_name, f"must be {count} vectors of 3 components, got shape {v.shape}")
-    if not np.all(np.isfinite(v)):
-        raise ParameterError(field_name, "must be finite")
-    return tuple(tuple(float(c) for c in row) for row in v)
-
-
-@dataclass(frozen=True)
-class ChargedFormation:
-    """An N-craft charged formation about a barycenter orbit, and how long to fly it.
-
-    Parameters
-    ----------
-    masses : sequence of float
-        [kg], at least two.
-    positions : sequence of (x, y, z)
-        Initial positions relative to the barycenter in its Hill frame (x radial, y along-track,
-        z orbit normal) [m]; the mass-weighted mean is removed.
-    charge_amplitudes : sequence of float
-        Q_i [C] of q_i(t) = Q_i cos(2 pi t / P_i + phi_i).
-    charge_periods : sequence of float
-        P_i [s].
-    charge_phases : sequence of float, optional
-        phi_i [rad] (0).
-    velocities : sequence of (x', y', z'), optional
-        Hill-frame relative velocities [m/s]; None for the Clohessy-Wiltshire no-drift velocity
-        y' = -2 n x. The mass-weighted mean is removed.
-    orbits : float
-        Duration in orbits of the barycenter (2 pi / n).
-    samples : int
-        Output times, equally spaced from 0.
-    j2 : bool
-        Include the Earth's J2 in gravity.
-    debye_length : float or None
-        Debye length [m] of the shielded Coulomb force; None for vacuum.
-    scales : sequence of float
-        Separation scale factors of `oeb_scaling`.
-    coulomb_constant : float
-        k_c [N m^2/C^2].
-    """
-
-    masses: tuple
-    positions: tuple
-    charge_amplitudes: tuple
-    charge_periods: tuple
-    charge_phases: tuple | None = None
-    velocities: tuple | None = None
-    orbits: float = 1.0
-    samples: int = 201
-    j2: bool = False
-    debye_length: float | None = None
-    scales: tuple = (0.5, 1.0, 2.0, 4.0)
-    coulomb_constant: float = COULOMB_CONSTANT
-
-    def __post_init__(self):
-        m = check_masses(self.masses, field="masses")
-        n = m.size
-        object.__setattr__(self, "masses", tuple(float(x) for x in m))
-        object.__setattr__(self, "positions", _vectors("positions", self.positions, n))
-        if self.velocities is not None:
-            object.__setattr__(self, "velocities", _vectors("velocities", self.velocities, n))
-        for name in ("charge_amplitudes", "charge_periods", "charge_phases"):
-            value = getattr(self, name)
-            if value is None:
-                value = (0.0,) * n
-            value = np.asarray(value, dtype=float)
-            if value.shape != (n,) or not np.all(np.isfinite(value)):
-                raise ParameterError(name, f"must be {n} finite values, got {getattr(self, name)!r}")
-            object.__setattr__(self, name, tuple(float(x) for x in value))
-        if any(p <= 0 for p in self.charge_periods):
-            raise ParameterError("charge_periods", "must be positive")
-        pos = np.array(self.positions)
-        gaps = np.linalg.norm(pos[:, None, :] - pos[None, :, :], axis=-1)[np.triu_indices(n, 1)]
-        if np.any(gaps <= 0):
-            raise ParameterError("positions", "two craft start at the same place")
-        if not np.isfinite(self.orbits) or self.orbits <= 0:
-            raise ParameterError("orbits", f"must be positive, got {self.orbits!r}")
-        if int(self.samples) != self.samples or self.samples < 2:
-            raise ParameterError("samples", f"must be an integer of at least 2, got {self.samples!r}")
-        if self.debye_length is not None and not self.debye_length > 0:
-            raise ParameterError("debye_length", f"must be positive, got {self.debye_length!r}")
-        scales = np.asarray(self.scales, dtype=float)
-        if (scales.ndim != 1 or np.unique(scales).size < 2 or np.any(scales <= 0)
-                or not np.all(np.isfinite(scales))):
-            raise ParameterError("scales", "need at least two distinct positive, finite scale factors")
-        object.__setattr__(self, "scales", tuple(float(s) for s in scales))
-        if not self.coulomb_constant > 0:
-            raise ParameterError("coulomb_constant", "must be positive")
-
-    @property
-    def size(self):
-        return len(self.masses)
 
 
 def _hill_frame(state):

@@ -7,7 +7,7 @@ Figs. 1 and 2 of Schaub & Kim (2004) from a `Table2Result`, and a momentum/OEB f
 import matplotlib
 import numpy as np
 
-from ..plots import png_bytes
+from ..tether.plots import png_bytes
 from .elements import ELEMENT_NAMES
 
 matplotlib.use("Agg")

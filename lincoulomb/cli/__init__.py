@@ -10,7 +10,7 @@ import os
 import sys
 
 from .. import __version__
-from ..errors import ParameterError, SimulationError
+from ..core.errors import ParameterError, SimulationError
 from . import barycenter, check, compare, invariant, report, rootlocus, simulate
 
 __all__ = ["main"]

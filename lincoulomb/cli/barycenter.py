@@ -4,8 +4,8 @@ if the design has a ``[momentum]`` section, angular momentum and the OEB sum of 
 from pathlib import Path
 
 from ..barycenter.analysis import analyze_barycenter
-from ..designfile import load_design
-from ..output import dumps, write_bytes_atomic, write_text_atomic
+from ..designs import load_design
+from ..core.output import dumps, write_bytes_atomic, write_text_atomic
 
 NAME = "barycenter"
 

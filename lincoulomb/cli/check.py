@@ -1,8 +1,8 @@
 """``lincoulomb check DESIGN.toml [--json]``: stability and requirements of a tether design."""
 
-from ..check import check_design
-from ..designfile import load_tether_design
-from ..output import dumps
+from ..tether.check import check_design
+from ..designs import load_tether_design
+from ..core.output import dumps
 
 NAME = "check"
 

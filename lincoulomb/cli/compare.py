@@ -2,9 +2,9 @@
 
 from pathlib import Path
 
-from ..compare import COLUMNS, compare
-from ..designfile import load_tether_design
-from ..output import dumps, table_csv, table_markdown, write_text_atomic
+from ..tether.compare import COLUMNS, compare
+from ..designs import load_tether_design
+from ..core.output import dumps, table_csv, table_markdown, write_text_atomic
 
 NAME = "compare"
 

@@ -3,10 +3,10 @@
 import sys
 from pathlib import Path
 
-from ..designfile import load_design
+from ..designs import load_design
 from ..invariant.analysis import analyze_invariant
 from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
-from ..output import dumps, write_bytes_atomic, write_text_atomic
+from ..core.output import dumps, write_bytes_atomic, write_text_atomic
 
 NAME = "invariant"
 

@@ -4,7 +4,8 @@ from pathlib import Path
 
 from ..report.build import _BUILDERS, default_directory, make_report, write_report
 from ..report.progress import Progress
-from ..designfile import design_kind, read_design_file
+from ..core.designfile import read_design_file
+from ..designs import design_kind
 
 NAME = "report"
 
@@ -23,7 +24,7 @@ def add_parser(sub):
 
 def run(args):
     if args.out is not None and len(args.designs) > 1:
-        from ..errors import ParameterError
+        from ..core.errors import ParameterError
         raise ParameterError("--out", "give one design with --out (several designs go to reports/<name>)")
     failed = False
     for path in args.designs:

@@ -3,11 +3,11 @@
 import math
 from pathlib import Path
 
-from ..designfile import load_tether_design
-from ..errors import ParameterError
-from ..output import dumps, write_bytes_atomic
-from ..plots import rootlocus_figure
-from ..rootlocus import root_locus_study
+from ..designs import load_tether_design
+from ..core.errors import ParameterError
+from ..core.output import dumps, write_bytes_atomic
+from ..tether.plots import rootlocus_figure
+from ..tether.rootlocus import root_locus_study
 
 NAME = "rootlocus"
 

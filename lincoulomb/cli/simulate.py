@@ -3,12 +3,12 @@
 import math
 from pathlib import Path
 
-from ..designfile import load_tether_design
-from ..errors import ParameterError
-from ..output import dumps, write_bytes_atomic
-from ..plots import response_figure, saturation_figure
-from ..saturation import saturation_study
-from ..validation import MODELS, validate
+from ..designs import load_tether_design
+from ..core.errors import ParameterError
+from ..core.output import dumps, write_bytes_atomic
+from ..tether.plots import response_figure, saturation_figure
+from ..tether.saturation import saturation_study
+from ..tether.validation import MODELS, validate
 
 NAME = "simulate"
 

@@ -11,26 +11,60 @@ integrating Eq. (4) with CasADi/CVODES.
 [13.794, -13.794, 2.249]
 
 Modules: `shape` (the physics, pure functions citing the paper's equations),
-`linf` (the gamma choice and its independent check), `design` (validated
-parameter objects and the charge design), `simulate` (the CasADi verification and
+`linf` (the gamma choice and its independent check), `params` (validated
+parameter objects), `charges` (the charge design and the bound check), `simulate` (the CasADi verification and
 the open-loop stability), `analysis` (the result of ``lincoulomb invariant``),
 `plots` (figures) and `designfile` (the ``[shape]`` design files).
 """
 
-from .analysis import InvariantResult, analyze_invariant
-from .design import (ChargeBound, ChargeDesign, InvariantDesign, InvariantShape, VerificationSettings,
-                     charge_bound, charge_design, design_charges)
-from .designfile import invariant_from_dict, load_invariant_design
-from .linf import bracketing_minimum, candidate_minimum, eq29_gammas, random_study
-from .simulate import (Trajectory, Verification, floquet_multipliers, integrate, relative_equilibrium_eigenvalues,
-                       verify_design)
+from ..core.lazy import lazy_exports
 
 __all__ = [
-    "InvariantShape", "InvariantDesign", "VerificationSettings", "ChargeDesign", "ChargeBound",
-    "charge_design", "design_charges", "charge_bound",
-    "candidate_minimum", "bracketing_minimum", "eq29_gammas", "random_study",
-    "Trajectory", "Verification", "integrate", "verify_design", "floquet_multipliers",
+    "InvariantShape",
+    "InvariantDesign",
+    "VerificationSettings",
+    "ChargeDesign",
+    "ChargeBound",
+    "charge_design",
+    "design_charges",
+    "charge_bound",
+    "candidate_minimum",
+    "bracketing_minimum",
+    "eq29_gammas",
+    "random_study",
+    "Trajectory",
+    "Verification",
+    "integrate",
+    "verify_design",
+    "floquet_multipliers",
     "relative_equilibrium_eigenvalues",
-    "InvariantResult", "analyze_invariant",
-    "invariant_from_dict", "load_invariant_design",
+    "InvariantResult",
+    "analyze_invariant",
+    "invariant_from_dict",
+    "load_invariant_design",
 ]
+
+lazy_exports(__name__, globals(), {
+    "InvariantShape": "params",
+    "InvariantDesign": "params",
+    "VerificationSettings": "params",
+    "ChargeDesign": "charges",
+    "ChargeBound": "charges",
+    "charge_design": "charges",
+    "design_charges": "charges",
+    "charge_bound": "charges",
+    "candidate_minimum": "linf",
+    "bracketing_minimum": "linf",
+    "eq29_gammas": "linf",
+    "random_study": "linf",
+    "Trajectory": "simulate",
+    "Verification": "simulate",
+    "integrate": "simulate",
+    "verify_design": "simulate",
+    "floquet_multipliers": "simulate",
+    "relative_equilibrium_eigenvalues": "simulate",
+    "InvariantResult": "analysis",
+    "analyze_invariant": "analysis",
+    "invariant_from_dict": "designfile",
+    "load_invariant_design": "designfile",
+})

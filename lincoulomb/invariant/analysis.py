@@ -9,8 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..requirements import RequirementResult, Verdict
-from .design import charge_bound, design_charges
+from ..core.verdict import RequirementResult, Verdict
+from .charges import charge_bound, design_charges
 from .shape import effective_mu
 from .simulate import initial_state, verify_design
 

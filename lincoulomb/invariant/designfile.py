@@ -1,4 +1,4 @@
-"""Invariant-shape design files (the ``[shape]`` kind of `lincoulomb.designfile`).
+"""Invariant-shape design files (the ``[shape]`` kind of `lincoulomb.designs`).
 
 ::
 
@@ -21,94 +21,87 @@
     max_collinearity_error_m = 5e-4       # default 1e-5 r12
     max_separation_error_m = 5e-4         # default 1e-5 r12
 
-Every error is a `DesignFileError` naming the key.
+Every error is a `DesignFileError` naming the key; the bounds are the README's.
 """
 
-from ..designfile import Table, load_design
-from ..errors import DesignFileError, ParameterError
-from .design import InvariantDesign, InvariantShape, VerificationSettings
+from ..core.designfile import DesignKind, Table, context
+from .params import InvariantDesign, InvariantShape, VerificationSettings
 
-__all__ = ["invariant_from_dict", "load_invariant_design"]
+__all__ = ["KIND", "invariant_from_dict", "load_invariant_design"]
 
-# dataclass field -> design-file key, so constructor errors name what the user wrote
-_KEYS = {
-    "masses": "formation.masses_kg",
-    "debye_length": "formation.debye_length_m",
-    "coulomb_constant": "formation.coulomb_constant",
-    "separations": "shape.separations_m",
-    "periapsis_separations": "shape.periapsis_separations_m",
-    "period": "shape.period_s",
-    "max_abs_charge": "charge.max_abs_uC",
-    "periods": "simulation.periods",
-    "samples_per_period": "simulation.samples_per_period",
-    "max_ratio_error": "requirements.max_ratio_error",
-    "max_collinearity_error": "requirements.max_collinearity_error_m",
-    "max_separation_error": "requirements.max_separation_error_m",
-}
+#: Largest samples of a verification window (periods x samples_per_period).
+MAX_SAMPLES = 1_000_000
 
+TOP_KEYS = ("name", "formation", "shape", "charge", "simulation", "requirements")
 
-def _build(cls, *args, **kwargs):
-    try:
-        return cls(*args, **kwargs)
-    except DesignFileError:
-        raise
-    except ParameterError as exc:
-        raise DesignFileError(_KEYS.get(exc.field, exc.field), exc.message) from None
+# constructor argument -> design-file key, so constructor errors name what the user wrote
+_FORMATION = {"masses": "masses_kg", "debye_length": "debye_length_m", "coulomb_constant": "coulomb_constant"}
+_SHAPE = {"separations": "separations_m", "periapsis_separations": "periapsis_separations_m", "period": "period_s",
+          "shape": "separations_m"}
+_SETTINGS = {"periods": "periods", "samples_per_period": "samples_per_period"}
+_LIMITS = {"max_ratio_error": "max_ratio_error", "max_collinearity_error": "max_collinearity_error_m",
+           "max_separation_error": "max_separation_error_m"}
 
 
 def invariant_from_dict(data, path=None):
     """Validate a parsed invariant-shape design file and return its `InvariantDesign`."""
-    top = Table(data)
+    top = Table(data, "", TOP_KEYS)
     name = top.design_name()
 
-    f = top.table("formation", required=True)
-    masses = f.numbers("masses_kg", required=True, count=3, positive=True)
-    debye = f.number("debye_length_m", positive=True)
-    k_c = f.number("coulomb_constant", positive=True)
-    f.finish()
+    f = top.table("formation", ("masses_kg", "debye_length_m", "coulomb_constant"), required=True)
+    masses = f.numbers("masses_kg", required=True, count=3, minimum=1e-3, maximum=1e9)
+    k_c = f.number("coulomb_constant", minimum=1e9, maximum=1e11)
 
-    s = top.table("shape", required=True)
-    separations = s.numbers("separations_m", required=True, count=2, positive=True)
-    periapsis = s.numbers("periapsis_separations_m", count=2, positive=True)
-    period = s.number("period_s", required=True, positive=True)
-    s.finish()
+    s = top.table("shape", ("separations_m", "periapsis_separations_m", "period_s"), required=True)
+    separations = s.numbers("separations_m", required=True, count=2, minimum=1e-3, maximum=1e7)
+    periapsis = s.numbers("periapsis_separations_m", count=2, minimum=1e-3, maximum=1e7)
+    period = s.number("period_s", required=True, minimum=1.0, maximum=1e12)
+    debye = f.number("debye_length_m", positive=True)
+    if debye is not None and debye < sum(separations) / 50.0:
+        raise f.error("debye_length_m", f"must be at least (r12 + r23) / 50 = {sum(separations) / 50:.4g} m (the "
+                                        f"shielded forces would vanish), got {debye!r}")
 
     bound = None
-    c = top.table("charge")
+    c = top.table("charge", ("max_abs_uC",))
     if c is not None:
-        uc = c.number("max_abs_uC", positive=True)
+        uc = c.number("max_abs_uC", minimum=1e-6, maximum=1e6)
         bound = None if uc is None else uc * 1e-6
-        c.finish()
 
     settings = {}
-    sim = top.table("simulation")
+    sim = top.table("simulation", ("periods", "samples_per_period"))
     if sim is not None:
-        settings["periods"] = sim.number("periods", default=3.0, positive=True)
-        if settings["periods"] > 100:
-            raise sim.error("periods", f"must be at most 100 (the open-loop instability makes longer windows "
-                                       f"meaningless), got {settings['periods']!r}")
-        settings["samples_per_period"] = sim.integer("samples_per_period", default=400, minimum=8)
-        if settings["samples_per_period"] > 100000:
-            raise sim.error("samples_per_period", f"must be at most 100000, got {settings['samples_per_period']!r}")
-        sim.finish()
-    req = top.table("requirements")
+        settings["periods"] = sim.number("periods", default=3.0, positive=True, maximum=100.0)
+        settings["samples_per_period"] = sim.integer("samples_per_period", default=400, minimum=8, maximum=100_000)
+        if settings["periods"] * settings["samples_per_period"] > MAX_SAMPLES:
+            raise sim.error("samples_per_period", f"gives periods x samples_per_period = "
+                                                  f"{settings['periods'] * settings['samples_per_period']:.4g} "
+                                                  f"samples; at most {MAX_SAMPLES:g}")
+    req = top.table("requirements", tuple(_LIMITS.values()))
     if req is not None:
-        for key, field in (("max_ratio_error", "max_ratio_error"),
-                           ("max_collinearity_error_m", "max_collinearity_error"),
-                           ("max_separation_error_m", "max_separation_error")):
-            value = req.number(key, positive=True)
+        for field, key in _LIMITS.items():
+            value = req.number(key, positive=True, maximum=1e6)
             if value is not None:
                 settings[field] = value
-        req.finish()
-    top.finish()
 
     extra = {} if k_c is None else {"coulomb_constant": k_c}
-    shape = _build(InvariantShape, tuple(masses), tuple(separations), period,
-                   None if periapsis is None else tuple(periapsis), debye, **extra)
-    verification = _build(VerificationSettings, **settings)
-    return _build(InvariantDesign, name, shape, bound, verification)
+    with context(s, _SHAPE, f, _FORMATION):
+        shape = InvariantShape(tuple(masses), tuple(separations), period,
+                               None if periapsis is None else tuple(periapsis), debye, **extra)
+    with context(top, {}, sim, _SETTINGS, req, _LIMITS):
+        verification = VerificationSettings(**settings)
+    with context(top, {}, c, {"max_abs_charge": "max_abs_uC"}):
+        return InvariantDesign(name, shape, bound, verification)
 
 
 def load_invariant_design(path):
     """Load an invariant-shape design file (TOML) into an `InvariantDesign`."""
+    from ..designs import load_design
+
     return load_design(path, "invariant")
+
+
+def _is_invariant(data):
+    return "shape" in data
+
+
+KIND = DesignKind("invariant", "three-craft invariant shape", _is_invariant, invariant_from_dict)

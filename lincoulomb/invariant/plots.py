@@ -12,7 +12,7 @@
 import numpy as np
 from matplotlib.figure import Figure
 
-from ..plots import png_bytes
+from ..tether.plots import png_bytes
 from .linf import max_abs_charge
 from .shape import charge_magnitudes, products_on_line
 from .simulate import design_separations

@@ -35,8 +35,8 @@ import math
 
 import numpy as np
 
-from ..constants import COULOMB_CONSTANT
-from ..coulomb import debye_factor
+from ..core.constants import COULOMB_CONSTANT
+from ..core.coulomb import debye_factor
 
 __all__ = [
     "PAIRS",

@@ -34,8 +34,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..errors import SimulationError
-from ..kepler import kepler_eccentric_anomaly
+from ..core.errors import SimulationError
+from ..core.kepler import kepler_eccentric_anomaly
 
 __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
            "floquet_multipliers", "relative_equilibrium_eigenvalues", "verify_design", "trajectory_deviations"]

@@ -5,8 +5,9 @@ import platform
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from ..designfile import design_kind, load_design, read_design_file
-from ..output import atomic_directory, dumps, write_bytes_atomic
+from ..core.designfile import read_design_file
+from ..designs import design_kind, load_design
+from ..core.output import atomic_directory, dumps, write_bytes_atomic
 from .barycenter import STEPS as BARYCENTER_STEPS, barycenter_sections
 from .document import Report
 from .invariant import STEPS as INVARIANT_STEPS, invariant_sections

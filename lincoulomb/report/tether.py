@@ -11,18 +11,18 @@ from pathlib import Path
 import numpy as np
 import sympy as sp
 
-from ..check import check_design
-from ..compare import compare
-from ..designfile import load_tether_design
-from ..errors import DesignFileError
-from ..laws import PDLaw
-from ..nonlinear.residual import libration_residual
-from ..nonlinear.simulate import nonlinear_response
-from ..plots import response_figure, rootlocus_figure, saturation_figure
-from ..rootlocus import root_locus_study
-from ..saturation import saturation_study
-from ..symbolic import pd_characteristic_polynomial, to_sympy
-from ..validation import model_metrics, validate
+from ..tether.check import check_design
+from ..tether.compare import compare
+from ..designs import load_tether_design
+from ..core.errors import DesignFileError
+from ..tether.laws import PDLaw
+from ..tether.nonlinear.residual import libration_residual
+from ..tether.nonlinear.simulate import nonlinear_response
+from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
+from ..tether.rootlocus import root_locus_study
+from ..tether.saturation import saturation_study
+from ..lti.symbolic import pd_characteristic_polynomial, to_sympy
+from ..tether.validation import model_metrics, validate
 from .document import Equation, Figure, Section, Table
 
 __all__ = ["STEPS", "tether_sections"]

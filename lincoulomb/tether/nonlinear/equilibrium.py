@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from ..coulomb import debye_factor
-from ..errors import ParameterError
+from ...core.coulomb import debye_factor
+from ...core.errors import ParameterError
 
 __all__ = ["NadirEquilibrium", "linearized_equilibrium", "exact_equilibrium", "reference_equilibrium"]
 

@@ -21,7 +21,7 @@ import casadi as ca
 import control as ct
 import numpy as np
 
-from ..errors import ParameterError
+from ...core.errors import ParameterError
 from ..linear import canonical_model, in_plane
 from .pd import PDLaw
 

@@ -16,8 +16,8 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..allocation import ChargeAllocator
-from ..errors import SimulationError
+from ...core.allocation import ChargeAllocator
+from ...core.errors import SimulationError
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
 from .equations import tether_model

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from ..coulomb import debye_factor
+from ...core.coulomb import debye_factor
 
 __all__ = ["TetherModel", "tether_model", "STATE_SIZE"]
 

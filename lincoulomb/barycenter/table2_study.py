@@ -27,9 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from ..constants import MU_EARTH
-from ..errors import ParameterError
-from .deviation import approximate_deviation, barycenter_deviation, check_masses, deviation_constants
+from ..core.constants import MU_EARTH
+from ..core.errors import ParameterError
+from .deviation import approximate_deviation, barycenter_deviation, deviation_constants
+from .params import SIZING_RULES, DeviationStudy, check_masses
 from .elements import ELEMENT_NAMES, check_elements, state_offset, true_anomaly
 
 __all__ = ["PAPER_TABLE2", "SIZING_RULES", "DeviationStudy", "Table2Row", "DeviationSweep", "Table2Result",
@@ -46,42 +47,7 @@ PAPER_TABLE2 = {
     "M": (8.4791e-5, 1.9782e-7, 7.4181e-2, 3.3985e-8),
 }
 
-#: How an element difference is sized from a separation (module docstring).
-SIZING_RULES = ("paper", "max-separation")
-
 _UNITS = ("m", "1", "rad", "rad", "rad", "rad")
-
-
-@dataclass(frozen=True)
-class DeviationStudy:
-    """Settings of the Table 2 study.
-
-    Parameters
-    ----------
-    max_separation : float
-        Largest craft-to-barycenter separation D [m] (1000 in the paper).
-    steps : int
-        Equal steps of the sweep (10 in the paper).
-    sizing : {"paper", "max-separation"}
-        How a difference is sized from D (module docstring).
-    eval_M : float or None
-        Mean anomaly [rad] of the OEB where the deviation is evaluated; None for the chief's.
-    """
-
-    max_separation: float = 1000.0
-    steps: int = 10
-    sizing: str = "paper"
-    eval_M: float | None = None
-
-    def __post_init__(self):
-        if not np.isfinite(self.max_separation) or self.max_separation <= 0:
-            raise ParameterError("max_separation", f"must be positive, got {self.max_separation!r}")
-        if int(self.steps) != self.steps or self.steps < 1:
-            raise ParameterError("steps", f"must be a positive integer, got {self.steps!r}")
-        if self.sizing not in SIZING_RULES:
-            raise ParameterError("sizing", f"must be one of {', '.join(SIZING_RULES)}, got {self.sizing!r}")
-        if self.eval_M is not None and not np.isfinite(self.eval_M):
-            raise ParameterError("eval_M", "must be finite")
 
 
 def difference_pattern(masses):

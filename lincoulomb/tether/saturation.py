@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ParameterError, SimulationError
+from ..core.errors import ParameterError, SimulationError
 from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response
 from .response import linear_response

@@ -11,7 +11,7 @@ import numpy as np
 
 from .linear import IN_PLANE, canonical_model, closed_loop, in_plane, uncontrollable_modes
 from .response import linear_response
-from .routh import routh_array
+from ..lti.routh import routh_array
 
 __all__ = ["Mode", "Margins", "StabilityFigures", "loop_transfer", "loop_margins",
            "coupled_poles", "modes", "stability_figures"]

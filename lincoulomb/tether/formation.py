@@ -9,27 +9,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constants import COULOMB_CONSTANT, MU_EARTH
-from .errors import ParameterError
+from ..core.constants import COULOMB_CONSTANT, MU_EARTH
+from ..core.errors import ParameterError
+from ..core.validate import check_positive
 
 __all__ = [
     "TwoCraftFormation",
     "reference_charge_product",
     "equal_magnitude_charges",
     "orbit_rate_from_radius",
-    "check_positive",
 ]
-
-
-def check_positive(field, value):
-    """Return ``value`` as a float, or raise `ParameterError` if it is not positive and finite."""
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(field, f"must be a number, got {value!r}") from None
-    if not math.isfinite(value) or value <= 0.0:
-        raise ParameterError(field, f"must be positive and finite, got {value!r}")
-    return value
 
 
 def orbit_rate_from_radius(radius, mu=MU_EARTH):

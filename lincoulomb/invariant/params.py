@@ -1,11 +1,9 @@
-r"""Validated description of a three-craft invariant shape, and the charges that hold it.
+r"""Validated description of a three-craft invariant shape and of its verification.
 
 `InvariantShape` is the mission designer's input: three masses, the separations
 (r12, r23) at apoapsis, optionally those at periapsis (an elliptic shape; the
-same ratio chi), the period and the plasma. `design_charges` turns it into a
-`ChargeDesign`: the linear system of Hogan & Schaub (2010), Eqs. (18)-(24), the
-gamma of least largest charge (Sec. III.C, confirmed by an independent search)
-and the charges of Eqs. (11) and (27).
+same ratio chi), the period and the plasma. The charges that hold it are
+designed in `lincoulomb.invariant.charges`.
 
 Orbit geometry (Sec. IV): every craft flies a Kepler ellipse about the centre of
 mass with the same mean motion :math:`n = 2\pi/P` (Eq. 30) and the same
@@ -21,28 +19,20 @@ its charges are designed for an infinite Debye length, as in the paper, and
 the verification shows what shielding does to them.
 """
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..constants import COULOMB_CONSTANT
-from ..coulomb import debye_factor
-from ..errors import ParameterError
-from ..formation import check_positive
-from . import linf
-from .shape import (charges_from_products, craft_positions, mean_motion, nominal_products, null_vector,
-                    products_on_line, semi_major_axis, shape_ratio, system_matrix,
-                    vis_viva_speed)
+from ..core.constants import COULOMB_CONSTANT
+from ..core.coulomb import debye_factor
+from ..core.errors import ParameterError
+from ..core.validate import check_positive
+from .shape import craft_positions, mean_motion, semi_major_axis, shape_ratio, vis_viva_speed
 
-__all__ = ["InvariantShape", "ChargeDesign", "ChargeBound", "VerificationSettings", "InvariantDesign",
-           "charge_design", "design_charges", "charge_bound",
-           "CHI_RTOL", "AGREEMENT_RTOL"]
+__all__ = ["InvariantShape", "VerificationSettings", "InvariantDesign", "CHI_RTOL"]
 
 #: Relative tolerance on the equality of the apoapsis and periapsis shape ratios.
 CHI_RTOL = 1e-9
-#: Relative difference in the largest charge below which the two gamma searches agree.
-AGREEMENT_RTOL = 1e-6
 
 
 def _positive_tuple(field, values, count):
@@ -188,180 +178,6 @@ class InvariantShape:
         if not self.shielding_compensated:
             return np.ones(3)
         return debye_factor(self.pair_distances, self.debye_length)
-
-
-@dataclass(frozen=True)
-class ChargeDesign:
-    """Charges that hold an invariant shape, and how they were chosen.
-
-    Attributes
-    ----------
-    matrix : ndarray
-        [X_*] of Eq. (22) (columns scaled by any compensated shielding).
-    mu1 : float
-        n^2 a1^3 [m^3/s^2], the right-hand side of Eq. (22).
-    nominal : ndarray
-        Q^ = [X_*]^+ b (Eq. 23) [C^2].
-    null : ndarray
-        Null vector N (Eq. 24, divided by the shielding factors).
-    intervals : list of (lo, hi)
-        Admissible gamma intervals (Eq. 26).
-    eq29 : linf.GammaChoice
-        Best admissible candidate of Eq. (29).
-    bracketing : linf.GammaChoice
-        Independent bracketing search.
-    gamma : float
-        The gamma used [C^2]: the Eq. (29) one unless the search found a smaller largest charge.
-    products : ndarray
-        (Q12, Q13, Q23) at gamma (Eq. 25) [C^2].
-    charges : ndarray
-        (q1, q2, q3) [C], q1 > 0 (Eqs. 11, 27).
-    """
-
-    masses: tuple
-    chi: float
-    mu1: float
-    matrix: np.ndarray
-    nominal: np.ndarray
-    null: np.ndarray
-    intervals: tuple
-    eq29: linf.GammaChoice
-    bracketing: linf.GammaChoice
-    gamma: float
-    products: np.ndarray
-    charges: np.ndarray
-
-    @property
-    def max_abs_charge(self):
-        """Largest charge magnitude at the chosen gamma [C]."""
-        return float(np.max(np.abs(self.charges)))
-
-    @property
-    def agreement(self):
-        """Relative difference of the largest charge found by Eq. (29) and by the search."""
-        return (self.eq29.max_abs_charge - self.bracketing.max_abs_charge) / self.bracketing.max_abs_charge
-
-    @property
-    def candidates_missed(self):
-        """True when the search found a smaller largest charge than every admissible Eq. (29) candidate."""
-        return self.agreement > AGREEMENT_RTOL
-
-    def products_at(self, gamma):
-        """Charge products on the solution line at ``gamma`` (Eq. 25) [C^2]."""
-        return products_on_line(self.nominal, self.null, gamma)
-
-
-def _charges(products, degenerate):
-    if degenerate:
-        q = math.sqrt(abs(products[1]))
-        return np.array([q, 0.0, products[1] / q])
-    return charges_from_products(products)
-
-
-def charge_design(masses, chi, a1, mean_motion, coulomb_constant=COULOMB_CONSTANT, shielding=(1.0, 1.0, 1.0)):
-    """Charges of least largest magnitude for a collinear shape chi and an orbit (a1, n) of craft 1.
-
-    The pure core of `design_charges` (Hogan & Schaub 2010, Sec. III.B-C).
-
-    Parameters
-    ----------
-    masses : (m1, m2, m3) [kg]
-    chi : float
-        r23 / r12.
-    a1 : float
-        Semi-major axis of craft 1 about the centre of mass [m].
-    mean_motion : float
-        n [rad/s].
-    coulomb_constant : float, optional
-    shielding : (g12, g13, g23), optional
-        Constant Debye factors at the design separations (circular shapes).
-
-    Returns
-    -------
-    ChargeDesign
-
-    Examples
-    --------
-    Table 2 (circular case):
-
-    >>> d = charge_design((100, 75, 50), 0.5, 100 / 3, math.pi / 7200)
-    >>> (d.charges * 1e6).round(3).tolist()
-    [13.794, -13.794, 2.249]
-    """
-    masses = tuple(float(m) for m in masses)
-    mu1 = mean_motion**2 * a1**3
-    matrix = system_matrix(masses, chi, coulomb_constant, shielding)
-    nominal = nominal_products(matrix, mu1)
-    null = null_vector(chi, shielding)
-    by_eq29 = linf.candidate_minimum(nominal, null)
-    by_search = linf.bracketing_minimum(nominal, null)
-    # trust Eq. (29) unless the independent search found a clearly smaller largest charge
-    best = by_search if by_search.max_abs_charge < by_eq29.max_abs_charge * (1.0 - AGREEMENT_RTOL) else by_eq29
-    products = products_on_line(nominal, null, best.gamma)
-    if best.degenerate:
-        products[0] = products[2] = 0.0
-    return ChargeDesign(masses=masses, chi=chi, mu1=mu1, matrix=matrix, nominal=nominal, null=null,
-                        intervals=tuple(linf.admissible_intervals(nominal, null)), eq29=by_eq29,
-                        bracketing=by_search, gamma=best.gamma, products=products,
-                        charges=_charges(products, best.degenerate))
-
-
-def design_charges(shape):
-    """The `ChargeDesign` of an `InvariantShape` (craft 1's orbit from the separations and period)."""
-    with np.errstate(all="ignore"):
-        try:
-            design = charge_design(shape.masses, shape.chi, shape.semi_major_axes[0], shape.mean_motion,
-                                   shape.coulomb_constant, shape.design_shielding)
-        except (OverflowError, ValueError, ZeroDivisionError):
-            design = None
-    if design is None or not np.all(np.isfinite(design.charges)) or not np.all(np.isfinite(design.products)):
-        raise ParameterError("shape", "these masses, separations and period give no finite charges "
-                                      "(values far outside any formation)")
-    return design
-
-
-@dataclass(frozen=True)
-class ChargeBound:
-    """A charge limit checked against a design.
-
-    ``required`` is the smallest bound that holds the shape (the optimum largest
-    charge); ``gamma_intervals`` are the gammas whose charges all respect the bound.
-    """
-
-    bound: float
-    required: float
-    gamma_intervals: tuple
-
-    @property
-    def satisfied(self):
-        return self.required <= self.bound
-
-    @property
-    def shortfall(self):
-        """How far the bound must rise to hold the shape [C] (0 when satisfied)."""
-        return max(0.0, self.required - self.bound)
-
-    def message(self):
-        if self.satisfied:
-            return (f"all charges within {self.bound * 1e6:.6g} uC for gamma in "
-                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C^2")
-        return (f"the shape cannot be held with |q| <= {self.bound * 1e6:.6g} uC: the smallest possible "
-                f"largest charge is {self.required * 1e6:.6g} uC; raise the bound by "
-                f"{self.shortfall * 1e6:.6g} uC ({100 * self.shortfall / self.bound:.3g} %)")
-
-    def to_dict(self):
-        return {"max_abs_uC": self.bound * 1e6, "required_uC": self.required * 1e6, "satisfied": self.satisfied,
-                "shortfall_uC": self.shortfall * 1e6,
-                "gamma_intervals_C2": [list(iv) for iv in self.gamma_intervals], "message": self.message()}
-
-
-def charge_bound(design, bound):
-    """Check a largest-charge limit ``bound`` [C] against a `ChargeDesign`."""
-    bound = check_positive("max_abs_charge", bound)
-    required = design.max_abs_charge
-    intervals = tuple(linf.bound_intervals(design.nominal, design.null, bound)) if required <= bound else ()
-    return ChargeBound(bound, required, intervals)
-
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from ...core.errors import ParameterError
 
 __all__ = ["PDLaw", "MAX_GAIN"]
 

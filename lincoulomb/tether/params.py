@@ -8,7 +8,7 @@ condition, the simulation settings and the requirements.
 import math
 from dataclasses import dataclass, field
 
-from .errors import ParameterError
+from ..core.errors import ParameterError
 from .formation import TwoCraftFormation
 
 __all__ = ["InitialState", "SimulationSettings", "Requirements", "TetherDesign"]

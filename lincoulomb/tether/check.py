@@ -13,12 +13,12 @@ import numpy as np
 import sympy as sp
 
 from .laws import PDLaw
-from .requirements import RequirementResult, Verdict
+from ..core.verdict import RequirementResult, Verdict
 from .linear import IN_PLANE, closed_loop
 from .nonlinear.equilibrium import reference_equilibrium
-from .routh import routh_array
+from ..lti.routh import routh_array
 from .stability import stability_figures
-from .symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols
+from ..lti.symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 

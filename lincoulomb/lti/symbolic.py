@@ -10,7 +10,7 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from .linear import IN_PLANE, canonical_model
+from ..tether.linear import IN_PLANE, canonical_model
 
 __all__ = [
     "pd_gain_symbols",

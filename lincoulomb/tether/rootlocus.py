@@ -34,7 +34,7 @@ import numpy as np
 
 from .laws import PDLaw
 from .stability import coupled_poles, modes
-from .symbolic import pd_characteristic_polynomial, pd_gain_symbols
+from ..lti.symbolic import pd_characteristic_polynomial, pd_gain_symbols
 
 __all__ = [
     "GainPoint", "gain_point", "pd_coefficients", "max_real_part_quartic", "decay_rate_grid",

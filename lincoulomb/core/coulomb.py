@@ -15,7 +15,6 @@ as :math:`e^{+r/\lambda_d}`, a sign misprint (the shielding weakens the force); 
 uses the derived form throughout; the two differ at first order in r/lambda_d.
 """
 
-import casadi as ca
 import numpy as np
 
 __all__ = ["debye_factor"]
@@ -32,11 +31,14 @@ def debye_factor(distance, debye_length=None):
     >>> debye_factor(25.0)
     1.0
     """
+    symbolic = type(distance).__module__.startswith("casadi")
     if debye_length is None:
-        if isinstance(distance, (ca.SX, ca.MX, ca.DM)) or np.ndim(distance) == 0:
+        if symbolic or np.ndim(distance) == 0:
             return 1.0
         return np.ones_like(np.asarray(distance, dtype=float))
     ratio = distance / debye_length
-    if isinstance(distance, (ca.SX, ca.MX, ca.DM)):
+    if symbolic:
+        import casadi as ca
+
         return (1 + ratio) * ca.exp(-ratio)
     return (1 + ratio) * np.exp(-ratio)

@@ -15,7 +15,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from .check import check_design
-from .errors import SimulationError
+from ..core.errors import SimulationError
 from .laws import LQRLaw, PDLaw, best_pd_gains, lq_cost
 from .linear import state_scaling
 from .nonlinear.simulate import nonlinear_response

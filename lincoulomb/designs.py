@@ -1,0 +1,57 @@
+"""Load any design file: each capability lists its `DesignKind` here.
+
+The kind of a file follows from its sections: ``[shape]`` is a three-craft
+invariant shape, ``[chief]`` an orbit-element barycenter study, anything else a
+two-craft tether. The first kind whose ``detect`` accepts the file wins, so the
+tether, the default, comes last.
+"""
+
+from pathlib import Path
+
+from .barycenter.designfile import KIND as BARYCENTER
+from .core.designfile import read_design_file
+from .core.errors import DesignFileError
+from .invariant.designfile import KIND as INVARIANT
+from .tether.designfile import KIND as TETHER
+
+__all__ = ["KINDS", "design_kind", "load_design", "load_tether_design"]
+
+#: Every design kind, in detection order.
+KINDS = (INVARIANT, BARYCENTER, TETHER)
+
+
+def design_kind(data):
+    """Name of the kind of a parsed design file (``"tether"``, ``"invariant"``, ``"barycenter"``)."""
+    return next(kind.name for kind in KINDS if kind.detect(data))
+
+
+def _article(noun):
+    return f"{'an' if noun[0] in 'aeiou' else 'a'} {noun}"
+
+
+def load_design(path, kind=None):
+    """Load a design file and return the parameter object of its kind.
+
+    Parameters
+    ----------
+    path : path-like
+    kind : str, optional
+        The kind the caller needs (a name in `KINDS`); a file of another kind is a
+        `DesignFileError`.
+
+    Raises
+    ------
+    DesignFileError
+        Naming the file or the key that is wrong.
+    """
+    data = read_design_file(path)
+    found = next(k for k in KINDS if k.detect(data))
+    if kind is not None and found.name != kind:
+        wanted = next(k for k in KINDS if k.name == kind)
+        raise DesignFileError(str(path), f"is {_article(found.noun)} design, not {_article(wanted.noun)} design")
+    return found.load(data, Path(path))
+
+
+def load_tether_design(path):
+    """Load a two-craft tether design file into a `lincoulomb.tether.TetherDesign`."""
+    return load_design(path, "tether")

@@ -1,0 +1,254 @@
+"""Two-craft tether design files (the default kind of `lincoulomb.designs`).
+
+::
+
+    name = "natarajan2006"
+    [formation]
+    masses_kg = [150.0, 150.0]
+    separation_m = 25.0
+    orbit_rate_rad_s = 7.2915e-5      # or orbit_radius_m
+    coulomb_constant = 8.99e9         # optional
+    debye_length_m = 1000.0           # optional, no shielding by default
+    [control]
+    law = "pd"
+    n = 12.0                          # with alpha, or c1 and c2
+    alpha = 2.28
+    # or: law = "lqr" with q_diag = [4 values] and r, or with max_dL_m, max_psi_rad, max_dQ_C2
+    [simulation]
+    dL_m = 0.5
+    psi_rad = 0.1
+    theta_rad = 0.1
+    orbits = 3.0                      # optional; also the *_dot keys, samples_per_orbit,
+                                      # reference_charge, control_period_s, integrator, rel_tol, abs_tol
+    [requirements]                    # optional
+    min_phase_margin_deg = 15.0
+    [charge]                          # optional
+    max_abs_uC = 1.47                 # bound on every craft's |q|
+    [report]                          # optional
+    alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
+
+Every value has a documented range (`BOUNDS` and the README's design-key
+table); a value outside it, or one whose derived quantities would not be
+finite, is a `DesignFileError` naming the key.
+"""
+
+import math
+from pathlib import Path, PurePosixPath
+
+from ..core.constants import MU_EARTH, R_EARTH
+from ..core.designfile import DesignKind, Table, context
+from ..core.text import show
+from .formation import TwoCraftFormation, orbit_rate_from_radius
+from .laws import PDLaw
+from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
+
+__all__ = ["KIND", "BOUNDS", "tether_from_dict"]
+
+#: Largest orbit radius of a design [m].
+MAX_ORBIT_RADIUS = 1e12
+#: Largest output samples of a run (orbits x samples_per_orbit) and control steps of a run.
+MAX_SAMPLES = 1_000_000
+MAX_CONTROL_STEPS = 1_000_000
+#: Bryson limits are taken relative to the formation's scales; these bound the ratios.
+BRYSON_RANGE = (1e-6, 1e6)
+
+#: The documented range of every numeric key (inclusive unless noted in the README).
+BOUNDS = {
+    "formation.masses_kg": (1e-3, 1e9),
+    "formation.separation_m": (1e-3, "1 % of the orbit radius"),
+    "formation.orbit_radius_m": (R_EARTH, MAX_ORBIT_RADIUS),
+    "formation.orbit_rate_rad_s": ("the rate of an orbit radius in range", None),
+    "formation.coulomb_constant": (1e9, 1e11),
+    "formation.debye_length_m": ("separation_m / 50", None),
+    "simulation.orbits": (0, 1000),
+    "simulation.samples_per_orbit": (2, 100_000),
+    "simulation.rel_tol": (1e-14, 1e-2),
+    "simulation.abs_tol": (1e-16, 1e-2),
+    "charge.max_abs_uC": (1e-6, 1e6),
+}
+
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
+FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
+                  "debye_length_m")
+CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
+SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
+                   "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
+REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits")
+
+_FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
+                     "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
+                     "coulomb_constant": "coulomb_constant", "debye_length": "debye_length_m"}
+_LAW_FIELDS = {"c1": "c1", "c2": "c2", "n": "n", "alpha": "alpha", "q_diag": "q_diag", "r": "r",
+               "max_dL": "max_dL_m", "max_psi": "max_psi_rad", "max_dQ": "max_dQ_C2"}
+_SIMULATION_FIELDS = {"dL": "dL_m", "psi": "psi_rad", "theta": "theta_rad", "dL_dot": "dL_dot_m_s",
+                      "psi_dot": "psi_dot_rad_s", "theta_dot": "theta_dot_rad_s", "orbits": "orbits",
+                      "samples_per_orbit": "samples_per_orbit", "reference_charge": "reference_charge",
+                      "control_period": "control_period_s", "integrator": "integrator", "rel_tol": "rel_tol",
+                      "abs_tol": "abs_tol"}
+
+
+def _formation(t):
+    masses = t.numbers("masses_kg", required=True, count=2, minimum=1e-3, maximum=1e9)
+    k_c = t.number("coulomb_constant", minimum=1e9, maximum=1e11)
+    extra = {} if k_c is None else {"coulomb_constant": k_c}
+    which = t.one_of("orbit_rate_rad_s", "orbit_radius_m")
+    if which == "orbit_radius_m":
+        radius = t.number("orbit_radius_m", required=True, minimum=R_EARTH, maximum=MAX_ORBIT_RADIUS)
+        rate = orbit_rate_from_radius(radius)
+    else:
+        fastest, slowest = orbit_rate_from_radius(R_EARTH), orbit_rate_from_radius(MAX_ORBIT_RADIUS)
+        rate = t.number("orbit_rate_rad_s", required=True, positive=True)
+        if not slowest <= rate <= fastest:
+            raise t.error("orbit_rate_rad_s", f"must be between {slowest:.4g} and {fastest:.4g} rad/s (a circular "
+                                              f"Earth orbit above the surface), got {show(rate)}")
+        radius = (MU_EARTH / rate**2) ** (1.0 / 3.0)
+    separation = t.number("separation_m", required=True, minimum=1e-3, maximum=0.01 * radius)
+    debye = t.number("debye_length_m", positive=True)
+    if debye is not None:
+        if debye < separation / 50.0:
+            raise t.error("debye_length_m", f"must be at least separation_m / 50 = {separation / 50:.4g} m (the "
+                                            f"shielded force would vanish), got {show(debye)}")
+        extra["debye_length"] = debye
+    with context(t, _FORMATION_FIELDS):
+        if which == "orbit_rate_rad_s":
+            return TwoCraftFormation(masses[0], masses[1], separation, rate, **extra)
+        return TwoCraftFormation.from_orbit_radius(masses[0], masses[1], separation, radius, **extra)
+
+
+def _bryson(t, formation):
+    lo, hi = BRYSON_RANGE
+    scales = {"max_dL_m": (formation.separation, "separation_m"), "max_psi_rad": (1.0, None),
+              "max_dQ_C2": (abs(formation.reference_charge_product), "|Q_ref|")}
+    values = {}
+    for key, (scale, label) in scales.items():
+        value = t.number(key, required=True, positive=True)
+        if key == "max_psi_rad" and not lo <= value <= math.pi:
+            raise t.error(key, f"must be between {lo:g} and pi rad, got {show(value)}")
+        if label is not None and not lo <= value / scale <= hi:
+            raise t.error(key, f"must be between {lo:g} and {hi:g} times {label} ({lo * scale:.4g} to "
+                               f"{hi * scale:.4g}), got {show(value)}")
+        values[key] = value
+    from .laws import LQRLaw
+
+    return LQRLaw.from_bryson(formation, values["max_dL_m"], values["max_psi_rad"], values["max_dQ_C2"])
+
+
+def _law(t, formation):
+    law = t.string("law", required=True, choices=("pd", "lqr"))
+    with context(t, _LAW_FIELDS):
+        if law == "pd":
+            for key in ("q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2"):
+                if t.has(key):
+                    raise t.error(key, "is an LQR key; law = \"pd\" takes n and alpha, or c1 and c2")
+            if t.has("n") or t.has("alpha"):
+                if t.has("c1") or t.has("c2"):
+                    raise t.error("c1" if t.has("c1") else "c2", "give either n and alpha or c1 and c2, not both")
+                return PDLaw.from_n_alpha(t.number("n", required=True), t.number("alpha", required=True))
+            return PDLaw(t.number("c1", required=True), t.number("c2", required=True))
+        for key in ("n", "alpha", "c1", "c2"):
+            if t.has(key):
+                raise t.error(key, "is a PD key; law = \"lqr\" takes q_diag and r, or max_dL_m, max_psi_rad and "
+                                   "max_dQ_C2")
+        if t.has("q_diag") or t.has("r"):
+            from .laws import LQRLaw
+
+            return LQRLaw.from_weights(t.numbers("q_diag", required=True, count=4, minimum=0.0, maximum=1e12),
+                                       t.number("r", required=True, minimum=1e-12, maximum=1e12))
+        return _bryson(t, formation)
+
+
+def _simulation(t, formation):
+    length = formation.separation
+    dL = t.number("dL_m", required=True, maximum=10.0 * length)
+    if length + dL <= 0.0:
+        raise t.error("dL_m", f"gives the initial separation separation_m + dL_m = {length + dL:.4g} m; it must be "
+                              "positive")
+    half_pi = 0.5 * math.pi
+    theta = t.number("theta_rad", required=True, minimum=-half_pi, maximum=half_pi)
+    if abs(theta) == half_pi:
+        raise t.error("theta_rad", "must be strictly between -pi/2 and pi/2 (the 3-2-1 angles are singular there)")
+    with context(t, _SIMULATION_FIELDS):
+        initial = InitialState(
+            dL=dL, psi=t.number("psi_rad", required=True, minimum=-math.pi, maximum=math.pi), theta=theta,
+            dL_dot=t.number("dL_dot_m_s", default=0.0, minimum=-1e3, maximum=1e3),
+            psi_dot=t.number("psi_dot_rad_s", default=0.0, minimum=-1.0, maximum=1.0),
+            theta_dot=t.number("theta_dot_rad_s", default=0.0, minimum=-1.0, maximum=1.0),
+        )
+    orbits = t.number("orbits", default=3.0, positive=True, maximum=1000.0)
+    samples = t.integer("samples_per_orbit", default=200, minimum=2, maximum=100_000)
+    if orbits * samples > MAX_SAMPLES:
+        raise t.error("samples_per_orbit", f"gives orbits x samples_per_orbit = {orbits * samples:.4g} output "
+                                           f"samples; at most {MAX_SAMPLES:g}")
+    period = t.number("control_period_s", positive=True, maximum=1e9)
+    if period is not None and orbits * formation.orbit_period / period > MAX_CONTROL_STEPS:
+        raise t.error("control_period_s", f"gives {orbits * formation.orbit_period / period:.4g} control steps over "
+                                          f"the run; at most {MAX_CONTROL_STEPS:g} (a period of at least "
+                                          f"{orbits * formation.orbit_period / MAX_CONTROL_STEPS:.4g} s)")
+    with context(t, _SIMULATION_FIELDS):
+        settings = SimulationSettings(
+            orbits=orbits, samples_per_orbit=samples,
+            reference_charge=t.string("reference_charge", default="linearized", choices=REFERENCE_CHARGES),
+            control_period=period,
+            integrator=t.string("integrator", default="cvodes", choices=INTEGRATORS),
+            rel_tol=t.number("rel_tol", default=1e-10, minimum=1e-14, maximum=1e-2),
+            abs_tol=t.number("abs_tol", default=1e-12, minimum=1e-16, maximum=1e-2),
+        )
+    return initial, settings
+
+
+def _requirements(t):
+    if t is None:
+        return Requirements()
+    return Requirements(
+        min_gain_margin_db=t.number("min_gain_margin_db", minimum=-200.0, maximum=200.0),
+        min_phase_margin_deg=t.number("min_phase_margin_deg", minimum=-180.0, maximum=180.0),
+        min_decay_rate_nd=t.number("min_decay_rate_nd", minimum=-1e6, maximum=1e6),
+        max_settling_orbits=t.number("max_settling_orbits", positive=True, maximum=1e6),
+    )
+
+
+def alternatives(t, path):
+    """Design files named by ``[report] alternatives``: relative to the design file and inside its folder."""
+    if t is None:
+        return ()
+    names = t.raw("alternatives", default=[])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise t.error("alternatives", f"must be a list of design file paths, got {show(names)}")
+    if len(names) > 20:
+        raise t.error("alternatives", f"must name at most 20 designs, got {len(names)}")
+    folder = Path(path).parent
+    out = []
+    for name in names:
+        pure = PurePosixPath(name.replace("\\", "/"))
+        if not name or pure.is_absolute() or Path(name).is_absolute() or ".." in pure.parts or "\0" in name:
+            raise t.error("alternatives", f"must be paths relative to the design file that stay in its folder, "
+                                          f"got {show(name)}")
+        out.append(str(folder / pure))
+    # read when a report needs them, so a design file copied elsewhere still checks
+    return tuple(out)
+
+
+def tether_from_dict(data, path):
+    """Validate a parsed two-craft design file into a `TetherDesign`."""
+    top = Table(data, "", TOP_KEYS)
+    name = top.design_name()
+    formation = _formation(top.table("formation", FORMATION_KEYS, required=True))
+    law = _law(top.table("control", CONTROL_KEYS, required=True), formation)
+    initial, settings = _simulation(top.table("simulation", SIMULATION_KEYS, required=True), formation)
+    requirements = _requirements(top.table("requirements", REQUIREMENT_KEYS))
+    charge = top.table("charge", ("max_abs_uC",))
+    bound = None
+    if charge is not None:
+        bound = charge.number("max_abs_uC", required=True, minimum=1e-6, maximum=1e6) * 1e-6
+    return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
+                        requirements=requirements, max_abs_charge=bound,
+                        alternatives=alternatives(top.table("report", ("alternatives",)), path))
+
+
+def _is_tether(data):
+    return True
+
+
+#: The two-craft tether kind: the default, so it is listed last in `lincoulomb.designs`.
+KIND = DesignKind("tether", "two-craft tether", _is_tether, tether_from_dict)
+
