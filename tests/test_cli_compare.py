@@ -37,6 +37,6 @@ def test_compare_design_set(tmp_path, capsys):
 
 def test_compare_exit_1_when_a_given_design_fails(tmp_path, capsys, write_design):
     text = SET[0].read_text().replace("min_decay_rate_nd = 0.5", "min_decay_rate_nd = 5.0")
-    code = main(["compare", str(write_design(text)), "--no-builtin", "--out", str(tmp_path)])
+    code = main(["compare", str(write_design(text)), "--no-builtin", "--out", str(tmp_path / "out")])
     assert code == 1
-    assert "FAIL" in (tmp_path / "compare.md").read_text()
+    assert "FAIL" in (tmp_path / "out" / "compare.md").read_text()

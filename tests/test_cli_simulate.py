@@ -15,7 +15,7 @@ def test_simulate_writes_csv_metrics_and_plot(tmp_path, capsys):
     out = tmp_path / "sim"
     assert main(["simulate", str(PAPER), "--out", str(out), "--orbits", "2", "--json"]) == 0
     metrics = json.loads(capsys.readouterr().out)
-    assert sorted(p.name for p in out.iterdir()) == ["linear.csv", "metrics.json", "nonlinear.csv", "response.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["lincoulomb-manifest.json", "linear.csv", "metrics.json", "nonlinear.csv", "response.png"]
     for name in ("linear", "nonlinear"):
         text = (out / f"{name}.csv").read_text().splitlines()
         assert text[0] == COLUMNS
@@ -34,7 +34,7 @@ def test_simulate_writes_csv_metrics_and_plot(tmp_path, capsys):
 def test_simulate_one_model(tmp_path, capsys):
     out = tmp_path / "lin"
     assert main(["simulate", str(PAPER), "--model", "linear", "--out", str(out), "--orbits", "1"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["linear.csv", "metrics.json", "response.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["lincoulomb-manifest.json", "linear.csv", "metrics.json", "response.png"]
     metrics = json.loads((out / "metrics.json").read_text())
     assert "nonlinear" not in metrics and "max_abs_diff_dL_m" not in metrics
 
@@ -79,7 +79,7 @@ def test_one_model_after_both_removes_the_other_models_file(tmp_path, capsys):
     out = tmp_path / "sim"
     assert main(["simulate", str(PAPER), "--out", str(out), "--orbits", "1"]) == 0
     assert main(["simulate", str(PAPER), "--model", "linear", "--out", str(out), "--orbits", "1"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["linear.csv", "metrics.json", "response.png"]
+    assert sorted(p.name for p in out.iterdir()) == ["lincoulomb-manifest.json", "linear.csv", "metrics.json", "response.png"]
 
 
 def test_unstable_design_predicts_no_residual(tmp_path, capsys, write_design):

@@ -128,4 +128,4 @@ def test_report_never_replaces_a_directory_that_is_not_a_report(tmp_path, capsys
     (folder / "thesis.tex").write_text("precious")
     assert main(["report", str(PAPER), "--out", str(folder), "--quiet"]) == 2
     assert (folder / "thesis.tex").read_text() == "precious"
-    assert "refusing to replace" in capsys.readouterr().err
+    assert "was not written by lincoulomb" in capsys.readouterr().err

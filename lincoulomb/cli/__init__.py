@@ -1,68 +1,124 @@
 """The ``lincoulomb`` command line: a thin shell over the library.
 
 Exit codes: 0 success (all requirements hold), 1 a valid design that fails a
-requirement or a simulation that fails, 2 bad input (the message names the
-field), 3 an internal error (a bug: please report it).
+requirement or a simulation that fails, 2 bad input (one line naming the key
+or the flag), 3 an internal error (a bug: please report it), 130 interrupted
+(Ctrl-C), 143 terminated (SIGTERM). An interrupted or failed run leaves the
+previous results intact (`lincoulomb.core.output`).
+
+The command modules import nothing heavy at module level, so ``--help`` and
+``--version`` start fast; each command loads its libraries when it runs.
 """
 
 import argparse
+import contextlib
+import importlib
 import os
+import signal
 import sys
 
-from .. import __version__
-from ..core.errors import ParameterError, SimulationError
-from . import barycenter, check, compare, invariant, report, rootlocus, simulate
+from ..core.text import one_line
 
-__all__ = ["main"]
+__all__ = ["main", "COMMANDS"]
 
-COMMANDS = (report, check, simulate, rootlocus, compare, invariant, barycenter)
+#: Command modules, in the order ``--help`` lists them.
+COMMANDS = ("report", "check", "simulate", "rootlocus", "compare", "invariant", "barycenter")
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
+
+
+class Terminated(BaseException):
+    """Raised by the SIGTERM handler so that cleanup runs as for Ctrl-C."""
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {one_line(message)}\n")
+
+
+class _Version(argparse.Action):
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from ..core.version import __version__
+
+        print(f"lincoulomb {__version__}")
+        parser.exit()
 
 
 def build_parser():
-    parser = _Parser(prog="lincoulomb",
-                     description="Control design for Coulomb spacecraft formations.")
-    parser.add_argument("--version", action="version", version=f"lincoulomb {__version__}")
+    """The argument parser of every command (imports only the light command modules)."""
+    parser = _Parser(prog="lincoulomb", description="Control design for Coulomb spacecraft formations.")
+    parser.add_argument("--version", action=_Version, help="print the version and exit")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for module in COMMANDS:
-        module.add_parser(sub)
+    for name in COMMANDS:
+        importlib.import_module(f".{name}", __name__).add_parser(sub)
     return parser
 
 
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv=None):
-    parser = build_parser()
+    """Run the command line; returns the exit status."""
+    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
+    command = "lincoulomb"
     try:
-        args = parser.parse_args(argv)
-    except SystemExit as exc:  # --help, --version and usage errors
-        return exc.code
-    if args.command is None:
-        parser.print_help()
-        return EXIT_BAD_INPUT
+        parser = build_parser()
+        try:
+            args = parser.parse_args(argv)
+        except SystemExit as exc:  # --help, --version and usage errors
+            return exc.code
+        if args.command is None:
+            parser.print_help()
+            return EXIT_BAD_INPUT
+        command = f"lincoulomb {args.command}"
+        return _run(args, command)
+    except KeyboardInterrupt:
+        print(f"{command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except Terminated:
+        print(f"{command}: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _main_thread():
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def _run(args, command):
+    from ..core.errors import ParameterError, SimulationError
+
     try:
         return args.run(args)
     except ParameterError as exc:
-        print(f"lincoulomb {args.command}: error: {exc}", file=sys.stderr)
+        print(f"{command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except SimulationError as exc:
-        print(f"lincoulomb {args.command}: simulation failed: {exc}", file=sys.stderr)
+        print(f"{command}: simulation failed: {one_line(exc)}", file=sys.stderr)
         return EXIT_FAILED
+    except BrokenPipeError:  # the reader of our output went away (``| head``): nothing more to say
+        with contextlib.suppress(OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except OSError as exc:  # an output path that cannot be written
         where = exc.filename or "output"
-        print(f"lincoulomb {args.command}: error: {where}: {exc.strerror or exc}", file=sys.stderr)
+        print(f"{command}: error: {one_line(where)}: {one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print(f"lincoulomb {args.command}: interrupted", file=sys.stderr)
-        return 130
+    except (KeyboardInterrupt, Terminated):
+        raise
     except Exception as exc:  # a bug: say so in one line, show the traceback on request
         if os.environ.get("LINCOULOMB_DEBUG"):
             raise
-        print(f"lincoulomb {args.command}: internal error: {type(exc).__name__}: {exc} "
+        print(f"{command}: internal error: {type(exc).__name__}: {one_line(exc)} "
               "(set LINCOULOMB_DEBUG=1 for the traceback)", file=sys.stderr)
         return EXIT_INTERNAL
 

@@ -1,11 +1,7 @@
 """``lincoulomb barycenter DESIGN.toml [--json] [--out DIR]``: CB-OEB deviations (Table 2, Figs. 1-2) and,
 if the design has a ``[momentum]`` section, angular momentum and the OEB sum of a charged formation."""
 
-from pathlib import Path
-
-from ..barycenter.analysis import analyze_barycenter
-from ..designs import load_design
-from ..core.output import dumps, write_bytes_atomic, write_text_atomic
+from .common import add_output_options, output_directory
 
 NAME = "barycenter"
 
@@ -20,7 +16,7 @@ def add_parser(sub):
                                    "checks hold, 1 if one fails, 2 on bad input.")
     p.add_argument("design", help="barycenter design file (TOML with a [chief] table)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
-    p.add_argument("--out", metavar="DIR", help="write the figures (PNG) and barycenter.json into DIR")
+    add_output_options(p, "the figures (PNG) and barycenter.json; nothing is written without it")
     p.set_defaults(run=run)
 
 
@@ -66,14 +62,19 @@ def render_text(design, result, momentum, checks):
 
 
 def run(args):
+    from ..core.output import dumps
+    from ..designs import load_design
+
     design = load_design(args.design, "barycenter")
-    analysis = analyze_barycenter(design)
-    out = {**analysis.to_dict(), "figures": []}
-    if args.out:
-        folder = Path(args.out)
-        for key, png in analysis.figures().items():
-            write_bytes_atomic(folder / FIGURES[key], png)
-            out["figures"].append(str(folder / FIGURES[key]))
-        write_text_atomic(folder / "barycenter.json", dumps(out) + "\n")
+    with output_directory(args, NAME, [args.design]) as folder:
+        from ..barycenter.analysis import analyze_barycenter
+
+        analysis = analyze_barycenter(design)
+        out = {**analysis.to_dict(), "figures": []}
+        if folder is not None:
+            files = {FIGURES[key]: png for key, png in analysis.figures().items()}
+            out["figures"] = [str(folder.path / name) for name in files]
+            files["barycenter.json"] = (dumps(out) + "\n").encode()
+            folder.publish(files)
     print(dumps(out) if args.json else render_text(design, analysis.table, analysis.momentum, analysis.checks))
     return 0 if analysis.passed else 1

@@ -1,9 +1,5 @@
 """``lincoulomb check DESIGN.toml [--json]``: stability and requirements of a tether design."""
 
-from ..tether.check import check_design
-from ..designs import load_tether_design
-from ..core.output import dumps
-
 NAME = "check"
 
 
@@ -57,6 +53,10 @@ def render_text(result):
 
 
 def run(args):
+    from ..core.output import dumps
+    from ..designs import load_tether_design
+    from ..tether.check import check_design
+
     design = load_tether_design(args.design)
     result = check_design(design)
     print(dumps(result.to_dict()) if args.json else render_text(result))

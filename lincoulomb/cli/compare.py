@@ -2,9 +2,7 @@
 
 from pathlib import Path
 
-from ..tether.compare import COLUMNS, compare
-from ..designs import load_tether_design
-from ..core.output import dumps, table_csv, table_markdown, write_text_atomic
+from .common import add_output_options, output_directory
 
 NAME = "compare"
 
@@ -18,17 +16,21 @@ def add_parser(sub):
                                    "requirements.")
     p.add_argument("designs", nargs="+", help="design files (TOML)")
     p.add_argument("--no-builtin", action="store_true", help="compare only the design files given")
-    p.add_argument("--out", type=Path, help="output directory (default: out/<first design name>)")
+    add_output_options(p, "default: out/<first design name>")
     p.add_argument("--json", action="store_true", help="print the rows as a JSON list")
     p.set_defaults(run=run)
 
 
 def run(args):
+    from ..core.output import dumps, table_csv, table_markdown
+    from ..designs import load_tether_design
+
     designs = [(path, load_tether_design(path)) for path in args.designs]
-    rows = compare(designs, builtin=not args.no_builtin)
-    out = args.out if args.out is not None else Path("out") / designs[0][1].name
-    markdown = table_markdown(rows, COLUMNS)
-    write_text_atomic(out / "compare.csv", table_csv(rows, COLUMNS))
-    write_text_atomic(out / "compare.md", markdown)
-    print(dumps(rows) if args.json else markdown + f"\nwrote compare.md and compare.csv to {out}")
+    with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
+        from ..tether.compare import COLUMNS, compare
+
+        rows = compare(designs, builtin=not args.no_builtin)
+        markdown = table_markdown(rows, COLUMNS)
+        out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": markdown.encode()})
+    print(dumps(rows) if args.json else markdown + f"\nwrote compare.md and compare.csv to {out.path}")
     return 0 if all(row["passed"] for row in rows[:len(designs)]) else 1

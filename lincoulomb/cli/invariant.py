@@ -1,12 +1,8 @@
 """``lincoulomb invariant DESIGN.toml [--json] [--out DIR]``: charges of a three-craft collinear invariant shape."""
 
 import sys
-from pathlib import Path
 
-from ..designs import load_design
-from ..invariant.analysis import analyze_invariant
-from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
-from ..core.output import dumps, write_bytes_atomic, write_text_atomic
+from .common import add_output_options, output_directory
 
 NAME = "invariant"
 
@@ -20,7 +16,7 @@ def add_parser(sub):
                                    "2 on bad input.")
     p.add_argument("design", help="design file (TOML) with a [shape] table")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
-    p.add_argument("--out", metavar="DIR", help="write result.json and the PNG figures into DIR")
+    add_output_options(p, "result.json and the PNG figures; nothing is written without it")
     p.set_defaults(run=run)
 
 
@@ -65,9 +61,11 @@ def render_text(result):
     return "\n".join(lines)
 
 
-def write_outputs(result, out):
-    """Write result.json and the figures into ``out``, each file atomically; return the paths."""
-    out = Path(out)
+def output_files(result):
+    """result.json and the figures as {file name: bytes}, and the JSON data written."""
+    from ..core.output import dumps
+    from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
+
     design, shape = result.charges, result.design.shape
     title = result.design.name
     figures = {"gamma.png": lambda: gamma_figure(design, result.design.max_abs_charge, title)}
@@ -76,20 +74,27 @@ def write_outputs(result, out):
         figures["trajectories.png"] = lambda: trajectory_figure(shape, v.window, title)
         figures["separations.png"] = lambda: separation_figure(shape, v.window, title)
         figures["deviations.png"] = lambda: deviation_figure(shape, v, title)
-    rendered = {name: make() for name, make in figures.items()}  # build all before writing any
+    files = {name: make() for name, make in figures.items()}
     data = result.to_dict()
-    data["files"] = {name: FIGURES[name] for name in rendered}
+    data["files"] = {name: FIGURES[name] for name in files}
     data["files"]["result.json"] = "this result"
-    for name, png in rendered.items():
-        write_bytes_atomic(out / name, png)
-    write_text_atomic(out / "result.json", dumps(data) + "\n")
-    return data
+    files["result.json"] = (dumps(data) + "\n").encode()
+    return files, data
 
 
 def run(args):
+    from ..core.output import dumps
+    from ..designs import load_design
+
     design = load_design(args.design, "invariant")
-    result = analyze_invariant(design)
-    data = write_outputs(result, args.out) if args.out else result.to_dict()
+    with output_directory(args, NAME, [args.design]) as out:
+        from ..invariant.analysis import analyze_invariant
+
+        result = analyze_invariant(design)
+        data = result.to_dict()
+        if out is not None:
+            files, data = output_files(result)
+            out.publish(files)
     print(dumps(data) if args.json else render_text(result))
     if not result.passed:
         for r in result.failures:

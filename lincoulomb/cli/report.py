@@ -1,11 +1,7 @@
 """``lincoulomb report DESIGN.toml [...] [--out DIR] [--quiet]``: reviewable design reports."""
 
+import contextlib
 from pathlib import Path
-
-from ..report.build import _BUILDERS, default_directory, make_report, write_report
-from ..report.progress import Progress
-from ..core.designfile import read_design_file
-from ..designs import design_kind
 
 NAME = "report"
 
@@ -17,26 +13,39 @@ def add_parser(sub):
                                    "DIR defaults to reports/<design name>. The directory is replaced as a "
                                    "whole. Exit 0 if the design passes, 1 if it fails, 2 on bad input.")
     p.add_argument("designs", nargs="+", help="design files (TOML); several write one report each")
-    p.add_argument("--out", type=Path, help="output directory (one design only)")
+    p.add_argument("--out", metavar="DIR", help="output directory (one design only; default reports/<design name>)")
+    p.add_argument("--wait", action="store_true",
+                   help="wait for another lincoulomb run writing the same directory instead of refusing")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(run=run)
 
 
 def run(args):
+    from ..core.errors import ParameterError
+    from ..core.output import OutputDirectory
+    from ..designs import load_design
+
     if args.out is not None and len(args.designs) > 1:
-        from ..core.errors import ParameterError
         raise ParameterError("--out", "give one design with --out (several designs go to reports/<name>)")
+    designs = [(path, load_design(path)) for path in args.designs]
+    targets = [args.out if args.out is not None else Path("reports") / design.name for _, design in designs]
+    if len({Path(t).resolve() for t in targets}) < len(targets):
+        raise ParameterError("designs", "two designs have the same name and would write the same report directory")
     failed = False
-    for path in args.designs:
-        kind = design_kind(read_design_file(path))
-        progress = Progress(_BUILDERS[kind][0] + 1, enabled=None if not args.quiet else False)
-        report = make_report(path, progress)
-        progress.step("writing")
-        out = args.out if args.out is not None else default_directory(report.metrics["design"])
-        write_report(report, out)
-        progress.close()
-        verdict = "passed" if report.metrics["passed"] else "FAILED"
-        print(f"{report.metrics['design']}: {verdict}; wrote report.md, report.html, metrics.json and "
-              f"{len(report.figures())} figures to {out}")
-        failed = failed or not report.metrics["passed"]
+    with contextlib.ExitStack() as stack:
+        folders = [stack.enter_context(OutputDirectory(target, NAME, [path], wait=args.wait))
+                   for target, (path, _) in zip(targets, designs)]       # every destination, before computing
+        from ..report.build import make_report, report_files, steps
+        from ..report.progress import Progress
+
+        for folder, (path, design) in zip(folders, designs):
+            progress = Progress(steps(design), enabled=None if not args.quiet else False)
+            report = make_report(path, progress, design)
+            progress.step("writing")
+            folder.publish(report_files(report))
+            progress.close()
+            verdict = "passed" if report.metrics["passed"] else "FAILED"
+            print(f"{report.metrics['design']}: {verdict}; wrote report.md, report.html, metrics.json and "
+                  f"{len(report.figures())} figures to {folder.path}")
+            failed = failed or not report.metrics["passed"]
     return 1 if failed else 0

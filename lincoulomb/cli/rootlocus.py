@@ -3,11 +3,7 @@
 import math
 from pathlib import Path
 
-from ..designs import load_tether_design
-from ..core.errors import ParameterError
-from ..core.output import dumps, write_bytes_atomic
-from ..tether.plots import rootlocus_figure
-from ..tether.rootlocus import root_locus_study
+from .common import add_output_options, output_directory
 
 NAME = "rootlocus"
 
@@ -21,22 +17,27 @@ def add_parser(sub):
     p.add_argument("design", help="design file (TOML)")
     p.add_argument("--alpha", type=float, action="append", help="alpha of a locus over n (repeatable; "
                    "default 2 and 2.28)")
-    p.add_argument("--out", type=Path, help="output directory (default: out/<design name>)")
+    add_output_options(p, "default: out/<design name>")
     p.add_argument("--json", action="store_true", help="print the study as JSON")
     p.set_defaults(run=run)
 
 
 def run(args):
+    from ..core.errors import ParameterError
+    from ..core.output import dumps
+    from ..designs import load_tether_design
+
     for alpha in args.alpha or ():
         if not (math.isfinite(alpha) and abs(alpha) <= 1e3):
             raise ParameterError("--alpha", f"must be finite and at most 1000 in magnitude, got {alpha!r}")
     design = load_tether_design(args.design)
-    study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
-    result = study.to_dict()
-    out = args.out if args.out is not None else Path("out") / design.name
-    png = rootlocus_figure(study)
-    write_bytes_atomic(out / "rootlocus.png", png)
-    write_bytes_atomic(out / "rootlocus.json", (dumps(result) + "\n").encode())
+    with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+        from ..tether.plots import rootlocus_figure
+        from ..tether.rootlocus import root_locus_study
+
+        study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
+        result = study.to_dict()
+        out.publish({"rootlocus.png": rootlocus_figure(study), "rootlocus.json": (dumps(result) + "\n").encode()})
     if args.json:
         print(dumps(result))
         return 0
@@ -48,5 +49,5 @@ def run(args):
     for alpha, rows in result["mode_decay_rates"].items():
         print(f"  alpha = {alpha}: " + "  ".join(f"n={r['n']:g}: {r['slow_decay_rate_nd']:.3f}/{r['fast_decay_rate_nd']:.3f}"
                                            for r in rows))
-    print(f"wrote rootlocus.png and rootlocus.json to {out}")
+    print(f"wrote rootlocus.png and rootlocus.json to {out.path}")
     return 0

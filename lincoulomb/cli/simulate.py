@@ -3,17 +3,9 @@
 import math
 from pathlib import Path
 
-from ..designs import load_tether_design
-from ..core.errors import ParameterError
-from ..core.output import dumps, write_bytes_atomic
-from ..tether.plots import response_figure, saturation_figure
-from ..tether.saturation import saturation_study
-from ..tether.validation import MODELS, validate
+from .common import add_output_options, output_directory
 
 NAME = "simulate"
-
-#: Every file the command may write into its directory.
-OUTPUTS = {"linear.csv", "nonlinear.csv", "response.png", "saturation.png", "metrics.json"}
 
 
 def add_parser(sub):
@@ -26,7 +18,7 @@ def add_parser(sub):
     p.add_argument("design", help="design file (TOML)")
     p.add_argument("--model", choices=("linear", "nonlinear", "both"), default="both")
     p.add_argument("--orbits", type=float, help="simulated time in orbits (default: the design's)")
-    p.add_argument("--out", type=Path, help="output directory (default: out/<design name>)")
+    add_output_options(p, "default: out/<design name>")
     p.add_argument("--json", action="store_true", help="print metrics.json to stdout")
     p.set_defaults(run=run)
 
@@ -36,29 +28,35 @@ def _orbits(value):
 
 
 def run(args):
+    from ..core.errors import ParameterError
+    from ..core.output import dumps
+    from ..designs import load_tether_design
+
     design = load_tether_design(args.design)
     if args.orbits is not None and not (math.isfinite(args.orbits) and 0 < args.orbits <= 1000):
         raise ParameterError("--orbits", f"must be positive, finite and at most 1000, got {args.orbits!r}")
-    models = MODELS if args.model == "both" else (args.model,)
-    result = validate(design, models, args.orbits)
-    out = args.out if args.out is not None else Path("out") / design.name
-    responses = {name: getattr(result, name) for name in models}
-    files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
-    files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
-    if design.max_abs_charge is not None and "nonlinear" in models:
-        study = saturation_study(design, args.orbits)
-        result.metrics["saturation"] = study.to_dict()
-        files["saturation.png"] = saturation_figure(study, f"{design.name}: |q| ≤ {design.max_abs_charge * 1e6:.4g} μC")
-    files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
-    for name, data in files.items():  # everything computed first; each file replaced atomically
-        write_bytes_atomic(out / name, data)
-    for stale in OUTPUTS - set(files):  # an earlier run's file that this run does not describe
-        (out / stale).unlink(missing_ok=True)
+    with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+        from ..tether.plots import response_figure, saturation_figure
+        from ..tether.saturation import saturation_study
+        from ..tether.validation import MODELS, validate
+
+        models = MODELS if args.model == "both" else (args.model,)
+        result = validate(design, models, args.orbits)
+        responses = {name: getattr(result, name) for name in models}
+        files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
+        files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
+        if design.max_abs_charge is not None and "nonlinear" in models:
+            study = saturation_study(design, args.orbits)
+            result.metrics["saturation"] = study.to_dict()
+            files["saturation.png"] = saturation_figure(study, f"{design.name}: |q| ≤ "
+                                                               f"{design.max_abs_charge * 1e6:.4g} μC")
+        files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
+        out.publish(files)
     if args.json:
         print(dumps(result.metrics))
     else:
         m = result.metrics
-        print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out}")
+        print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out.path}")
         for name in models:
             mm = m[name]
             print(f"  {name:<9} settling dL {_orbits(mm['settling_orbits_dL'])} psi "

@@ -1,27 +1,350 @@
-"""Writing results: JSON encoding and atomic file and directory writes.
+"""Output directories that lincoulomb owns: checked and locked before computing, published whole.
 
-Every result file is written beside its destination and moved into place with
-`os.replace`, so an interrupted run leaves the previous result intact.
+Every output directory lincoulomb writes carries a manifest,
+``lincoulomb-manifest.json``, that names the command(s) that wrote it, their
+design files with SHA-256, the files each wrote and the lincoulomb version.
+The rules that follow from it:
+
+* **Claim before computing.** `OutputDirectory.claim` refuses (a
+  `ParameterError` on ``--out``, exit 2) an empty path, a path that is a file
+  or a symbolic link, a directory that holds the current directory, a
+  non-empty directory without a manifest, and a directory holding any file its
+  manifest does not list (the message names the directory and one such file).
+  It takes a lock beside the directory, so a second run writing the same place
+  is refused (or waits, with ``wait=True``) and never interleaves.
+* **Publish whole.** `OutputDirectory.publish` builds the new directory beside
+  the old one (files another command wrote there are carried over by hard
+  link), then swaps the two with two renames, with SIGINT and SIGTERM blocked
+  in between; the old one is removed only after the new one is in place. An
+  interrupted run leaves the previous results intact and never a half-written
+  set of files.
+* **Recover.** A run killed between the two renames (SIGKILL, power loss)
+  leaves the destination missing and the previous directory under a
+  ``.NAME.lincoulomb-old-*`` name; the next run that claims the destination
+  restores it and removes any leftover ``.NAME.lincoulomb-tmp-*`` directory.
+  Only directories with those names and lincoulomb's own markers are ever
+  removed, and within a destination only files its manifest lists.
 """
 
 import contextlib
+import errno
+import fcntl
+import hashlib
 import json
-import math
 import os
 import shutil
+import signal
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from .errors import ParameterError
+from .text import one_line
+from .version import __version__
 
-__all__ = ["jsonable", "dumps", "write_text_atomic", "write_bytes_atomic", "atomic_directory", "table_markdown",
-           "table_csv"]
+__all__ = ["MANIFEST", "OutputDirectory", "ForeignFileError", "jsonable", "dumps", "write_bytes_atomic",
+           "table_markdown", "table_csv", "design_record"]
+
+#: The manifest's file name, inside every output directory.
+MANIFEST = "lincoulomb-manifest.json"
+_BUILDING = ".lincoulomb-building"
+_TMP, _OLD, _LOCK = "lincoulomb-tmp-", "lincoulomb-old-", "lincoulomb-lock"
+
+
+class ForeignFileError(ParameterError):
+    """An output directory holds something lincoulomb did not write."""
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def design_record(path):
+    """``{"file": name, "sha256": digest}`` of a design file, for a manifest."""
+    path = Path(path)
+    return {"file": path.name, "sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+
+
+def _read_manifest(path):
+    """The manifest of directory ``path`` as a dict, or None if it has none; ValueError if it is damaged."""
+    file = path / MANIFEST
+    if not file.is_file() or file.is_symlink():
+        return None
+    data = json.loads(file.read_text(encoding="utf-8"))
+    outputs = data.get("outputs")
+    if not isinstance(outputs, dict) or not all(
+            isinstance(e, dict) and isinstance(e.get("files"), list) and all(isinstance(f, str) for f in e["files"])
+            for e in outputs.values()):
+        raise ValueError("not a lincoulomb manifest")
+    return data
+
+
+def _owned_files(manifest):
+    return {f for entry in manifest["outputs"].values() for f in entry["files"]}
+
+
+class OutputDirectory:
+    """A destination directory for one command's files.
+
+    Parameters
+    ----------
+    path : path-like
+        The destination (``--out``).
+    command : str
+        The command writing it (``"simulate"``); its entry in the manifest.
+    designs : sequence of path-like
+        Design files the outputs come from (recorded with their SHA-256).
+    wait : bool
+        Wait for another run's lock instead of refusing.
+    option : str
+        What to name in error messages (``"--out"``).
+
+    Use as a context manager: ``with OutputDirectory(out, "simulate", [design]) as d: ...; d.publish(files)``.
+    Entering claims the directory (checks, lock, recovery); leaving releases the lock
+    and removes anything left half-built.
+    """
+
+    def __init__(self, path, command, designs=(), wait=False, option="--out"):
+        text = os.fspath(path)
+        if not str(text).strip():
+            raise ParameterError(option, "is empty; give a directory")
+        self.path = Path(os.path.abspath(text))
+        self.command = command
+        self.designs = [design_record(d) for d in designs]
+        self.wait = wait
+        self.option = option
+        self._lock = None
+        self._created = []
+        self._tmp = None
+
+    # --- claiming ---------------------------------------------------------------------------
+    def __enter__(self):
+        return self.claim()
+
+    def __exit__(self, *exc):
+        self.release()
+        return False
+
+    def _error(self, message):
+        return ParameterError(self.option, f"{one_line(self.path)} {message}")
+
+    def claim(self):
+        """Check the destination, lock it and recover an interrupted run's state (see the module docstring)."""
+        path = self.path
+        cwd = Path.cwd().resolve()
+        if path.is_symlink():
+            raise self._error("is a symbolic link; give the directory it points to")
+        resolved = path.resolve()
+        if resolved == cwd or resolved in cwd.parents:
+            raise self._error("is (or contains) the current directory; give a directory of its own")
+        self._check_contents(path)
+        parent = path.parent
+        missing = []
+        probe = parent
+        while not probe.exists():
+            missing.append(probe)
+            probe = probe.parent
+        if not probe.is_dir():
+            raise self._error(f"cannot be created: {one_line(probe)} is not a directory")
+        for folder in reversed(missing):
+            folder.mkdir()
+            self._created.append(folder)
+        self._acquire_lock()
+        try:
+            self._recover()
+            self._check_contents(path)      # again, now that no other run can change it
+        except BaseException:
+            self.release()
+            raise
+        return self
+
+    def _check_contents(self, path):
+        if not path.exists():
+            return
+        if not path.is_dir():
+            raise self._error("exists and is not a directory")
+        names = sorted(p.name for p in path.iterdir())
+        if not names:
+            return
+        try:
+            manifest = _read_manifest(path)
+        except (ValueError, OSError, UnicodeDecodeError):
+            raise ForeignFileError(self.option, f"{one_line(path)} has a damaged {MANIFEST}; lincoulomb will not "
+                                                "replace it (remove it yourself or choose another directory)") from None
+        if manifest is None:
+            raise ForeignFileError(self.option, f"{one_line(path)} is not empty and was not written by lincoulomb "
+                                                f"(it holds {one_line(names[0])!r}); choose another directory")
+        owned = _owned_files(manifest) | {MANIFEST}
+        for name in names:
+            entry = path / name
+            if name not in owned or entry.is_symlink() or not entry.is_file():
+                raise ForeignFileError(self.option, f"{one_line(path)} holds {one_line(name)!r}, which lincoulomb did "
+                                                    "not write; it will not replace that directory (move the file "
+                                                    "or choose another directory)")
+
+    def _lock_path(self):
+        return self.path.parent / f".{self.path.name}.{_LOCK}"
+
+    def _acquire_lock(self):
+        lock_path = self._lock_path()
+        while True:
+            handle = open(lock_path, "a+b")
+            try:
+                fcntl.flock(handle.fileno(), fcntl.LOCK_EX | (0 if self.wait else fcntl.LOCK_NB))
+            except OSError as exc:
+                handle.close()
+                if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+                    raise self._error("is being written by another lincoulomb run; wait for it to finish "
+                                      "(or pass --wait)") from None
+                raise
+            # the holder before us may have removed the lock file: lock the file that is there now
+            try:
+                same = os.path.samestat(os.fstat(handle.fileno()), os.stat(lock_path))
+            except FileNotFoundError:
+                same = False
+            if same:
+                self._lock = handle
+                return
+            handle.close()
+
+    def release(self):
+        """Remove a half-built directory, empty parents this run created, and the lock."""
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+            self._tmp = None
+        for folder in reversed(self._created):
+            with contextlib.suppress(OSError):
+                folder.rmdir()      # only if still empty: nothing was published there
+        self._created = []
+        if self._lock is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(self._lock_path())
+            self._lock.close()
+            self._lock = None
+
+    def _siblings(self, marker):
+        prefix = f".{self.path.name}.{marker}"
+        parent = self.path.parent
+        if not parent.is_dir():
+            return []
+        return sorted((p for p in parent.iterdir() if p.name.startswith(prefix) and p.is_dir()
+                       and not p.is_symlink()), key=lambda p: p.stat().st_mtime)
+
+    def _recover(self):
+        olds = [p for p in self._siblings(_OLD) if (p / MANIFEST).is_file()]
+        if not self.path.exists() and olds:
+            os.rename(olds.pop(), self.path)         # an interrupted swap: bring the previous results back
+        for old in olds:
+            if _only_files(old):
+                shutil.rmtree(old)
+        for tmp in self._siblings(_TMP):
+            if (tmp / _BUILDING).is_file() or (tmp / MANIFEST).is_file():
+                if _only_files(tmp):
+                    shutil.rmtree(tmp)
+
+    # --- publishing -------------------------------------------------------------------------
+    def publish(self, files):
+        """Replace this command's files in the destination by ``files`` (name -> bytes), all at once.
+
+        Files that other commands wrote into the destination are kept. Returns the destination path.
+        """
+        if self._lock is None:
+            raise RuntimeError("publish() needs a claimed OutputDirectory")
+        for name in files:
+            if name == MANIFEST or "/" in name or name.startswith(".") or not name:
+                raise ValueError(f"bad output file name {name!r}")
+        path = self.path
+        manifest = _read_manifest(path) if path.exists() else None
+        outputs = {} if manifest is None else dict(manifest["outputs"])
+        outputs.pop(self.command, None)
+        kept = {}
+        for command, entry in outputs.items():
+            names = [f for f in entry["files"] if f not in files]
+            if names:
+                kept[command] = {**entry, "files": names}
+        outputs = dict(kept)
+        outputs[self.command] = {"command": self.command, "lincoulomb": __version__, "designs": self.designs,
+                                 "files": sorted(files)}
+        self._tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.{_TMP}", dir=path.parent))
+        tmp = self._tmp
+        (tmp / _BUILDING).write_bytes(b"")
+        for entry in kept.values():
+            for name in entry["files"]:
+                _carry(path / name, tmp / name)
+        mode = 0o666 & ~_umask()
+        for name, data in files.items():
+            _write(tmp / name, data, mode)
+        text = json.dumps({"lincoulomb_manifest": 1, "outputs": dict(sorted(outputs.items()))}, indent=2,
+                          sort_keys=True)
+        _write(tmp / MANIFEST, (text + "\n").encode("utf-8"), mode)
+        os.unlink(tmp / _BUILDING)
+        os.chmod(tmp, 0o777 & ~_umask())
+        with _signals_blocked():
+            old = None
+            if path.exists():
+                old = path.parent / f".{path.name}.{_OLD}{os.getpid()}"
+                os.rename(path, old)
+            os.rename(tmp, path)
+            self._tmp = None
+            self._created = []
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+        return path
+
+
+def _only_files(folder):
+    return all(p.is_file() and not p.is_symlink() for p in folder.iterdir())
+
+
+def _carry(source, target):
+    try:
+        os.link(source, target)
+    except OSError:
+        shutil.copy2(source, target)
+
+
+def _write(path, data, mode):
+    with open(path, "xb") as handle:
+        handle.write(data)
+        handle.flush()
+        os.fsync(handle.fileno())
+    os.chmod(path, mode)
+
+
+@contextlib.contextmanager
+def _signals_blocked():
+    blockable = hasattr(signal, "pthread_sigmask")
+    if blockable:
+        previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+    try:
+        yield
+    finally:
+        if blockable:
+            signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def write_bytes_atomic(path, data):
+    """Write ``data`` to one file ``path`` through a temporary file beside it (for single-file outputs)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
 
 
 def jsonable(obj):
     """Plain-Python copy of ``obj`` for JSON: numpy scalars and arrays unwrapped, inf and nan as None."""
+    import math
+
+    import numpy as np
+
     if isinstance(obj, dict):
         return {str(k): jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -45,79 +368,19 @@ def dumps(obj):
     return json.dumps(jsonable(obj), indent=2, allow_nan=False)
 
 
-def write_bytes_atomic(path, data):
-    """Write ``data`` to ``path`` through a temporary file in the same directory."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())     # mkstemp makes 0600; results are ordinary files
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def _umask():
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def write_text_atomic(path, text):
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
-    write_bytes_atomic(path, text.encode("utf-8"))
-
-
-@contextlib.contextmanager
-def atomic_directory(path, marker="metrics.json"):
-    """Build a directory beside ``path`` and move it into place only if the block succeeds.
-
-    Yields the temporary directory to write into. On success the previous
-    ``path`` (if any) is replaced as a whole; on failure it is left untouched.
-    Only an empty directory or an earlier output (one holding ``marker``) is
-    ever replaced: anything else at ``path`` is a `ParameterError` on ``--out``
-    and nothing is written.
-    """
-    path = Path(path).resolve()
-    if path.exists():
-        if not path.is_dir():
-            raise ParameterError("--out", f"{path} exists and is not a directory")
-        if any(path.iterdir()) and not (path / marker).is_file():
-            raise ParameterError("--out", f"{path} holds other files (no {marker}); refusing to replace it")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
-    os.chmod(tmp, 0o777 & ~_umask())         # mkdtemp makes 0700
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old = None
-    if path.exists():
-        old = path.with_name(f".{path.name}.old-{os.getpid()}")
-        os.replace(path, old)
-    os.replace(tmp, path)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
-
-
 def _cell(value, spec):
     if value is None:
         return "—"
     if isinstance(value, bool):
         return "pass" if value else "FAIL"
-    if isinstance(value, (int, float, np.floating)) and spec != "s":
+    if isinstance(value, (int, float)) and spec != "s":
         return format(float(value), spec)
     return str(value)
 
 
 def table_markdown(rows, columns):
     """A GitHub Markdown table of ``rows`` (dicts) for ``columns`` = (key, header, format) triples."""
-    lines = ["| " + " | ".join(header for _, header, _ in columns) + " |",
+    lines = ["| " + " | ".join(header.replace("|", "\\|") for _, header, _ in columns) + " |",
              "|" + "|".join("---" for _ in columns) + "|"]
     for row in rows:
         lines.append("| " + " | ".join(_cell(row.get(key), spec).replace("|", "\\|") for key, _, spec in columns)
@@ -126,7 +389,7 @@ def table_markdown(rows, columns):
 
 
 def table_csv(rows, columns):
-    """CSV text of ``rows`` for ``columns`` (keys as the header, full precision, empty for None)."""
+    """CSV text of ``rows`` for ``columns`` (keys as the header, shortest round-trip floats, empty for None)."""
     import csv
     import io
 

@@ -5,9 +5,8 @@ import platform
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
-from ..core.designfile import read_design_file
-from ..designs import design_kind, load_design
-from ..core.output import atomic_directory, dumps, write_bytes_atomic
+from ..core.output import OutputDirectory, dumps
+from ..designs import load_design
 from .barycenter import STEPS as BARYCENTER_STEPS, barycenter_sections
 from .document import Report
 from .invariant import STEPS as INVARIANT_STEPS, invariant_sections
@@ -15,12 +14,23 @@ from .progress import Progress
 from .render import html_page, markdown
 from .tether import STEPS as TETHER_STEPS, tether_sections
 
-__all__ = ["PACKAGES", "software_versions", "make_report", "write_report", "default_directory"]
+__all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",
+           "default_directory"]
 
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
 _BUILDERS = {"tether": (TETHER_STEPS, tether_sections), "invariant": (INVARIANT_STEPS, invariant_sections),
              "barycenter": (BARYCENTER_STEPS, barycenter_sections)}
+
+
+def steps(design):
+    """Number of progress steps of the report of ``design`` (one per analysis, plus writing)."""
+    return _BUILDERS[_kind(design)][0] + 1
+
+
+def _kind(design):
+    return {"TetherDesign": "tether", "InvariantDesign": "invariant", "BarycenterDesign": "barycenter"}[
+        type(design).__name__]
 
 
 def software_versions():
@@ -39,14 +49,12 @@ def default_directory(design_name):
     return Path("reports") / design_name
 
 
-def make_report(path, progress=None):
-    """Run the analyses of a design file and return its `Report`."""
+def make_report(path, progress=None, design=None):
+    """Run the analyses of a design file and return its `Report` (``design``: the file, already loaded)."""
     path = Path(path)
-    data = read_design_file(path)
-    kind = design_kind(data)
-    design = load_design(path, kind)
-    steps, builder = _BUILDERS[kind]
-    progress = progress or Progress(steps + 1, enabled=False)
+    design = load_design(path) if design is None else design
+    count, builder = _BUILDERS[_kind(design)]
+    progress = progress or Progress(count + 1, enabled=False)
     sections, metrics = builder(design, progress)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     versions = software_versions()
@@ -59,19 +67,20 @@ def make_report(path, progress=None):
     return Report(title=f"Design report: {design.name}", provenance=provenance, sections=sections, metrics=metrics)
 
 
-def write_report(report, out):
-    """Write report.md, the figures, report.html and metrics.json into ``out``, as a whole or not at all.
+def report_files(report):
+    """The files of a report as {name: bytes}: report.md, report.html, metrics.json and the figures."""
+    files = {figure.name: figure.png for figure in report.figures()}
+    files["report.md"] = markdown(report).encode("utf-8")
+    files["report.html"] = html_page(report).encode("utf-8")
+    files["metrics.json"] = (dumps(report.metrics) + "\n").encode("utf-8")
+    return files
 
-    The directory is built beside ``out`` and moved into place at the end: an
+
+def write_report(report, out, design_path=None):
+    """Write a report into directory ``out`` as a whole (`lincoulomb.core.output.OutputDirectory`).
+
+    ``out`` must be empty, absent or an earlier lincoulomb output; an
     interrupted run leaves the previous report untouched.
     """
-    out = Path(out)
-    page = html_page(report)
-    text = markdown(report)
-    with atomic_directory(out) as tmp:
-        for figure in report.figures():
-            write_bytes_atomic(tmp / figure.name, figure.png)
-        write_bytes_atomic(tmp / "report.md", text.encode("utf-8"))
-        write_bytes_atomic(tmp / "report.html", page.encode("utf-8"))
-        write_bytes_atomic(tmp / "metrics.json", (dumps(report.metrics) + "\n").encode("utf-8"))
-    return out
+    with OutputDirectory(out, "report", [] if design_path is None else [design_path]) as folder:
+        return folder.publish(report_files(report))
