@@ -82,7 +82,7 @@ class BarycenterResult:
                 **self.table.to_dict(), "momentum": self.momentum, "checks": self.checks}
 
     def figures(self):
-        """PNG bytes by figure name: Figs. 1 and 2 and, with a momentum study, its figure."""
+        """Figures by name: Figs. 1 and 2 and, with a momentum study, its figure (matplotlib `Figure` objects)."""
         out = {"fig1": fig1_deviations(self.table), "fig2": fig2_rate_against_position(self.table)}
         if self.scaling is not None:
             out["momentum"] = momentum_figure(self.scaling)

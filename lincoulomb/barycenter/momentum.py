@@ -40,7 +40,8 @@ import numpy as np
 
 from ..core.constants import COULOMB_CONSTANT, J2_EARTH, MU_EARTH, R_EARTH
 from ..core.coulomb import debye_factor
-from ..core.errors import ParameterError, SimulationError
+from ..core.errors import ParameterError
+from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from .deviation import element_barycenter_residual
 from .params import ChargedFormation
 from .elements import ELEMENT_NAMES, check_elements, element_differences, elements_to_state, state_to_elements
@@ -48,8 +49,6 @@ from .elements import ELEMENT_NAMES, check_elements, element_differences, elemen
 __all__ = ["ChargedFormation", "FormationHistory", "ScalingResult",
            "initial_relative_states", "charges_at", "simulate_formation", "oeb_scaling"]
 
-#: The run fails if two craft come closer than this fraction of their smallest initial separation.
-COLLISION_FRACTION = 0.01
 
 
 def _hill_frame(state):
@@ -161,10 +160,8 @@ def _build(formation, chief, scale, mu):
     quad = ca.vertcat(tau_gravity, sum(tau_coulomb), *tau_coulomb) / n
 
     grid = np.linspace(0.0, 2 * np.pi * formation.orbits, int(formation.samples))
-    options = {"reltol": 1e-13, "abstol": 1e-13, "max_num_steps": 1000000, "linear_multistep_method": "adams",
-               "disable_internal_warnings": True}
     dae = {"x": x, "t": tau, "p": p, "ode": ca.vertcat(*ode), "quad": quad}
-    flow = ca.integrator("charged_formation", "cvodes", dae, 0.0, list(grid[1:]), options)
+    flow = integrator("charged_formation", dae, grid[1:], rel_tol=1e-13, abs_tol=1e-13, max_steps=1_000_000)
     return flow, grid / n, a, n, ell
 
 
@@ -246,7 +243,7 @@ class FormationHistory:
         }
 
 
-def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH):
+def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH, collision_fraction=COLLISION_FRACTION):
     """Integrate the charged formation with CasADi/CVODES and evaluate momentum and OEB measures.
 
     Parameters
@@ -256,6 +253,9 @@ def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH):
     formation : ChargedFormation
     scale : float
         Separation scale s (relative states times s, charges times s^1.5).
+    collision_fraction : float
+        Two craft have collided when they come closer than this fraction of their
+        smallest initial separation (`lincoulomb.core.integrate.COLLISION_FRACTION`).
 
     Returns
     -------
@@ -274,22 +274,17 @@ def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH):
     x0 = np.concatenate([X0[:3] / a, X0[3:] / (a * n)] + [np.concatenate([r0[i] / ell, v0[i] / (ell * n)])
                                                          for i in range(N)])
     amplitudes = scale**1.5 * np.array(formation.charge_amplitudes)
-    try:
-        out = flow(x0=x0, p=amplitudes)
-    except RuntimeError as exc:
-        raise SimulationError(f"CVODES failed: {str(exc).splitlines()[0]}") from None
-    xs = np.column_stack([x0, np.array(out["xf"])]).T
-    qs = np.column_stack([np.zeros(3 * N + 6), np.array(out["qf"])]).T
-    if not np.all(np.isfinite(xs)) or not np.all(np.isfinite(qs)):
-        raise SimulationError("the state stopped being finite")
+    out = solve(flow, what="charged-formation", x0=x0, p=amplitudes)
+    orbits = t / (2 * np.pi / n)
+    xs = check_finite(np.column_stack([x0, out["xf"]]), orbits, " orbits").T
+    qs = check_finite(np.column_stack([np.zeros(3 * N + 6), out["qf"]]), orbits, " orbits", "torque integral").T
 
     cb = np.concatenate([a * xs[:, 0:3], a * n * xs[:, 3:6]], axis=1)
     blocks = xs[:, 6:].reshape(len(t), N, 6)
     r, v = ell * blocks[:, :, :3], ell * n * blocks[:, :, 3:]
     gaps = np.linalg.norm(r[:, :, None, :] - r[:, None, :, :], axis=-1)
     iu = np.triu_indices(N, 1)
-    if np.min(gaps[:, iu[0], iu[1]]) < COLLISION_FRACTION * np.min(gaps[0, iu[0], iu[1]]):
-        raise SimulationError("two craft collided (separation below 1 % of the initial smallest)")
+    check_collision(gaps[:, iu[0], iu[1]], np.min(gaps[0, iu[0], iu[1]]), orbits, " orbits", collision_fraction)
 
     M = m.sum()
     H_cb = M * np.cross(cb[:, :3], cb[:, 3:])

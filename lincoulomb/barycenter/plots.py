@@ -1,17 +1,13 @@
-"""Figures of the barycenter studies (matplotlib, Agg), returned as PNG bytes.
+"""Figures of the barycenter studies, as matplotlib `Figure` objects (object-oriented API).
 
 Figs. 1 and 2 of Schaub & Kim (2004) from a `Table2Result`, and a momentum/OEB figure from a
-`ScalingResult`. The caller writes the bytes with `lincoulomb.output.write_bytes_atomic`.
+`ScalingResult`. The renderers turn them into PNG bytes (`lincoulomb.core.figures.png_bytes`).
 """
 
-import matplotlib
 import numpy as np
 
-from ..tether.plots import png_bytes
+from ..core.figures import new_figure
 from .elements import ELEMENT_NAMES
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
 
 __all__ = ["fig1_deviations", "fig2_rate_against_position", "momentum_figure"]
 
@@ -25,7 +21,8 @@ def fig1_deviations(result):
     The abscissa is the separation each step sizes (k D / steps), the common scale of the
     six element differences.
     """
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    fig = new_figure(figsize=(7.5, 4.8))
+    ax = fig.subplots()
     ax2 = ax.twinx()
     for k, sweep in enumerate(result.sweeps):
         color = f"C{k}"
@@ -38,12 +35,13 @@ def fig1_deviations(result):
     ax.grid(True, alpha=0.3)
     ax.legend(title="varied element", loc="upper left", fontsize=8)
     ax.set_title(f"CB-OEB deviations, {len(result.masses)} craft (Schaub & Kim 2004, Fig. 1)")
-    return png_bytes(fig)
+    return fig
 
 
 def fig2_rate_against_position(result):
     """Fig. 2: Delta Rdot against Delta R for each element's sweep (equal steps in delta alpha_i)."""
-    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    fig = new_figure(figsize=(6.5, 4.8))
+    ax = fig.subplots()
     for k, sweep in enumerate(result.sweeps):
         ax.plot(sweep.dR, sweep.dR_dot * 1e6, "-" + _MARKERS[k], color=f"C{k}", ms=4, lw=1.2,
                 label=_LABELS[sweep.element])
@@ -52,7 +50,7 @@ def fig2_rate_against_position(result):
     ax.grid(True, alpha=0.3)
     ax.legend(title="varied element", fontsize=8)
     ax.set_title("ΔṘ against ΔR (Schaub & Kim 2004, Fig. 2)")
-    return png_bytes(fig)
+    return fig
 
 
 def momentum_figure(scaling):
@@ -63,7 +61,8 @@ def momentum_figure(scaling):
     (b) Max over time of |S_k| (solid) and of the element differences (dashed) against the
     separation scale, normalised to the smallest scale, with s and s^2 guides.
     """
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12.0, 4.6))
+    fig = new_figure(figsize=(12.0, 4.6))
+    ax1, ax2 = fig.subplots(1, 2)
     h = min(scaling.histories, key=lambda run: abs(np.log(run.scale)))
     t = h.t_orbits[1:]
     curves = (("|H(t) − H(0)|", np.linalg.norm(h.H - h.H[0], axis=-1), "-", "C0"),
@@ -93,4 +92,4 @@ def momentum_figure(scaling):
     ax2.set_title("(b) (1/M) Σ m_i δα_i of the CB's elements (solid), δα_i (dashed)", fontsize=10)
     ax2.grid(True, alpha=0.3, which="both")
     ax2.legend(fontsize=7)
-    return png_bytes(fig)
+    return fig

@@ -62,6 +62,7 @@ def render_text(design, result, momentum, checks):
 
 
 def run(args):
+    from ..core.figures import png_bytes
     from ..core.output import dumps
     from ..designs import load_design
 
@@ -72,7 +73,7 @@ def run(args):
         analysis = analyze_barycenter(design)
         out = {**analysis.to_dict(), "figures": []}
         if folder is not None:
-            files = {FIGURES[key]: png for key, png in analysis.figures().items()}
+            files = {FIGURES[key]: png_bytes(fig) for key, fig in analysis.figures().items()}
             out["figures"] = [str(folder.path / name) for name in files]
             files["barycenter.json"] = (dumps(out) + "\n").encode()
             folder.publish(files)

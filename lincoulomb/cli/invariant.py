@@ -63,6 +63,7 @@ def render_text(result):
 
 def output_files(result):
     """result.json and the figures as {file name: bytes}, and the JSON data written."""
+    from ..core.figures import png_bytes
     from ..core.output import dumps
     from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
 
@@ -74,7 +75,7 @@ def output_files(result):
         figures["trajectories.png"] = lambda: trajectory_figure(shape, v.window, title)
         figures["separations.png"] = lambda: separation_figure(shape, v.window, title)
         figures["deviations.png"] = lambda: deviation_figure(shape, v, title)
-    files = {name: make() for name, make in figures.items()}
+    files = {name: png_bytes(make()) for name, make in figures.items()}
     data = result.to_dict()
     data["files"] = {name: FIGURES[name] for name in files}
     data["files"]["result.json"] = "this result"

@@ -32,12 +32,13 @@ def run(args):
             raise ParameterError("--alpha", f"must be finite and at most 1000 in magnitude, got {alpha!r}")
     design = load_tether_design(args.design)
     with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+        from ..core.figures import png_bytes
         from ..tether.plots import rootlocus_figure
         from ..tether.rootlocus import root_locus_study
 
         study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
         result = study.to_dict()
-        out.publish({"rootlocus.png": rootlocus_figure(study), "rootlocus.json": (dumps(result) + "\n").encode()})
+        out.publish({"rootlocus.png": png_bytes(rootlocus_figure(study)), "rootlocus.json": (dumps(result) + "\n").encode()})
     if args.json:
         print(dumps(result))
         return 0

@@ -36,6 +36,7 @@ def run(args):
     if args.orbits is not None and not (math.isfinite(args.orbits) and 0 < args.orbits <= 1000):
         raise ParameterError("--orbits", f"must be positive, finite and at most 1000, got {args.orbits!r}")
     with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+        from ..core.figures import png_bytes
         from ..tether.plots import response_figure, saturation_figure
         from ..tether.saturation import saturation_study
         from ..tether.validation import MODELS, validate
@@ -44,12 +45,12 @@ def run(args):
         result = validate(design, models, args.orbits)
         responses = {name: getattr(result, name) for name in models}
         files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
-        files["response.png"] = response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)")
+        files["response.png"] = png_bytes(response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)"))
         if design.max_abs_charge is not None and "nonlinear" in models:
             study = saturation_study(design, args.orbits)
             result.metrics["saturation"] = study.to_dict()
-            files["saturation.png"] = saturation_figure(study, f"{design.name}: |q| ≤ "
-                                                               f"{design.max_abs_charge * 1e6:.4g} μC")
+            files["saturation.png"] = png_bytes(saturation_figure(
+                study, f"{design.name}: |q| ≤ {design.max_abs_charge * 1e6:.4g} μC"))
         files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
         out.publish(files)
     if args.json:

@@ -1,4 +1,4 @@
-"""Figures of an invariant-shape design, as PNG bytes (matplotlib, Agg canvas, built in memory).
+"""Figures of an invariant-shape design, as matplotlib `Figure` objects (object-oriented API).
 
 * `gamma_figure`: the reality cubic Q12 Q13 Q23 and the charge magnitudes with
   their L-infinity norm against gamma (Hogan & Schaub 2010, Figs. 5-7 and 9).
@@ -10,9 +10,8 @@
 """
 
 import numpy as np
-from matplotlib.figure import Figure
 
-from ..tether.plots import png_bytes
+from ..core.figures import literal, new_figure
 from .linf import max_abs_charge
 from .shape import charge_magnitudes, products_on_line
 from .simulate import design_separations
@@ -40,7 +39,7 @@ def gamma_figure(design, bound=None, title=""):
     mags = np.where(ok, charge_magnitudes(q), np.nan) * 1e6
     linf = np.where(ok, max_abs_charge(design.nominal, design.null, g), np.nan) * 1e6
     scale = design.max_abs_charge * 1e6
-    fig = Figure(figsize=(7.5, 7.0))
+    fig = new_figure(figsize=(7.5, 7.0))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
     ax1.plot(g, cubic, color="k")
     ax1.axhline(0.0, color="0.5", lw=0.8)
@@ -48,7 +47,7 @@ def gamma_figure(design, bound=None, title=""):
                      edgecolor="0.6", lw=0, label="imaginary charges")
     ax1.axvline(0.0, color="0.5", ls=":", lw=0.8)
     ax1.set_ylabel(r"$Q_{12}Q_{13}Q_{23}$ [C$^6$]")
-    ax1.set_title("(a) reality condition, Eq. (26)" + (f" - {title}" if title else ""))
+    ax1.set_title("(a) reality condition, Eq. (26)" + (f" - {literal(title)}" if title else ""))
     ax1.legend(loc="best", fontsize=8)
     for k in range(3):
         ax2.plot(g, mags[k], color=_COLOURS[k], lw=1.2, label=f"$|q_{k + 1}|$")
@@ -68,14 +67,14 @@ def gamma_figure(design, bound=None, title=""):
     ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)")
     ax2.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def trajectory_figure(shape, trajectory, title="", lines=12):
     """Orbits of the three craft over one period of ``trajectory``, joined at ``lines`` instants."""
     sel = np.flatnonzero((trajectory.t >= 0) & (trajectory.t <= shape.period * (1 + 1e-9)))
     pos = trajectory.positions[sel]
-    fig = Figure(figsize=(6.5, 6.5))
+    fig = new_figure(figsize=(6.5, 6.5))
     ax = fig.subplots()
     for k in range(3):
         ax.plot(pos[:, k, 0], pos[:, k, 1], color=_COLOURS[k], label=f"craft {k + 1} ({shape.masses[k]:g} kg)")
@@ -87,10 +86,10 @@ def trajectory_figure(shape, trajectory, title="", lines=12):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     kind = "elliptic" if shape.elliptic else "circular"
-    ax.set_title(f"{kind} invariant shape, one period" + (f" - {title}" if title else ""))
+    ax.set_title(f"{kind} invariant shape, one period" + (f" - {literal(title)}" if title else ""))
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def separation_figure(shape, trajectory, title=""):
@@ -98,17 +97,17 @@ def separation_figure(shape, trajectory, title=""):
     t = trajectory.t / shape.period
     seps = trajectory.separations
     design = design_separations(shape, trajectory.t)
-    fig = Figure(figsize=(7.5, 4.5))
+    fig = new_figure(figsize=(7.5, 4.5))
     ax = fig.subplots()
     for k, name in enumerate(("r12", "r23")):
         ax.plot(t, seps[:, k], color=_COLOURS[k], label=f"{name} simulated")
         ax.plot(t, design[:, k], "k--", lw=0.8, label=f"{name} design" if k == 0 else None)
     ax.set_xlabel("time [periods]")
     ax.set_ylabel("separation [m]")
-    ax.set_title("separations, centred verification window" + (f" - {title}" if title else ""))
+    ax.set_title("separations, centred verification window" + (f" - {literal(title)}" if title else ""))
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def _errors(shape, traj):
@@ -120,7 +119,7 @@ def _errors(shape, traj):
 
 def deviation_figure(shape, verification, title=""):
     """Departures from the design (log scale) against time, with the Floquet growth line."""
-    fig = Figure(figsize=(7.5, 4.8))
+    fig = new_figure(figsize=(7.5, 4.8))
     ax = fig.subplots()
     names = ("|r23/r12 - chi|", "collinearity / r12", "separation error / r12")
     floor = 1e-17
@@ -143,10 +142,10 @@ def deviation_figure(shape, verification, title=""):
     ax.set_ylim(floor, 10.0)
     ax.set_xlabel("time [periods]")
     ax.set_ylabel("relative departure")
-    ax.set_title("departures from the design" + (f" - {title}" if title else ""))
+    ax.set_title("departures from the design" + (f" - {literal(title)}" if title else ""))
     ax.legend(loc="lower right", fontsize=7)
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 #: File name -> what it shows, as written by ``lincoulomb invariant --out``.

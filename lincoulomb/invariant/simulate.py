@@ -35,6 +35,7 @@ import casadi as ca
 import numpy as np
 
 from ..core.errors import SimulationError
+from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
 from ..core.kepler import kepler_eccentric_anomaly
 
 __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
@@ -42,7 +43,11 @@ __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "i
 
 RTOL = 1e-13
 ATOL = 1e-15
-_COLLISION_FRACTION = 1e-3
+# BDF, as the verification was validated with (the shapes are unstable: any method's error grows alike)
+_METHOD = {"linear_multistep_method": "bdf"}
+#: The verification measures how far an (unstable) shape departs from the design, so it stops only when two
+#: craft nearly touch, at this fraction of their periapsis separation (not the default collision threshold).
+VERIFICATION_COLLISION_FRACTION = 1e-3
 
 
 @dataclass(frozen=True)
@@ -161,7 +166,8 @@ def _inertial(shape, states, tau, spin=0.0):
     return out
 
 
-def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol=ATOL, state=None, frame=None):
+def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol=ATOL, state=None, frame=None,
+              collision_fraction=COLLISION_FRACTION):
     """Integrate Eq. (4) with CVODES from the design state (or ``state``) over ``duration`` [s].
 
     Parameters
@@ -182,6 +188,9 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
         fixed point (the integrator's truncation error vanishes there, leaving
         only rounding to excite the unstable mode), an elliptic one in the
         inertial frame. The output is inertial either way.
+    collision_fraction : float
+        Two craft have collided when a separation falls below this fraction of
+        its periapsis value (`lincoulomb.core.integrate.COLLISION_FRACTION`).
 
     Raises
     ------
@@ -197,25 +206,16 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
     x, rhs = _dynamics(shape, products, spin)
     _, time = _units(shape)
     grid = np.linspace(0.0, duration / time, int(samples) + 1)
-    opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 200000}
-    solver = ca.integrator("invariant", "cvodes", {"x": x, "ode": rhs}, 0.0, grid, opts)
+    solver = integrator("invariant", {"x": x, "ode": rhs}, grid, rel_tol=rtol, abs_tol=atol, **_METHOD)
     x0 = _scaled_state(shape, positions, velocities, spin)
-    try:
-        states = np.array(solver(x0=x0)["xf"])
-    except RuntimeError as exc:
-        raise SimulationError(f"CVODES failed: {str(exc).splitlines()[-1]}") from None
-    if not np.all(np.isfinite(states)):
-        raise SimulationError("the state became non-finite")
-    pos, vel = _inertial(shape, states, grid, spin)
     t = grid * time
+    states = check_finite(solve(solver, what="three-craft", x0=x0)["xf"], t / shape.period, " periods")
+    pos, vel = _inertial(shape, states, grid, spin)
     if reverse:
         t, vel = -t, -vel
     traj = Trajectory(t, pos, vel)
-    seps = traj.separations
-    close = np.min(seps / np.asarray(shape.periapsis), axis=1) < _COLLISION_FRACTION
-    if close.any():
-        k = int(np.argmax(close))
-        raise SimulationError(f"craft collide at t = {t[k]:.6g} s ({t[k] / shape.period:.3g} periods)")
+    check_collision(traj.separations / np.asarray(shape.periapsis), 1.0, t / shape.period, " periods",
+                    collision_fraction)
     return traj
 
 
@@ -272,15 +272,11 @@ def floquet_multipliers(shape, products, rtol=RTOL, atol=ATOL):
     symmetries. ``max |mu| > 1`` means the shape is unstable.
     """
     x, rhs = _dynamics(shape, products)
-    solver = ca.integrator("monodromy", "cvodes", {"x": x, "ode": rhs}, 0.0, 2.0 * math.pi,
-                           {"abstol": atol, "reltol": rtol, "max_num_steps": 200000})
+    solver = integrator("monodromy", {"x": x, "ode": rhs}, tf=2.0 * math.pi, rel_tol=rtol, abs_tol=atol, **_METHOD)
     x0 = ca.MX.sym("x0", 12)
-    jac = ca.Function("monodromy_matrix", [x0], [ca.jacobian(solver(x0=x0)["xf"], x0)])
-    try:
-        monodromy = np.array(jac(_scaled_state(shape, *initial_state(shape))))
-    except RuntimeError as exc:
-        raise SimulationError(f"CVODES sensitivity failed: {str(exc).splitlines()[-1]}") from None
-    return np.linalg.eigvals(monodromy)
+    jac = ca.Function("monodromy_matrix", [x0], [ca.jacobian(solver(x0=x0)["xf"], x0)], ["x0"], ["monodromy"])
+    monodromy = solve(jac, what="monodromy (CVODES sensitivity)", x0=_scaled_state(shape, *initial_state(shape)))
+    return np.linalg.eigvals(monodromy["monodromy"])
 
 
 def relative_equilibrium_eigenvalues(shape, products):
@@ -370,8 +366,9 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
     """
     half = 0.5 * periods * shape.period
     count = max(2, int(math.ceil(0.5 * periods * samples_per_period)))
-    fwd = integrate(shape, products, half, count)
-    bwd = integrate(shape, products, half, count, reverse=True)
+    close = {"collision_fraction": VERIFICATION_COLLISION_FRACTION}
+    fwd = integrate(shape, products, half, count, **close)
+    bwd = integrate(shape, products, half, count, reverse=True, **close)
     window = Trajectory(np.concatenate([bwd.t[:0:-1], fwd.t]),
                         np.concatenate([bwd.positions[:0:-1], fwd.positions]),
                         np.concatenate([bwd.velocities[:0:-1], fwd.velocities]))
@@ -379,7 +376,7 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
     forward, per_period, error = None, [], None
     try:
         forward = integrate(shape, products, periods * shape.period,
-                            max(2, int(math.ceil(periods * samples_per_period))))
+                            max(2, int(math.ceil(periods * samples_per_period))), **close)
     except SimulationError as exc:
         error = str(exc)
     if forward is not None:

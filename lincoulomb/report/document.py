@@ -6,17 +6,25 @@ self-contained HTML. Paragraph text may use `code` spans and **bold**, nothing m
 """
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 __all__ = ["Figure", "Table", "Equation", "Section", "Report"]
 
 
 @dataclass(frozen=True)
 class Figure:
-    """A PNG figure: file name, bytes, and a caption that says what to look at."""
+    """A figure: file name, matplotlib `Figure`, and a caption that says what to look at."""
 
     name: str
-    png: bytes
+    figure: object
     caption: str
+
+    @cached_property
+    def png(self):
+        """The PNG bytes, rendered once for every renderer."""
+        from ..core.figures import png_bytes
+
+        return png_bytes(self.figure)
 
 
 @dataclass(frozen=True)

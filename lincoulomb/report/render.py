@@ -16,19 +16,25 @@ from .document import Equation, Figure, Table
 __all__ = ["markdown", "html_page", "equation_png"]
 
 
+def _md_text(text):
+    """Text safe in GitHub Markdown: no raw HTML tag, comment or entity can come from it (user text included)."""
+    text = re.sub(r"&(?=#?\w+;)", "&amp;", str(text))
+    return re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
+
+
 def _md_cell(text):
-    return str(text).replace("|", "\\|").replace("\n", " ")
+    return _md_text(text).replace("|", "\\|").replace("\n", " ")
 
 
 def markdown(report):
     """Markdown text of the report; figures are referenced by file name."""
-    out = [f"# {report.title}", ""]
-    out += [f"- {line}" for line in report.provenance] + [""]
+    out = [f"# {_md_text(report.title)}", ""]
+    out += [f"- {_md_text(line)}" for line in report.provenance] + [""]
     for section in report.sections:
-        out += [f"## {section.title}", ""]
+        out += [f"## {_md_text(section.title)}", ""]
         for block in section.blocks:
             if isinstance(block, Figure):
-                out += [f"![{block.name}]({block.name})", "", f"*{block.caption}*", ""]
+                out += [f"![{block.name}]({block.name})", "", f"*{_md_text(block.caption)}*", ""]
             elif isinstance(block, Table):
                 out.append("| " + " | ".join(_md_cell(h) for h in block.headers) + " |")
                 out.append("|" + "|".join("---" for _ in block.headers) + "|")
@@ -37,7 +43,7 @@ def markdown(report):
             elif isinstance(block, Equation):
                 out += ["$$", block.latex, "$$", ""]
             else:
-                out += [str(block), ""]
+                out += [_md_text(block), ""]
     return "\n".join(out).rstrip() + "\n"
 
 

@@ -1,26 +1,14 @@
-"""Figures of two-craft tether studies (matplotlib, Agg), returned as PNG bytes.
+"""Figures of two-craft tether studies, as matplotlib `Figure` objects (object-oriented API).
 
-Figures are drawn in memory and handed back as bytes, so the caller writes them
-atomically (`lincoulomb.output.write_bytes_atomic`).
+The renderers turn them into PNG bytes with `lincoulomb.core.figures.png_bytes`;
+in a notebook they display themselves.
 """
 
-import io
-
-import matplotlib
 import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from ..core.figures import literal, new_figure
 
-__all__ = ["png_bytes", "response_figure", "rootlocus_figure", "saturation_figure"]
-
-
-def png_bytes(fig, dpi=120):
-    """Render a figure to PNG bytes and close it."""
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    return buffer.getvalue()
+__all__ = ["response_figure", "rootlocus_figure", "saturation_figure"]
 
 
 def response_figure(responses, title=""):
@@ -31,7 +19,8 @@ def response_figure(responses, title=""):
     responses : dict
         Label -> `lincoulomb.response.Response`; "linear" is drawn solid, others dashed.
     """
-    fig, axes = plt.subplots(4, 1, figsize=(7.5, 9.0), sharex=True)
+    fig = new_figure(figsize=(7.5, 9.0))
+    axes = fig.subplots(4, 1, sharex=True)
     rows = (("dL", 1.0, "δL [m]"), ("psi", 1.0, "ψ [rad]"), ("theta", 1.0, "θ [rad]"), ("q1", 1e6, "q₁ [μC]"))
     for label, response in responses.items():
         style = "-" if label == "linear" else "--"
@@ -40,11 +29,11 @@ def response_figure(responses, title=""):
             ax.set_ylabel(ylabel)
             ax.grid(True, alpha=0.3)
     axes[0].legend(loc="upper right")
-    axes[0].set_title(title or "(a) Coulomb tether motion")
+    axes[0].set_title(literal(title) if title else "(a) Coulomb tether motion")
     axes[3].set_title("(b) control charge q₁ (q₂ = −q₁)", fontsize=10)
     axes[-1].set_xlabel("time [orbits]")
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def rootlocus_figure(study):
@@ -52,7 +41,8 @@ def rootlocus_figure(study):
 
     The design's point and the optimum are marked on every panel.
     """
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5.2))
+    fig = new_figure(figsize=(16, 5.2))
+    axes = fig.subplots(1, 3)
     ax = axes[0]
     for alpha, poles in study.loci_n.items():
         line, = ax.plot(poles.real.ravel(), poles.imag.ravel(), ".", ms=1.5)
@@ -84,7 +74,7 @@ def rootlocus_figure(study):
         a.axvline(0, color="k", lw=0.6)
         a.grid(True, alpha=0.3)
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig
 
 
 def _mark(ax, study):
@@ -97,7 +87,8 @@ def _mark(ax, study):
 
 def saturation_figure(study, title=""):
     """Histories with bounded charges: dL, psi and the commanded against the achieved charge product."""
-    fig, axes = plt.subplots(3, 1, figsize=(7.5, 7.5), sharex=True)
+    fig = new_figure(figsize=(7.5, 7.5))
+    axes = fig.subplots(3, 1, sharex=True)
     bound = study.max_abs_charge**2 * 1e12
     for label, response in (("linear", study.linear), ("nonlinear", study.nonlinear)):
         if response is None:
@@ -114,9 +105,9 @@ def saturation_figure(study, title=""):
     axes[1].set_ylabel("ψ [rad]")
     axes[2].set_ylabel("Q = q₁q₂ [μC²]")
     axes[2].set_xlabel("time [orbits]")
-    axes[0].set_title(title or "bounded charges")
+    axes[0].set_title(literal(title) if title else "bounded charges")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     fig.tight_layout()
-    return png_bytes(fig)
+    return fig

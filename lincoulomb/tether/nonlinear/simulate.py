@@ -10,7 +10,6 @@ with Q_eq the reference equilibrium (`lincoulomb.nonlinear.equilibrium`) and z
 the in-plane canonical state (psi, psi', x, x').
 """
 
-import re
 from functools import lru_cache
 
 import casadi as ca
@@ -18,27 +17,14 @@ import numpy as np
 
 from ...core.allocation import ChargeAllocator
 from ...core.errors import SimulationError
+from ...core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
 from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
 
-__all__ = ["Simulator", "integrate", "nonlinear_response", "COLLISION_FRACTION"]
-
-#: The craft are taken to have collided when L falls below this fraction of L_ref.
-COLLISION_FRACTION = 0.1
-
-
-def _options(settings):
-    options = {"reltol": settings.rel_tol, "abstol": settings.abs_tol, "max_num_steps": 200000,
-               "disable_internal_warnings": True}
-    if settings.integrator == "cvodes":
-        # Adams-Moulton suits this smooth, non-stiff orbital problem: 30x smaller error than BDF
-        # at the same tolerance and cost (measured against the Encke reference of the tests)
-        options["linear_multistep_method"] = "adams"
-    return options
-
+__all__ = ["Simulator", "integrate", "nonlinear_response"]
 
 class Simulator:
     """A nonlinear closed-loop simulation built once and run from any initial state.
@@ -69,18 +55,18 @@ class Simulator:
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
         self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
         self.hill_map = model.hill.map(self.tau.size)
-        options = _options(settings)
+        tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol}
         if control_steps is None:
             ode = ca.substitute(model.ode, model.q, q_applied)
-            self.flow = ca.integrator("nonlinear_tether", settings.integrator, {"x": model.x, "ode": ode},
-                                      0.0, list(self.tau[1:]), options)
+            self.flow = integrator("nonlinear_tether", {"x": model.x, "ode": ode}, self.tau[1:],
+                                   method=settings.integrator, **tolerances)
             self.events = None
         else:
             # one integrator over s in [0, 1] with the duration h and the held q as parameters
             h, q_held = ca.SX.sym("h"), ca.SX.sym("q_held")
             ode = h * ca.substitute(model.ode, model.q, q_held)
-            self.flow = ca.integrator("nonlinear_tether_held", settings.integrator,
-                                      {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode}, 0.0, 1.0, options)
+            self.flow = integrator("nonlinear_tether_held", {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode},
+                                   method=settings.integrator, **tolerances)
             control_steps = np.asarray(control_steps, dtype=float)
             self.events = np.union1d(self.tau, control_steps[control_steps <= self.tau[-1]])
             self.is_control = np.isin(self.events, control_steps)
@@ -94,8 +80,10 @@ class Simulator:
     def run(self, x0):
         """States (12, n) at the output times, and the commanded and applied Q/|Q_ref| there."""
         x0 = np.asarray(x0, dtype=float)
+        t_orbits = self.tau / (2 * np.pi)
         if self.events is None:
-            states = _checked(np.hstack([x0[:, None], np.asarray(_run_call(self.flow, x0))]))
+            xf = solve(self.flow, x0=x0)["xf"]
+            states = check_finite(np.hstack([x0[:, None], xf]), t_orbits, " orbits")
             commanded, applied = self.q_map(states)
             return states, np.asarray(commanded).ravel(), np.asarray(applied).ravel()
         # the allocator works in units where q_max = 1
@@ -104,18 +92,20 @@ class Simulator:
         command = float(self.q_fun(x))
         held = self._held(command, allocator)
         states, commanded, applied = [x.copy()], [command], [held]
-        for k in range(1, self.events.size):
-            x = np.asarray(_run_call(self.flow, x, [held, self.events[k] - self.events[k - 1]])).ravel()
-            if not np.all(np.isfinite(x)):
-                raise SimulationError(f"a non-finite state appeared at t = {self.events[k] / (2 * np.pi):.3f} orbits")
-            if self.is_control[k]:
-                command = float(self.q_fun(x))
-                held = self._held(command, allocator)
-            if self.is_output[k]:
-                states.append(x.copy())
-                commanded.append(command)
-                applied.append(held)
-        return _checked(np.array(states).T), np.array(commanded), np.array(applied)
+        with quiet():
+            for k in range(1, self.events.size):
+                x = np.asarray(_step(self.flow, x, [held, self.events[k] - self.events[k - 1]])).ravel()
+                if not np.all(np.isfinite(x)):
+                    raise SimulationError(f"a non-finite state appeared at t = {self.events[k] / (2 * np.pi):.3f} "
+                                          "orbits")
+                if self.is_control[k]:
+                    command = float(self.q_fun(x))
+                    held = self._held(command, allocator)
+                if self.is_output[k]:
+                    states.append(x.copy())
+                    commanded.append(command)
+                    applied.append(held)
+        return check_finite(np.array(states).T, t_orbits, " orbits"), np.array(commanded), np.array(applied)
 
     def hill(self, states):
         """Exact (L/L_ref, psi, theta and their tau-rates) of each output state."""
@@ -146,25 +136,14 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     return Simulator(model, tau, q_expr, settings, control_steps, bound)
 
 
-def _run_call(f, x0, p=None):
+def _step(flow, x0, p):
     try:
-        out = f(x0=x0) if p is None else f(x0=x0, p=p)
-    except RuntimeError as exc:
-        flag = re.search(r'returned "(\w+)"', str(exc))
-        reason = flag.group(1) if flag else (str(exc).strip().splitlines() or ["unknown error"])[-1]
-        raise SimulationError(f"the CasADi {f.name()} integration failed ({reason}): the step size "
-                              "collapsed, the craft have probably collided or the state diverged") from None
-    return out["xf"]
+        return flow(x0=x0, p=p)["xf"]
+    except RuntimeError:
+        return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
 
 
-def _checked(states):
-    if not np.all(np.isfinite(states)):
-        bad = int(np.argmax(~np.all(np.isfinite(states), axis=0)))
-        raise SimulationError(f"a non-finite state appeared at output sample {bad}")
-    return states
-
-
-def nonlinear_response(design, orbits=None, gravity=True):
+def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION):
     """Simulate a design with the nonlinear inertial model (Eq. 48) and return a `Response`.
 
     Parameters
@@ -176,12 +155,15 @@ def nonlinear_response(design, orbits=None, gravity=True):
         Overrides ``design.simulation.orbits``.
     gravity : bool
         False switches gravity off.
+    collision_fraction : float
+        The craft have collided when L falls below this fraction of L_ref
+        (`lincoulomb.core.integrate.COLLISION_FRACTION`).
 
     Raises
     ------
     SimulationError
         If the integrator fails, a state becomes non-finite or the craft collide
-        (L below `COLLISION_FRACTION` L_ref).
+        (see ``collision_fraction``).
     """
     formation, settings = design.formation, design.simulation
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
@@ -196,10 +178,7 @@ def nonlinear_response(design, orbits=None, gravity=True):
     states, commanded, applied = sim.run(x0)
     hill = sim.hill(states)
     length = hill[0] * formation.separation
-    if np.min(length) < COLLISION_FRACTION * formation.separation:
-        k = int(np.argmax(length < COLLISION_FRACTION * formation.separation))
-        raise SimulationError(f"the craft collided: L = {length[k]:.3g} m at t = "
-                              f"{t[k] / formation.orbit_period:.3f} orbits")
+    check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
     w = formation.orbit_rate
     product = applied * q_scale
     q1, q2 = equal_magnitude_charges(product)

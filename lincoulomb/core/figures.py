@@ -1,0 +1,33 @@
+"""Figures: matplotlib `Figure` objects built with the object-oriented API, and their PNG bytes.
+
+Nothing here (or anywhere in lincoulomb) selects a matplotlib backend: a
+`Figure` made without pyplot renders to PNG through its own canvas, and in a
+notebook it displays itself.
+"""
+
+import io
+
+__all__ = ["new_figure", "png_bytes", "literal"]
+
+
+def new_figure(**kwargs):
+    """A `matplotlib.figure.Figure` not managed by pyplot (``kwargs`` as for `Figure`)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
+
+
+def png_bytes(fig, dpi=120):
+    """PNG bytes of a figure, reproducible (no software or date metadata)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def literal(text):
+    """User text shown as written in a figure: ``$`` would otherwise start matplotlib mathtext.
+
+    >>> literal("x$^$")
+    'x\\\\$^\\\\$'
+    """
+    return str(text).replace("$", r"\$")
