@@ -14,7 +14,7 @@ from .core.errors import DesignFileError
 from .invariant.designfile import KIND as INVARIANT
 from .tether.designfile import KIND as TETHER
 
-__all__ = ["KINDS", "design_kind", "load_design", "load_tether_design"]
+__all__ = ["KINDS", "design_kind", "load_design", "load_tether_design", "load_alternatives"]
 
 #: Every design kind, in detection order.
 KINDS = (INVARIANT, BARYCENTER, TETHER)
@@ -55,3 +55,19 @@ def load_design(path, kind=None):
 def load_tether_design(path):
     """Load a two-craft tether design file into a `lincoulomb.tether.TetherDesign`."""
     return load_design(path, "tether")
+
+
+def load_alternatives(design):
+    """The ``[report] alternatives`` of a tether design: (loaded, missing).
+
+    ``loaded`` is a list of (file name, TetherDesign); ``missing`` lists one line
+    per alternative that cannot be loaded (absent, unreadable, invalid), which a
+    report states instead of failing: a design copied elsewhere keeps working.
+    """
+    loaded, missing = [], []
+    for path in design.alternatives:
+        try:
+            loaded.append((Path(path).name, load_tether_design(path)))   # the name keeps metrics path-free
+        except DesignFileError as exc:
+            missing.append(f"{Path(path).name}: {exc.message}")
+    return loaded, missing

@@ -114,12 +114,23 @@ def test_progress_bar_only_on_a_terminal():
 def test_report_bad_input(tmp_path, capsys):
     assert main(["report", str(tmp_path / "missing.toml")]) == 2
     assert main(["report", str(PAPER), str(PAPER), "--out", str(tmp_path / "x")]) == 2
-    text = PAPER.read_text().replace('"natarajan2006-lqr.toml"', '"nowhere.toml"')
+    escaping = PAPER.read_text().replace('"natarajan2006-lqr.toml"', '"../natarajan2006-lqr.toml"')
     bad = tmp_path / "bad.toml"
-    bad.write_text(text)
+    bad.write_text(escaping)
     assert main(["report", str(bad), "--out", str(tmp_path / "y"), "--quiet"]) == 2
     err = capsys.readouterr().err
     assert "report.alternatives" in err and not (tmp_path / "y").exists()
+
+
+def test_a_missing_alternative_is_a_warning_and_the_report_says_so(tmp_path, capsys):
+    """A design file copied elsewhere (without its alternatives) still gets its report."""
+    copied = tmp_path / "copy.toml"
+    copied.write_text(PAPER.read_text())
+    assert main(["report", str(copied), "--out", str(tmp_path / "r"), "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("warning: alternative not compared: natarajan2006-optimum.toml: no such design file") == 1
+    text = (tmp_path / "r" / "report.md").read_text()
+    assert "**Alternative not compared:** natarajan2006-lqr.toml: no such design file." in text
 
 
 def test_report_never_replaces_a_directory_that_is_not_a_report(tmp_path, capsys):

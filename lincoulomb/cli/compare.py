@@ -29,7 +29,7 @@ def run(args):
     with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
         from ..tether.compare import COLUMNS, compare
 
-        rows = compare(designs, builtin=not args.no_builtin)
+        rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin)]
         markdown = table_markdown(rows, COLUMNS)
         out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": markdown.encode()})
     print(dumps(rows) if args.json else markdown + f"\nwrote compare.md and compare.csv to {out.path}")

@@ -19,7 +19,17 @@ __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_file
 
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
-_BUILDERS = {"tether": (TETHER_STEPS, tether_sections), "invariant": (INVARIANT_STEPS, invariant_sections),
+def _tether(design, progress):
+    from ..designs import load_alternatives
+    from ..tether.analysis import TetherAnalysis
+
+    alternatives, missing = load_alternatives(design)
+    for reason in missing:
+        progress.warn(f"alternative not compared: {reason}")
+    return tether_sections(TetherAnalysis(design, alternatives, missing), progress)
+
+
+_BUILDERS = {"tether": (TETHER_STEPS, _tether), "invariant": (INVARIANT_STEPS, invariant_sections),
              "barycenter": (BARYCENTER_STEPS, barycenter_sections)}
 
 

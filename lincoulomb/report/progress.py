@@ -31,6 +31,12 @@ class Progress:
             self.stream.flush()
         self.done += 1
 
+    def warn(self, message):
+        """A warning on stderr (shown even when the bar is not)."""
+        prefix = "\n" if self.enabled and self.done else ""
+        self.stream.write(f"{prefix}lincoulomb report: warning: {message}\n")
+        self.stream.flush()
+
     def close(self):
         if self.enabled:
             self.stream.write(f"\r[{'#' * 30}] {self.total}/{self.total} done{' ' * 36}\n")

@@ -1,28 +1,16 @@
 """The report of a two-craft tether design (Natarajan & Schaub 2006).
 
-Every number comes from the library's analyses: `check_design`, `validate`,
-`root_locus_study`, `compare`, `saturation_study`; this module only arranges
-them into sections and says what each figure shows.
+Every number comes from the design's `lincoulomb.tether.analysis.TetherAnalysis`;
+this module only arranges the results into sections and says what each figure
+shows, with captions that follow the numbers.
 """
-
-import dataclasses
-from pathlib import Path
 
 import numpy as np
 import sympy as sp
 
-from ..tether.check import check_design
-from ..tether.compare import compare
-from ..designs import load_tether_design
-from ..core.errors import DesignFileError
-from ..tether.laws import PDLaw
-from ..tether.nonlinear.residual import libration_residual
-from ..tether.nonlinear.simulate import nonlinear_response
-from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
-from ..tether.rootlocus import root_locus_study
-from ..tether.saturation import saturation_study
 from ..lti.symbolic import pd_characteristic_polynomial, to_sympy
-from ..tether.validation import model_metrics, validate
+from ..tether.laws import PDLaw
+from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
 from .document import Equation, Figure, Section, Table
 
 __all__ = ["STEPS", "tether_sections"]
@@ -171,15 +159,33 @@ def _root_locus(study):
     return section
 
 
-def _validation(design, result, residuals, exact_metrics):
+def _response_caption(lin, nl, theta_amplitude):
+    text = ("δL, ψ, θ and the charge q1 (Fig. 5 of the paper): solid linear model, dashed nonlinear inertial model "
+            "(CasADi CVODES). ")
+    if nl is None:
+        return text + "The nonlinear simulation failed, so only the linear model is drawn."
+    settles = lin["settling_orbits_dL"]
+    if settles is None:
+        return text + "Look at δL: the linear model does not settle within the run."
+    when = "after one orbit" if settles <= 1.5 else f"after {settles:.2g} orbits"
+    if nl["settling_orbits_dL"] is None and theta_amplitude > 0:
+        return text + (f"Look at δL {when}: the linear one settles to zero, the nonlinear one keeps a small "
+                       "oscillation at 4Ω, driven by θ.")
+    if nl["settling_orbits_dL"] is None:
+        return text + f"Look at δL {when}: the linear one settles to zero, the nonlinear one does not."
+    return text + f"Look at δL {when}: both models settle."
+
+
+def _validation(analysis):
+    design, result, study = analysis.design, analysis.validation, analysis.residual
     m = result.metrics
     lin, nl = m.get("linear"), m.get("nonlinear")
     section = Section("Linear against nonlinear")
     responses = {k: getattr(result, k) for k in ("linear", "nonlinear") if getattr(result, k) is not None}
     section.add(Figure("response.png", response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)"),
-                       "δL, ψ, θ and the charge q1 (Fig. 5 of the paper): solid linear model, dashed nonlinear "
-                       "inertial model (CasADi CVODES). Look at δL after one orbit: the linear one settles to "
-                       "zero, the nonlinear one keeps a small oscillation at 4Ω, driven by θ."))
+                       _response_caption(lin, nl, m["libration_residual"]["theta_amplitude_rad"])))
+    if nl is None:
+        section.add(f"**The nonlinear simulation failed:** {analysis.nonlinear_error}.")
     rows = []
     for key, label, spec in (("settling_orbits_dL", "2 % settling δL [orbits]", ".3f"),
                              ("settling_orbits_psi", "2 % settling ψ [orbits]", ".3f"),
@@ -194,23 +200,24 @@ def _validation(design, result, residuals, exact_metrics):
     if "max_abs_diff_dL_m" in m:
         section.add(f"Largest difference between the models: δL {m['max_abs_diff_dL_m']:.3g} m, ψ "
                     f"{m['max_abs_diff_psi_rad']:.3g} rad, θ {m['max_abs_diff_theta_rad']:.3g} rad.")
+    if study is None:
+        return section
     section.add("**Why the nonlinear δL does not settle.** The paper attributes the residual to Q_ref being only "
                 "the linearized equilibrium. The exact nadir equilibrium differs from Q_ref by "
                 f"{m['exact_equilibrium']['relative_difference_from_Q_ref']:.3g} (relative); the residual comes "
                 "instead from the uncontrollable θ libration, which forces x″ by −4θ₀² cos 4τ and ψ″ by "
                 "−2θ₀² sin 4τ at second order. The table varies θ(0) and the reference charge:")
-    rows = tuple((f"{theta:g}", reference, f"{measured:.4g}", f"{predicted:.4g}")
-                 for theta, reference, measured, predicted in residuals)
+    rows = tuple((f"{run.theta:g}", run.reference_charge, f"{run.measured_ptp_dL:.4g}", _f(run.predicted_ptp_dL))
+                 for run in study.runs)
     section.add(Table(("θ(0) [rad]", "reference charge", "measured last-orbit ptp δL [m]",
                        "second-order prediction [m]"), rows))
-    if nl is not None:
-        ex = m["exact_equilibrium"]
-        section.add(f"Exact equilibrium: Q = {ex['charge_product_C2'] * 1e12:.12g} μC², "
-                    f"{ex['relative_difference_from_Q_ref']:+.3g} relative to Q_ref, formation rate "
-                    f"{ex['relative_rate_difference']:+.3g} relative to Ω. Running the loop about it gives a "
-                    f"last-orbit ptp δL of {exact_metrics['final_orbit_ptp_dL_m']:.6g} m against "
-                    f"{nl['final_orbit_ptp_dL_m']:.6g} m with Q_ref. (With θ(0) = 0 what remains after "
-                    f"{design.simulation.orbits:g} orbits is the decaying transient.)")
+    ex = m["exact_equilibrium"]
+    section.add(f"Exact equilibrium: Q = {ex['charge_product_C2'] * 1e12:.12g} μC², "
+                f"{ex['relative_difference_from_Q_ref']:+.3g} relative to Q_ref, formation rate "
+                f"{ex['relative_rate_difference']:+.3g} relative to Ω. Running the loop about it gives a "
+                f"last-orbit ptp δL of {study.exact_reference['final_orbit_ptp_dL_m']:.6g} m against "
+                f"{nl['final_orbit_ptp_dL_m']:.6g} m with Q_ref. (With θ(0) = 0 what remains after "
+                f"{design.simulation.orbits:g} orbits is the decaying transient.)")
     return section
 
 
@@ -241,7 +248,8 @@ def _saturation(design, study):
     return section
 
 
-def _comparison(rows):
+def _comparison(rows, missing):
+    rows = [r.to_dict() for r in rows]
     headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
                "nl residual δL [m]", "peak |q| [μC]", "LQ cost", "requirements")
     table = tuple((r["name"], _f(r["min_decay_rate_nd"], ".4f"), _f(r["min_damping"], ".3f"),
@@ -253,74 +261,49 @@ def _comparison(rows):
         "The design, the alternatives its file names, and the built-in candidates (the paper's PD law, the "
         "root-locus optimum, LQR by Bryson's rule, the PD law best under the first LQR's cost) on the same "
         "formation and initial state. Settling in orbits, — where a history does not settle within the run; the "
-        "LQ cost uses the first LQR's weights.", Table(headers, table))
+        "LQ cost uses the first LQR's weights.", Table(headers, table),
+        *(f"**Alternative not compared:** {reason}." for reason in missing))
 
 
-def _requirements(check, extra):
+def _requirements(analysis):
     rows = tuple((r.name, _f(r.value, ".4g") if not isinstance(r.value, str) else r.value,
                   _f(r.limit, ".4g") if not isinstance(r.limit, str) else r.limit, "pass" if r.passed else "FAIL",
-                  r.detail) for r in check.requirements) + extra
-    passed = all(row[3] == "pass" for row in rows)
+                  r.detail) for r in analysis.requirements)
     return Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
-                                       f"**{'All requirements hold.' if passed else 'The design fails.'}**"), passed
+                                       f"**{'All requirements hold.' if analysis.passed else 'The design fails.'}**")
 
 
-def tether_sections(design, progress):
-    """Sections and metrics of a two-craft report."""
+def tether_sections(analysis, progress):
+    """Sections and metrics of a two-craft report, from its `TetherAnalysis`."""
+    design = analysis.design
     progress.step("stability check")
-    check = check_design(design)
+    check = analysis.check
     progress.step("linear and nonlinear simulation")
-    result = validate(design)
+    result = analysis.validation
     progress.step("residual study")
-    residuals = []
-    exact_metrics = None
-    for theta in sorted({0.0, 0.5 * abs(design.initial.theta), abs(design.initial.theta)}):
-        for reference in ("linearized", "exact"):
-            trial = dataclasses.replace(
-                design, initial=dataclasses.replace(design.initial, theta=theta, theta_dot=0.0),
-                simulation=dataclasses.replace(design.simulation, reference_charge=reference))
-            measured = model_metrics(nonlinear_response(trial))
-            residuals.append((theta, reference, measured["final_orbit_ptp_dL_m"],
-                              libration_residual(design.law, theta).dL_peak_to_peak(design.formation.separation)))
-            if reference == "exact" and theta == abs(design.initial.theta) and design.initial.theta_dot == 0:
-                exact_metrics = measured
-    if exact_metrics is None:
-        exact_metrics = model_metrics(nonlinear_response(dataclasses.replace(
-            design, simulation=dataclasses.replace(design.simulation, reference_charge="exact"))))
+    residual = analysis.residual
     progress.step("root-locus study")
-    study = root_locus_study(design.law)
+    study = analysis.root_locus
     progress.step("comparison with the alternatives")
-    designs = [(design.name, design)]
-    for path in design.alternatives:
-        try:
-            designs.append((Path(path).name, load_tether_design(path)))   # the name keeps metrics path-free
-        except DesignFileError as exc:
-            raise DesignFileError("report.alternatives", f"{path}: {exc.message}") from None
-    rows = compare(designs)
-    saturation = None
-    extra = ()
+    rows = analysis.comparison
     if design.max_abs_charge is not None:
         progress.step("saturation study")
-        saturation = saturation_study(design)
-        extra = (("converges with bounded charges", "yes" if saturation.converged else "no", "yes",
-                  "pass" if saturation.converged else "FAIL", "nonlinear simulation"),)
+    saturation = analysis.saturation
     progress.step("figures")
-    requirements, passed = _requirements(check, extra)
     sections = [_parameters(design), _stability(design, check), _poles(design, check), _root_locus(study),
-                _validation(design, result, residuals, exact_metrics)]
+                _validation(analysis)]
     if saturation is not None:
         sections.append(_saturation(design, saturation))
-    sections += [_comparison(rows), requirements]
+    sections += [_comparison(rows, analysis.missing), _requirements(analysis)]
     metrics = {
         "kind": "tether",
-        "passed": passed,
+        "passed": analysis.passed,
         "check": check.to_dict(),
         "simulation": result.metrics,
-        "residual_study": [{"theta_rad": t, "reference_charge": r, "final_orbit_ptp_dL_m": m,
-                            "predicted_ptp_dL_m": p} for t, r, m, p in residuals],
-        "exact_reference": exact_metrics,
+        "residual_study": None if residual is None else residual.to_dict(),
+        "exact_reference": None if residual is None else residual.exact_reference,
         "rootlocus": study.to_dict(),
-        "comparison": rows,
+        "comparison": [r.to_dict() for r in rows],
         "saturation": None if saturation is None else saturation.to_dict(),
     }
     return sections, metrics

@@ -157,8 +157,14 @@ def pd_routh_array():
     return routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
 
 
-def check_design(design):
-    """Run the stability check of a `lincoulomb.design.TetherDesign`.
+def check_design(design, linear=None):
+    """Run the stability check of a `lincoulomb.tether.TetherDesign`.
+
+    Parameters
+    ----------
+    design : TetherDesign
+    linear : Response, optional
+        The design's linear response (`lincoulomb.tether.response.linear_response`), if already computed.
 
     Returns
     -------
@@ -168,7 +174,7 @@ def check_design(design):
     polynomial = closed_loop_polynomial(law)
     routh = routh_array(polynomial)
     symbolic = pd_routh_array() if isinstance(law, PDLaw) else None
-    figures = stability_figures(design)
+    figures = stability_figures(design, linear)
     partial = CheckResult(design, polynomial, routh, symbolic, figures, ())
     violated = partial.violated_conditions()
     return CheckResult(design, polynomial, routh, symbolic, figures,

@@ -1,29 +1,25 @@
 """Gain comparison: one table of candidate charge laws for the same formation and manoeuvre.
 
 The built-in candidates are the paper's PD law (n = 12, alpha = 2.28), the
-root-locus optimum (`lincoulomb.rootlocus.optimal_pd_gains`), two LQR designs
-by Bryson's rule and the PD law that is best under the first LQR's cost
-(`lincoulomb.laws.best_pd_gains`). They take the formation, initial state,
-simulation settings, charge bound and requirements of the first design given;
-every further design file is a candidate of its own, with its own settings.
+root-locus optimum (`lincoulomb.tether.rootlocus.optimal_pd_gains`), two LQR
+designs by Bryson's rule and the PD law that is best under the first LQR's cost
+(`lincoulomb.tether.laws.best_pd_gains`). They take the formation, initial
+state, simulation settings, charge bound and requirements of the first design
+given; every further design file is a candidate of its own, with its own
+settings. Each row is read off a `lincoulomb.tether.analysis.TetherAnalysis`,
+so a design already analysed (the report's own) is not simulated again.
 """
 
 import dataclasses
 import math
+from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import trapezoid
 
-from .check import check_design
-from ..core.errors import SimulationError
-from .laws import LQRLaw, PDLaw, best_pd_gains, lq_cost
+from ..core.verdict import RequirementResult, Verdict
 from .linear import state_scaling
-from .nonlinear.simulate import nonlinear_response
-from .response import linear_response
-from .rootlocus import optimal_pd_gains
-from .validation import model_metrics
 
-__all__ = ["COLUMNS", "candidates", "compare_row", "compare"]
+__all__ = ["COLUMNS", "ComparisonRow", "candidates", "compare_row", "compare"]
 
 #: Table columns: key, header, format.
 COLUMNS = (
@@ -47,6 +43,9 @@ COLUMNS = (
 
 def candidates(design):
     """Built-in (name, design) candidates on the formation and settings of ``design``."""
+    from .laws import LQRLaw, PDLaw, best_pd_gains
+    from .rootlocus import optimal_pd_gains
+
     f = design.formation
     q_ref = abs(f.reference_charge_product)
     lim_dl = abs(design.initial.dL) or 0.5
@@ -56,7 +55,7 @@ def candidates(design):
     # Bryson's rule on the rates too: |psi'| and |x'| (per 1/Omega) limited like |psi| and |x|
     x_max = lim_dl / f.separation
     lqr_c = LQRLaw.from_weights((1 / lim_psi**2, 1 / lim_psi**2, 1 / x_max**2, 1 / x_max**2), 1 / 0.3**2)
-    best_pd, _ = best_pd_gains(lqr_a.q_diag, lqr_a.r, _z0(design))
+    best_pd, _ = best_pd_gains(lqr_a.q_diag, lqr_a.r, initial_in_plane(design))
     laws = [
         ("paper PD (n = 12, α = 2.28)", PDLaw.from_n_alpha(12.0, 2.28)),
         ("root-locus optimum", optimal_pd_gains()),
@@ -68,52 +67,86 @@ def candidates(design):
     return [(name, dataclasses.replace(design, name=name, law=law)) for name, law in laws]
 
 
-def _z0(design):
+def initial_in_plane(design):
+    """The canonical in-plane initial state (psi, psi', x, x') the LQ costs are taken from (ones if zero)."""
     z0 = (state_scaling(design.formation) @ np.asarray(design.initial.dimensional_vector()))[:4]
     return z0 if np.any(z0) else np.ones(4)
 
 
 def _effort(response, q_ref):
+    from scipy.integrate import trapezoid
+
     return float(trapezoid(np.abs(response.charge_product - q_ref), response.t))
 
 
-def compare_row(name, design, cost_weights, source="built-in"):
-    """One row of the comparison (a dict; None where a figure does not exist)."""
-    check = check_design(design)
+@dataclass(frozen=True)
+class ComparisonRow(Verdict):
+    """One candidate of the comparison: its figures (None where a figure does not exist) and verdicts."""
+
+    name: str
+    source: str
+    law: str
+    poles_nd: tuple
+    min_decay_rate_nd: float
+    min_damping: float
+    gain_margin_db: float | None
+    phase_margin_deg: float | None
+    settling_orbits_linear_dL: float | None
+    settling_orbits_linear_psi: float | None
+    settling_orbits_nonlinear_dL: float | None
+    settling_orbits_nonlinear_psi: float | None
+    nonlinear_final_ptp_dL_m: float | None
+    peak_abs_q_uC: float | None
+    charge_effort_C2_s: float | None
+    lq_cost: float
+    nonlinear_error: str | None
+    requirements: tuple
+
+    def to_dict(self):
+        out = {k: getattr(self, k) for k in (
+            "name", "source", "law", "poles_nd", "min_decay_rate_nd", "min_damping", "gain_margin_db",
+            "phase_margin_deg", "settling_orbits_linear_dL", "settling_orbits_linear_psi", "lq_cost",
+            "nonlinear_error", "settling_orbits_nonlinear_dL", "settling_orbits_nonlinear_psi",
+            "nonlinear_final_ptp_dL_m", "peak_abs_q_uC", "charge_effort_C2_s")}
+        out["poles_nd"] = [list(p) for p in self.poles_nd]
+        out["passed"] = self.passed
+        out["failed"] = [r.name for r in self.failures]
+        return out
+
+
+def compare_row(name, analysis, cost_weights, source="built-in"):
+    """The `ComparisonRow` of a `TetherAnalysis` (its check, linear and nonlinear responses)."""
+    from ..tether.laws import lq_cost
+    from .validation import model_metrics
+
+    design = analysis.design
+    check = analysis.check
     fig = check.figures
-    lin = linear_response(design)
-    row = {
-        "name": name, "source": source, "law": design.law.describe(),
-        "poles_nd": [[p.real, p.imag] for p in fig.poles_nd],
-        "min_decay_rate_nd": fig.min_decay_rate_nd,
-        "min_damping": min(m.damping for m in fig.modes),
-        "gain_margin_db": fig.margins.gain_margin_db,
-        "phase_margin_deg": fig.margins.phase_margin_deg if math.isfinite(fig.margins.phase_margin_deg) else None,
-        "settling_orbits_linear_dL": lin.settling_orbits("dL"),
-        "settling_orbits_linear_psi": lin.settling_orbits("psi"),
-        "lq_cost": lq_cost(design.law, cost_weights[0], cost_weights[1], _z0(design)),
-        "nonlinear_error": None,
-    }
-    try:
-        nl = nonlinear_response(design)
-    except SimulationError as exc:
-        nl = None
-        row["nonlinear_error"] = str(exc)
+    lin, nl = analysis.linear, analysis.nonlinear
     metrics = model_metrics(nl) if nl is not None else {}
-    row.update({
-        "settling_orbits_nonlinear_dL": metrics.get("settling_orbits_dL"),
-        "settling_orbits_nonlinear_psi": metrics.get("settling_orbits_psi"),
-        "nonlinear_final_ptp_dL_m": metrics.get("final_orbit_ptp_dL_m"),
-        "peak_abs_q_uC": None if nl is None else metrics["max_abs_q_C"] * 1e6,
-        "charge_effort_C2_s": None if nl is None else _effort(nl, design.formation.reference_charge_product),
-    })
-    failed = [r.name for r in check.failures] + ([] if nl is not None else ["nonlinear_simulation"])
-    row["passed"] = not failed
-    row["failed"] = failed
-    return row
+    requirements = check.requirements
+    if nl is None:
+        requirements += (RequirementResult("nonlinear_simulation", "failed", "runs", False,
+                                           analysis.nonlinear_error or ""),)
+    return ComparisonRow(
+        name=name, source=source, law=design.law.describe(),
+        poles_nd=tuple((float(p.real), float(p.imag)) for p in fig.poles_nd),
+        min_decay_rate_nd=fig.min_decay_rate_nd,
+        min_damping=min(m.damping for m in fig.modes),
+        gain_margin_db=fig.margins.gain_margin_db,
+        phase_margin_deg=fig.margins.phase_margin_deg if math.isfinite(fig.margins.phase_margin_deg) else None,
+        settling_orbits_linear_dL=lin.settling_orbits("dL"),
+        settling_orbits_linear_psi=lin.settling_orbits("psi"),
+        settling_orbits_nonlinear_dL=metrics.get("settling_orbits_dL"),
+        settling_orbits_nonlinear_psi=metrics.get("settling_orbits_psi"),
+        nonlinear_final_ptp_dL_m=metrics.get("final_orbit_ptp_dL_m"),
+        peak_abs_q_uC=None if nl is None else metrics["max_abs_q_C"] * 1e6,
+        charge_effort_C2_s=None if nl is None else _effort(nl, design.formation.reference_charge_product),
+        lq_cost=lq_cost(design.law, cost_weights[0], cost_weights[1], initial_in_plane(design)),
+        nonlinear_error=analysis.nonlinear_error, requirements=requirements)
 
 
-def compare(designs, builtin=True):
+def compare(designs, builtin=True, analyses=None):
     """Compare the built-in candidates (on the first design) and every design given.
 
     Parameters
@@ -122,24 +155,32 @@ def compare(designs, builtin=True):
         Design files and their parameter objects; the first sets the built-ins.
     builtin : bool
         Include the built-in candidates.
+    analyses : dict, optional
+        TetherDesign -> TetherAnalysis already made (the report passes its own).
 
     Returns
     -------
-    list of dict
-        One row per candidate, keys as in `COLUMNS` plus ``source``, ``poles_nd``,
-        ``failed`` and ``nonlinear_error``. The LQ cost uses the weights of the
-        first built-in LQR for every row.
+    list of ComparisonRow
+        One row per candidate. The LQ cost uses the weights of the first built-in
+        LQR for every row.
     """
+    from .analysis import TetherAnalysis
+
+    analyses = dict(analyses or {})
+
+    def analysis(design):
+        if design not in analyses:
+            analyses[design] = TetherAnalysis(design)
+        return analyses[design]
+
     first = designs[0][1]
     builtins = candidates(first)
     weights_law = builtins[2][1].law
     weights = (weights_law.q_diag, weights_law.r)
-    rows = []
-    for source, design in designs:
-        rows.append(compare_row(design.name, design, weights, source=str(source)))
+    rows = [compare_row(design.name, analysis(design), weights, source=str(source)) for source, design in designs]
     if builtin:
         given = [tuple(np.round(d.law.gain_nd, 12)) for _, d in designs]
         for name, design in builtins:
             if tuple(np.round(design.law.gain_nd, 12)) not in given:   # a design file already has this law
-                rows.append(compare_row(name, design, weights))
+                rows.append(compare_row(name, analysis(design), weights))
     return rows

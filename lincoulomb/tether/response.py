@@ -84,9 +84,12 @@ def settling_time(t, y, fraction=0.02):
     """Time after which ``|y|`` stays within ``fraction`` of its peak ``max |y|``.
 
     Returns None when the last sample is still outside the band (not settled
-    within the record), and 0 for an identically zero history.
+    within the record) or the history is not finite (a diverging linear model
+    overflows), and 0 for an identically zero history.
     """
     y = np.abs(np.asarray(y, dtype=float))
+    if not np.all(np.isfinite(y)):
+        return None
     peak = y.max()
     if peak == 0.0:
         return 0.0
@@ -115,7 +118,8 @@ def linear_response(design, orbits=None):
     q_ref = formation.reference_charge_product
     bound = design.charge_bound_nd
     if bound is None:
-        out = ct.initial_response(closed_loop(design.law), tau, z0)
+        with np.errstate(over="ignore", invalid="ignore"):   # an unstable loop may overflow: a legal result
+            out = ct.initial_response(closed_loop(design.law), tau, z0)
         z = np.asarray(out.outputs)[:6]
         u = np.asarray(out.outputs)[6]
         commanded = None

@@ -122,7 +122,7 @@ def _saturated_fraction(response):
     return float(np.mean(~np.isclose(response.commanded_charge_product, response.charge_product, rtol=1e-9, atol=0)))
 
 
-def saturation_study(design, orbits=None):
+def saturation_study(design, orbits=None, linear=None, nonlinear=None):
     """Simulate a bounded-charge design and find how far its initial errors may go.
 
     The positive and negative dL limits are searched with psi and theta at
@@ -130,19 +130,25 @@ def saturation_study(design, orbits=None):
     when the loop does not converge even from a zero error in that variable
     (a bound below the equilibrium charge, or an unstable law).
 
+    ``linear`` and ``nonlinear`` take the design's responses when the caller has
+    them already: a `Response`, and a (Response or None, error or None) pair.
+
     Raises
     ------
     ParameterError
-        If the design has no ``[charge] max_abs_uC``.
+        If the design has no charge bound (``max_abs_charge``).
     """
     if design.max_abs_charge is None:
-        raise ParameterError("charge.max_abs_uC", "a saturation study needs a charge bound")
+        raise ParameterError("max_abs_charge", "a saturation study needs a charge bound")
     formation = design.formation
-    lin = linear_response(design, orbits)
-    try:
-        nl, error = nonlinear_response(design, orbits), None
-    except SimulationError as exc:
-        nl, error = None, str(exc)
+    lin = linear_response(design, orbits) if linear is None else linear
+    if nonlinear is not None:
+        nl, error = nonlinear
+    else:
+        try:
+            nl, error = nonlinear_response(design, orbits), None
+        except SimulationError as exc:
+            nl, error = None, str(exc)
     capture = capture_separation(formation, design.max_abs_charge) - formation.separation
     largest, largest_bracket = bisect_initial(design, "dL", formation.separation)
     smallest, smallest_bracket = bisect_initial(design, "dL", -0.8 * formation.separation)

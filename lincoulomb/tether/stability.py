@@ -150,15 +150,15 @@ def modes(poles):
     return tuple(out)
 
 
-def stability_figures(design):
+def stability_figures(design, response=None):
     """Compute the `StabilityFigures` of a design.
 
     The settling times come from a linear simulation of the design's initial
-    condition over ``design.simulation.orbits``; a history that has not settled
-    by then gives None.
+    condition over ``design.simulation.orbits`` (``response``, when the caller
+    has it already); a history that has not settled by then gives None.
     """
     poles = coupled_poles(design.law)
-    response = linear_response(design)
+    response = linear_response(design) if response is None else response
     return StabilityFigures(
         orbit_rate=design.formation.orbit_rate,
         poles_nd=poles,

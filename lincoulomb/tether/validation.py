@@ -6,6 +6,7 @@ oscillation of the nonlinear dL, the theta frequency, the charges, and the
 second-order prediction of the residual (`lincoulomb.nonlinear.residual`).
 """
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,7 +17,8 @@ from .nonlinear.simulate import nonlinear_response
 from .response import linear_response
 from .stability import coupled_poles
 
-__all__ = ["MODELS", "Validation", "validate", "model_metrics", "oscillation_frequency"]
+__all__ = ["MODELS", "Validation", "validate", "compare_models", "model_metrics", "oscillation_frequency",
+           "ResidualRun", "ResidualStudy", "residual_study"]
 
 MODELS = ("linear", "nonlinear")
 
@@ -77,10 +79,20 @@ def validate(design, models=MODELS, orbits=None):
         product the nonlinear loop runs about, the exact equilibrium, per-model
         figures (`model_metrics`), ``max_abs_diff_dL_m`` between the models and
         the predicted libration residual.
+
+    Raises
+    ------
+    SimulationError
+        If the nonlinear simulation fails.
     """
-    formation = design.formation
     lin = linear_response(design, orbits) if "linear" in models else None
     nl = nonlinear_response(design, orbits) if "nonlinear" in models else None
+    return compare_models(design, lin, nl, orbits)
+
+
+def compare_models(design, linear=None, nonlinear=None, orbits=None):
+    """The `Validation` of already simulated histories (either may be None: that model was not run)."""
+    formation = design.formation
     used = reference_equilibrium(formation, design.simulation.reference_charge)
     exact = exact_equilibrium(formation)
     q_ref = formation.reference_charge_product
@@ -89,7 +101,7 @@ def validate(design, models=MODELS, orbits=None):
     residual = libration_residual(design.law, amplitude) if coupled_poles(design.law).real.max() < 0 else None
     metrics = {
         "design": design.name,
-        "models": [m for m in MODELS if m in models],
+        "models": [m for m, r in (("linear", linear), ("nonlinear", nonlinear)) if r is not None],
         "orbits": float(design.simulation.orbits if orbits is None else orbits),
         "reference_charge": design.simulation.reference_charge,
         "reference_charge_product_C2": q_ref,
@@ -107,11 +119,78 @@ def validate(design, models=MODELS, orbits=None):
             "frequency_rad_s": 4.0 * formation.orbit_rate,
         },
     }
-    for name, response in (("linear", lin), ("nonlinear", nl)):
+    for name, response in (("linear", linear), ("nonlinear", nonlinear)):
         if response is not None:
             metrics[name] = model_metrics(response)
-    if lin is not None and nl is not None:
-        metrics["max_abs_diff_dL_m"] = float(np.max(np.abs(lin.dL - nl.dL)))
-        metrics["max_abs_diff_psi_rad"] = float(np.max(np.abs(lin.psi - nl.psi)))
-        metrics["max_abs_diff_theta_rad"] = float(np.max(np.abs(lin.theta - nl.theta)))
-    return Validation(design=design, linear=lin, nonlinear=nl, metrics=metrics)
+    if linear is not None and nonlinear is not None:
+        with np.errstate(invalid="ignore", over="ignore"):
+            metrics["max_abs_diff_dL_m"] = float(np.max(np.abs(linear.dL - nonlinear.dL)))
+            metrics["max_abs_diff_psi_rad"] = float(np.max(np.abs(linear.psi - nonlinear.psi)))
+            metrics["max_abs_diff_theta_rad"] = float(np.max(np.abs(linear.theta - nonlinear.theta)))
+    return Validation(design=design, linear=linear, nonlinear=nonlinear, metrics=metrics)
+
+
+@dataclass(frozen=True)
+class ResidualRun:
+    """One nonlinear run of the residual study: the last-orbit ptp of dL, measured and predicted."""
+
+    theta: float
+    reference_charge: str
+    measured_ptp_dL: float
+    predicted_ptp_dL: float | None
+
+    def to_dict(self):
+        return {"theta_rad": self.theta, "reference_charge": self.reference_charge,
+                "final_orbit_ptp_dL_m": self.measured_ptp_dL, "predicted_ptp_dL_m": self.predicted_ptp_dL}
+
+
+@dataclass(frozen=True)
+class ResidualStudy:
+    """Why the nonlinear dL does not settle: the residual against theta(0) and the reference charge.
+
+    Attributes
+    ----------
+    runs : tuple of ResidualRun
+        theta(0) in {0, |theta0|/2, |theta0|} (rates zero), each about the linearized
+        (Eq. 7) and the exact equilibrium.
+    exact_reference : dict
+        `model_metrics` of the design's own initial state run about the exact equilibrium.
+    """
+
+    runs: tuple
+    exact_reference: dict
+
+    def to_dict(self):
+        return [run.to_dict() for run in self.runs]
+
+
+def residual_study(design):
+    """Run the residual study of a design (`ResidualStudy`): six nonlinear runs, and one more when the
+    design's initial pitch rate is not zero.
+
+    The measured residual is the last-orbit peak-to-peak of the nonlinear dL; the
+    prediction is the closed-loop response to the second-order theta forcing
+    (`lincoulomb.tether.nonlinear.residual.libration_residual`), None for an unstable loop.
+
+    Raises
+    ------
+    SimulationError
+        If a nonlinear run fails.
+    """
+    stable = coupled_poles(design.law).real.max() < 0
+    runs, exact_metrics = [], None
+    for theta in sorted({0.0, 0.5 * abs(design.initial.theta), abs(design.initial.theta)}):
+        for reference in ("linearized", "exact"):
+            trial = dataclasses.replace(
+                design, initial=dataclasses.replace(design.initial, theta=theta, theta_dot=0.0),
+                simulation=dataclasses.replace(design.simulation, reference_charge=reference))
+            measured = model_metrics(nonlinear_response(trial))
+            predicted = (libration_residual(design.law, theta).dL_peak_to_peak(design.formation.separation)
+                         if stable else None)
+            runs.append(ResidualRun(theta, reference, measured["final_orbit_ptp_dL_m"], predicted))
+            if reference == "exact" and theta == abs(design.initial.theta) and design.initial.theta_dot == 0:
+                exact_metrics = measured
+    if exact_metrics is None:
+        exact_metrics = model_metrics(nonlinear_response(dataclasses.replace(
+            design, simulation=dataclasses.replace(design.simulation, reference_charge="exact"))))
+    return ResidualStudy(tuple(runs), exact_metrics)
