@@ -41,7 +41,7 @@ lazy_exports(__name__, globals(), {
     "canonical_model": "tether.linear",
     "nondimensionalize": "tether.linear",
     "closed_loop": "tether.linear",
-    "pd_characteristic_polynomial": "lti.symbolic",
+    "pd_characteristic_polynomial": "tether.polynomial",
     "routh_array": "lti.routh",
     "stability_figures": "tether.stability",
     "linear_response": "tether.response",

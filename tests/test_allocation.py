@@ -60,7 +60,7 @@ def test_infeasible_command_returns_best_bounded_charges_and_a_flag():
 def test_bad_allocator_arguments():
     with pytest.raises(ValueError):
         ChargeAllocator(1, Q_MAX)
-    with pytest.raises(ValueError, match="max_abs_uC"):
+    with pytest.raises(ValueError, match="q_max"):
         ChargeAllocator(2, -1.0)
     with pytest.raises(ValueError, match="products"):
         ChargeAllocator(3, Q_MAX).solve([1e-12])

@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from lincoulomb import PDLaw, closed_loop, pd_characteristic_polynomial, routh_array
-from lincoulomb.lti.symbolic import pd_gain_symbols, readable
+from lincoulomb.lti.symbolic import readable
+from lincoulomb.tether.polynomial import pd_gain_symbols
 
 RNG = np.random.default_rng(44)
 

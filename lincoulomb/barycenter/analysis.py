@@ -9,6 +9,8 @@ CB's osculating elements grows as the square of the separations.
 import math
 from dataclasses import dataclass
 
+from ..core.verdict import RequirementResult, Verdict
+
 from .momentum import oeb_scaling
 from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
 from .table2_study import table2
@@ -45,41 +47,38 @@ def _undefined_elements(chief):
 
 def _checks(momentum, chief):
     if momentum is None:
-        return []
+        return ()
     ratio = momentum["momentum_residual_over_craft_coulomb_impulse"]
     exps = momentum["scaling"]["oeb_sum_exponents"]
     undefined = _undefined_elements(chief)
     checked = {k: v for k, v in exps.items() if k not in undefined}
     lo, hi = EXPONENT_RANGE
-    return [
-        {"name": "momentum_changes_only_by_gravity_torque", "value": ratio, "limit": MOMENTUM_TOLERANCE,
-         "passed": bool(ratio is None or ratio <= MOMENTUM_TOLERANCE),
-         "detail": "no Coulomb impulse: the charges are zero" if ratio is None else ""},
-        {"name": "oeb_sum_second_order", "value": [round(float(v), 6) for v in checked.values()],
-         "limit": list(EXPONENT_RANGE), "passed": bool(all(lo <= v <= hi for v in checked.values())),
-         "detail": ("" if not undefined else "not checked (undefined for this chief): "
-                    + ", ".join(sorted(undefined)))},
-    ]
+    return (
+        RequirementResult("momentum_changes_only_by_gravity_torque", ratio, MOMENTUM_TOLERANCE,
+                          bool(ratio is None or ratio <= MOMENTUM_TOLERANCE),
+                          "no Coulomb impulse: the charges are zero" if ratio is None else ""),
+        RequirementResult("oeb_sum_second_order", [round(float(v), 6) for v in checked.values()],
+                          list(EXPONENT_RANGE), bool(all(lo <= v <= hi for v in checked.values())),
+                          "" if not undefined else "not checked (undefined for this chief): "
+                          + ", ".join(sorted(undefined))),
+    )
 
 
 @dataclass(frozen=True)
-class BarycenterResult:
-    """The Table 2 study, the momentum study (or None) and the physics checks of a design."""
+class BarycenterResult(Verdict):
+    """The Table 2 study, the momentum study (or None) and the physics checks (`requirements`) of a design."""
 
     design: object
     table: object
     scaling: object
     momentum: dict | None
-    checks: list
-
-    @property
-    def passed(self):
-        return all(ch["passed"] for ch in self.checks)
+    requirements: tuple
 
     def to_dict(self):
         d = self.design
         return {"design": d.name, "passed": self.passed, "chief": d.chief_dict(), "mu_m3_s2": d.mu,
-                **self.table.to_dict(), "momentum": self.momentum, "checks": self.checks}
+                **self.table.to_dict(), "momentum": self.momentum,
+                "checks": [r.to_dict() for r in self.requirements]}
 
     def figures(self):
         """Figures by name: Figs. 1 and 2 and, with a momentum study, its figure (matplotlib `Figure` objects)."""
@@ -95,4 +94,4 @@ def analyze_barycenter(design):
     scaling = None if design.momentum is None else oeb_scaling(design.chief_elements, design.momentum, design.mu)
     momentum = None if scaling is None else _momentum_dict(scaling)
     return BarycenterResult(design=design, table=table, scaling=scaling, momentum=momentum,
-                            checks=_checks(momentum, design.chief_elements))
+                            requirements=_checks(momentum, design.chief_elements))

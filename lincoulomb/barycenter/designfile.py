@@ -136,10 +136,17 @@ def barycenter_from_dict(data, path=None):
     """
     top = Table(data, "", TOP_KEYS)
     name = top.design_name()
-    chief, mu = _chief(top.table("chief", CHIEF_KEYS, required=True))
+    chief_table = top.table("chief", CHIEF_KEYS, required=True)
+    chief, mu = _chief(chief_table)
     craft = top.table("craft", ("masses_kg",), required=True)
     masses = craft.numbers("masses_kg", required=True, min_count=2, max_count=MAX_CRAFT, minimum=1e-3, maximum=1e9)
-    study = _study(top.table("study", STUDY_KEYS), chief)
+    study_table = top.table("study", STUDY_KEYS)
+    study = _study(study_table, chief)
+    from .table2_study import check_study
+
+    with context(chief_table, {"chief.e": "e", "chief.a": "a_m"}, study_table,
+                 {"study.max_separation": "max_separation_m"}, top, {"study.max_separation": "study"}):
+        check_study(chief, masses, study, mu)
     momentum = _momentum(top.table("momentum", MOMENTUM_KEYS))
     return BarycenterDesign(name=name, chief=chief, masses=tuple(masses), study=study, momentum=momentum, mu=mu)
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..core.constants import MU_EARTH
 from ..core.errors import ParameterError
-from ..core.kepler import _EPS, _newton, kepler_eccentric_anomaly, wrap_angle
+from ..core.kepler import EPS, kepler_eccentric_anomaly, solve_scalar_equations, wrap_angle
 
 __all__ = [
     "ELEMENT_NAMES", "ANGLE_ELEMENTS",
@@ -198,7 +198,7 @@ def state_to_elements(state, mu=MU_EARTH):
     inc = np.arctan2(np.hypot(h[..., 0], h[..., 1]), h[..., 2])
     node = np.stack([-h[..., 1], h[..., 0], np.zeros_like(hn)], -1)
     node_n = np.linalg.norm(node, axis=-1)
-    equatorial = node_n <= 16.0 * _EPS * hn
+    equatorial = node_n <= 16.0 * EPS * hn
     n_hat = np.where(equatorial[..., None], np.array([1.0, 0.0, 0.0]),
                      node / np.where(equatorial, 1.0, node_n)[..., None])
     m_hat = np.cross(h_hat, n_hat)
@@ -206,7 +206,7 @@ def state_to_elements(state, mu=MU_EARTH):
     theta = np.arctan2(np.sum(R * m_hat, -1), np.sum(R * n_hat, -1))
     e = np.linalg.norm(e_vec, axis=-1)
     # an eccentricity vector at round-off level has no direction: treat the orbit as circular
-    argp = np.where(e > 32.0 * _EPS, np.arctan2(np.sum(e_vec * m_hat, -1), np.sum(e_vec * n_hat, -1)), 0.0)
+    argp = np.where(e > 32.0 * EPS, np.arctan2(np.sum(e_vec * m_hat, -1), np.sum(e_vec * n_hat, -1)), 0.0)
     f = theta - argp
     M = mean_anomaly(f, e)
     return np.stack([a, e, inc, wrap_angle(raan), wrap_angle(argp), wrap_angle(M)], axis=-1)
@@ -258,7 +258,7 @@ def _kepler_offset(E0, e0, de, dM):
     def g2(u, E0, e1, de, dM, s):
         return s * s * e1 * np.sin(E0 + s * u)
 
-    u = _newton(g, g1, g2, lin / s, np.broadcast_arrays(E0, e1, de, dM, s), 8.0 * _EPS, "Kepler offset")
+    u = solve_scalar_equations(g, g1, g2, lin / s, np.broadcast_arrays(E0, e1, de, dM, s), 8.0 * EPS, "Kepler offset")
     return s * u
 
 

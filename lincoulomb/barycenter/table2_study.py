@@ -33,7 +33,7 @@ from .deviation import approximate_deviation, barycenter_deviation, deviation_co
 from .params import SIZING_RULES, DeviationStudy, check_masses
 from .elements import ELEMENT_NAMES, check_elements, state_offset, true_anomaly
 
-__all__ = ["PAPER_TABLE2", "SIZING_RULES", "DeviationStudy", "Table2Row", "DeviationSweep", "Table2Result",
+__all__ = ["check_study", "PAPER_TABLE2", "SIZING_RULES", "DeviationStudy", "Table2Row", "DeviationSweep", "Table2Result",
            "difference_pattern", "paper_difference_scale", "max_separation", "difference_for_separation",
            "deviation_sweep", "table2"]
 
@@ -275,6 +275,43 @@ def deviation_sweep(oeb, element, deltas, masses, mu=MU_EARTH):
     return exact, approx, floor
 
 
+def check_study(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
+    """Check that every row of the Table 2 study stays on elliptic orbits; return what `table2` needs.
+
+    Returns (chief, oeb, masses, largest difference of each element).
+
+    Raises
+    ------
+    ParameterError
+        ``chief.e`` when the e row's differences leave [0, 1) (a near-circular chief),
+        ``study.max_separation`` when a row's largest difference leaves the elliptic orbits.
+    """
+    chief = check_elements(chief, "chief").astype(float)
+    m = check_masses(masses)
+    oeb = chief.copy()
+    if study.eval_M is not None:
+        oeb[5] = study.eval_M
+    pattern = difference_pattern(m)
+    deltas = []
+    for k, name in enumerate(ELEMENT_NAMES):
+        delta_max = difference_for_separation(oeb, k, study.max_separation, m, study.sizing, mu)
+        if name == "e" and not 0 <= oeb[1] + delta_max * pattern.min() < oeb[1] + delta_max * pattern.max() < 1:
+            raise ParameterError("chief.e", f"the eccentricity differences +-{delta_max:.3g} of the e row leave "
+                                            f"[0, 1) around e = {oeb[1]:.3g}: the e row needs e above "
+                                            f"{delta_max * abs(pattern.min()):.3g} (or a smaller maximum "
+                                            "separation)")
+        for sign in (pattern.min(), pattern.max()):
+            offset = oeb.copy()
+            offset[k] += sign * delta_max
+            try:
+                check_elements(offset)
+            except ParameterError as exc:
+                raise ParameterError("study.max_separation", f"too large for this chief: the {name} row "
+                                                             f"{exc.message}") from None
+        deltas.append(delta_max)
+    return chief, oeb, m, deltas
+
+
 def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
     """Table 2 and the Figs. 1-2 sweeps for a chief (OEB) element set.
 
@@ -290,28 +327,14 @@ def table2(chief, masses=(1.0, 1.0), study=DeviationStudy(), mu=MU_EARTH):
     -------
     Table2Result
     """
-    chief = check_elements(chief, "chief").astype(float)
-    m = check_masses(masses, field="craft.masses_kg")
-    oeb = chief.copy()
-    if study.eval_M is not None:
-        oeb[5] = study.eval_M
+    chief, oeb, m, deltas_max = check_study(chief, masses, study, mu)
     consts = deviation_constants(oeb, mu)
     fractions = np.arange(1, study.steps + 1) / study.steps
     rows, sweeps = [], []
-    pattern = difference_pattern(m)
     for k, name in enumerate(ELEMENT_NAMES):
-        delta_max = difference_for_separation(oeb, k, study.max_separation, m, study.sizing, mu)
-        if name == "e" and not 0 <= oeb[1] + delta_max * pattern.min() < oeb[1] + delta_max * pattern.max() < 1:
-            raise ParameterError("chief.e", f"the eccentricity differences +-{delta_max:.3g} of the e row leave "
-                                            f"[0, 1) around e = {oeb[1]:.3g}: the e row needs e above "
-                                            f"{delta_max * abs(pattern.min()):.3g} (or a smaller "
-                                            "study.max_separation_m)")
+        delta_max = deltas_max[k]
         deltas = fractions * delta_max
-        try:
-            exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
-        except ParameterError as exc:       # a difference that leaves the elliptic orbits
-            raise ParameterError("study.max_separation_m", f"too large for this chief: the {name} row "
-                                                           f"{exc.message}") from None
+        exact, approx, floor = deviation_sweep(oeb, k, deltas, m, mu)
         sweep = DeviationSweep(name, fractions * study.max_separation, deltas, exact[:, 0], exact[:, 1],
                                approx[:, 0], approx[:, 1], floor)
         sweeps.append(sweep)

@@ -57,7 +57,7 @@ def render_text(design, result, momentum, checks):
             + f"; H - H_cb exponent {sc['H_minus_H_cb_exponent']:.3f}",
         ]
     for ch in checks:
-        lines.append(f"  check {ch['name']}: {'pass' if ch['passed'] else 'FAIL'}")
+        lines.append(f"  check {ch.name}: {'pass' if ch.passed else 'FAIL'}")
     return "\n".join(lines)
 
 
@@ -77,5 +77,5 @@ def run(args):
             out["figures"] = [str(folder.path / name) for name in files]
             files["barycenter.json"] = (dumps(out) + "\n").encode()
             folder.publish(files)
-    print(dumps(out) if args.json else render_text(design, analysis.table, analysis.momentum, analysis.checks))
+    print(dumps(out) if args.json else render_text(design, analysis.table, analysis.momentum, analysis.requirements))
     return 0 if analysis.passed else 1

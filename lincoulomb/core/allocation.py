@@ -34,8 +34,6 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-import osqp
-import scipy.sparse as sparse
 
 from .errors import ParameterError
 
@@ -101,7 +99,7 @@ class ChargeAllocator:
         if not isinstance(n_craft, int) or n_craft < 2:
             raise ParameterError("n_craft", f"must be an integer >= 2, got {n_craft!r}")
         if not (np.isfinite(q_max) and q_max > 0):
-            raise ParameterError("max_abs_uC", f"must be positive and finite, got {q_max!r}")
+            raise ParameterError("q_max", f"must be positive and finite, got {q_max!r}")
         self.n = n_craft
         self.q_max = float(q_max)
         self.pairs = pairs_of(n_craft)
@@ -110,8 +108,10 @@ class ChargeAllocator:
         self.max_iterations = max_iterations
         self._rows = np.array([p[0] for p in self.pairs])
         self._cols = np.array([p[1] for p in self.pairs])
-        self._triu = np.triu_indices(n_craft)
         self._previous = None
+        import osqp
+        import scipy.sparse as sparse
+
         self._solver = osqp.OSQP()
         dense = np.ones((n_craft, n_craft))
         self._solver.setup(sparse.csc_matrix(np.triu(dense)), np.zeros(n_craft), sparse.eye(n_craft, format="csc"),
@@ -138,8 +138,7 @@ class ChargeAllocator:
 
     def _start(self, target):
         if self.n == 2:
-            q1 = np.sqrt(abs(target[0]))
-            q = np.array([q1, np.copysign(q1, target[0]) if target[0] != 0 else q1])
+            q = np.array(two_craft_charges(target[0]), dtype=float)
         else:
             q12, q13, q23 = target[0], target[1], target[self.pairs.index((1, 2))]
             q1 = np.sqrt(abs(q12 * q13 / q23)) if q23 != 0 else np.sqrt(abs(q12))

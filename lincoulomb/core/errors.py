@@ -33,4 +33,5 @@ class DesignFileError(ParameterError):
 
 
 class SimulationError(LincoulombError, RuntimeError):
-    """A simulation failed (integrator failure, collision, non-finite state)."""
+    """A computation on valid input failed: a simulation (integrator failure, collision, non-finite state) or
+    a numerical search (an optimum or root that the solver does not find)."""

@@ -24,7 +24,7 @@ import tempfile
 
 import numpy as np
 
-from .errors import SimulationError
+from .errors import ParameterError, SimulationError
 
 __all__ = ["COLLISION_FRACTION", "MAX_STEPS", "options", "integrator", "quiet", "solve", "batch", "check_finite",
            "check_collision"]
@@ -169,7 +169,7 @@ def batch(function, inputs, threads=2):
     """
     sizes = {np.asarray(v).shape[-1] for v in inputs.values()}
     if len(sizes) != 1:
-        raise ValueError("every batched input needs the same number of samples")
+        raise ParameterError("inputs", "every batched input needs the same number of samples")
     count = sizes.pop()
     mapped = function.map(count, "thread", max(1, int(threads)))
     return solve(mapped, what=f"{function.name()} (batch of {count})", **inputs)

@@ -14,9 +14,10 @@ from scipy.optimize import newton
 
 from .errors import SimulationError
 
-__all__ = ["wrap_angle", "kepler_eccentric_anomaly"]
+__all__ = ["EPS", "wrap_angle", "solve_scalar_equations", "kepler_eccentric_anomaly"]
 
-_EPS = np.finfo(float).eps
+#: Machine epsilon of float64.
+EPS = np.finfo(float).eps
 
 
 def wrap_angle(angle):
@@ -25,7 +26,7 @@ def wrap_angle(angle):
     return np.pi - np.mod(np.pi - angle, 2.0 * np.pi)
 
 
-def _newton(func, fprime, fprime2, x0, args, tol, what):
+def solve_scalar_equations(func, fprime, fprime2, x0, args, tol, what):
     """SciPy Newton/Halley on an array of independent scalar equations; raise if any fails."""
     x0 = np.asarray(x0, dtype=float)
     flat = x0.ravel()
@@ -84,9 +85,9 @@ def kepler_eccentric_anomaly(M, e):
     Mw = wrap_angle(M)
     E0 = Mw + 0.85 * e * np.sign(np.sin(Mw))
     # Newton's step is |residual| / (1 - e cos E): allow for that conditioning in the step tolerance
-    tol = min(4.0 * np.pi * _EPS / (1.0 - float(np.max(e, initial=0.0))), 1e-10)
-    E = _newton(_kepler, _kepler_d1, _kepler_d2, E0, (Mw, e), tol, "Kepler's equation")
+    tol = min(4.0 * np.pi * EPS / (1.0 - float(np.max(e, initial=0.0))), 1e-10)
+    E = solve_scalar_equations(_kepler, _kepler_d1, _kepler_d2, E0, (Mw, e), tol, "Kepler's equation")
     residual = np.abs(_kepler(E, Mw, e))
-    if np.any(residual > 64.0 * _EPS * (1.0 + np.abs(Mw))):
+    if np.any(residual > 64.0 * EPS * (1.0 + np.abs(Mw))):
         raise SimulationError("Kepler's equation: residual above round-off after convergence")
     return E + (M - Mw)

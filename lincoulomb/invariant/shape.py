@@ -37,6 +37,7 @@ import numpy as np
 
 from ..core.constants import COULOMB_CONSTANT
 from ..core.coulomb import debye_factor
+from ..core.errors import ParameterError
 
 __all__ = [
     "PAIRS",
@@ -208,12 +209,12 @@ def charges_from_products(products):
 
     Raises
     ------
-    ValueError
+    ParameterError
         If :math:`Q_{12} Q_{13} Q_{23} \le 0` (the charges would be imaginary or zero).
     """
     q12, q13, q23 = (float(v) for v in products)
     if not q12 * q13 * q23 > 0:
-        raise ValueError(f"Q12 Q13 Q23 = {q12 * q13 * q23:.6g} C^6 is not positive: no real charges")
+        raise ParameterError("products", f"Q12 Q13 Q23 = {q12 * q13 * q23:.6g} C^6 is not positive: no real charges")
     q1 = math.sqrt(q12 * q13 / q23)
     return np.array([q1, q12 / q1, q13 / q1])
 

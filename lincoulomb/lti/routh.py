@@ -36,6 +36,7 @@ from functools import cached_property
 import casadi as ca
 import numpy as np
 
+from ..core.errors import ParameterError
 from .symbolic import readable, reduce_positivity
 
 __all__ = ["RouthArray", "routh_array", "routh_hurwitz", "count_sign_changes"]
@@ -237,10 +238,10 @@ def _numeric_table(c, epsilon=False):
 
 def _numeric_routh(c):
     if c.size == 0 or not np.all(np.isfinite(c)):
-        raise ValueError("polynomial coefficients must be finite")
+        raise ParameterError("coefficients", "polynomial coefficients must be finite")
     nz = np.flatnonzero(c)
     if nz.size == 0:
-        raise ValueError("the zero polynomial has no Routh array")
+        raise ParameterError("coefficients", "the zero polynomial has no Routh array")
     c = c[nz[0]:]
     reasons = []
     if c[0] < 0:
@@ -293,7 +294,7 @@ def _symbolic_routh(c, symbols):
     while c and c[0].is_zero():
         c = c[1:]
     if not c:
-        raise ValueError("the zero polynomial has no Routh array")
+        raise ParameterError("coefficients", "the zero polynomial has no Routh array")
     degree = len(c) - 1
     reasons = []
     if c[-1].is_zero():

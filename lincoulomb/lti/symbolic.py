@@ -10,25 +10,10 @@ import casadi as ca
 import numpy as np
 import sympy as sp
 
-from ..tether.linear import IN_PLANE, canonical_model
 
-__all__ = [
-    "pd_gain_symbols",
-    "characteristic_polynomial",
-    "pd_characteristic_polynomial",
-    "to_sympy",
-    "readable",
-    "latex",
-    "reduce_positivity",
-]
+from ..core.errors import ParameterError
 
-
-_GAINS = (ca.SX.sym("C1"), ca.SX.sym("C2"))
-
-
-def pd_gain_symbols():
-    """CasADi symbols (C1, C2) for the nondimensional PD gains C~1, C~2 (always the same two)."""
-    return _GAINS
+__all__ = ["characteristic_polynomial", "to_sympy", "readable", "latex", "reduce_positivity"]
 
 
 def characteristic_polynomial(a, variable="lambda"):
@@ -42,36 +27,6 @@ def characteristic_polynomial(a, variable="lambda"):
     poly = ca.det(lam * ca.SX.eye(n) - a)
     coeffs = ca.poly_coeff(poly, lam)
     return [ca.simplify(coeffs[i]) for i in range(coeffs.numel())]
-
-
-def pd_characteristic_polynomial(c1=None, c2=None):
-    """Characteristic polynomial of the coupled psi-dL closed loop under the PD law.
-
-    Built from the canonical model (`lincoulomb.linear.canonical_model`) and the
-    law 3u = -C~1 x - C~2 x', so it is derived, not typed in. Natarajan & Schaub
-    (2006), Eq. (44):
-
-        lambda^4 + C~2 lambda^3 + (C~1 - 2) lambda^2 + 3 C~2 lambda + 3 (C~1 - 9)
-
-    Parameters
-    ----------
-    c1, c2 : casadi.SX or float, optional
-        The gains; CasADi symbols C1, C2 by default.
-
-    Returns
-    -------
-    list of casadi.SX
-        Five coefficients, highest power first.
-    """
-    if c1 is None or c2 is None:
-        s1, s2 = pd_gain_symbols()
-        c1 = s1 if c1 is None else c1
-        c2 = s2 if c2 is None else c2
-    sys = canonical_model()
-    a = ca.SX(sys.A[IN_PLANE, IN_PLANE])
-    b = ca.SX(sys.B[IN_PLANE, :])
-    k = ca.horzcat(0, 0, c1 / 3, c2 / 3)
-    return characteristic_polynomial(a - ca.mtimes(b, k))
 
 
 _UNARY = {
@@ -93,11 +48,11 @@ def _number(value):
     return sp.Integer(int(value)) if value.is_integer() else sp.nsimplify(value, rational=False)
 
 
-def to_sympy(expr, _cache=None):
+def to_sympy(expr):
     """Translate a scalar CasADi SX expression to SymPy (for display)."""
     expr = ca.SX(expr)
     if expr.numel() != 1:
-        raise ValueError("to_sympy expects a scalar expression")
+        raise ParameterError("expr", "to_sympy expects a scalar expression")
     if expr.is_constant():
         return _number(expr)
     if expr.is_symbolic():
@@ -108,7 +63,7 @@ def to_sympy(expr, _cache=None):
         return _UNARY[op](args[0])
     if op in _BINARY:
         return _BINARY[op](*args[:2])
-    raise NotImplementedError(f"CasADi operation {op} has no SymPy translation")
+    raise ParameterError("expr", f"CasADi operation {op} has no SymPy translation")
 
 
 def _simplified(expr):

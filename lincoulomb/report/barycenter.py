@@ -52,7 +52,7 @@ def barycenter_sections(design, progress):
             f"Charged formation integrated with CasADi: |H0| = {s['H0_kg_m2_s']:.6e} kg m²/s; largest "
             f"|H − H0 − ∫τ_g| = {s['max_momentum_residual_kg_m2_s']:.3e} against a single craft's Coulomb angular "
             f"impulse of {s['max_craft_coulomb_impulse_kg_m2_s']:.3e}"
-            + (": the Coulomb forces are internal." if result.checks and result.checks[0]["passed"]
+            + (": the Coulomb forces are internal." if result.requirements and result.requirements[0].passed
                else ": the momentum check fails."),
             Table(("element", "OEB-sum growth exponent", "element-difference exponent"),
                   tuple((NAMES.get(k, k), f"{sc['oeb_sum_exponents'][k]:.3f}",

@@ -8,7 +8,8 @@ shows, with captions that follow the numbers.
 import numpy as np
 import sympy as sp
 
-from ..lti.symbolic import pd_characteristic_polynomial, to_sympy
+from ..lti.symbolic import to_sympy
+from ..tether.polynomial import pd_characteristic_polynomial
 from ..tether.laws import PDLaw
 from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
 from .document import Equation, Figure, Section, Table

@@ -7,8 +7,6 @@ JSON of ``lincoulomb check --json``.
 """
 
 from dataclasses import dataclass
-from functools import lru_cache
-
 import numpy as np
 import sympy as sp
 
@@ -18,7 +16,8 @@ from .linear import IN_PLANE, closed_loop
 from .nonlinear.equilibrium import reference_equilibrium
 from ..lti.routh import routh_array
 from .stability import stability_figures
-from ..lti.symbolic import characteristic_polynomial, pd_characteristic_polynomial, pd_gain_symbols
+from ..lti.symbolic import characteristic_polynomial
+from .polynomial import pd_routh_array
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
@@ -149,12 +148,6 @@ def _requirements(design, routh, figures, violated):
                                       "2 % settling of dL and psi, linear simulation"
                                       + ("" if value is not None else "; not settled within the run")))
     return tuple(rows)
-
-
-@lru_cache(maxsize=1)
-def pd_routh_array():
-    """The symbolic Routh array of Eq. (44) in (C1, C2), built once: it is the same for every PD design."""
-    return routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
 
 
 def check_design(design, linear=None):

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.allocation import two_craft_charges
 from ..core.constants import COULOMB_CONSTANT, MU_EARTH
 from ..core.errors import ParameterError
 from ..core.validate import check_positive
@@ -57,10 +58,8 @@ def equal_magnitude_charges(charge_product):
     >>> round(q1 * 1e6, 4), round(q2 * 1e6, 4)
     (1.4419, -1.4419)
     """
-    q = np.asarray(charge_product, dtype=float)
-    q1 = np.sqrt(np.abs(q))
-    q2 = np.where(q < 0, -q1, q1)
-    if q.ndim == 0:
+    q1, q2 = two_craft_charges(charge_product)
+    if np.ndim(q1) == 0:
         return float(q1), float(q2)
     return q1, q2
 

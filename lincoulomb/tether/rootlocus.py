@@ -32,9 +32,10 @@ import casadi as ca
 import control as ct
 import numpy as np
 
+from ..core.errors import SimulationError
 from .laws import PDLaw
 from .stability import coupled_poles, modes
-from ..lti.symbolic import pd_characteristic_polynomial, pd_gain_symbols
+from .polynomial import pd_characteristic_polynomial, pd_gain_symbols
 
 __all__ = [
     "GainPoint", "gain_point", "pd_coefficients", "max_real_part_quartic", "decay_rate_grid",
@@ -237,7 +238,7 @@ def optimal_pd_gains():
             if best is None or v[6] > best[6]:
                 best = v
     if best is None:
-        raise RuntimeError("IPOPT found no optimum of the slowest decay rate")
+        raise SimulationError("IPOPT found no optimum of the slowest decay rate")
     c1, c2 = float(best[0]), float(best[1])
     return PDLaw(c1, c2, c1, c2 / float(np.sqrt(c1 - 9.0)))
 

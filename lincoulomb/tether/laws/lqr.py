@@ -21,7 +21,7 @@ import casadi as ca
 import control as ct
 import numpy as np
 
-from ...core.errors import ParameterError
+from ...core.errors import ParameterError, SimulationError
 from ..linear import canonical_model, in_plane
 from .pd import PDLaw
 
@@ -165,6 +165,6 @@ def best_pd_gains(q_diag, r, z0, start=(12.0, 2.28 * math.sqrt(3.0))):
         if best is None or value < best[1]:
             best = (np.asarray(sol["x"]).ravel(), value)
     if best is None:
-        raise RuntimeError("IPOPT found no PD gains for this cost")
+        raise SimulationError("IPOPT found no PD gains minimizing this LQ cost from any of its starting points")
     (c1, c2), value = best
     return PDLaw(float(c1), float(c2)), value

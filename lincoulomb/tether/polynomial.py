@@ -1,0 +1,58 @@
+"""The PD closed loop's characteristic polynomial in the gain symbols (Natarajan & Schaub 2006, Eq. 44).
+
+Derived in CasADi from the canonical model and the law, not typed in; its
+Routh array in (C1, C2) reduces to Eq. (45), C~1 > 9 and C~2 > 0.
+"""
+
+from functools import lru_cache
+
+import casadi as ca
+
+from ..lti.routh import routh_array
+from ..lti.symbolic import characteristic_polynomial
+from .linear import IN_PLANE, canonical_model
+
+__all__ = ["pd_gain_symbols", "pd_characteristic_polynomial", "pd_routh_array"]
+
+_GAINS = (ca.SX.sym("C1"), ca.SX.sym("C2"))
+
+
+def pd_gain_symbols():
+    """CasADi symbols (C1, C2) for the nondimensional PD gains C~1, C~2 (always the same two)."""
+    return _GAINS
+
+
+def pd_characteristic_polynomial(c1=None, c2=None):
+    """Characteristic polynomial of the coupled psi-dL closed loop under the PD law.
+
+    Built from the canonical model (`lincoulomb.tether.linear.canonical_model`) and the
+    law 3u = -C~1 x - C~2 x', so it is derived, not typed in. Natarajan & Schaub
+    (2006), Eq. (44):
+
+        lambda^4 + C~2 lambda^3 + (C~1 - 2) lambda^2 + 3 C~2 lambda + 3 (C~1 - 9)
+
+    Parameters
+    ----------
+    c1, c2 : casadi.SX or float, optional
+        The gains; CasADi symbols C1, C2 by default.
+
+    Returns
+    -------
+    list of casadi.SX
+        Five coefficients, highest power first.
+    """
+    if c1 is None or c2 is None:
+        s1, s2 = pd_gain_symbols()
+        c1 = s1 if c1 is None else c1
+        c2 = s2 if c2 is None else c2
+    sys = canonical_model()
+    a = ca.SX(sys.A[IN_PLANE, IN_PLANE])
+    b = ca.SX(sys.B[IN_PLANE, :])
+    k = ca.horzcat(0, 0, c1 / 3, c2 / 3)
+    return characteristic_polynomial(a - ca.mtimes(b, k))
+
+
+@lru_cache(maxsize=1)
+def pd_routh_array():
+    """The symbolic Routh array of Eq. (44) in (C1, C2), built once: it is the same for every PD design."""
+    return routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
