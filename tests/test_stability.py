@@ -62,3 +62,39 @@ def test_paper_design_converges_in_about_one_orbit(paper_design):
     assert 0.7 < fig.settling_orbits_dL < 1.2
     assert fig.asymptotically_stable
     np.testing.assert_allclose(fig.poles_rad_s, fig.poles_nd * 7.2915e-5)
+
+
+def test_polynomial_margins_equal_python_control_on_random_loops():
+    """`lincoulomb.lti.margins` is python-control's polynomial method without python-control: same numbers."""
+    import control as ct
+
+    from lincoulomb.lti.margins import frequency_response, loop_margins as polynomial_margins
+
+    rng = np.random.default_rng(7)
+    laws = [PDLaw.from_n_alpha(12, 2.28), PDLaw(12, 4), PDLaw(8, 3), PDLaw(10, -1)]
+    laws += [PDLaw(rng.uniform(-5, 40), rng.uniform(-5, 20)) for _ in range(60)]
+    for law in laws:
+        loop = loop_transfer(law)
+        expected = ct.stability_margins(loop)[:5]
+        found = polynomial_margins(loop.A, loop.B, loop.C)
+        got = (found.gain_margin, found.phase_margin_deg, found.stability_margin, found.phase_crossover,
+               found.gain_crossover)
+        np.testing.assert_array_equal(got, expected)
+        np.testing.assert_array_equal(found.gain_margins, ct.stability_margins(loop, returnall=True)[0])
+    w = np.logspace(-3, 4, 500)
+    np.testing.assert_array_equal(frequency_response(loop.A, loop.B, loop.C, w), np.asarray(loop(1j * w)).ravel())
+
+
+def test_exact_linear_response_equals_python_control():
+    import control as ct
+
+    from lincoulomb.tether.linear import closed_loop
+    from lincoulomb.tether.response import _free_response
+
+    tau = np.linspace(0, 6 * np.pi, 601)
+    z0 = np.array([0.1, 0.0, 0.02, 0.0, 0.1, 0.0])
+    for law in (PDLaw.from_n_alpha(12, 2.28), PDLaw(12, 4), PDLaw(30, 1)):
+        y = np.asarray(ct.initial_response(closed_loop(law), tau, z0).outputs)
+        z, u = _free_response(law, tau, z0)
+        np.testing.assert_array_equal(z, y[:6])
+        np.testing.assert_array_equal(u, y[6])

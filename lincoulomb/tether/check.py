@@ -12,7 +12,7 @@ import sympy as sp
 
 from .laws import PDLaw
 from ..core.verdict import RequirementResult, Verdict
-from .linear import IN_PLANE, closed_loop
+from .linear import IN_PLANE, closed_loop_matrix
 from .nonlinear.equilibrium import reference_equilibrium
 from ..lti.routh import routh_array
 from .stability import stability_figures
@@ -27,7 +27,7 @@ def closed_loop_polynomial(law):
 
     Computed in CasADi from det(lambda I - A_cl), independently of the eigenvalues.
     """
-    a = closed_loop(law).A[IN_PLANE, IN_PLANE]
+    a = closed_loop_matrix(law)[IN_PLANE, IN_PLANE]
     return [float(c) for c in characteristic_polynomial(a)]
 
 

@@ -21,12 +21,14 @@ the model loses every formation parameter:
 """
 
 import numpy as np
-import control as ct
 
 __all__ = [
     "DIMENSIONAL_STATES",
     "CANONICAL_STATES",
     "IN_PLANE",
+    "canonical_matrices",
+    "dimensional_matrices",
+    "closed_loop_matrix",
     "dimensional_model",
     "canonical_model",
     "nondimensionalize",
@@ -42,17 +44,8 @@ CANONICAL_STATES = ("psi", "psi'", "x", "x'", "theta", "theta'")
 IN_PLANE = slice(0, 4)
 
 
-def dimensional_model(formation):
-    """Open-loop linear model in SI units (time in s), Eqs. (17) and (41a-c).
-
-    States psi [rad], psi_dot [rad/s], dL [m], dL_dot [m/s], theta [rad],
-    theta_dot [rad/s]; input dQ [C^2], the charge-product deviation of Eq. (16b);
-    outputs equal the states.
-
-    The dL row is Eq. (17) before the feedback of Eq. (18) is substituted: the
-    9 Omega^2 comes from 3 Omega^2 (gravity gradient) plus 6 Omega^2 (the
-    linearized 1/L^2 of the Coulomb force at Q_ref).
-    """
+def dimensional_matrices(formation):
+    """(A, B) of `dimensional_model` as NumPy arrays (Eqs. 17, 41a-c)."""
     w = formation.orbit_rate
     length = formation.separation
     b = formation.coulomb_constant / length**2 / formation.reduced_mass
@@ -65,8 +58,37 @@ def dimensional_model(formation):
     a[5, 4] = -4.0 * w**2           # Eq. (41a)
     bm = np.zeros((6, 1))
     bm[3, 0] = b
+    return a, bm
+
+
+def dimensional_model(formation):
+    """Open-loop linear model in SI units (time in s), Eqs. (17) and (41a-c).
+
+    States psi [rad], psi_dot [rad/s], dL [m], dL_dot [m/s], theta [rad],
+    theta_dot [rad/s]; input dQ [C^2], the charge-product deviation of Eq. (16b);
+    outputs equal the states.
+
+    The dL row is Eq. (17) before the feedback of Eq. (18) is substituted: the
+    9 Omega^2 comes from 3 Omega^2 (gravity gradient) plus 6 Omega^2 (the
+    linearized 1/L^2 of the Coulomb force at Q_ref).
+    """
+    import control as ct
+
+    a, bm = dimensional_matrices(formation)
     return ct.ss(a, bm, np.eye(6), np.zeros((6, 1)), states=list(DIMENSIONAL_STATES),
                  inputs=["dQ"], outputs=list(DIMENSIONAL_STATES), name="tether_dimensional")
+
+
+def canonical_matrices():
+    """(A, B) of `canonical_model` as NumPy arrays (Eq. 43 with the charge input written out)."""
+    a = np.zeros((6, 6))
+    a[0, 1] = a[2, 3] = a[4, 5] = 1.0
+    a[1, 0], a[1, 3] = -3.0, -2.0
+    a[3, 1], a[3, 2] = 2.0, 9.0
+    a[5, 4] = -4.0
+    bm = np.zeros((6, 1))
+    bm[3, 0] = 3.0
+    return a, bm
 
 
 def canonical_model():
@@ -76,13 +98,9 @@ def canonical_model():
     input u = dQ/|Q_ref|. It holds for every formation (Eq. 43 with the charge
     input written out): psi'' = -3 psi - 2 x', x'' = 2 psi' + 9 x + 3 u, theta'' = -4 theta.
     """
-    a = np.zeros((6, 6))
-    a[0, 1] = a[2, 3] = a[4, 5] = 1.0
-    a[1, 0], a[1, 3] = -3.0, -2.0
-    a[3, 1], a[3, 2] = 2.0, 9.0
-    a[5, 4] = -4.0
-    bm = np.zeros((6, 1))
-    bm[3, 0] = 3.0
+    import control as ct
+
+    a, bm = canonical_matrices()
     return ct.ss(a, bm, np.eye(6), np.zeros((6, 1)), states=list(CANONICAL_STATES),
                  inputs=["u"], outputs=list(CANONICAL_STATES), name="tether_canonical")
 
@@ -99,6 +117,8 @@ def nondimensionalize(sys, formation):
     With z = T s (`state_scaling`), dQ = |Q_ref| u and d/dtau = (1/Omega) d/dt:
     A' = T A T^-1 / Omega, B' = T B |Q_ref| / Omega.
     """
+    import control as ct
+
     t = state_scaling(formation)
     t_inv = np.linalg.inv(t)
     w = formation.orbit_rate
@@ -107,6 +127,14 @@ def nondimensionalize(sys, formation):
     b = t @ sys.B * q_scale / w
     return ct.ss(a, b, np.eye(6), np.zeros((6, 1)), states=list(CANONICAL_STATES),
                  inputs=["u"], outputs=list(CANONICAL_STATES), name="tether_nondimensionalized")
+
+
+def closed_loop_matrix(law):
+    """The canonical closed-loop matrix A - B K6 (6 x 6, NumPy), K6 the law's gain on the in-plane states."""
+    a, bm = canonical_matrices()
+    k6 = np.zeros((1, 6))
+    k6[0, IN_PLANE] = np.asarray(law.gain_nd, dtype=float)
+    return a - bm @ k6
 
 
 def closed_loop(law, formation=None):
@@ -128,6 +156,8 @@ def closed_loop(law, formation=None):
         Six states, one exogenous input added to the control (``"u_ext"`` or
         ``"dQ_ext"``), outputs the states followed by the control.
     """
+    import control as ct
+
     k6 = np.zeros((1, 6))
     k6[0, IN_PLANE] = np.asarray(law.gain_nd, dtype=float)
     if formation is None:
@@ -148,6 +178,8 @@ def in_plane(sys):
 
     Outputs are the four in-plane states.
     """
+    import control as ct
+
     names = [sys.state_labels[i] for i in range(4)]
     return ct.ss(sys.A[IN_PLANE, IN_PLANE], sys.B[IN_PLANE, :], np.eye(4), np.zeros((4, sys.ninputs)),
                  states=names, inputs=list(sys.input_labels), outputs=names,
@@ -155,16 +187,18 @@ def in_plane(sys):
 
 
 def uncontrollable_modes(sys, tol=1e-9):
-    """Eigenvalues of ``sys.A`` that the input cannot move (PBH rank test).
+    """Eigenvalues of A that the input cannot move (PBH rank test).
 
-    An eigenvalue lambda is uncontrollable when rank [lambda I - A, B] < n.
-    Returns them as a complex array (for the tether: theta's +-2i Omega).
+    ``sys`` is a state-space system or an (A, B) pair. An eigenvalue lambda is
+    uncontrollable when rank [lambda I - A, B] < n. Returns them as a complex
+    array (for the tether: theta's +-2i Omega).
     """
-    n = sys.nstates
+    a, b = (sys.A, sys.B) if hasattr(sys, "A") else (np.asarray(sys[0]), np.asarray(sys[1]))
+    n = a.shape[0]
     out = []
-    scale = max(1.0, np.abs(sys.A).max())
-    for lam in np.linalg.eigvals(sys.A):
-        pbh = np.hstack([lam * np.eye(n) - sys.A, sys.B]) / scale
+    scale = max(1.0, np.abs(a).max())
+    for lam in np.linalg.eigvals(a):
+        pbh = np.hstack([lam * np.eye(n) - a, b]) / scale
         s = np.linalg.svd(pbh, compute_uv=False)
         if s[-1] < tol:
             out.append(lam)

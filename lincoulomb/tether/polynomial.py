@@ -10,7 +10,7 @@ import casadi as ca
 
 from ..lti.routh import routh_array
 from ..lti.symbolic import characteristic_polynomial
-from .linear import IN_PLANE, canonical_model
+from .linear import IN_PLANE, canonical_matrices
 
 __all__ = ["pd_gain_symbols", "pd_characteristic_polynomial", "pd_routh_array"]
 
@@ -45,9 +45,9 @@ def pd_characteristic_polynomial(c1=None, c2=None):
         s1, s2 = pd_gain_symbols()
         c1 = s1 if c1 is None else c1
         c2 = s2 if c2 is None else c2
-    sys = canonical_model()
-    a = ca.SX(sys.A[IN_PLANE, IN_PLANE])
-    b = ca.SX(sys.B[IN_PLANE, :])
+    a, b = canonical_matrices()
+    a = ca.SX(a[IN_PLANE, IN_PLANE])
+    b = ca.SX(b[IN_PLANE, :])
     k = ca.horzcat(0, 0, c1 / 3, c2 / 3)
     return characteristic_polynomial(a - ca.mtimes(b, k))
 

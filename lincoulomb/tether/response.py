@@ -6,11 +6,10 @@ simulation produce, in SI units, so renderers and metrics treat them alike.
 
 from dataclasses import dataclass
 
-import control as ct
 import numpy as np
 
 from .formation import equal_magnitude_charges
-from .linear import canonical_model, closed_loop, state_scaling
+from .linear import IN_PLANE, canonical_model, closed_loop_matrix, state_scaling
 
 __all__ = ["Response", "linear_response", "settling_time", "time_grid"]
 
@@ -103,8 +102,8 @@ def settling_time(t, y, fraction=0.02):
 def linear_response(design, orbits=None):
     """Simulate the closed-loop linear model of a design from its initial state.
 
-    The canonical closed loop (`lincoulomb.linear.closed_loop`) is integrated in
-    tau = Omega t with python-control and mapped back to SI units; the charges
+    The canonical closed loop (`lincoulomb.tether.linear.closed_loop`) is solved
+    exactly in tau = Omega t (matrix exponential) and mapped back to SI units; the charges
     follow Eqs. (20)-(22) with Q = Q_ref + dQ. With a charge bound the loop gets
     a saturation block: the product the bounded charges can make is
     |Q| <= q_max^2 (the two-craft allocation, `lincoulomb.allocation`), and the
@@ -118,10 +117,7 @@ def linear_response(design, orbits=None):
     q_ref = formation.reference_charge_product
     bound = design.charge_bound_nd
     if bound is None:
-        with np.errstate(over="ignore", invalid="ignore"):   # an unstable loop may overflow: a legal result
-            out = ct.initial_response(closed_loop(design.law), tau, z0)
-        z = np.asarray(out.outputs)[:6]
-        u = np.asarray(out.outputs)[6]
+        z, u = _free_response(design.law, tau, z0)
         commanded = None
     else:
         z, u_cmd, u = _saturated_loop(design.law, bound, tau, z0)
@@ -134,8 +130,34 @@ def linear_response(design, orbits=None):
                     commanded_charge_product=commanded)
 
 
+def _free_response(law, tau, z0):
+    """The unforced closed loop sampled on the uniform grid ``tau``: z_k = expm(A_cl h)^k z0, u_k = -K z_k.
+
+    The exact solution of the linear ODE, computed as python-control's
+    `initial_response` does (one matrix exponential of A_cl h, then its powers),
+    without loading python-control.
+    """
+    from scipy.linalg import expm
+
+    a = closed_loop_matrix(law)
+    k6 = np.zeros((1, 6))
+    k6[0, IN_PLANE] = np.asarray(law.gain_nd, dtype=float)
+    c = np.vstack([np.eye(6), -k6])
+    step = (tau[-1] - tau[0]) / (tau.size - 1)
+    with np.errstate(over="ignore", invalid="ignore"):   # an unstable loop may overflow: a legal result
+        propagator = expm(a * step)
+        z = np.zeros((6, tau.size))
+        z[:, 0] = z0
+        for i in range(1, tau.size):
+            z[:, i] = propagator @ z[:, i - 1]
+        y = c @ z
+    return y[:6], y[6]
+
+
 def _saturated_loop(law, bound, tau, z0):
     """Canonical closed loop with the charge product saturated at |Q|/|Q_ref| <= bound."""
+    import control as ct
+
     plant = canonical_model()
     a, b = plant.A, plant.B[:, 0]
     k = np.zeros(6)

@@ -6,14 +6,14 @@ reported in those units ("_nd") and, for frequencies, in rad/s as well.
 
 from dataclasses import dataclass
 
-import control as ct
 import numpy as np
 
-from .linear import IN_PLANE, canonical_model, closed_loop, in_plane, uncontrollable_modes
-from .response import linear_response
+from ..lti.margins import frequency_response, loop_margins as polynomial_margins
 from ..lti.routh import routh_array
+from .linear import IN_PLANE, canonical_matrices, closed_loop_matrix, uncontrollable_modes
+from .response import linear_response
 
-__all__ = ["Mode", "Margins", "StabilityFigures", "loop_transfer", "loop_margins",
+__all__ = ["Mode", "Margins", "StabilityFigures", "loop_matrices", "loop_transfer", "loop_margins",
            "coupled_poles", "modes", "stability_figures"]
 
 
@@ -89,25 +89,37 @@ class StabilityFigures:
         return self.min_decay_rate_nd > 0
 
 
+def loop_matrices(law):
+    """(A, B, K) of the loop K (sI - A)^-1 B broken at the charge input (canonical in-plane model)."""
+    a, b = canonical_matrices()
+    return a[IN_PLANE, IN_PLANE], b[IN_PLANE, :], np.atleast_2d(np.asarray(law.gain_nd, dtype=float))
+
+
 def loop_transfer(law):
-    """Loop transfer function K (sI - A)^-1 B of the canonical in-plane model.
+    """Loop transfer function K (sI - A)^-1 B of the canonical in-plane model (python-control).
 
     Negative-feedback convention: the closed loop is ``feedback(plant, K)``.
     """
-    plant = in_plane(canonical_model())
-    k = np.atleast_2d(np.asarray(law.gain_nd, dtype=float))
-    return ct.ss(plant.A, plant.B, k, 0, inputs=["u"], outputs=["u_fb"], name="loop")
+    import control as ct
+
+    a, b, k = loop_matrices(law)
+    return ct.ss(a, b, k, 0, inputs=["u"], outputs=["u_fb"], name="loop")
 
 
 def loop_margins(law):
-    """Gain, phase and stability margins of the loop broken at the charge input."""
-    loop = loop_transfer(law)
-    gm, pm, sm, wpc, wgc, _ = ct.stability_margins(loop)
-    gms, *_ = ct.stability_margins(loop, returnall=True)
+    """Gain, phase and stability margins of the loop broken at the charge input.
+
+    The crossings come from `lincoulomb.lti.margins` (python-control's polynomial
+    method, without python-control; the tests assert both agree).
+    """
+    a, b, k = loop_matrices(law)
+    found = polynomial_margins(a, b, k)
+    gm, pm, sm = found.gain_margin, found.phase_margin_deg, found.stability_margin
+    wpc, wgc, gms = found.phase_crossover, found.gain_crossover, found.gain_margins
     # det(sI - A + g B K) = a(s) + g (p(s) - a(s)) for a single input: the Routh test
     # of this polynomial tells exactly whether gain factor g is stabilizing.
-    open_poly = np.poly(loop.A)
-    delta = np.poly(loop.A - loop.B @ loop.C) - open_poly
+    open_poly = np.poly(a)
+    delta = np.poly(a - b @ k) - open_poly
 
     def stable(g):
         return routh_array(open_poly + g * delta).verdict == "stable"
@@ -126,7 +138,7 @@ def loop_margins(law):
     # python-control reports local minima of |1 + L| only; the loop is strictly proper, so |1 + L| -> 1 at
     # high frequency, and a dense sweep catches a minimum between its samples
     w = np.logspace(-3, 4, 4000)
-    sweep = np.abs(1.0 + np.asarray(loop(1j * w)).ravel())
+    sweep = np.abs(1.0 + frequency_response(a, b, k, w))
     sm = min(float(sm), float(sweep.min()), 1.0)
     return Margins(gain_margin=float(gm), phase_margin_deg=float(pm), stability_margin=float(sm),
                    phase_crossover_nd=float(wpc), gain_crossover_nd=float(wgc),
@@ -135,7 +147,7 @@ def loop_margins(law):
 
 def coupled_poles(law):
     """The four closed-loop poles of the coupled psi-dL motion [Omega], sorted by real part."""
-    a = closed_loop(law).A[IN_PLANE, IN_PLANE]
+    a = closed_loop_matrix(law)[IN_PLANE, IN_PLANE]
     poles = np.linalg.eigvals(a)
     return poles[np.lexsort((poles.imag, poles.real))]
 
@@ -163,7 +175,7 @@ def stability_figures(design, response=None):
         orbit_rate=design.formation.orbit_rate,
         poles_nd=poles,
         modes=modes(poles),
-        uncontrollable_nd=uncontrollable_modes(canonical_model()),
+        uncontrollable_nd=uncontrollable_modes(canonical_matrices()),
         margins=loop_margins(design.law),
         settling_orbits_dL=response.settling_orbits("dL"),
         settling_orbits_psi=response.settling_orbits("psi"),

@@ -17,12 +17,10 @@ that minimize the same cost, so the engineer sees what full-state feedback buys.
 import math
 from dataclasses import dataclass
 
-import casadi as ca
-import control as ct
 import numpy as np
 
 from ...core.errors import ParameterError, SimulationError
-from ..linear import canonical_model, in_plane
+from ..linear import IN_PLANE, canonical_matrices
 from .pd import PDLaw
 
 __all__ = ["LQRLaw", "lq_cost", "best_pd_gains", "in_plane_plant"]
@@ -30,8 +28,8 @@ __all__ = ["LQRLaw", "lq_cost", "best_pd_gains", "in_plane_plant"]
 
 def in_plane_plant():
     """(A, B) of the canonical in-plane model."""
-    sys = in_plane(canonical_model())
-    return sys.A, sys.B
+    a, b = canonical_matrices()
+    return a[IN_PLANE, IN_PLANE], b[IN_PLANE, :]
 
 
 @dataclass(frozen=True)
@@ -68,6 +66,8 @@ class LQRLaw:
         r = float(r)
         if not math.isfinite(r) or r <= 0:
             raise ParameterError("r", f"must be positive and finite, got {r!r}")
+        import control as ct
+
         a, b = in_plane_plant()
         try:
             k, s, _ = ct.lqr(a, b, np.diag(q_diag), np.array([[r]]))
@@ -141,6 +141,8 @@ def best_pd_gains(q_diag, r, z0, start=(12.0, 2.28 * math.sqrt(3.0))):
     law : PDLaw
     cost : float
     """
+    import casadi as ca
+
     a, b = in_plane_plant()
     q, r = _weights(q_diag, r)
     z0 = np.asarray(z0, dtype=float)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..linear import IN_PLANE, closed_loop
+from ..linear import IN_PLANE, closed_loop_matrix
 
 __all__ = ["LibrationResidual", "libration_residual", "theta_amplitude"]
 
@@ -64,7 +64,7 @@ def libration_residual(law, amplitude):
     amplitude : float
         theta_0 [rad].
     """
-    a = closed_loop(law).A[IN_PLANE, IN_PLANE]
+    a = closed_loop_matrix(law)[IN_PLANE, IN_PLANE]
     # forcing Re(F e^{4 j tau}): -2 th^2 sin 4tau on psi'', -4 th^2 cos 4tau on x''
     forcing = np.array([0.0, 2j * amplitude**2, 0.0, -4.0 * amplitude**2])
     z = np.linalg.solve(4j * np.eye(4) - a, forcing)
