@@ -159,13 +159,13 @@ def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_previous_report(tmp_path
 
 
 def test_sigterm_exits_143_and_cleans_up(tmp_path):
-    out = tmp_path / "sim"
-    proc = subprocess.Popen(_cli("simulate", str(PAPER), "--out", str(out)), stdout=subprocess.PIPE,
+    out = tmp_path / "report"
+    proc = subprocess.Popen(_cli("report", str(PAPER), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    time.sleep(2.0)
+    time.sleep(1.5)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=300)
-    assert proc.returncode == 143 and err == "lincoulomb simulate: terminated\n"
+    assert proc.returncode == 143 and err == "lincoulomb report: terminated\n"
     assert list(tmp_path.iterdir()) == []
 
 

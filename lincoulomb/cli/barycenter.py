@@ -20,11 +20,14 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def _g(x, spec=".5g"):
-    return "-" if x is None else format(x, spec)
-
-
 def render_text(design, result, momentum, checks):
+    from ..core.fmt import num, symbols, verdict
+
+    none = symbols()["none"]
+
+    def _g(x, spec=".5g"):
+        return num(x, spec, none=none)
+
     c = design.chief_dict()
     conv = result.conventions()
     lines = [f"design {design.name}: chief a = {c['a_m'] / 1e3:.6g} km, e = {c['e']:.4g}, i = {c['i_deg']:.6g} deg, "
@@ -57,7 +60,7 @@ def render_text(design, result, momentum, checks):
             + f"; H - H_cb exponent {sc['H_minus_H_cb_exponent']:.3f}",
         ]
     for ch in checks:
-        lines.append(f"  check {ch.name}: {'pass' if ch.passed else 'FAIL'}")
+        lines.append(f"  check {ch.name}: {verdict(ch.passed)}")
     return "\n".join(lines)
 
 

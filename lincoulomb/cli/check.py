@@ -13,23 +13,18 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def _fmt(value, spec=".4g"):
-    if value is None:
-        return "-"
-    if isinstance(value, bool):
-        return "yes" if value else "no"
-    if isinstance(value, float):
-        return format(value, spec)
-    return str(value)
+def render_text(result, stream=None):
+    """The terminal summary of a `CheckResult` (Unicode symbols where the stream can show them)."""
+    from ..core.fmt import num, symbols, verdict
 
-
-def render_text(result):
+    sym = symbols(stream)
+    none = sym["none"]
     d = result.to_dict()
+    q1, q2 = d["reference_charges_C"]
     lines = [f"design {d['design']}: {result.design.law.describe()}",
-             f"  Q_ref = {d['reference_charge_product_C2'] * 1e12:.6g} uC^2, "
-             f"q1 = {d['reference_charges_C'][0] * 1e6:.5g} uC, q2 = {d['reference_charges_C'][1] * 1e6:.5g} uC",
-             "  characteristic polynomial (nd): "
-             + " ".join(f"{c:+.6g}" for c in d["characteristic_polynomial_nd"]),
+             f"  Q_ref = {d['reference_charge_product_C2'] * 1e12:.6g} {sym['uC2']}, "
+             f"q1 = {q1 * 1e6:.5g} {sym['uC']}, q2 = {q2 * 1e6:.5g} {sym['uC']}",
+             "  characteristic polynomial (nd): " + " ".join(f"{c:+.6g}" for c in d["characteristic_polynomial_nd"]),
              f"  Routh-Hurwitz: {d['routh_hurwitz']['verdict']}; conditions "
              + ", ".join(d["routh_hurwitz"]["reduced_conditions"] or d["routh_hurwitz"]["conditions"]),
              "  poles (nd)                damping   wn (nd)   wn (rad/s)"]
@@ -38,17 +33,18 @@ def render_text(result):
         lines.append(f"    {re:+9.5f} {im:+9.5f}j   {m['damping']:7.4f}   {m['natural_frequency_nd']:7.4f}"
                      f"   {m['natural_frequency_rad_s']:.4e}")
     for u in d["uncontrollable_modes"]:
-        lines.append(f"    {u['pole_nd'][0]:+9.5f} {u['pole_nd'][1]:+9.5f}j   uncontrollable: theta, "
+        lines.append(f"    {u['pole_nd'][0]:+9.5f} {u['pole_nd'][1]:+9.5f}j   uncontrollable: {sym['theta']}, "
                      f"{u['frequency_rad_s']:.4e} rad/s")
-    lines.append(f"  slowest decay {d['min_decay_rate_nd']:.4g} Omega; settling (2 %) dL "
-                 f"{_fmt(d['settling_orbits_dL'])} orbits, psi {_fmt(d['settling_orbits_psi'])} orbits")
-    lines.append(f"  gain margin {_fmt(d['gain_margin_db'])} dB, phase margin {_fmt(d['phase_margin_deg'])} deg")
+    lines.append(f"  slowest decay {d['min_decay_rate_nd']:.4g} {sym['Omega']}; settling (2 %) {sym['dL']} "
+                 f"{num(d['settling_orbits_dL'], none=none)} orbits, {sym['psi']} "
+                 f"{num(d['settling_orbits_psi'], none=none)} orbits")
+    lines.append(f"  gain margin {num(d['gain_margin_db'], none=none)} dB, phase margin "
+                 f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
     lines.append("  requirement                value        limit        result")
-    for r in d["requirements"]:
-        lines.append(f"    {r['name']:<24} {_fmt(r['value']):<12} {_fmt(r['limit']):<12} "
-                     f"{'pass' if r['passed'] else 'FAIL'}")
+    for r in result.requirements:
+        lines.append(f"    {r.name:<24} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} {verdict(r.passed)}")
     lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(
-        f"{r.name} ({r.detail or _fmt(r.value)})" for r in result.failures))
+        f"{r.name} ({r.detail or num(r.value, none=none)})" for r in result.failures))
     return "\n".join(lines)
 
 

@@ -20,11 +20,16 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def _vec(values, fmt=".5g"):
-    return "[" + ", ".join(format(float(v), fmt) for v in values) + "]"
+def _vec(values, spec=".5g"):
+    from ..core.fmt import vector
+
+    return "[" + vector(values, spec) + "]"
 
 
 def render_text(result):
+    from ..core.fmt import symbols
+
+    sym = symbols()
     d = result.to_dict()
     lines = [f"design {d['design']}: {d['kind']} collinear shape, chi = {d['chi']:.6g}, "
              f"masses {_vec(d['masses_kg'])} kg, period {d['period_s']:.6g} s (n = {d['mean_motion_rad_s']:.6g} rad/s)",
@@ -35,7 +40,7 @@ def render_text(result):
              f"  gamma = {d['gamma']:.6g} C^2 (Eq. 29; search {d['gamma_check']['bracketing_gamma_C2']:.6g}, "
              f"largest charge agrees to {abs(d['gamma_check']['relative_difference']):.1e})",
              f"  products Q12, Q13, Q23 = {_vec(d['charge_products_C2'])} C^2",
-             f"  charges q1, q2, q3 = {_vec(d['charges_uC'], '.6g')} uC (largest {d['max_abs_charge_uC']:.6g} uC)"]
+             f"  charges q1, q2, q3 = {_vec(d['charges_uC'], '.6g')} {sym['uC']} (largest {d['max_abs_charge_uC']:.6g} {sym['uC']})"]
     if d["debye_length_m"] is not None:
         lines.append(f"  Debye length {d['debye_length_m']:.6g} m: "
                      + ("compensated in the charges" if d["shielding_compensated"]

@@ -42,11 +42,14 @@ def run(args):
     if args.json:
         print(dumps(result))
         return 0
+    from ..core.fmt import symbols
+
+    sym = symbols()
     d, o = study.design, study.optimum
-    print(f"design {design.name}: slowest decay {d.min_decay_rate_nd:.4f} Omega"
+    print(f"design {design.name}: slowest decay {d.min_decay_rate_nd:.4f} {sym['Omega']}"
           + (f" at n = {d.n:.4g}, alpha = {d.alpha:.4g}" if d.n is not None else ""))
-    print(f"optimum: n = {o.n:.6g}, alpha = {o.alpha:.6g} (C~1 = {o.c1:.6g}, C~2 = {o.c2:.6g}), slowest decay "
-          f"{o.min_decay_rate_nd:.6f} Omega, poles " + ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in o.poles_nd))
+    print(f"optimum: n = {o.n:.6g}, alpha = {o.alpha:.6g} ({sym['C1']} = {o.c1:.6g}, {sym['C2']} = {o.c2:.6g}), "
+          f"slowest decay {o.min_decay_rate_nd:.6f} {sym['Omega']}, poles " + ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in o.poles_nd))
     for alpha, rows in result["mode_decay_rates"].items():
         print(f"  alpha = {alpha}: " + "  ".join(f"n={r['n']:g}: {r['slow_decay_rate_nd']:.3f}/{r['fast_decay_rate_nd']:.3f}"
                                            for r in rows))

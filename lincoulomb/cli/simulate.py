@@ -23,10 +23,6 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def _orbits(value):
-    return "not settled" if value is None else f"{value:.3f}"
-
-
 def run(args):
     from ..core.errors import ParameterError
     from ..core.output import dumps
@@ -56,16 +52,20 @@ def run(args):
     if args.json:
         print(dumps(result.metrics))
     else:
+        from ..core.fmt import num, symbols
+
+        sym = symbols()
         m = result.metrics
         print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out.path}")
         for name in models:
             mm = m[name]
-            print(f"  {name:<9} settling dL {_orbits(mm['settling_orbits_dL'])} psi "
-                  f"{_orbits(mm['settling_orbits_psi'])} orbits; "
-                  f"final-orbit ptp dL {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| {mm['max_abs_q_C'] * 1e6:.4g} uC")
+            print(f"  {name:<9} settling {sym['dL']} {num(mm['settling_orbits_dL'], '.3f', none='not settled')} "
+                  f"{sym['psi']} {num(mm['settling_orbits_psi'], '.3f', none='not settled')} orbits; "
+                  f"final-orbit ptp {sym['dL']} {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| "
+                  f"{mm['max_abs_q_C'] * 1e6:.4g} {sym['uC']}")
         if "max_abs_diff_dL_m" in m:
             predicted = m["libration_residual"]["predicted_ptp_dL_m"]
-            print(f"  max |dL linear - dL nonlinear| = {m['max_abs_diff_dL_m']:.3g} m"
+            print(f"  max |{sym['dL']} linear - {sym['dL']} nonlinear| = {m['max_abs_diff_dL_m']:.3g} m"
                   + ("; the closed loop is unstable" if predicted is None
                      else f"; predicted libration residual ptp {predicted:.3g} m"))
     return 0

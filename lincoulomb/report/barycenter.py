@@ -1,6 +1,7 @@
 """The report of an orbit-element barycenter study (Schaub & Kim 2004)."""
 
 from ..barycenter.analysis import analyze_barycenter
+from ..core.fmt import num, requirement_rows
 from .document import Figure, Section, Table
 
 __all__ = ["STEPS", "barycenter_sections"]
@@ -8,10 +9,6 @@ __all__ = ["STEPS", "barycenter_sections"]
 STEPS = 2
 
 NAMES = {"a": "a", "e": "e", "i": "i", "raan": "Ω", "argp": "ω", "M": "M"}
-
-
-def _g(x, spec=".5g"):
-    return "—" if x is None else format(x, spec)
 
 
 def barycenter_sections(design, progress):
@@ -32,8 +29,8 @@ def barycenter_sections(design, progress):
             ("evaluation", f"M = {conv['eval_M_deg']:.6g}°"),
         )))]
     rows = tuple((NAMES.get(r["element"], r["element"]), f"{r['dR_dot_m_s']:.6g}", f"{r['paper_dR_dot_m_s']:.6g}",
-                  _g(r["eps_dR_dot_pct"], ".3e"), f"{r['paper_eps_dR_dot_pct']:.4g}", f"{r['dR_m']:.6g}",
-                  f"{r['paper_dR_m']:.6g}", _g(r["eps_dR_pct"], ".3e"), f"{r['paper_eps_dR_pct']:.4g}")
+                  num(r["eps_dR_dot_pct"], ".3e"), f"{r['paper_eps_dR_dot_pct']:.4g}", f"{r['dR_m']:.6g}",
+                  f"{r['paper_dR_m']:.6g}", num(r["eps_dR_pct"], ".3e"), f"{r['paper_eps_dR_pct']:.4g}")
                  for r in d["rows"])
     sections.append(Section("Table 2: CB–OEB deviations").add(
         "Each element difference on its own, sized to the largest craft-to-barycenter separation; the exact "
@@ -62,13 +59,7 @@ def barycenter_sections(design, progress):
                    "separation scale. Look at the exponent: "
                    + ("2, so the OEB sum vanishes to first order." if result.passed
                       else "it departs from 2 here, see the checks below."))))
-    def fmt(value):
-        if isinstance(value, (list, tuple)):
-            return ", ".join(fmt(v) for v in value)
-        return "—" if value is None else (f"{value:.4g}" if isinstance(value, float) else str(value))
-
-    rows = tuple((ch["name"], fmt(ch["value"]), fmt(ch["limit"]), "pass" if ch["passed"] else "FAIL",
-                  ch.get("detail", "")) for ch in d["checks"])
+    rows = requirement_rows(result.requirements)
     sections.append(Section("Requirements").add(Table(("check", "value", "limit", "result", "detail"), rows) if rows else
                                                 "No physics checks (the design has no [momentum] section).",
                                                 f"**{'All checks hold.' if result.passed else 'A check fails.'}**"))

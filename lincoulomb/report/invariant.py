@@ -2,15 +2,12 @@
 
 from ..invariant.analysis import analyze_invariant
 from ..invariant.plots import deviation_figure, gamma_figure, separation_figure, trajectory_figure
+from ..core.fmt import requirement_rows, vector
 from .document import Figure, Section, Table
 
 __all__ = ["STEPS", "invariant_sections"]
 
 STEPS = 3
-
-
-def _v(values, spec=".6g"):
-    return ", ".join(format(float(v), spec) for v in values)
 
 
 def invariant_sections(design, progress):
@@ -22,24 +19,24 @@ def invariant_sections(design, progress):
     shape = design.shape
     sections = []
     sections.append(Section("Shape and orbit").add(Table(("quantity", "value"), (
-        ("masses m1, m2, m3", f"{_v(d['masses_kg'])} kg"),
+        ("masses m1, m2, m3", f"{vector(d['masses_kg'])} kg"),
         ("shape ratio χ = r23/r12", f"{d['chi']:.6g}"),
-        ("separations r12, r23 (apoapsis)", f"{_v(d['separations_m']['apoapsis'])} m"),
-        ("separations r12, r23 (periapsis)", f"{_v(d['separations_m']['periapsis'])} m"),
+        ("separations r12, r23 (apoapsis)", f"{vector(d['separations_m']['apoapsis'])} m"),
+        ("separations r12, r23 (periapsis)", f"{vector(d['separations_m']['periapsis'])} m"),
         ("period", f"{d['period_s']:.6g} s (n = {d['mean_motion_rad_s']:.6g} rad/s), e = {d['eccentricity']:.4g}"),
-        ("semi-major axes a1, a2, a3", f"{_v(d['semi_major_axes_m'])} m"),
+        ("semi-major axes a1, a2, a3", f"{vector(d['semi_major_axes_m'])} m"),
         ("Debye length", "none" if d["debye_length_m"] is None else f"{d['debye_length_m']:g} m"),
     ))))
     gc = d["gamma_check"]
     sections.append(Section("Charge design").add(
         Table(("quantity", "value"), (
-            ("nominal products Q12, Q13, Q23 (Eq. 23)", f"{_v(d['charge_products_nominal_C2'], '.6e')} C²"),
-            ("null vector (Eq. 24)", _v(d["null_vector"])),
+            ("nominal products Q12, Q13, Q23 (Eq. 23)", f"{vector(d['charge_products_nominal_C2'], '.6e')} C²"),
+            ("null vector (Eq. 24)", vector(d["null_vector"])),
             ("γ of least largest charge (Eq. 29)", f"{d['gamma']:.6e} C²"),
             ("γ by independent bracketing search", f"{gc['bracketing_gamma_C2']:.6e} C² (largest charge agrees to "
                                                    f"{abs(gc['relative_difference']):.1e})"),
-            ("products Q12, Q13, Q23", f"{_v(d['charge_products_C2'], '.6e')} C²"),
-            ("charges q1, q2, q3", f"{_v(d['charges_uC'])} μC"),
+            ("products Q12, Q13, Q23", f"{vector(d['charge_products_C2'], '.6e')} C²"),
+            ("charges q1, q2, q3", f"{vector(d['charges_uC'])} μC"),
             ("largest |q|", f"{d['max_abs_charge_uC']:.6g} μC"),
         )),
         Figure("gamma.png", gamma_figure(result.charges, design.max_abs_charge, design.name),
@@ -72,9 +69,7 @@ def invariant_sections(design, progress):
             Figure("deviations.png", deviation_figure(shape, v, design.name),
                    "Departures from the design against time with the growth the Floquet multiplier predicts. Look "
                    "at their slope: it is the open-loop instability, not an integration error.")))
-    rows = tuple((r["name"], f"{r['value']:.4g}" if isinstance(r["value"], float) else str(r["value"]),
-                  f"{r['limit']:.4g}" if isinstance(r["limit"], float) else str(r["limit"]),
-                  "pass" if r["passed"] else "FAIL", r["detail"]) for r in d["requirements"])
+    rows = requirement_rows(result.requirements)
     sections.append(Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
                                                 f"**{'All requirements hold.' if result.passed else 'The design fails.'}**"))
     return sections, {"kind": "invariant", **d}

@@ -8,6 +8,7 @@ shows, with captions that follow the numbers.
 import numpy as np
 import sympy as sp
 
+from ..core.fmt import num, requirement_rows, verdict
 from ..lti.symbolic import to_sympy
 from ..tether.polynomial import pd_characteristic_polynomial
 from ..tether.laws import PDLaw
@@ -18,14 +19,6 @@ __all__ = ["STEPS", "tether_sections"]
 
 #: Steps announced to the progress bar (the saturation step only with a charge bound).
 STEPS = 7
-
-
-def _f(value, spec=".4g", unit=""):
-    if value is None:
-        return "—"
-    if isinstance(value, bool):
-        return "pass" if value else "FAIL"
-    return f"{format(value, spec)}{unit}"
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -106,7 +99,7 @@ def _margin_sentence(check):
     d = check.to_dict()
     if not np.isfinite(m.gain_margin_lower):
         return ("The closed loop is not asymptotically stable, so the crossings below are no margins: gain "
-                f"{_f(m.gain_margin_db, '.2f')} dB, phase {_f(d['phase_margin_deg'], '.1f')}° at the crossovers.")
+                f"{num(m.gain_margin_db, '.2f')} dB, phase {num(d['phase_margin_deg'], '.1f')}° at the crossovers.")
     parts = []
     if m.gain_margin_lower > 0:
         parts.append(f"reducing the loop gain by the factor {m.gain_margin_lower:.4g} destabilizes (the open loop "
@@ -115,9 +108,9 @@ def _margin_sentence(check):
         parts.append(f"increasing it by the factor {m.gain_margin_upper:.4g} destabilizes")
     if not parts:
         parts.append("no change of the loop gain destabilizes")
-    return (f"Loop broken at the charge input: gain margin {_f(m.gain_margin_db, '.2f')} dB ("
-            + "; ".join(parts) + f"), phase margin {_f(d['phase_margin_deg'], '.1f')}°, stability margin "
-            f"{_f(d['stability_margin'], '.3f')}.")
+    return (f"Loop broken at the charge input: gain margin {num(m.gain_margin_db, '.2f')} dB ("
+            + "; ".join(parts) + f"), phase margin {num(d['phase_margin_deg'], '.1f')}°, stability margin "
+            f"{num(d['stability_margin'], '.3f')}.")
 
 
 def _poles(design, check):
@@ -128,7 +121,7 @@ def _poles(design, check):
     section = Section("Closed-loop poles, damping and margins").add(
         Table(("pole [Ω]", "damping", "ω_n [Ω]", "ω_n [rad/s]"), rows),
         f"Slowest decay rate {d['min_decay_rate_nd']:.4f} Ω; 2 % settling of the linear response: δL "
-        f"{_f(d['settling_orbits_dL'], '.3f')} orbits, ψ {_f(d['settling_orbits_psi'], '.3f')} orbits.",
+        f"{num(d['settling_orbits_dL'], '.3f')} orbits, ψ {num(d['settling_orbits_psi'], '.3f')} orbits.",
         _margin_sentence(check),
         "The out-of-plane libration θ (poles ±2j Ω, 2Ω = "
         f"{2 * design.formation.orbit_rate:.4e} rad/s) is uncontrollable by charge (Eq. 41a): it stays undamped.")
@@ -143,7 +136,7 @@ def _root_locus(study):
                        "the design's n (b, python-control), and the slowest decay rate over (n, α) (c). Look at "
                        "where the design's poles (circles) sit against the optimum (stars): the optimum is the "
                        "point where both pole pairs meet with equal real parts."))
-    rows = [("design", _f(d.n, ".6g"), _f(d.alpha, ".6g"), _f(d.c1, ".6g"), _f(d.c2, ".6g"),
+    rows = [("design", num(d.n, ".6g"), num(d.alpha, ".6g"), num(d.c1, ".6g"), num(d.c2, ".6g"),
              f"{d.min_decay_rate_nd:.6f}", ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in d.poles_nd[::2])),
             ("optimum (CasADi NLP)", f"{o.n:.6g}", f"{o.alpha:.6g}", f"{o.c1:.6g}", f"{o.c2:.6g}",
              f"{o.min_decay_rate_nd:.6f}", ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in o.poles_nd[::2]))]
@@ -195,8 +188,8 @@ def _validation(analysis):
                              ("max_abs_q_C", "peak |q| [μC]", ".5g"),
                              ("theta_frequency_rad_s", "θ frequency [rad/s]", ".6g")):
         scale = 1e6 if key == "max_abs_q_C" else 1.0
-        rows.append((label, _f(None if lin is None or lin[key] is None else lin[key] * scale, spec),
-                     _f(None if nl is None or nl[key] is None else nl[key] * scale, spec)))
+        rows.append((label, num(None if lin is None or lin[key] is None else lin[key] * scale, spec),
+                     num(None if nl is None or nl[key] is None else nl[key] * scale, spec)))
     section.add(Table(("figure", "linear", "nonlinear"), tuple(rows)))
     if "max_abs_diff_dL_m" in m:
         section.add(f"Largest difference between the models: δL {m['max_abs_diff_dL_m']:.3g} m, ψ "
@@ -208,7 +201,7 @@ def _validation(analysis):
                 f"{m['exact_equilibrium']['relative_difference_from_Q_ref']:.3g} (relative); the residual comes "
                 "instead from the uncontrollable θ libration, which forces x″ by −4θ₀² cos 4τ and ψ″ by "
                 "−2θ₀² sin 4τ at second order. The table varies θ(0) and the reference charge:")
-    rows = tuple((f"{run.theta:g}", run.reference_charge, f"{run.measured_ptp_dL:.4g}", _f(run.predicted_ptp_dL))
+    rows = tuple((f"{run.theta:g}", run.reference_charge, f"{run.measured_ptp_dL:.4g}", num(run.predicted_ptp_dL))
                  for run in study.runs)
     section.add(Table(("θ(0) [rad]", "reference charge", "measured last-orbit ptp δL [m]",
                        "second-order prediction [m]"), rows))
@@ -232,12 +225,12 @@ def _saturation(design, study):
                        "where the command asks for more attraction, the achieved product sits on the bound, and "
                        "the saturated fraction of the run is in the table below."))
     rows = (("time saturated (linear / nonlinear)", f"{s['saturated_fraction_linear']:.2%} / "
-             f"{_f(s['saturated_fraction_nonlinear'], '.2%')}"),
+             f"{num(s['saturated_fraction_nonlinear'], '.2%')}"),
             ("design's manoeuvre converges (nonlinear)", "yes" if s["design_converges"] else "no"),
             ("static capture limit L_max − L_ref", f"{s['capture_dL_m']:.4g} m"),
-            ("largest converging δL(0)", _f(s["largest_converging_dL_m"], ".4g", " m")),
-            ("smallest converging δL(0)", _f(s["smallest_converging_dL_m"], ".4g", " m")),
-            ("largest converging ψ(0)", _f(s["largest_converging_psi_rad"], ".4g", " rad")))
+            ("largest converging δL(0)", num(s["largest_converging_dL_m"], ".4g", " m")),
+            ("smallest converging δL(0)", num(s["smallest_converging_dL_m"], ".4g", " m")),
+            ("largest converging ψ(0)", num(s["largest_converging_psi_rad"], ".4g", " rad")))
     section.add(Table(("figure", "value"), rows))
     section.add("— means the loop does not converge even from a zero error: the bound cannot hold the "
                 "equilibrium or the law is unstable.")
@@ -253,11 +246,11 @@ def _comparison(rows, missing):
     rows = [r.to_dict() for r in rows]
     headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
                "nl residual δL [m]", "peak |q| [μC]", "LQ cost", "requirements")
-    table = tuple((r["name"], _f(r["min_decay_rate_nd"], ".4f"), _f(r["min_damping"], ".3f"),
-                   _f(r["gain_margin_db"], ".2f"), _f(r["phase_margin_deg"], ".1f"),
-                   _f(r["settling_orbits_linear_dL"], ".3f"), _f(r["settling_orbits_nonlinear_psi"], ".3f"),
-                   _f(r["nonlinear_final_ptp_dL_m"], ".3g"), _f(r["peak_abs_q_uC"], ".4f"), _f(r["lq_cost"], ".4g"),
-                   "pass" if r["passed"] else "FAIL: " + ", ".join(r["failed"])) for r in rows)
+    table = tuple((r["name"], num(r["min_decay_rate_nd"], ".4f"), num(r["min_damping"], ".3f"),
+                   num(r["gain_margin_db"], ".2f"), num(r["phase_margin_deg"], ".1f"),
+                   num(r["settling_orbits_linear_dL"], ".3f"), num(r["settling_orbits_nonlinear_psi"], ".3f"),
+                   num(r["nonlinear_final_ptp_dL_m"], ".3g"), num(r["peak_abs_q_uC"], ".4f"), num(r["lq_cost"], ".4g"),
+                   verdict(True) if r["passed"] else verdict(False) + ": " + ", ".join(r["failed"])) for r in rows)
     return Section("Comparison with the alternatives").add(
         "The design, the alternatives its file names, and the built-in candidates (the paper's PD law, the "
         "root-locus optimum, LQR by Bryson's rule, the PD law best under the first LQR's cost) on the same "
@@ -267,9 +260,7 @@ def _comparison(rows, missing):
 
 
 def _requirements(analysis):
-    rows = tuple((r.name, _f(r.value, ".4g") if not isinstance(r.value, str) else r.value,
-                  _f(r.limit, ".4g") if not isinstance(r.limit, str) else r.limit, "pass" if r.passed else "FAIL",
-                  r.detail) for r in analysis.requirements)
+    rows = requirement_rows(analysis.requirements)
     return Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
                                        f"**{'All requirements hold.' if analysis.passed else 'The design fails.'}**")
 

@@ -1,0 +1,70 @@
+"""One way to write numbers, units and verdicts, for terminal text, Markdown and HTML alike.
+
+* `num` formats a number (``None`` becomes an em dash, a boolean a verdict);
+* `vector` a sequence of numbers;
+* `verdict` a pass/fail;
+* `requirement_rows` the rows of a requirements table (name, value, limit, result, detail);
+* `symbols` the unit and variable names: Unicode (μC, Ω, C̃1, ψ, δL, °) where the output
+  stream can encode them, ASCII otherwise (uC, Omega, C~1, psi, dL, deg).
+"""
+
+import sys
+
+__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "UNICODE", "ASCII"]
+
+#: What an absent value prints as.
+NONE = "—"
+
+UNICODE = {"uC": "μC", "uC2": "μC²", "Omega": "Ω", "C1": "C̃1", "C2": "C̃2", "psi": "ψ", "theta": "θ", "dL": "δL",
+           "deg": "°", "le": "≤", "none": NONE, "m3": "m³", "s2": "s²"}
+ASCII = {"uC": "uC", "uC2": "uC^2", "Omega": "Omega", "C1": "C~1", "C2": "C~2", "psi": "psi", "theta": "theta",
+         "dL": "dL", "deg": " deg", "le": "<=", "none": "-", "m3": "m^3", "s2": "s^2"}
+
+
+def symbols(stream=None):
+    """`UNICODE` names if ``stream`` (stdout by default) can encode them, else `ASCII`."""
+    stream = sys.stdout if stream is None else stream
+    encoding = getattr(stream, "encoding", None) or "ascii"
+    try:
+        "".join(UNICODE.values()).encode(encoding)
+    except (UnicodeEncodeError, LookupError):
+        return ASCII
+    return UNICODE
+
+
+def verdict(passed):
+    """``"pass"`` or ``"FAIL"``."""
+    return "pass" if passed else "FAIL"
+
+
+def num(value, spec=".4g", unit="", none=NONE):
+    """A number formatted with ``spec`` (and ``unit``); ``none`` for None, a verdict for a boolean.
+
+    >>> num(0.87791, ".4f"), num(None), num(True), num(1.5, ".3g", " m")
+    ('0.8779', '—', 'pass', '1.5 m')
+    """
+    if value is None:
+        return none
+    if isinstance(value, bool):
+        return verdict(value)
+    if isinstance(value, str):
+        return value
+    if isinstance(value, (list, tuple)):
+        return vector(value, spec)
+    return f"{format(value, spec)}{unit}"
+
+
+def vector(values, spec=".6g", sep=", ", none=NONE):
+    """Numbers joined by ``sep``.
+
+    >>> vector([13.7937, -13.7937, 2.24898])
+    '13.7937, -13.7937, 2.24898'
+    """
+    return sep.join(num(v if v is None or isinstance(v, (str, bool)) else float(v), spec, none=none)
+                    for v in values)
+
+
+def requirement_rows(requirements, spec=".4g", none=NONE):
+    """(name, value, limit, result, detail) text rows of `lincoulomb.core.verdict.RequirementResult` objects."""
+    return tuple((r.name, num(r.value, spec, none=none), num(r.limit, spec, none=none), verdict(r.passed), r.detail)
+                 for r in requirements)
