@@ -5,23 +5,13 @@ what every analysis takes: the formation, the charge law, the initial
 condition, the simulation settings and the requirements.
 """
 
-import math
 from dataclasses import dataclass, field
 
 from ..core.errors import ParameterError
+from ..core.validate import finite
 from .formation import TwoCraftFormation
 
 __all__ = ["InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
-
-
-def _finite(field_name, value):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(field_name, f"must be a number, got {value!r}") from None
-    if not math.isfinite(value):
-        raise ParameterError(field_name, f"must be finite, got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -47,7 +37,7 @@ class InitialState:
 
     def __post_init__(self):
         for name in ("dL", "psi", "theta", "dL_dot", "psi_dot", "theta_dot"):
-            object.__setattr__(self, name, _finite(name, getattr(self, name)))
+            object.__setattr__(self, name, finite(name, getattr(self, name)))
 
     def dimensional_vector(self):
         """(psi, psi_dot, dL, dL_dot, theta, theta_dot), the state order of `lincoulomb.linear`."""
@@ -91,7 +81,7 @@ class SimulationSettings:
     abs_tol: float = 1e-12
 
     def __post_init__(self):
-        orbits = _finite("orbits", self.orbits)
+        orbits = finite("orbits", self.orbits)
         if orbits <= 0:
             raise ParameterError("orbits", f"must be positive, got {orbits!r}")
         object.__setattr__(self, "orbits", orbits)
@@ -102,12 +92,12 @@ class SimulationSettings:
         if self.integrator not in INTEGRATORS:
             raise ParameterError("integrator", f"must be one of {INTEGRATORS}, got {self.integrator!r}")
         if self.control_period is not None:
-            period = _finite("control_period", self.control_period)
+            period = finite("control_period", self.control_period)
             if period <= 0:
                 raise ParameterError("control_period", f"must be positive, got {period!r}")
             object.__setattr__(self, "control_period", period)
         for name in ("rel_tol", "abs_tol"):
-            value = _finite(name, getattr(self, name))
+            value = finite(name, getattr(self, name))
             if not 0 < value < 1:
                 raise ParameterError(name, f"must be between 0 and 1, got {value!r}")
             object.__setattr__(self, name, value)
@@ -139,7 +129,7 @@ class Requirements:
                      "max_settling_orbits"):
             value = getattr(self, name)
             if value is not None:
-                object.__setattr__(self, name, _finite(name, value))
+                object.__setattr__(self, name, finite(name, value))
 
 
 @dataclass(frozen=True)
@@ -173,7 +163,7 @@ class TetherDesign:
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
-            value = _finite("max_abs_charge", self.max_abs_charge)
+            value = finite("max_abs_charge", self.max_abs_charge)
             if value <= 0:
                 raise ParameterError("max_abs_charge", f"must be positive, got {value!r}")
             object.__setattr__(self, "max_abs_charge", value)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...core.errors import ParameterError
+from ...core.validate import finite
 
 __all__ = ["PDLaw", "MAX_GAIN"]
 
@@ -52,12 +53,8 @@ class PDLaw:
 
     def __post_init__(self):
         for field in ("c1", "c2"):
-            value = getattr(self, field)
-            try:
-                value = float(value)
-            except (TypeError, ValueError):
-                raise ParameterError(field, f"must be a number, got {value!r}") from None
-            if not math.isfinite(value) or abs(value) > MAX_GAIN:
+            value = finite(field, getattr(self, field))
+            if abs(value) > MAX_GAIN:
                 raise ParameterError(field, f"must be finite and at most {MAX_GAIN:g} in magnitude, got {value!r}")
             object.__setattr__(self, field, value)
 
