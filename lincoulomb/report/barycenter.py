@@ -4,7 +4,7 @@ from ..barycenter.analysis import analyze_barycenter
 from ..core.fmt import num, requirement_rows
 from .document import Figure, Section, Table
 
-__all__ = ["STEPS", "barycenter_sections"]
+__all__ = ["STEPS", "sections", "barycenter_sections"]
 
 STEPS = 2
 
@@ -64,3 +64,7 @@ def barycenter_sections(design, progress):
                                                 "No physics checks (the design has no [momentum] section).",
                                                 f"**{'All checks hold.' if result.passed else 'A check fails.'}**"))
     return sections, {"kind": "barycenter", **d}
+
+
+#: The builder `lincoulomb.report.build` calls.
+sections = barycenter_sections

@@ -5,37 +5,30 @@ import platform
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+import importlib
+
 from ..core.output import OutputDirectory, dumps
 from ..designs import load_design
-from .barycenter import STEPS as BARYCENTER_STEPS, barycenter_sections
 from .document import Report
-from .invariant import STEPS as INVARIANT_STEPS, invariant_sections
 from .progress import Progress
 from .render import html_page, markdown
-from .tether import STEPS as TETHER_STEPS, tether_sections
 
 __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",
            "default_directory"]
 
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
-def _tether(design, progress):
-    from ..designs import load_alternatives
-    from ..tether.analysis import TetherAnalysis
-
-    alternatives, missing = load_alternatives(design)
-    for reason in missing:
-        progress.warn(f"alternative not compared: {reason}")
-    return tether_sections(TetherAnalysis(design, alternatives, missing), progress)
+#: The report module of each design kind (imported when a report of that kind is made).
+_MODULES = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter"}
 
 
-_BUILDERS = {"tether": (TETHER_STEPS, _tether), "invariant": (INVARIANT_STEPS, invariant_sections),
-             "barycenter": (BARYCENTER_STEPS, barycenter_sections)}
+def _builder(design):
+    return importlib.import_module(f".{_MODULES[_kind(design)]}", __package__)
 
 
 def steps(design):
     """Number of progress steps of the report of ``design`` (one per analysis, plus writing)."""
-    return _BUILDERS[_kind(design)][0] + 1
+    return _builder(design).STEPS + 1
 
 
 def _kind(design):
@@ -63,9 +56,9 @@ def make_report(path, progress=None, design=None):
     """Run the analyses of a design file and return its `Report` (``design``: the file, already loaded)."""
     path = Path(path)
     design = load_design(path) if design is None else design
-    count, builder = _BUILDERS[_kind(design)]
-    progress = progress or Progress(count + 1, enabled=False)
-    sections, metrics = builder(design, progress)
+    builder = _builder(design)
+    progress = progress or Progress(builder.STEPS + 1, enabled=False)
+    sections, metrics = builder.sections(design, progress)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()
     versions = software_versions()
     metrics = {"design": design.name, "design_file": path.name, "design_sha256": digest, "software": versions,

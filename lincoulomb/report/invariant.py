@@ -5,7 +5,7 @@ from ..invariant.plots import deviation_figure, gamma_figure, separation_figure,
 from ..core.fmt import requirement_rows, vector
 from .document import Figure, Section, Table
 
-__all__ = ["STEPS", "invariant_sections"]
+__all__ = ["STEPS", "sections", "invariant_sections"]
 
 STEPS = 3
 
@@ -73,3 +73,7 @@ def invariant_sections(design, progress):
     sections.append(Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
                                                 f"**{'All requirements hold.' if result.passed else 'The design fails.'}**"))
     return sections, {"kind": "invariant", **d}
+
+
+#: The builder `lincoulomb.report.build` calls.
+sections = invariant_sections

@@ -15,7 +15,7 @@ from ..tether.laws import PDLaw
 from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
 from .document import Equation, Figure, Section, Table
 
-__all__ = ["STEPS", "tether_sections"]
+__all__ = ["STEPS", "sections", "tether_sections"]
 
 #: Steps announced to the progress bar (the saturation step only with a charge bound).
 STEPS = 7
@@ -299,3 +299,14 @@ def tether_sections(analysis, progress):
         "saturation": None if saturation is None else saturation.to_dict(),
     }
     return sections, metrics
+
+
+def sections(design, progress):
+    """Sections and metrics of the report of a `TetherDesign` (its alternatives loaded, missing ones warned)."""
+    from ..designs import load_alternatives
+    from ..tether.analysis import TetherAnalysis
+
+    alternatives, missing = load_alternatives(design)
+    for reason in missing:
+        progress.warn(f"alternative not compared: {reason}")
+    return tether_sections(TetherAnalysis(design, alternatives, missing), progress)
