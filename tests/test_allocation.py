@@ -72,3 +72,17 @@ def test_a_misleading_warm_start_is_recovered():
     result = allocator.solve([-0.001885, -0.528491, 0.002597])
     assert result.feasible
     np.testing.assert_allclose(result.products, [-0.001885, -0.528491, 0.002597], rtol=1e-8)
+
+
+def test_warm_start_keeps_the_nearest_of_equally_good_charges():
+    """Three products fix the charges up to a common sign: the warm start picks which."""
+    alloc = ChargeAllocator(3, Q_MAX)
+    target = np.array([1.5, -1.0, -1.5]) * 1e-12                    # q = (1, 1.5, -1) uC up to the sign
+    alloc.warm_start([-1e-6, -1.5e-6, 1e-6])
+    flipped = alloc.solve(target).charges
+    alloc.warm_start([1e-6, 1.5e-6, -1e-6])
+    straight = alloc.solve(target).charges
+    np.testing.assert_allclose(straight, [1e-6, 1.5e-6, -1e-6], rtol=1e-8)
+    np.testing.assert_allclose(flipped, -straight, rtol=1e-8)
+    with pytest.raises(ValueError, match="charges"):
+        alloc.warm_start([1.0, 2.0])

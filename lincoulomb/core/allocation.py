@@ -126,6 +126,13 @@ class ChargeAllocator:
         """Forget the previous charges (the next solve starts from equal magnitudes)."""
         self._previous = None
 
+    def warm_start(self, charges):
+        """Start the next solve from ``charges`` [C] (N values), as if they were the previous control step's."""
+        q = np.asarray(charges, dtype=float).ravel() / self.q_max
+        if q.size != self.n or not np.all(np.isfinite(q)):
+            raise ParameterError("charges", f"must be {self.n} finite values")
+        self._previous = np.clip(q, -1.0, 1.0)
+
     def _products(self, q):
         return q[self._rows] * q[self._cols]
 
