@@ -124,14 +124,19 @@ def test_console_script_version_and_help():
 def test_unreadable_design_files_exit_2(capsys, tmp_path):
     binary = tmp_path / "binary.toml"
     binary.write_bytes(b"\xff\xfe\x00name")
-    for path, message in ((tmp_path, "is a directory"), (binary, "not UTF-8")):
-        code, out, err = run(capsys, "check", str(path))
+    for command, path, message in (("simulate", tmp_path, "is a directory"), ("check", binary, "not UTF-8")):
+        code, out, err = run(capsys, command, str(path))
         assert code == 2 and message in err and err.count("\n") == 1
 
 
-def test_other_kinds_of_design_are_refused_by_check(capsys):
-    code, _, err = run(capsys, "check", str(DESIGNS / "schaub-kim-table1.toml"))
+def test_other_kinds_of_design_are_refused_by_two_craft_commands(capsys):
+    code, _, err = run(capsys, "simulate", str(DESIGNS / "schaub-kim-table1.toml"))
     assert code == 2 and "not a two-craft tether design" in err
+
+
+def test_check_judges_other_kinds_by_their_own_requirements(capsys):
+    code, out, _ = run(capsys, "check", str(DESIGNS / "schaub-kim-table1.toml"))
+    assert code == 0 and out.startswith("PASSED  schaub-kim-table1 (barycenter): 2 requirements hold")
 
 
 @pytest.mark.parametrize("name", ["", "../x", "a/b", ".hidden", "."])

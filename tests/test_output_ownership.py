@@ -144,12 +144,16 @@ def test_wait_takes_the_lock_when_the_other_run_releases_it(tmp_path):
     assert {"linear.csv", "rootlocus.png"} <= {p.name for p in out.iterdir()}
 
 
+SATURATED = DESIGNS / "natarajan2006-saturated.toml"      # its report runs about 80 simulations: a long run
+
+
 @pytest.mark.parametrize("delay", [0.8, 2.5])
 def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_previous_report(tmp_path, delay):
     out = tmp_path / "report"
-    assert main(["report", str(PAPER), "--out", str(out), "--quiet"]) == 0
+    with OutputDirectory(out, "report") as previous:
+        previous.publish({"report.md": b"the previous report"})
     before = tree(tmp_path)
-    proc = subprocess.Popen(_cli("report", str(PAPER), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
+    proc = subprocess.Popen(_cli("report", str(SATURATED), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
@@ -160,7 +164,7 @@ def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_previous_report(tmp_path
 
 def test_sigterm_exits_143_and_cleans_up(tmp_path):
     out = tmp_path / "report"
-    proc = subprocess.Popen(_cli("report", str(PAPER), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
+    proc = subprocess.Popen(_cli("report", str(SATURATED), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     time.sleep(1.5)
     proc.send_signal(signal.SIGTERM)

@@ -26,14 +26,17 @@ def test_bound_is_applied_in_both_models(saturated):
         np.testing.assert_allclose(response.charge_product, clipped, rtol=1e-12)
 
 
-def test_sampled_control_uses_the_qp_allocation(saturated):
-    # with a control period the OSQP allocator sets the charges; it equals the closed form
+def test_sampled_control_allocation_equals_the_osqp_allocator(saturated):
+    """The closed form the simulation applies at each control step is what the OSQP allocator finds."""
+    from lincoulomb.core.allocation import ChargeAllocator
+
     held = dataclasses.replace(saturated, simulation=dataclasses.replace(saturated.simulation, control_period=60.0))
     response = nonlinear_response(held, orbits=1.0)
     bound = saturated.max_abs_charge**2
-    np.testing.assert_allclose(response.charge_product,
-                               np.clip(response.commanded_charge_product, -bound, bound), rtol=1e-8)
-    assert np.any(np.isclose(response.charge_product, -bound, rtol=1e-8))
+    assert np.any(np.isclose(response.charge_product, -bound, rtol=1e-12))
+    allocator = ChargeAllocator(2, saturated.max_abs_charge)
+    qp = np.array([allocator.solve([c]).products[0] for c in response.commanded_charge_product])
+    np.testing.assert_allclose(qp, response.charge_product, rtol=1e-8, atol=1e-9 * bound)
 
 
 def test_unsaturated_bound_changes_nothing(paper_design):

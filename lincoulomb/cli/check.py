@@ -1,15 +1,24 @@
-"""``lincoulomb check DESIGN.toml [--json]``: stability and requirements of a tether design."""
+"""``lincoulomb check DESIGN.toml|DIR [...] [--json] [--junit FILE]``: the requirements gate.
+
+One design file: the full stability summary of a two-craft design (or the
+verdicts of a three-craft or barycenter design). Several, or a folder (every
+``*.toml`` below it): one summary line per design. The exit status is the worst
+of them: 0 every requirement holds, 1 one fails (or a simulation does), 2 bad input.
+"""
 
 NAME = "check"
 
 
 def add_parser(sub):
-    p = sub.add_parser(NAME, help="check a two-craft design's stability against its requirements",
-                       description="Routh-Hurwitz conditions, closed-loop poles, damping, margins and "
-                                   "settling of a two-craft design, checked against [requirements]. "
-                                   "Exit 0 if all hold, 1 if any fails, 2 on bad input.")
-    p.add_argument("design", help="design file (TOML)")
-    p.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    p = sub.add_parser(NAME, help="check designs against their requirements (a CI gate)",
+                       description="Routh-Hurwitz conditions, closed-loop poles, damping, margins and settling "
+                                   "of two-craft designs (and the verdicts of three-craft and barycenter designs), "
+                                   "checked against [requirements]. Folders are searched for *.toml. Exit status: "
+                                   "the worst design's (0 all hold, 1 a requirement or simulation fails, 2 bad "
+                                   "input).")
+    p.add_argument("designs", nargs="+", metavar="DESIGN", help="design files (TOML) or folders of them")
+    p.add_argument("--json", action="store_true", help="print JSON: one object for one design file, else a list")
+    p.add_argument("--junit", metavar="FILE", help="also write JUnit XML (one testcase per requirement)")
     p.set_defaults(run=run)
 
 
@@ -38,8 +47,11 @@ def render_text(result, stream=None):
     lines.append(f"  slowest decay {d['min_decay_rate_nd']:.4g} {sym['Omega']}; settling (2 %) {sym['dL']} "
                  f"{num(d['settling_orbits_dL'], none=none)} orbits, {sym['psi']} "
                  f"{num(d['settling_orbits_psi'], none=none)} orbits")
-    lines.append(f"  gain margin {num(d['gain_margin_db'], none=none)} dB, phase margin "
-                 f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
+    if d["margins_defined"]:
+        lines.append(f"  gain margin {num(d['gain_margin_db'], none=none)} dB ({d['margins_note']}), phase margin "
+                     f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
+    else:
+        lines.append(f"  {d['margins_note']}")
     lines.append("  requirement                value        limit        result")
     for r in result.requirements:
         lines.append(f"    {r.name:<24} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} {verdict(r.passed)}")
@@ -48,12 +60,63 @@ def render_text(result, stream=None):
     return "\n".join(lines)
 
 
-def run(args):
-    from ..core.output import dumps
-    from ..designs import load_tether_design
-    from ..tether.check import check_design
+def summary_line(entry, stream=None):
+    """One line per design: status, name, kind and why it fails."""
+    from ..core.fmt import num, symbols
 
-    design = load_tether_design(args.design)
-    result = check_design(design)
-    print(dumps(result.to_dict()) if args.json else render_text(result))
-    return 0 if result.passed else 1
+    none = symbols(stream)["none"]
+    label = entry.name or entry.path
+    if entry.error is not None:
+        return f"ERROR   {label}: {entry.error}"
+    if entry.failure is not None:
+        return f"FAILED  {label} ({entry.kind}): simulation failed: {entry.failure}"
+    failed = [f"{r.name} ({r.detail or num(r.value, none=none)})" for r in entry.requirements if not r.passed]
+    held = sum(r.passed for r in entry.requirements)
+    if failed:
+        return f"FAILED  {label} ({entry.kind}): " + "; ".join(failed)
+    return f"PASSED  {label} ({entry.kind}): {held} requirement{'s' if held != 1 else ''} hold"
+
+
+def run(args):
+    import sys
+    from pathlib import Path
+
+    from ..core.errors import ParameterError
+    from ..core.output import dumps, write_owned_file
+    from ..gate import design_paths, gate_status, run_gate
+
+    paths = design_paths(args.designs)
+    single = len(args.designs) == 1 and len(paths) == 1 and not Path(args.designs[0]).is_dir()
+    if args.junit is not None and not args.junit.strip():
+        raise ParameterError("--junit", "is empty; give a file name")
+    entries = run_gate(paths)
+    status = gate_status(entries)
+    if args.junit is not None:
+        from ..report.junit import junit_xml
+
+        write_owned_file(args.junit, junit_xml(entries).encode("utf-8"), b"<!-- written by lincoulomb check -->",
+                         option="--junit")
+    if single:
+        entry = entries[0]
+        if entry.error is not None:
+            print(f"lincoulomb {NAME}: error: {entry.error}", file=sys.stderr)
+            return status
+        if entry.failure is not None:
+            print(f"lincoulomb {NAME}: simulation failed: {entry.failure}", file=sys.stderr)
+            return status
+        if args.json:
+            print(dumps(entry.result.to_dict()))
+        elif entry.kind == "tether":
+            print(render_text(entry.result))
+        else:
+            print(summary_line(entry))
+        return status
+    if args.json:
+        print(dumps([e.to_dict() for e in entries]))
+    else:
+        for entry in entries:
+            print(summary_line(entry))
+        counts = [sum(e.status == k for e in entries) for k in (0, 1, 2)]
+        print(f"{len(entries)} design(s): {counts[0]} passed, {counts[1]} failed, {counts[2]} bad input",
+              file=sys.stderr if status else sys.stdout)
+    return status

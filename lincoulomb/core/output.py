@@ -41,7 +41,7 @@ from .errors import ParameterError
 from .text import one_line
 from .version import __version__
 
-__all__ = ["MANIFEST", "OutputDirectory", "ForeignFileError", "jsonable", "dumps", "write_bytes_atomic",
+__all__ = ["MANIFEST", "OutputDirectory", "ForeignFileError", "jsonable", "dumps", "write_owned_file", "write_bytes_atomic",
            "table_markdown", "table_csv", "design_record"]
 
 #: The manifest's file name, inside every output directory.
@@ -322,6 +322,31 @@ def _signals_blocked():
     finally:
         if blockable:
             signal.pthread_sigmask(signal.SIG_SETMASK, previous)
+
+
+def write_owned_file(path, data, marker, option="--out"):
+    """Write one output file that lincoulomb owns: ``marker`` (bytes) must appear near its start.
+
+    An existing file is replaced (atomically) only if it carries the same marker,
+    i.e. lincoulomb wrote it; anything else at ``path`` is a `ForeignFileError`.
+    """
+    path = Path(os.path.abspath(os.fspath(path)))
+    if not str(path).strip() or path.is_dir():
+        raise ParameterError(option, f"{one_line(path)} is a directory; give a file name")
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        raise ForeignFileError(option, f"{one_line(path)} is not a regular file; lincoulomb will not replace it")
+    if path.exists():
+        with open(path, "rb") as handle:
+            head = handle.read(4096)
+        if marker not in head:
+            raise ForeignFileError(option, f"{one_line(path)} exists and was not written by lincoulomb; it will not "
+                                           "overwrite it (choose another file)")
+    if not path.parent.is_dir():
+        raise ParameterError(option, f"{one_line(path.parent)} is not a directory")
+    if marker not in data[:4096]:
+        raise ValueError("an owned file must carry its marker")
+    write_bytes_atomic(path, data)
+    return path
 
 
 def write_bytes_atomic(path, data):

@@ -95,15 +95,18 @@ class CheckResult(Verdict):
             "min_decay_rate_nd": f.min_decay_rate_nd,
             "settling_orbits_dL": f.settling_orbits_dL,
             "settling_orbits_psi": f.settling_orbits_psi,
-            "gain_margin_db": m.gain_margin_db,
-            "gain_margin_interval": [m.gain_margin_lower, _finite_or_none(m.gain_margin_upper)],
-            "phase_margin_deg": _finite_or_none(m.phase_margin_deg),
-            "stability_margin": _finite_or_none(m.stability_margin),
+            "margins_defined": self.routh.stable,
+            "margins_note": margin_note(m, self.routh.stable),
+            "gain_margin_db": m.gain_margin_db if self.routh.stable else None,
+            "gain_margin_interval": ([m.gain_margin_lower, _finite_or_none(m.gain_margin_upper)] if self.routh.stable
+                                     else [None, None]),
+            "phase_margin_deg": _finite_or_none(m.phase_margin_deg) if self.routh.stable else None,
+            "stability_margin": _finite_or_none(m.stability_margin) if self.routh.stable else None,
             "uncontrollable_modes": [
                 {"pole_nd": [float(p.real), float(p.imag)],
                  "frequency_rad_s": float(abs(p.imag)) * formation.orbit_rate,
                  "note": "out-of-plane theta libration, uncontrollable by charge (Eq. 41a), undamped at 2 Omega"}
-                for p in f.uncontrollable_nd if p.imag >= 0],
+                for p in sorted(f.uncontrollable_nd, key=lambda p: p.imag)],
             "requirements": [r.to_dict() for r in self.requirements],
         }
         return out
@@ -111,6 +114,31 @@ class CheckResult(Verdict):
 
 def _finite_or_none(x):
     return float(x) if x is not None and np.isfinite(x) else None
+
+
+#: Why margins do not exist for a closed loop that is not asymptotically stable.
+MARGINS_UNDEFINED = "margins undefined: the closed loop is not asymptotically stable"
+
+
+def margin_note(margins, stable):
+    """One sentence on what the gain margin means for this loop (the sign convention of `Margins`)."""
+    if not stable:
+        return MARGINS_UNDEFINED
+    lower, upper = margins.gain_margin_lower, margins.gain_margin_upper
+    parts = []
+    if lower > 0:
+        parts.append(f"reducing the loop gain by the factor {lower:.4g} destabilizes, the open loop being unstable")
+    if np.isfinite(upper):
+        parts.append(f"increasing it by the factor {upper:.4g} destabilizes")
+    return "; ".join(parts) if parts else "no change of the loop gain destabilizes"
+
+
+def gain_margin_distance_db(margins):
+    """Distance in dB from unit loop gain to the nearest end of the stable gain interval (inf if none)."""
+    lower, upper = margins.gain_margin_lower, margins.gain_margin_upper
+    down = -20.0 * np.log10(lower) if lower > 0 else np.inf
+    up = 20.0 * np.log10(upper) if np.isfinite(upper) else np.inf
+    return float(min(down, up)), (-down if down <= up else up)
 
 
 def _requirements(design, routh, figures, violated):
@@ -122,15 +150,24 @@ def _requirements(design, routh, figures, violated):
         detail = "violates " + ", ".join(violated) + "; " + detail
     rows.append(RequirementResult("asymptotic_stability", routh.verdict, "stable", routh.stable, detail))
     if req.min_gain_margin_db is not None:
-        gm = m.gain_margin_db
-        value = None if gm is None else abs(gm)
-        ok = routh.stable and (value is None or value >= req.min_gain_margin_db)
-        rows.append(RequirementResult("min_gain_margin_db", value, req.min_gain_margin_db, ok,
-                                      "distance in dB to the nearest destabilizing loop gain"))
+        limit = req.min_gain_margin_db
+        if not routh.stable:
+            rows.append(RequirementResult("min_gain_margin_db", None, limit, False, MARGINS_UNDEFINED))
+        else:
+            distance, signed = gain_margin_distance_db(m)
+            finite = np.isfinite(distance)
+            rows.append(RequirementResult(
+                "min_gain_margin_db", float(signed) if finite else None, limit, bool(distance >= limit),
+                (f"|{signed:.4g} dB| to the nearest destabilizing loop gain must be at least {limit:g} dB "
+                 "(negative: a gain reduction)") if finite else "no change of the loop gain destabilizes"))
     if req.min_phase_margin_deg is not None:
+        limit = req.min_phase_margin_deg
         pm = _finite_or_none(m.phase_margin_deg)
-        ok = routh.stable and (pm is None or pm >= req.min_phase_margin_deg)
-        rows.append(RequirementResult("min_phase_margin_deg", pm, req.min_phase_margin_deg, ok))
+        if not routh.stable:
+            rows.append(RequirementResult("min_phase_margin_deg", None, limit, False, MARGINS_UNDEFINED))
+        else:
+            rows.append(RequirementResult("min_phase_margin_deg", pm, limit, pm is None or pm >= limit,
+                                          "" if pm is not None else "no gain crossover"))
     if req.min_decay_rate_nd is not None:
         rate = figures.min_decay_rate_nd
         rows.append(RequirementResult("min_decay_rate_nd", rate, req.min_decay_rate_nd,

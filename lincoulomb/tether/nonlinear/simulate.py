@@ -15,7 +15,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ...core.allocation import ChargeAllocator
+from ...core.allocation import two_craft_charges
 from ...core.errors import SimulationError
 from ...core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
 from ..formation import equal_magnitude_charges
@@ -42,10 +42,11 @@ class Simulator:
         Canonical times of the sample-and-hold instants; None for continuous control.
     bound : float, optional
         Largest |Q|/|Q_ref| the charges can make, q_max^2/|Q_ref| for two craft.
-        Continuous control applies the two-craft allocation in closed form
-        (the product clipped to the bound, charges of equal magnitude) inside the
-        integration; sampled control calls the OSQP allocator
-        (`lincoulomb.allocation.ChargeAllocator`) at every control step.
+        Both continuous and sampled control apply the two-craft allocation in
+        closed form (`lincoulomb.core.allocation.two_craft_charges`: the product
+        clipped to the bound, charges of equal magnitude), a hundred times faster
+        than the OSQP allocator (`ChargeAllocator`), which reproduces it (tested)
+        and serves formations of more craft.
     """
 
     def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None):
@@ -60,6 +61,13 @@ class Simulator:
             ode = ca.substitute(model.ode, model.q, q_applied)
             self.flow = integrator("nonlinear_tether", {"x": model.x, "ode": ode}, self.tau[1:],
                                    method=settings.integrator, **tolerances)
+            # one Function from the initial state to every output: the states, their exact Hill coordinates
+            # and the charge law, evaluated in place (no conversion between CasADi and NumPy per output)
+            x0 = ca.MX.sym("x0", model.x.numel())
+            traj = ca.horzcat(x0, self.flow(x0=x0)["xf"])
+            post = ca.Function("tether_post", [model.x], [ca.vertcat(model.hill_expr, q_expr, q_applied)])
+            self.whole = ca.Function("tether_whole", [x0], [traj, post.map(self.tau.size)(traj)],
+                                     ["x0"], ["states", "post"])
             self.events = None
         else:
             # one integrator over s in [0, 1] with the duration h and the held q as parameters
@@ -72,25 +80,26 @@ class Simulator:
             self.is_control = np.isin(self.events, control_steps)
             self.is_output = np.isin(self.events, self.tau)
 
-    def _held(self, command, allocator):
-        if allocator is None:
+    def _held(self, command):
+        if self.bound is None:
             return command
-        return float(allocator.solve([command / self.bound]).products[0]) * self.bound
+        q1, q2 = two_craft_charges(command / self.bound, 1.0)       # units where q_max = 1
+        return float(q1 * q2) * self.bound
 
     def run(self, x0):
-        """States (12, n) at the output times, and the commanded and applied Q/|Q_ref| there."""
+        """States (12, n) at the output times, their Hill coordinates (6, n), and the commanded and applied
+        Q/|Q_ref| there."""
         x0 = np.asarray(x0, dtype=float)
         t_orbits = self.tau / (2 * np.pi)
         if self.events is None:
-            xf = solve(self.flow, x0=x0)["xf"]
-            states = check_finite(np.hstack([x0[:, None], xf]), t_orbits, " orbits")
-            commanded, applied = self.q_map(states)
-            return states, np.asarray(commanded).ravel(), np.asarray(applied).ravel()
-        # the allocator works in units where q_max = 1
-        allocator = None if self.bound is None else ChargeAllocator(2, 1.0)
+            states, post = _evaluate(self.whole, x0, (self.tau.size, x0.size), (self.tau.size, 8))
+            if states is None:
+                solve(self.flow, x0=x0)             # again, to raise the SimulationError with the reason
+            check_finite(states.T, t_orbits, " orbits")
+            return states.T, post[:, :6].T, post[:, 6].copy(), post[:, 7].copy()
         x = x0.copy()
         command = float(self.q_fun(x))
-        held = self._held(command, allocator)
+        held = self._held(command)
         states, commanded, applied = [x.copy()], [command], [held]
         with quiet():
             for k in range(1, self.events.size):
@@ -100,12 +109,13 @@ class Simulator:
                                           "orbits")
                 if self.is_control[k]:
                     command = float(self.q_fun(x))
-                    held = self._held(command, allocator)
+                    held = self._held(command)
                 if self.is_output[k]:
                     states.append(x.copy())
                     commanded.append(command)
                     applied.append(held)
-        return check_finite(np.array(states).T, t_orbits, " orbits"), np.array(commanded), np.array(applied)
+        states = check_finite(np.array(states).T, t_orbits, " orbits")
+        return states, self.hill(states), np.array(commanded), np.array(applied)
 
     def hill(self, states):
         """Exact (L/L_ref, psi, theta and their tau-rates) of each output state."""
@@ -117,7 +127,7 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
     A one-off `Simulator` without charge bound; see it for the parameters.
     """
-    states, _, applied = Simulator(model, tau, q_expr, settings, control_steps).run(x0)
+    states, _, _, applied = Simulator(model, tau, q_expr, settings, control_steps).run(x0)
     return states, applied
 
 
@@ -134,6 +144,24 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     # only the measured states enter: the PD law never builds the psi expressions into the ODE
     q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
     return Simulator(model, tau, q_expr, settings, control_steps, bound)
+
+
+def _evaluate(function, x0, *shapes):
+    """Outputs of a one-input Function written in place into C arrays of ``shapes`` (None if it failed).
+
+    CasADi's column-major (k, n) output is a C-ordered (n, k) array, so no copy is made.
+    """
+    outputs = [np.zeros(shape) for shape in shapes]
+    buffer, trigger = function.buffer()
+    buffer.set_arg(0, memoryview(np.ascontiguousarray(x0, dtype=float)))
+    for k, out in enumerate(outputs):
+        buffer.set_res(k, memoryview(out.reshape(-1)))
+    with quiet():
+        try:
+            trigger()
+        except RuntimeError:
+            return [None] * len(outputs)
+    return outputs if buffer.ret() == 0 else [None] * len(outputs)
 
 
 def _step(flow, x0, p):
@@ -175,8 +203,7 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
     bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
                             bound)
-    states, commanded, applied = sim.run(x0)
-    hill = sim.hill(states)
+    states, hill, commanded, applied = sim.run(x0)
     length = hill[0] * formation.separation
     check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
     w = formation.orbit_rate
