@@ -10,6 +10,7 @@ from scipy.integrate import solve_ivp
 import lincoulomb as lc
 from lincoulomb.core.coulomb import debye_factor
 from lincoulomb.tether.params import SimulationSettings
+from lincoulomb.tether.stability import coupled_poles
 from lincoulomb.tether.nonlinear import (exact_equilibrium, initial_state, integrate, linearized_equilibrium,
                                   nonlinear_response, tether_model)
 
@@ -146,7 +147,7 @@ def test_exact_reference_holds_the_static_formation(paper_design):
     for kind in ("linearized", "exact"):
         r = nonlinear_response(with_sim(design, reference_charge=kind, rel_tol=1e-12, abs_tol=1e-14), orbits=2)
         offsets[kind] = np.max(np.abs(r.dL))
-    assert offsets["exact"] < 1e-7               # 5e-10 of L_ref: integrator tolerance
+    assert offsets["exact"] < 3e-7               # 1.5e-9 of L_ref: integrator error (Adams, functional iteration)
     assert 5e-4 < offsets["linearized"] < 2e-3   # Q_ref is off at first order in L/r_c
 
 
@@ -154,7 +155,7 @@ def test_exact_reference_with_debye_shielding_holds(paper_design):
     f = dataclasses.replace(paper_design.formation, debye_length=150.0)
     design = dataclasses.replace(paper_design, formation=f, initial=lc.InitialState())
     r = nonlinear_response(with_sim(design, reference_charge="exact", rel_tol=1e-12, abs_tol=1e-14), orbits=2)
-    assert np.max(np.abs(r.dL)) < 1e-8
+    assert np.max(np.abs(r.dL)) < 1e-7           # 2e-9 of L_ref: integrator error (Adams, functional iteration)
     assert r.charge_product[0] == pytest.approx(f.reference_charge_product / debye_factor(25.0, 150.0), rel=1e-9)
 
 
@@ -238,3 +239,31 @@ def test_collision_is_a_simulation_error(paper_design):
     design = dataclasses.replace(with_initial(paper_design, dL=-10.0, dL_dot=-5e-3), law=lc.PDLaw(-200.0, -50.0))
     with pytest.raises(lc.SimulationError, match="collided|integration failed|non-finite"):
         nonlinear_response(design, orbits=1)
+
+
+def test_stiff_high_gain_loops_are_integrated_with_newton_iteration(paper_design):
+    """Functional iteration serves the non-stiff loops only: a 1e6 gain still integrates (and settles)."""
+    from lincoulomb.core.integrate import FUNCTIONAL_ITERATION_LIMIT, options
+
+    stiff = dataclasses.replace(paper_design, law=lc.PDLaw(1e6, 1e6))
+    assert np.max(np.abs(coupled_poles(stiff.law))) > FUNCTIONAL_ITERATION_LIMIT
+    assert "nonlinear_solver_iteration" not in options(stiffness=1e3)
+    assert options(stiffness=2.0)["nonlinear_solver_iteration"] == "functional"
+    r = nonlinear_response(stiff, orbits=1)
+    assert abs(r.dL[-1]) < 1e-4
+
+
+def test_functional_and_newton_iteration_agree_to_the_tolerance(paper_design):
+    from lincoulomb.core.integrate import FUNCTIONAL_ITERATION_LIMIT
+    import lincoulomb.core.integrate as integrate
+
+    fast = nonlinear_response(paper_design, orbits=2)
+    try:
+        integrate.FUNCTIONAL_ITERATION_LIMIT = 0.0          # every loop counts as stiff: Newton iteration
+        from lincoulomb.tether.nonlinear.simulate import _tether_simulator
+        _tether_simulator.cache_clear()
+        newton = nonlinear_response(paper_design, orbits=2)
+    finally:
+        integrate.FUNCTIONAL_ITERATION_LIMIT = FUNCTIONAL_ITERATION_LIMIT
+        _tether_simulator.cache_clear()
+    assert np.max(np.abs(fast.dL - newton.dL)) < 1e-6

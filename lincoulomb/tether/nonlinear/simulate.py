@@ -20,6 +20,7 @@ from ...core.errors import SimulationError
 from ...core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
+from ..stability import coupled_poles
 from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
@@ -40,6 +41,9 @@ class Simulator:
         Integrator plugin and tolerances.
     control_steps : array, optional
         Canonical times of the sample-and-hold instants; None for continuous control.
+    stiffness : float, optional
+        Largest |closed-loop pole| in 1/Omega; a non-stiff loop is integrated with
+        functional iteration (`lincoulomb.core.integrate.options`).
     bound : float, optional
         Largest |Q|/|Q_ref| the charges can make, q_max^2/|Q_ref| for two craft.
         Both continuous and sampled control apply the two-craft allocation in
@@ -49,14 +53,14 @@ class Simulator:
         and serves formations of more craft.
     """
 
-    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None):
+    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None):
         self.tau = np.asarray(tau, dtype=float)
         self.bound = bound
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
         self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
         self.hill_map = model.hill.map(self.tau.size)
-        tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol}
+        tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol, "stiffness": stiffness}
         if control_steps is None:
             ode = ca.substitute(model.ode, model.q, q_applied)
             self.flow = integrator("nonlinear_tether", {"x": model.x, "ode": ode}, self.tau[1:],
@@ -132,7 +136,7 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 
 @lru_cache(maxsize=64)
-def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound):
+def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -143,7 +147,7 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
     # only the measured states enter: the PD law never builds the psi expressions into the ODE
     q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
-    return Simulator(model, tau, q_expr, settings, control_steps, bound)
+    return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness)
 
 
 def _evaluate(function, x0, *shapes):
@@ -201,8 +205,10 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
     gain = tuple(float(k) for k in design.law.gain_nd)
     q_scale = abs(formation.reference_charge_product)
     bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
+    # the closed loop's fastest pole (the uncontrollable theta pair at 2 is always there) sets the stiffness
+    stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound)
+                            bound, stiffness)
     states, hill, commanded, applied = sim.run(x0)
     length = hill[0] * formation.separation
     check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
