@@ -250,7 +250,7 @@ def test_stiff_high_gain_loops_are_integrated_with_newton_iteration(paper_design
     assert "nonlinear_solver_iteration" not in options(stiffness=1e3)
     assert options(stiffness=2.0)["nonlinear_solver_iteration"] == "functional"
     r = nonlinear_response(stiff, orbits=1)
-    assert abs(r.dL[-1]) < 1e-4
+    assert abs(r.dL[-1]) < 0.01 * abs(r.dL[0])
 
 
 def test_functional_and_newton_iteration_agree_to_the_tolerance(paper_design):
