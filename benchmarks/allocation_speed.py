@@ -1,10 +1,12 @@
-"""Benchmark: warm-started OSQP charge allocation per control step against a general NLP.
+"""Benchmark: warm-started OSQP charge allocation per control step against a general NLP and a closed form.
 
 For 2, 3, 5 and 10 craft a sequence of control steps commands slowly varying
-(consistent) charge products; `lincoulomb.allocation.ChargeAllocator` solves
+(consistent) charge products; `lincoulomb.core.allocation.ChargeAllocator` solves
 each step warm-started from the last, the baseline solves the same bounded
 least-squares problem, min sum (q_i q_j - Q_ij)^2 with |q_i| <= q_max, with
 scipy's SLSQP from the previous charges. Both must reach the same products.
+For two craft the closed form (`two_craft_charges`, Eqs. 21-22 with the bound)
+beats both, so the two-craft simulations use it.
 
 Run: python benchmarks/allocation_speed.py
 """
@@ -14,7 +16,7 @@ import time
 import numpy as np
 from scipy.optimize import minimize
 
-from lincoulomb.core.allocation import ChargeAllocator, pairs_of
+from lincoulomb.core.allocation import ChargeAllocator, pairs_of, two_craft_charges
 
 STEPS = 200
 Q_MAX = 2e-6
@@ -69,6 +71,15 @@ def run(n, rng):
     return t_osqp, t_nlp, err_ours, err_theirs
 
 
+def closed_form(rng):
+    cmds = commands(2, rng)
+    t0 = time.perf_counter()
+    out = [two_craft_charges(c[0], Q_MAX) for c in cmds]
+    t = (time.perf_counter() - t0) / STEPS
+    err = max(abs(q1 * q2 - c[0]) for (q1, q2), c in zip(out, cmds)) / Q_MAX**2
+    return t, err
+
+
 def main():
     rng = np.random.default_rng(1)
     print(f"{STEPS} control steps per formation; time per step, product error relative to q_max^2")
@@ -76,6 +87,10 @@ def main():
         t_osqp, t_nlp, e1, e2 = run(n, rng)
         print(f"  {n:2d} craft: OSQP SQP {t_osqp * 1e3:7.3f} ms (error {e1:.1e}), "
               f"SLSQP {t_nlp * 1e3:7.3f} ms (error {e2:.1e}), ratio {t_nlp / t_osqp:5.1f}x")
+        if n == 2:
+            t_cf, e_cf = closed_form(np.random.default_rng(1))
+            print(f"     2 craft, closed form: {t_cf * 1e3:7.4f} ms (error {e_cf:.1e}): {t_osqp / t_cf:.0f}x the "
+                  f"OSQP allocator, {t_nlp / t_cf:.0f}x SLSQP")
 
 
 if __name__ == "__main__":
