@@ -267,3 +267,22 @@ def test_functional_and_newton_iteration_agree_to_the_tolerance(paper_design):
         integrate.FUNCTIONAL_ITERATION_LIMIT = FUNCTIONAL_ITERATION_LIMIT
         _tether_simulator.cache_clear()
     assert np.max(np.abs(fast.dL - newton.dL)) < 1e-6
+
+
+def test_batch_runs_equal_single_runs_and_isolate_failures(paper_design):
+    """The batch runner (a CasADi thread map) gives each sample the numbers of its single run."""
+    from lincoulomb.tether.nonlinear import nonlinear_responses
+
+    initials = [dataclasses.replace(paper_design.initial, dL=x, psi=p) for x, p in ((0.5, 0.1), (-0.3, 0.0),
+                                                                                   (1.0, -0.2), (0.1, 0.05))]
+    for initial, response in zip(initials, nonlinear_responses(paper_design, initials, orbits=1)):
+        single = nonlinear_response(dataclasses.replace(paper_design, initial=initial), orbits=1)
+        for name in ("dL", "psi", "theta", "dL_dot", "charge_product"):
+            np.testing.assert_array_equal(getattr(response, name), getattr(single, name))
+    unstable = dataclasses.replace(paper_design, law=lc.PDLaw(-200.0, -50.0))
+    mixed = [dataclasses.replace(paper_design.initial, dL=-10.0, dL_dot=-5e-3), paper_design.initial,
+             dataclasses.replace(paper_design.initial, dL=0.1)]
+    outcomes = nonlinear_responses(unstable, mixed, orbits=1)
+    assert isinstance(outcomes[0], lc.SimulationError)
+    single = nonlinear_response(dataclasses.replace(unstable, initial=mixed[2]), orbits=1)
+    np.testing.assert_array_equal(outcomes[2].dL, single.dL)

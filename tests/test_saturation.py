@@ -82,3 +82,12 @@ def test_tighter_bound_fails_nonlinearly_while_linear_converges(paper_design):
     assert abs(lin.dL[-1]) < 1e-3
     nl = nonlinear_response(tight)
     assert not converges(tight, nl) and nl.dL[-1] > 100.0
+
+
+def test_bisections_in_lockstep_make_the_decisions_of_single_bisections(saturated):
+    from lincoulomb.tether.saturation import bisect_initial, bisect_initials
+
+    searches = [("dL", 25.0), ("psi", 1.2)]
+    together = bisect_initials(saturated, searches, iterations=6)
+    alone = [bisect_initial(saturated, field, limit, iterations=6) for field, limit in searches]
+    assert together == alone

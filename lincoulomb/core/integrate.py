@@ -26,7 +26,8 @@ import numpy as np
 
 from .errors import ParameterError, SimulationError
 
-__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "FUNCTIONAL_ITERATION_LIMIT", "options", "integrator", "quiet", "solve", "batch", "check_finite",
+__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "FUNCTIONAL_ITERATION_LIMIT", "options", "integrator", "quiet", "solve",
+           "evaluate", "evaluate_batch", "batch", "check_finite",
            "check_collision"]
 
 #: Craft closer than this fraction of the reference separation have collided.
@@ -185,6 +186,57 @@ def batch(function, inputs, threads=2):
     count = sizes.pop()
     mapped = function.map(count, "thread", max(1, int(threads)))
     return solve(mapped, what=f"{function.name()} (batch of {count})", **inputs)
+
+
+def evaluate(function, x0, shapes):
+    """Outputs of a one-input Function, written in place into C arrays of ``shapes``; None if it failed.
+
+    CasADi's column-major (k, n) output is a C-ordered (n, k) array, so nothing is
+    converted or copied. Solver chatter is captured.
+    """
+    outputs = [np.full(shape, np.nan) for shape in shapes]
+    buffer, trigger = function.buffer()
+    buffer.set_arg(0, memoryview(np.ascontiguousarray(x0, dtype=float).reshape(-1)))
+    for k, out in enumerate(outputs):
+        buffer.set_res(k, memoryview(out.reshape(-1)))
+    with quiet():
+        try:
+            trigger()
+        except RuntimeError:
+            return None
+    return outputs if buffer.ret() == 0 else None
+
+
+def evaluate_batch(function, x0s, shapes, threads=2):
+    """`evaluate` for many inputs at once (rows of ``x0s``) through a CasADi thread ``map``.
+
+    Returns one list of outputs per sample, or None for a sample whose
+    evaluation fails. A failing sample stops only its thread's chunk; the samples
+    left unfinished there are evaluated again one by one, so every sample gets the
+    numbers a single run would give.
+    """
+    x0s = np.ascontiguousarray(x0s, dtype=float)
+    count = x0s.shape[0]
+    if count == 0:
+        return []
+    mapped = function.map(count, "thread", max(1, min(int(threads), count)))
+    outputs = [np.full((count,) + tuple(shape), np.nan) for shape in shapes]
+    buffer, trigger = mapped.buffer()
+    buffer.set_arg(0, memoryview(x0s.reshape(-1)))
+    for k, out in enumerate(outputs):
+        buffer.set_res(k, memoryview(out.reshape(-1)))
+    with quiet():
+        try:
+            trigger()
+        except RuntimeError:
+            pass
+    results = []
+    for i in range(count):
+        sample = [out[i] for out in outputs]
+        if buffer.ret() != 0 and not all(np.all(np.isfinite(a)) for a in sample):
+            sample = evaluate(function, x0s[i], shapes)     # failed, or left unfinished by a failure
+        results.append(sample)
+    return results
 
 
 def check_finite(states, t=None, unit="", what="state"):

@@ -20,10 +20,10 @@ import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
 from .nonlinear.residual import libration_residual, theta_amplitude
-from .nonlinear.simulate import nonlinear_response
+from .nonlinear.simulate import nonlinear_response, nonlinear_responses
 from .response import linear_response
 
-__all__ = ["capture_separation", "converges", "bisect_initial", "SaturationStudy", "saturation_study"]
+__all__ = ["capture_separation", "converges", "bisect_initial", "bisect_initials", "SaturationStudy", "saturation_study"]
 
 #: Orbits each bisection simulation runs before convergence is judged on its last orbit.
 BISECTION_ORBITS = 4.0
@@ -52,12 +52,46 @@ def converges(design, response):
     return bool(np.max(np.abs(response.dL[last])) <= tol_dl and np.max(np.abs(response.psi[last])) <= tol_psi)
 
 
-def _converges_from(design, field, value):
-    trial = dataclasses.replace(design, initial=dataclasses.replace(design.initial, **{field: value}))
-    try:
-        return converges(trial, nonlinear_response(trial, orbits=BISECTION_ORBITS))
-    except SimulationError:
-        return False
+def _converge(design, probes):
+    """Whether the loop converges from each (field, value) departure of the design's initial state.
+
+    All probes run at once through the batch runner (`nonlinear_responses`); a
+    failed simulation (the craft drift apart or collide) does not converge.
+    """
+    trials = [dataclasses.replace(design, initial=dataclasses.replace(design.initial, **{field: value}))
+              for field, value in probes]
+    responses = nonlinear_responses(design, [t.initial for t in trials], orbits=BISECTION_ORBITS)
+    return [not isinstance(r, SimulationError) and converges(t, r) for t, r in zip(trials, responses)]
+
+
+def bisect_initials(design, searches, iterations=24):
+    """`bisect_initial` for several (field, limit) searches at once, in lockstep through the batch runner.
+
+    Each search makes exactly the decisions it would make alone; every round of
+    bisection runs the pending probes of all searches in one batch.
+    """
+    searches = list(searches)
+    first = _converge(design, [(f, 0.0) for f, _ in searches] + [(f, limit) for f, limit in searches])
+    zero, full = first[:len(searches)], first[len(searches):]
+    results = [None] * len(searches)
+    brackets = {}
+    for k, (field, limit) in enumerate(searches):
+        if not zero[k]:
+            results[k] = (None, None)
+        elif full[k]:
+            results[k] = (limit, None)
+        else:
+            brackets[k] = [0.0, limit]
+    for _ in range(iterations):
+        if not brackets:
+            break
+        keys = sorted(brackets)
+        mids = [0.5 * (brackets[k][0] + brackets[k][1]) for k in keys]
+        for k, mid, ok in zip(keys, mids, _converge(design, [(searches[k][0], m) for k, m in zip(keys, mids)])):
+            brackets[k][0 if ok else 1] = mid
+    for k, (good, bad) in brackets.items():
+        results[k] = (good, (good, bad))
+    return results
 
 
 def bisect_initial(design, field, limit, iterations=24):
@@ -67,18 +101,7 @@ def bisect_initial(design, field, limit, iterations=24):
     being (last converging, first failing) values, (limit, None) when even
     ``limit`` converges, and (None, None) when not even 0 does.
     """
-    if not _converges_from(design, field, 0.0):
-        return None, None
-    if _converges_from(design, field, limit):
-        return limit, None
-    good, bad = 0.0, limit
-    for _ in range(iterations):
-        mid = 0.5 * (good + bad)
-        if _converges_from(design, field, mid):
-            good = mid
-        else:
-            bad = mid
-    return good, (good, bad)
+    return bisect_initials(design, [(field, limit)], iterations)[0]
 
 
 @dataclass(frozen=True)
@@ -150,9 +173,8 @@ def saturation_study(design, orbits=None, linear=None, nonlinear=None):
         except SimulationError as exc:
             nl, error = None, str(exc)
     capture = capture_separation(formation, design.max_abs_charge) - formation.separation
-    largest, largest_bracket = bisect_initial(design, "dL", formation.separation)
-    smallest, smallest_bracket = bisect_initial(design, "dL", -0.8 * formation.separation)
-    psi, psi_bracket = bisect_initial(design, "psi", 1.2)
+    (largest, largest_bracket), (smallest, smallest_bracket), (psi, psi_bracket) = bisect_initials(
+        design, [("dL", formation.separation), ("dL", -0.8 * formation.separation), ("psi", 1.2)])
     return SaturationStudy(
         max_abs_charge=design.max_abs_charge, linear=lin, nonlinear=nl, nonlinear_error=error,
         converged=nl is not None and converges(design, nl),

@@ -13,6 +13,7 @@ __all__ = [
     "Simulator",
     "integrate",
     "nonlinear_response",
+    "nonlinear_responses",
 ]
 
 lazy_exports(__name__, globals(), {
@@ -26,4 +27,5 @@ lazy_exports(__name__, globals(), {
     "Simulator": "simulate",
     "integrate": "simulate",
     "nonlinear_response": "simulate",
+    "nonlinear_responses": "simulate",
 })

@@ -17,7 +17,8 @@ import numpy as np
 
 from ...core.allocation import two_craft_charges
 from ...core.errors import SimulationError
-from ...core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
+from ...core.integrate import (COLLISION_FRACTION, check_collision, check_finite, evaluate, evaluate_batch,
+                               integrator, quiet, solve)
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
 from ..stability import coupled_poles
@@ -25,7 +26,7 @@ from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
 
-__all__ = ["Simulator", "integrate", "nonlinear_response"]
+__all__ = ["Simulator", "integrate", "nonlinear_response", "nonlinear_responses"]
 
 class Simulator:
     """A nonlinear closed-loop simulation built once and run from any initial state.
@@ -84,6 +85,28 @@ class Simulator:
             self.is_control = np.isin(self.events, control_steps)
             self.is_output = np.isin(self.events, self.tau)
 
+    def _shapes(self, x0):
+        return (self.tau.size, np.size(x0)), (self.tau.size, 8)
+
+    def _unpack(self, outputs, x0):
+        if outputs is None:
+            solve(self.flow, x0=x0)             # again, to raise the SimulationError with the reason
+        states, post = outputs
+        check_finite(states.T, self.tau / (2 * np.pi), " orbits")
+        return states.T, post[:, :6].T, post[:, 6].copy(), post[:, 7].copy()
+
+    def run_batch(self, x0s, threads=2):
+        """`run` for many initial states (rows of ``x0s``) at once; a failing run gives its SimulationError.
+
+        Continuous control only (sampled control runs them one after the other).
+        Each result equals the single run's.
+        """
+        x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
+        if self.events is not None:
+            return [_outcome(self.run, x0) for x0 in x0s]
+        results = evaluate_batch(self.whole, x0s, self._shapes(x0s[0]), threads)
+        return [_outcome(self._unpack, out, x0) for out, x0 in zip(results, x0s)]
+
     def _held(self, command):
         if self.bound is None:
             return command
@@ -96,11 +119,7 @@ class Simulator:
         x0 = np.asarray(x0, dtype=float)
         t_orbits = self.tau / (2 * np.pi)
         if self.events is None:
-            states, post = _evaluate(self.whole, x0, (self.tau.size, x0.size), (self.tau.size, 8))
-            if states is None:
-                solve(self.flow, x0=x0)             # again, to raise the SimulationError with the reason
-            check_finite(states.T, t_orbits, " orbits")
-            return states.T, post[:, :6].T, post[:, 6].copy(), post[:, 7].copy()
+            return self._unpack(evaluate(self.whole, x0, self._shapes(x0)), x0)
         x = x0.copy()
         command = float(self.q_fun(x))
         held = self._held(command)
@@ -150,22 +169,11 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness)
 
 
-def _evaluate(function, x0, *shapes):
-    """Outputs of a one-input Function written in place into C arrays of ``shapes`` (None if it failed).
-
-    CasADi's column-major (k, n) output is a C-ordered (n, k) array, so no copy is made.
-    """
-    outputs = [np.zeros(shape) for shape in shapes]
-    buffer, trigger = function.buffer()
-    buffer.set_arg(0, memoryview(np.ascontiguousarray(x0, dtype=float)))
-    for k, out in enumerate(outputs):
-        buffer.set_res(k, memoryview(out.reshape(-1)))
-    with quiet():
-        try:
-            trigger()
-        except RuntimeError:
-            return [None] * len(outputs)
-    return outputs if buffer.ret() == 0 else [None] * len(outputs)
+def _outcome(fn, *args):
+    try:
+        return fn(*args)
+    except SimulationError as exc:
+        return exc
 
 
 def _step(flow, x0, p):
@@ -173,6 +181,38 @@ def _step(flow, x0, p):
         return flow(x0=x0, p=p)["xf"]
     except RuntimeError:
         return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
+
+
+def _simulator(design, orbits, gravity):
+    formation, settings = design.formation, design.simulation
+    equilibrium = reference_equilibrium(formation, settings.reference_charge)
+    t = time_grid(formation, settings, orbits)
+    q_eq = equilibrium.charge_product / abs(formation.reference_charge_product)
+    gain = tuple(float(k) for k in design.law.gain_nd)
+    q_scale = abs(formation.reference_charge_product)
+    bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
+    # the closed loop's fastest pole (the uncontrollable theta pair at 2 is always there) sets the stiffness
+    stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
+    sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
+                            bound, stiffness)
+    return sim, equilibrium, t
+
+
+def _response(design, t, outcome, collision_fraction):
+    formation = design.formation
+    if isinstance(outcome, SimulationError):
+        raise outcome
+    states, hill, commanded, applied = outcome
+    length = hill[0] * formation.separation
+    check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
+    w = formation.orbit_rate
+    q_scale = abs(formation.reference_charge_product)
+    product = applied * q_scale
+    q1, q2 = equal_magnitude_charges(product)
+    return Response(t=t, orbit_period=formation.orbit_period, dL=length - formation.separation,
+                    psi=hill[1], theta=hill[2], dL_dot=hill[3] * formation.separation * w,
+                    psi_dot=hill[4] * w, theta_dot=hill[5] * w, charge_product=product, q1=q1, q2=q2,
+                    commanded_charge_product=None if design.max_abs_charge is None else commanded * q_scale)
 
 
 def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION):
@@ -197,25 +237,32 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
         If the integrator fails, a state becomes non-finite or the craft collide
         (see ``collision_fraction``).
     """
-    formation, settings = design.formation, design.simulation
-    equilibrium = reference_equilibrium(formation, settings.reference_charge)
-    x0 = initial_state(formation, design.initial, equilibrium)
-    t = time_grid(formation, settings, orbits)
-    q_eq = equilibrium.charge_product / abs(formation.reference_charge_product)
-    gain = tuple(float(k) for k in design.law.gain_nd)
-    q_scale = abs(formation.reference_charge_product)
-    bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
-    # the closed loop's fastest pole (the uncontrollable theta pair at 2 is always there) sets the stiffness
-    stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
-    sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound, stiffness)
-    states, hill, commanded, applied = sim.run(x0)
-    length = hill[0] * formation.separation
-    check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
-    w = formation.orbit_rate
-    product = applied * q_scale
-    q1, q2 = equal_magnitude_charges(product)
-    return Response(t=t, orbit_period=formation.orbit_period, dL=length - formation.separation,
-                    psi=hill[1], theta=hill[2], dL_dot=hill[3] * formation.separation * w,
-                    psi_dot=hill[4] * w, theta_dot=hill[5] * w, charge_product=product, q1=q1, q2=q2,
-                    commanded_charge_product=None if bound is None else commanded * q_scale)
+    sim, equilibrium, t = _simulator(design, orbits, gravity)
+    x0 = initial_state(design.formation, design.initial, equilibrium)
+    return _response(design, t, _outcome(sim.run, x0), collision_fraction)
+
+
+def nonlinear_responses(design, initials, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION,
+                        threads=2):
+    """`nonlinear_response` of ``design`` from many initial states at once (the batch runner).
+
+    Parameters
+    ----------
+    design : TetherDesign
+    initials : sequence of InitialState
+    orbits, gravity, collision_fraction
+        As for `nonlinear_response`.
+    threads : int
+        Worker threads of the CasADi map.
+
+    Returns
+    -------
+    list
+        One `Response` per initial state, or the `SimulationError` of a run that
+        failed. Every response equals the one `nonlinear_response` gives for that
+        initial state (a test asserts it).
+    """
+    sim, equilibrium, t = _simulator(design, orbits, gravity)
+    x0s = np.array([initial_state(design.formation, initial, equilibrium) for initial in initials])
+    outcomes = sim.run_batch(x0s, threads) if len(x0s) else []
+    return [_outcome(_response, design, t, outcome, collision_fraction) for outcome in outcomes]
