@@ -13,7 +13,7 @@ SET = [DESIGNS / "natarajan2006.toml", DESIGNS / "natarajan2006-optimum.toml", D
 def test_compare_design_set(tmp_path, capsys):
     code = main(["compare", *map(str, SET), "--out", str(tmp_path), "--json"])
     rows = json.loads(capsys.readouterr().out)
-    assert code == 0
+    assert code == 1                         # the LQR design fails the first design's requirements (settling)
     names = [r["name"] for r in rows]
     assert names[:3] == ["natarajan2006", "natarajan2006-optimum", "natarajan2006-lqr"]
     assert "paper PD (n = 12, α = 2.28)" not in names        # the first design already is the paper's law
@@ -32,7 +32,26 @@ def test_compare_design_set(tmp_path, capsys):
         table = list(csv.DictReader(handle))
     assert [t["name"] for t in table] == names
     markdown = (tmp_path / "compare.md").read_text()
-    assert markdown.startswith("| candidate |") and markdown.count("\n") == len(rows) + 2
+    assert markdown.startswith("Every row simulated over 3 orbits and judged against the requirements of "
+                               "natarajan2006.\n\n| candidate |")
+    assert markdown.count("\n") == len(rows) + 4
+    assert all(r["judged_against"] == "natarajan2006" for r in rows)
+    assert by["natarajan2006-lqr"]["failed"] == ["min_decay_rate_nd", "max_settling_orbits"]   # 0.21 < 0.5, 2.9 > 1.5
+
+
+def test_compare_judges_every_row_against_one_set_over_one_horizon(tmp_path, capsys):
+    """The LQR file asks for 4 orbits and its own limits; in the comparison it gets the first design's."""
+    code = main(["compare", str(SET[0]), str(SET[2]), "--no-builtin", "--out", str(tmp_path / "a"), "--json",
+                 "--requirements", str(SET[2])])
+    rows = json.loads(capsys.readouterr().out)
+    assert code == 1 and [r["passed"] for r in rows] == [False, True]
+    assert rows[0]["failed"] == ["min_phase_margin_deg"]          # the paper's 19.6 deg against the LQR's 60
+    assert rows[0]["judged_against"] == str(SET[2])
+    direct = main(["simulate", str(SET[2]), "--orbits", "3", "--out", str(tmp_path / "b"), "--json"])
+    simulated = json.loads(capsys.readouterr().out)
+    assert direct == 0
+    assert rows[1]["nonlinear_final_ptp_dL_m"] == pytest.approx(simulated["nonlinear"]["final_orbit_ptp_dL_m"],
+                                                                rel=1e-12)
 
 
 def test_compare_exit_1_when_a_given_design_fails(tmp_path, capsys, write_design):

@@ -11,14 +11,46 @@ def add_parser(sub):
     p = sub.add_parser(NAME, help="compare charge laws: the paper's PD, the root-locus optimum, LQR, your designs",
                        description="Poles, decay, damping, margins, linear and nonlinear settling, peak charge, "
                                    "charge effort, LQ cost and requirement verdicts of each candidate. The "
-                                   "built-in candidates use the first design's formation and settings. Writes "
-                                   "DIR/compare.md and DIR/compare.csv. Exit 1 if a design file given fails its "
-                                   "requirements.")
+                                   "built-in candidates use the first design's formation and settings; every row "
+                                   "is simulated over the first design's horizon and judged against one set of "
+                                   "requirements (the first design's, or --requirements). Writes DIR/compare.md "
+                                   "and DIR/compare.csv. Exit 1 if a design file given fails those requirements.")
     p.add_argument("designs", nargs="+", help="design files (TOML)")
     p.add_argument("--no-builtin", action="store_true", help="compare only the design files given")
+    p.add_argument("--requirements", metavar="FILE",
+                   help="judge every row against this tether design file's [requirements] (default: the first "
+                        "design's)")
     add_output_options(p, "default: out/<first design name>")
     p.add_argument("--json", action="store_true", help="print the rows as a JSON list")
     p.set_defaults(run=run)
+
+
+#: The columns of the terminal table (the full table is in compare.md and compare.csv).
+TERMINAL = (("name", "candidate", "s"), ("min_decay_rate_nd", "decay", ".3f"), ("min_damping", "zeta", ".3f"),
+            ("gain_margin_db", "GM dB", ".2f"), ("phase_margin_deg", "PM", ".1f"),
+            ("settling_orbits_nonlinear_psi", "settle", ".2f"), ("nonlinear_final_ptp_dL_m", "resid m", ".3f"),
+            ("peak_abs_q_uC", "peak q", ".3f"), ("lq_cost", "LQ", ".3g"), ("passed", "req", "s"))
+
+
+def terminal_table(rows, width=28):
+    """The comparison as fixed-width text: a few columns, long names shortened (about 100 characters)."""
+    from ..core.fmt import num, symbols, verdict
+
+    sym = symbols()
+    widths = [width, 6, 5, 6, 5, 6, 7, 6, 6, 4]
+    head = list(h for _, h, _ in TERMINAL)
+    head[4] = "PM" + sym["deg"].strip()
+    head[7] = f"|q| {sym['uC']}"
+    lines = ["  ".join(h.rjust(w) if i else h.ljust(w) for i, (h, w) in enumerate(zip(head, widths)))]
+    for row in rows:
+        cells = []
+        for i, ((key, _, spec), w) in enumerate(zip(TERMINAL, widths)):
+            value = row.get(key)
+            text = (row["name"] if len(row["name"]) <= w else row["name"][:w - 1] + "…") if key == "name" else (
+                verdict(value) if key == "passed" else num(value, spec, none=sym["none"]))
+            cells.append(text.ljust(w) if i == 0 else text.rjust(w))
+        lines.append("  ".join(cells))
+    return "\n".join(lines)
 
 
 def run(args):
@@ -26,11 +58,30 @@ def run(args):
     from ..designs import load_tether_design
 
     designs = [(path, load_tether_design(path)) for path in args.designs]
+    requirements = None
+    judged = designs[0][1].name
+    if args.requirements is not None:
+        from ..core.errors import DesignFileError
+
+        try:
+            requirements = load_tether_design(args.requirements).requirements
+        except DesignFileError as exc:
+            raise DesignFileError("--requirements", str(exc)) from None
+        judged = args.requirements
     with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
         from ..tether.compare import COLUMNS, compare
 
-        rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin)]
+        rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin, requirements=requirements)]
+        for row in rows:
+            row["judged_against"] = judged
+        horizon = designs[0][1].simulation.orbits
+        note = (f"Every row simulated over {horizon:g} orbits and judged against the requirements of "
+                f"{judged}.\n\n")
         markdown = table_markdown(rows, COLUMNS)
-        out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": markdown.encode()})
-    print(dumps(rows) if args.json else markdown + f"\nwrote compare.md and compare.csv to {out.path}")
+        out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": (note + markdown).encode()})
+    if args.json:
+        print(dumps(rows))
+    else:
+        print(terminal_table(rows))
+        print(f"\n{note.strip()} Full table: {out.path / 'compare.md'} and compare.csv")
     return 0 if all(row["passed"] for row in rows[:len(designs)]) else 1

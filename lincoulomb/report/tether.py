@@ -242,7 +242,7 @@ def _saturation(design, study):
     return section
 
 
-def _comparison(rows, missing):
+def _comparison(design, rows, missing):
     rows = [r.to_dict() for r in rows]
     headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
                "nl residual δL [m]", "peak |q| [μC]", "LQ cost", "requirements")
@@ -253,9 +253,11 @@ def _comparison(rows, missing):
                    verdict(True) if r["passed"] else verdict(False) + ": " + ", ".join(r["failed"])) for r in rows)
     return Section("Comparison with the alternatives").add(
         "The design, the alternatives its file names, and the built-in candidates (the paper's PD law, the "
-        "root-locus optimum, LQR by Bryson's rule, the PD law best under the first LQR's cost) on the same "
-        "formation and initial state. Settling in orbits, — where a history does not settle within the run; the "
-        "LQ cost uses the first LQR's weights.", Table(headers, table),
+        "root-locus optimum, LQR by Bryson's rule, the PD law best under the first LQR's cost; these on the "
+        "design's formation and initial state). Every row is simulated over the design's "
+        f"{design.simulation.orbits:g} orbits and judged against the design's requirements. Settling in orbits, — "
+        "where a history does not settle within the run; the LQ cost uses the first LQR's weights.",
+        Table(headers, table),
         *(f"**Alternative not compared:** {reason}." for reason in missing))
 
 
@@ -286,7 +288,7 @@ def tether_sections(analysis, progress):
                 _validation(analysis)]
     if saturation is not None:
         sections.append(_saturation(design, saturation))
-    sections += [_comparison(rows, analysis.missing), _requirements(analysis)]
+    sections += [_comparison(design, rows, analysis.missing), _requirements(analysis)]
     metrics = {
         "kind": "tether",
         "passed": analysis.passed,

@@ -4,10 +4,13 @@ The built-in candidates are the paper's PD law (n = 12, alpha = 2.28), the
 root-locus optimum (`lincoulomb.tether.rootlocus.optimal_pd_gains`), two LQR
 designs by Bryson's rule and the PD law that is best under the first LQR's cost
 (`lincoulomb.tether.laws.best_pd_gains`). They take the formation, initial
-state, simulation settings, charge bound and requirements of the first design
-given; every further design file is a candidate of its own, with its own
-settings. Each row is read off a `lincoulomb.tether.analysis.TetherAnalysis`,
-so a design already analysed (the report's own) is not simulated again.
+state, simulation settings and charge bound of the first design given; every
+further design file is a candidate with its own formation, law and initial
+state. One comparison judges every row against one set of requirements (the
+first design's, or the ones given) and simulates every row over the first
+design's horizon, so the rows can be compared. Each row is read off a
+`lincoulomb.tether.analysis.TetherAnalysis`, so a design already analysed (the
+report's own) is not simulated again.
 """
 
 import dataclasses
@@ -146,7 +149,15 @@ def compare_row(name, analysis, cost_weights, source="built-in"):
         nonlinear_error=analysis.nonlinear_error, requirements=requirements)
 
 
-def compare(designs, builtin=True, analyses=None):
+def _on_common_terms(design, reference, requirements):
+    """``design`` judged against ``requirements`` and simulated over ``reference``'s horizon."""
+    settings = dataclasses.replace(design.simulation, orbits=reference.simulation.orbits,
+                                   samples_per_orbit=reference.simulation.samples_per_orbit)
+    changed = dataclasses.replace(design, requirements=requirements, simulation=settings)
+    return design if changed == design else changed
+
+
+def compare(designs, builtin=True, analyses=None, requirements=None):
     """Compare the built-in candidates (on the first design) and every design given.
 
     Parameters
@@ -157,6 +168,8 @@ def compare(designs, builtin=True, analyses=None):
         Include the built-in candidates.
     analyses : dict, optional
         TetherDesign -> TetherAnalysis already made (the report passes its own).
+    requirements : Requirements, optional
+        What every row is judged against; the first design's by default.
 
     Returns
     -------
@@ -174,10 +187,13 @@ def compare(designs, builtin=True, analyses=None):
         return analyses[design]
 
     first = designs[0][1]
+    requirements = first.requirements if requirements is None else requirements
+    first = _on_common_terms(first, first, requirements)
     builtins = candidates(first)
     weights_law = builtins[2][1].law
     weights = (weights_law.q_diag, weights_law.r)
-    rows = [compare_row(design.name, analysis(design), weights, source=str(source)) for source, design in designs]
+    rows = [compare_row(design.name, analysis(_on_common_terms(design, first, requirements)), weights,
+                        source=str(source)) for source, design in designs]
     if builtin:
         given = [tuple(np.round(d.law.gain_nd, 12)) for _, d in designs]
         for name, design in builtins:
