@@ -156,3 +156,45 @@ def _is_barycenter(data):
 
 
 KIND = DesignKind("barycenter", "orbit-element barycenter", _is_barycenter, barycenter_from_dict)
+
+
+#: The commented template `lincoulomb init barycenter NAME` writes; as written it is Schaub & Kim's
+#: Table 1 chief and passes `lincoulomb barycenter`.
+TEMPLATE = '''# An orbit-element barycenter study for lincoulomb (written by `lincoulomb init barycenter`).
+# Schaub & Kim (2004): the Cartesian barycenter against the orbit-element barycenter of a formation.
+# SI units (angles in degrees), the unit in each key. Optional keys are commented out at their defaults.
+# Run it with `lincoulomb barycenter {file} --out out/{name}`; report: `lincoulomb report {file}`.
+name = "{name}"                  # names the output folders
+
+[chief]                          # the orbit-element barycenter (the chief orbit)
+a_m = 6739.6e3                   # semi-major axis [m]
+e = 9.0e-4                       # eccentricity, 0 <= e < 1
+i_deg = 51.7                     # inclination [deg]
+raan_deg = 14.6                  # right ascension of the ascending node [deg]
+argp_deg = -33.0                 # argument of periapsis [deg]
+M_deg = -19.0                    # mean anomaly at the epoch [deg]
+# mu_m3_s2 = 3.986004418e14      # gravitational parameter [m^3/s^2] (Earth's)
+
+[craft]
+masses_kg = [1.0, 1.0]           # craft masses [kg] of the deviation study (only their ratios matter)
+
+# [study]
+# max_separation_m = 1000.0      # largest craft-to-barycenter separation of the Table 2 sweep [m]
+# steps = 10                     # steps of the sweep
+# sizing = "paper"               # or "max-separation": how an element difference is sized
+# eval_M_deg = -19.0             # epoch where the deviation is evaluated [deg] (default M_deg)
+
+# [momentum]                     # a charged N-craft formation integrated about the chief
+# masses_kg = [50.0, 75.0, 100.0]
+# positions_m = [[20.0, 0.0, 5.0], [-10.0, 25.0, -5.0], [0.0, -20.0, 10.0]]   # Hill frame [m]
+# velocities_m_s = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]      # default: CW no-drift
+# charges_C = [4.0e-6, -3.0e-6, 3.6e-6]          # q_i = Q_i cos(2 pi t / P_i + phi_i) [C]
+# charge_periods_s = [1800.0, 2700.0, 3600.0]    # P_i [s]
+# charge_phases_deg = [0.0, 30.0, 60.0]          # phi_i [deg]
+# orbits = 1.0                   # duration [orbits]
+# samples = 201                  # output samples
+# j2 = false                     # include the Earth's J2
+# debye_length_m = 100.0         # Debye shielding [m] (vacuum if absent)
+# scales = [0.5, 1.0, 2.0, 4.0]  # separation scales of the OEB-sum study
+# coulomb_constant = 8.99e9
+'''

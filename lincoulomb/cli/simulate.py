@@ -63,6 +63,18 @@ def run(args):
                   f"{sym['psi']} {num(mm['settling_orbits_psi'], '.3f', none='not settled')} orbits; "
                   f"final-orbit ptp {sym['dL']} {mm['final_orbit_ptp_dL_m']:.3g} m; max |q| "
                   f"{mm['max_abs_q_C'] * 1e6:.4g} {sym['uC']}")
+        if "saturation" in m:
+            sat = m["saturation"]
+
+            def limit(key, unit):
+                return num(sat[key], ".4g", unit, none="none (not even from zero)")
+
+            print(f"  with |q| {sym['le']} {sat['max_abs_uC']:.4g} {sym['uC']}: the design's manoeuvre "
+                  f"{'converges' if sat['design_converges'] else 'does NOT converge'}; converging region "
+                  f"{sym['dL']}(0) from {limit('smallest_converging_dL_m', ' m')} to "
+                  f"{limit('largest_converging_dL_m', ' m')}, |{sym['psi']}(0)| up to "
+                  f"{limit('largest_converging_psi_rad', ' rad')} (static capture limit "
+                  f"{sat['capture_dL_m']:.4g} m)")
         if "max_abs_diff_dL_m" in m:
             predicted = m["libration_residual"]["predicted_ptp_dL_m"]
             print(f"  max |{sym['dL']} linear - {sym['dL']} nonlinear| = {m['max_abs_diff_dL_m']:.3g} m"

@@ -105,3 +105,35 @@ def _is_invariant(data):
 
 
 KIND = DesignKind("invariant", "three-craft invariant shape", _is_invariant, invariant_from_dict)
+
+
+#: The commented template `lincoulomb init invariant NAME` writes; as written it is Hogan & Schaub's
+#: circular example (Tables 1-2) and passes `lincoulomb invariant`.
+TEMPLATE = '''# A three-craft collinear invariant shape for lincoulomb (written by `lincoulomb init invariant`).
+# Hogan & Schaub (2010): constant charges hold a spinning collinear shape in deep space.
+# SI units, the unit in each key. Optional keys are commented out at their defaults.
+# Design and verify it with `lincoulomb invariant {file}`; report: `lincoulomb report {file}`.
+name = "{name}"                  # names the output folders
+
+[formation]
+masses_kg = [100.0, 75.0, 50.0]  # m1, m2, m3 [kg]; craft 2 flies between craft 1 and craft 3
+# debye_length_m = 200.0         # plasma Debye length [m] (vacuum if absent); compensated for circular shapes
+# coulomb_constant = 8.99e9      # k_c [N m^2/C^2]
+
+[shape]
+separations_m = [50.0, 25.0]     # r12, r23 [m]: fixed (circular) or at apoapsis (elliptic)
+# periapsis_separations_m = [40.0, 20.0]   # r12, r23 at periapsis for an elliptic shape (same r23/r12)
+period_s = 14400.0               # period of the spin [s]
+
+# [charge]
+# max_abs_uC = 15.0              # bound on every |q| [uC]; below the optimum the check fails with how far
+
+[simulation]
+periods = 3.0                    # verification window, centred on the design state [periods], at most 100
+samples_per_period = 400         # output samples per period
+
+# [requirements]
+# max_ratio_error = 1e-5         # |r23/r12 - chi| over the window
+# max_collinearity_error_m = 5e-4  # distance of craft 2 from the line 1-3 [m] (default 1e-5 r12)
+# max_separation_error_m = 5e-4  # departure of r12, r23 from the design [m] (default 1e-5 r12)
+'''

@@ -252,3 +252,60 @@ def _is_tether(data):
 #: The two-craft tether kind: the default, so it is listed last in `lincoulomb.designs`.
 KIND = DesignKind("tether", "two-craft tether", _is_tether, tether_from_dict)
 
+
+
+#: The commented template `lincoulomb init tether NAME` writes (``{name}`` is filled in); as written it is
+#: the paper's Table 1 design and passes `lincoulomb check`.
+TEMPLATE = '''# A two-craft Coulomb tether design for lincoulomb (written by `lincoulomb init tether`).
+# SI units, the unit in each key. Optional keys are commented out at their defaults.
+# Check it with `lincoulomb check {file}`, simulate it with `lincoulomb simulate {file}`,
+# and write its report with `lincoulomb report {file}`.
+name = "{name}"                  # names the output folders: printable, one line, no path separators
+
+[formation]
+masses_kg = [150.0, 150.0]       # m1 (outward, away from Earth) and m2 [kg], 1e-3 to 1e9 each
+separation_m = 25.0              # reference separation L_ref [m], 1e-3 m to 1 % of the orbit radius
+orbit_rate_rad_s = 7.2915e-5     # orbit rate Omega [rad/s] (GEO); or give orbit_radius_m instead:
+# orbit_radius_m = 42164e3       # circular orbit radius [m] about the Earth, above 6378137 m
+# coulomb_constant = 8.99e9      # k_c [N m^2/C^2], the paper's value
+# debye_length_m = 1000.0        # plasma Debye length [m] (vacuum if absent), at least L_ref / 50
+
+[control]
+law = "pd"                       # "pd" (Natarajan & Schaub Eq. 18) or "lqr"
+n = 12.0                         # PD gains as the paper's n > 9 and alpha: C~1 = n, C~2 = alpha sqrt(n - 9)
+alpha = 2.28
+# c1 = 12.0                      # or the nondimensional gains C~1, C~2 themselves (any real values,
+# c2 = 3.949                     # unstable ones included): use c1/c2 instead of n/alpha
+# law = "lqr" takes q_diag = [q_psi, q_psi', q_x, q_x'] and r (weights on the canonical states and
+# u = dQ/|Q_ref|), or Bryson's rule from the allowed excursions:
+# max_dL_m = 0.5                 # allowed |dL| [m]
+# max_psi_rad = 0.1              # allowed |psi| [rad]
+# max_dQ_C2 = 6.2e-13            # allowed |dQ| [C^2]
+
+[simulation]
+dL_m = 0.5                       # initial separation error [m]: L_ref + dL > 0, at most 10 L_ref
+psi_rad = 0.1                    # initial in-plane angle [rad], |psi| <= pi
+theta_rad = 0.1                  # initial out-of-plane angle [rad], |theta| < pi/2
+# dL_dot_m_s = 0.0               # initial rates [m/s, rad/s]
+# psi_dot_rad_s = 0.0
+# theta_dot_rad_s = 0.0
+orbits = 3.0                     # simulated time [orbits], at most 1000
+# samples_per_orbit = 200        # output samples per orbit
+# reference_charge = "linearized"  # Q_ref of Eq. (7), or "exact" (the exact nonlinear nadir equilibrium)
+# control_period_s = 60.0        # sample-and-hold period of the charge law [s] (continuous if absent)
+# integrator = "cvodes"          # or "idas"
+# rel_tol = 1e-10                # integrator tolerances on the canonical state
+# abs_tol = 1e-12
+
+[requirements]                   # what `lincoulomb check` gates on; asymptotic stability always
+min_decay_rate_nd = 0.5          # slowest decay rate of the coupled modes [Omega]
+max_settling_orbits = 1.5        # 2 % settling of dL and psi, linear model [orbits]
+# min_gain_margin_db = 2.0       # |gain margin| to the nearest destabilizing loop gain [dB]
+# min_phase_margin_deg = 15.0    # phase margin, loop broken at the charge input [deg]
+
+# [charge]
+# max_abs_uC = 1.49              # bound on every craft's |q| [uC]
+
+# [report]
+# alternatives = ["other-design.toml"]   # designs compared in the report, relative to this file
+'''

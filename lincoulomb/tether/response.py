@@ -63,7 +63,7 @@ class Response:
             columns["Q_achieved_C2"] = self.charge_product
         lines = [",".join(columns)]
         data = np.column_stack(list(columns.values()))
-        lines += [",".join(f"{v:.17g}" for v in row) for row in data]
+        lines += [",".join(map(repr, row.tolist())) for row in data]      # shortest round-trip decimals
         return "\n".join(lines) + "\n"
 
     def settling_orbits(self, name, fraction=0.02):

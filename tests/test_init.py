@@ -1,0 +1,46 @@
+"""`lincoulomb init`: every template documents every key and passes its command as written."""
+
+import re
+
+import pytest
+
+from lincoulomb.cli import main
+
+KINDS = {
+    "tether": ("check", "lincoulomb.tether.designfile",
+               ("TOP_KEYS", "FORMATION_KEYS", "CONTROL_KEYS", "SIMULATION_KEYS", "REQUIREMENT_KEYS")),
+    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS",)),
+    "barycenter": ("barycenter", "lincoulomb.barycenter.designfile",
+                   ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS")),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    command, _, _ = KINDS[kind]
+    assert main(["init", kind, f"my-{kind}"]) == 0
+    assert main([command, f"my-{kind}.toml"]) == 0
+    assert main(["check", f"my-{kind}.toml"]) == 0
+
+
+@pytest.mark.parametrize("kind", sorted(KINDS))
+def test_template_mentions_every_key_of_its_kind(kind):
+    import importlib
+
+    _, module_name, tables = KINDS[kind]
+    module = importlib.import_module(module_name)
+    keys = {key for table in tables for key in getattr(module, table)}
+    text = module.TEMPLATE
+    missing = [k for k in keys if not re.search(rf"(^|[#\s\[]){re.escape(k)}\b", text, re.M)]
+    assert not missing
+
+
+def test_init_never_overwrites_and_checks_the_name(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mine.toml").write_text("precious")
+    assert main(["init", "tether", "x", "--out", "mine.toml"]) == 2
+    assert (tmp_path / "mine.toml").read_text() == "precious"
+    assert main(["init", "tether", "a/b"]) == 2
+    err = capsys.readouterr().err
+    assert "never overwrites" in err and "name: must be a plain file name" in err
