@@ -19,6 +19,7 @@ def add_parser(sub):
     p.add_argument("designs", nargs="+", metavar="DESIGN", help="design files (TOML) or folders of them")
     p.add_argument("--json", action="store_true", help="print JSON: one object for one design file, else a list")
     p.add_argument("--junit", metavar="FILE", help="also write JUnit XML (one testcase per requirement)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar over several designs")
     p.set_defaults(run=run)
 
 
@@ -89,7 +90,12 @@ def run(args):
     single = len(args.designs) == 1 and len(paths) == 1 and not Path(args.designs[0]).is_dir()
     if args.junit is not None and not args.junit.strip():
         raise ParameterError("--junit", "is empty; give a file name")
-    entries = run_gate(paths)
+    from .common import progress_bar
+
+    bar = progress_bar(args, len(paths), NAME) if len(paths) > 1 else None
+    entries = run_gate(paths, progress=None if bar is None else (lambda path: bar(Path(path).name)))
+    if bar is not None:
+        bar.close()
     status = gate_status(entries)
     if args.junit is not None:
         from ..report.junit import junit_xml

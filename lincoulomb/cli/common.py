@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-__all__ = ["add_output_options", "output_directory"]
+__all__ = ["add_output_options", "add_quiet", "output_directory", "progress_bar"]
 
 
 def add_output_options(parser, default):
@@ -26,3 +26,14 @@ def output_directory(args, command, designs, default=None):
     if target is None:
         return contextlib.nullcontext(None)
     return OutputDirectory(Path(target) if target else target, command, designs, wait=args.wait)
+
+
+def add_quiet(parser):
+    parser.add_argument("--quiet", action="store_true", help="no progress bar (none is drawn when stderr is piped)")
+
+
+def progress_bar(args, total, desc):
+    """A `lincoulomb.core.progress.Progress` of ``total`` steps, hidden under ``--quiet`` or off a terminal."""
+    from ..core.progress import Progress
+
+    return Progress(total, enabled=False if getattr(args, "quiet", False) else None, desc=desc)

@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from .common import add_output_options, output_directory
+from .common import add_output_options, add_quiet, output_directory, progress_bar
 
 NAME = "compare"
 
@@ -22,6 +22,7 @@ def add_parser(sub):
                         "design's)")
     add_output_options(p, "default: out/<first design name>")
     p.add_argument("--json", action="store_true", help="print the rows as a JSON list")
+    add_quiet(p)
     p.set_defaults(run=run)
 
 
@@ -71,7 +72,10 @@ def run(args):
     with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
         from ..tether.compare import COLUMNS, compare
 
-        rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin, requirements=requirements)]
+        bar = progress_bar(args, len(designs) + (0 if args.no_builtin else 6), NAME)
+        rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin, requirements=requirements,
+                                                 progress=bar)]
+        bar.close()
         for row in rows:
             row["judged_against"] = judged
         horizon = designs[0][1].simulation.orbits

@@ -36,7 +36,7 @@ def run(args):
         folders = [stack.enter_context(OutputDirectory(target, NAME, [path], wait=args.wait))
                    for target, (path, _) in zip(targets, designs)]       # every destination, before computing
         from ..report.build import make_report, report_files, steps
-        from ..report.progress import Progress
+        from ..core.progress import Progress
 
         for folder, (path, design) in zip(folders, designs):
             progress = Progress(steps(design), enabled=None if not args.quiet else False)

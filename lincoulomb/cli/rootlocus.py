@@ -3,7 +3,7 @@
 import math
 from pathlib import Path
 
-from .common import add_output_options, output_directory
+from .common import add_output_options, add_quiet, output_directory, progress_bar
 
 NAME = "rootlocus"
 
@@ -19,6 +19,7 @@ def add_parser(sub):
                    "default 2 and 2.28)")
     add_output_options(p, "default: out/<design name>")
     p.add_argument("--json", action="store_true", help="print the study as JSON")
+    add_quiet(p)
     p.set_defaults(run=run)
 
 
@@ -36,9 +37,14 @@ def run(args):
         from ..tether.plots import rootlocus_figure
         from ..tether.rootlocus import root_locus_study
 
+        bar = progress_bar(args, 2, NAME)
+        bar("loci, decay-rate map and optimum")
         study = root_locus_study(design.law, alphas=tuple(args.alpha) if args.alpha else (2.0, 2.28))
         result = study.to_dict()
-        out.publish({"rootlocus.png": png_bytes(rootlocus_figure(study)), "rootlocus.json": (dumps(result) + "\n").encode()})
+        bar("figure")
+        out.publish({"rootlocus.png": png_bytes(rootlocus_figure(study)),
+                     "rootlocus.json": (dumps(result) + "\n").encode()})
+        bar.close()
     if args.json:
         print(dumps(result))
         return 0

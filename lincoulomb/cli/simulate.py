@@ -3,7 +3,7 @@
 import math
 from pathlib import Path
 
-from .common import add_output_options, output_directory
+from .common import add_output_options, add_quiet, output_directory, progress_bar
 
 NAME = "simulate"
 
@@ -20,6 +20,7 @@ def add_parser(sub):
     p.add_argument("--orbits", type=float, help="simulated time in orbits (default: the design's)")
     add_output_options(p, "default: out/<design name>")
     p.add_argument("--json", action="store_true", help="print metrics.json to stdout")
+    add_quiet(p)
     p.set_defaults(run=run)
 
 
@@ -34,21 +35,27 @@ def run(args):
     with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
         from ..core.figures import png_bytes
         from ..tether.plots import response_figure, saturation_figure
-        from ..tether.saturation import saturation_study
+        from ..tether.saturation import STUDY_STEPS, saturation_study
         from ..tether.validation import MODELS, validate
 
         models = MODELS if args.model == "both" else (args.model,)
+        bounded = design.max_abs_charge is not None and "nonlinear" in models
+        bar = progress_bar(args, 2 + (STUDY_STEPS if bounded else 0), NAME)
+        bar("linear and nonlinear models" if len(models) == 2 else f"{models[0]} model")
         result = validate(design, models, args.orbits)
         responses = {name: getattr(result, name) for name in models}
         files = {f"{name}.csv": r.csv_text().encode() for name, r in responses.items()}
-        files["response.png"] = png_bytes(response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)"))
-        if design.max_abs_charge is not None and "nonlinear" in models:
-            study = saturation_study(design, args.orbits)
+        if bounded:
+            study = saturation_study(design, args.orbits, progress=bar)
             result.metrics["saturation"] = study.to_dict()
+        bar("figures")
+        files["response.png"] = png_bytes(response_figure(responses, f"{design.name}: linear (—) and nonlinear (--)"))
+        if bounded:
             files["saturation.png"] = png_bytes(saturation_figure(
                 study, f"{design.name}: |q| ≤ {design.max_abs_charge * 1e6:.4g} μC"))
         files["metrics.json"] = (dumps(result.metrics) + "\n").encode()
         out.publish(files)
+        bar.close()
     if args.json:
         print(dumps(result.metrics))
     else:

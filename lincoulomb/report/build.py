@@ -10,7 +10,7 @@ import importlib
 from ..core.output import OutputDirectory, dumps
 from ..designs import load_design
 from .document import Report
-from .progress import Progress
+from ..core.progress import Progress
 from .render import html_page, markdown
 
 __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",

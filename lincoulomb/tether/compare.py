@@ -157,7 +157,7 @@ def _on_common_terms(design, reference, requirements):
     return design if changed == design else changed
 
 
-def compare(designs, builtin=True, analyses=None, requirements=None):
+def compare(designs, builtin=True, analyses=None, requirements=None, progress=None):
     """Compare the built-in candidates (on the first design) and every design given.
 
     Parameters
@@ -170,6 +170,9 @@ def compare(designs, builtin=True, analyses=None, requirements=None):
         TetherDesign -> TetherAnalysis already made (the report passes its own).
     requirements : Requirements, optional
         What every row is judged against; the first design's by default.
+    progress : callable, optional
+        Called with each candidate's name before its row is computed (at most
+        ``len(designs) + 6`` times).
 
     Returns
     -------
@@ -179,6 +182,7 @@ def compare(designs, builtin=True, analyses=None, requirements=None):
     """
     from .analysis import TetherAnalysis
 
+    progress = progress or (lambda label: None)
     analyses = dict(analyses or {})
 
     def analysis(design):
@@ -192,11 +196,15 @@ def compare(designs, builtin=True, analyses=None, requirements=None):
     builtins = candidates(first)
     weights_law = builtins[2][1].law
     weights = (weights_law.q_diag, weights_law.r)
-    rows = [compare_row(design.name, analysis(_on_common_terms(design, first, requirements)), weights,
-                        source=str(source)) for source, design in designs]
+    rows = []
+    for source, design in designs:
+        progress(design.name)
+        rows.append(compare_row(design.name, analysis(_on_common_terms(design, first, requirements)), weights,
+                                source=str(source)))
     if builtin:
         given = [tuple(np.round(d.law.gain_nd, 12)) for _, d in designs]
         for name, design in builtins:
             if tuple(np.round(design.law.gain_nd, 12)) not in given:   # a design file already has this law
+                progress(name)
                 rows.append(compare_row(name, analysis(design), weights))
     return rows

@@ -64,13 +64,16 @@ def _converge(design, probes):
     return [not isinstance(r, SimulationError) and converges(t, r) for t, r in zip(trials, responses)]
 
 
-def bisect_initials(design, searches, iterations=24):
+def bisect_initials(design, searches, iterations=24, progress=None):
     """`bisect_initial` for several (field, limit) searches at once, in lockstep through the batch runner.
 
     Each search makes exactly the decisions it would make alone; every round of
-    bisection runs the pending probes of all searches in one batch.
+    bisection runs the pending probes of all searches in one batch. ``progress``
+    (a callable taking a label) is called before each of the ``iterations + 1`` rounds.
     """
+    progress = progress or (lambda label: None)
     searches = list(searches)
+    progress("bisection: the limits")
     first = _converge(design, [(f, 0.0) for f, _ in searches] + [(f, limit) for f, limit in searches])
     zero, full = first[:len(searches)], first[len(searches):]
     results = [None] * len(searches)
@@ -82,9 +85,10 @@ def bisect_initials(design, searches, iterations=24):
             results[k] = (limit, None)
         else:
             brackets[k] = [0.0, limit]
-    for _ in range(iterations):
+    for round_ in range(iterations):
+        progress(f"bisection {round_ + 1}/{iterations}")
         if not brackets:
-            break
+            continue
         keys = sorted(brackets)
         mids = [0.5 * (brackets[k][0] + brackets[k][1]) for k in keys]
         for k, mid, ok in zip(keys, mids, _converge(design, [(searches[k][0], m) for k, m in zip(keys, mids)])):
@@ -145,7 +149,11 @@ def _saturated_fraction(response):
     return float(np.mean(~np.isclose(response.commanded_charge_product, response.charge_product, rtol=1e-9, atol=0)))
 
 
-def saturation_study(design, orbits=None, linear=None, nonlinear=None):
+#: Progress steps `saturation_study` announces (one per bisection round).
+STUDY_STEPS = 25
+
+
+def saturation_study(design, orbits=None, linear=None, nonlinear=None, progress=None):
     """Simulate a bounded-charge design and find how far its initial errors may go.
 
     The positive and negative dL limits are searched with psi and theta at
@@ -155,6 +163,7 @@ def saturation_study(design, orbits=None, linear=None, nonlinear=None):
 
     ``linear`` and ``nonlinear`` take the design's responses when the caller has
     them already: a `Response`, and a (Response or None, error or None) pair.
+    ``progress`` (a callable taking a label) is called `STUDY_STEPS` times.
 
     Raises
     ------
@@ -174,7 +183,8 @@ def saturation_study(design, orbits=None, linear=None, nonlinear=None):
             nl, error = None, str(exc)
     capture = capture_separation(formation, design.max_abs_charge) - formation.separation
     (largest, largest_bracket), (smallest, smallest_bracket), (psi, psi_bracket) = bisect_initials(
-        design, [("dL", formation.separation), ("dL", -0.8 * formation.separation), ("psi", 1.2)])
+        design, [("dL", formation.separation), ("dL", -0.8 * formation.separation), ("psi", 1.2)],
+        iterations=STUDY_STEPS - 1, progress=progress)
     return SaturationStudy(
         max_abs_charge=design.max_abs_charge, linear=lin, nonlinear=nl, nonlinear_error=error,
         converged=nl is not None and converges(design, nl),
