@@ -64,7 +64,7 @@ def _checks(momentum, chief):
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class BarycenterResult(Verdict):
     """The Table 2 study, the momentum study (or None) and the physics checks (`requirements`) of a design."""
 
@@ -73,6 +73,12 @@ class BarycenterResult(Verdict):
     scaling: object
     momentum: dict | None
     requirements: tuple
+
+    def tables(self):
+        """Table 2 beside the paper's, and the physics checks."""
+        rows = [(r.element, f"{r.dR_dot:.5e}", f"{r.dR:.5e}", "—" if r.eps_dR_pct is None else f"{r.eps_dR_pct:+.3e}")
+                for r in self.table.rows]
+        return [("Table 2: CB–OEB deviations", ("δ", "ΔṘ [m/s]", "ΔR [m]", "ε(ΔR) %"), rows)] + super().tables()
 
     def to_dict(self):
         d = self.design

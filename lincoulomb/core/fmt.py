@@ -10,7 +10,8 @@
 
 import sys
 
-__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "UNICODE", "ASCII"]
+__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "UNICODE", "ASCII", "markdown_table",
+           "html_table"]
 
 #: What an absent value prints as.
 NONE = "—"
@@ -68,3 +69,25 @@ def requirement_rows(requirements, spec=".4g", none=NONE):
     """(name, value, limit, result, detail) text rows of `lincoulomb.core.verdict.RequirementResult` objects."""
     return tuple((r.name, num(r.value, spec, none=none), num(r.limit, spec, none=none), verdict(r.passed), r.detail)
                  for r in requirements)
+
+
+def markdown_table(headers, rows):
+    """A GitHub Markdown table (cells escaped: ``|`` and raw HTML cannot break it)."""
+    import re
+
+    def cell(text):
+        text = re.sub(r"&(?=#?\w+;)", "&amp;", str(text))
+        return re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text).replace("|", "\\|").replace("\n", " ")
+
+    lines = ["| " + " | ".join(cell(h) for h in headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    lines += ["| " + " | ".join(cell(c) for c in row) + " |" for row in rows]
+    return "\n".join(lines) + "\n"
+
+
+def html_table(headers, rows):
+    """An HTML table, every cell escaped."""
+    import html
+
+    out = ["<table><tr>" + "".join(f"<th>{html.escape(str(h))}</th>" for h in headers) + "</tr>"]
+    out += ["<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row) + "</tr>" for row in rows]
+    return "".join(out) + "</table>"

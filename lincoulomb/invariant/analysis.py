@@ -17,7 +17,7 @@ from .simulate import initial_state, verify_design
 __all__ = ["InvariantResult", "analyze_invariant"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class InvariantResult(Verdict):
     """Charge design, bound check and nonlinear verification of an `InvariantDesign`."""
 
@@ -26,6 +26,18 @@ class InvariantResult(Verdict):
     bound: object
     verification: object
     requirements: tuple
+
+    def tables(self):
+        """The charge design and the verdicts, as in the report."""
+        from ..core.fmt import vector
+
+        d = self.charges
+        rows = [("charge products Q12, Q13, Q23 [C²]", vector(d.products, ".6e")), ("γ [C²]", f"{d.gamma:.6e}"),
+                ("charges q1, q2, q3 [μC]", vector(d.charges * 1e6)),
+                ("largest |q| [μC]", f"{d.max_abs_charge * 1e6:.6g}")]
+        if self.verification is not None:
+            rows.append(("Floquet multiplier per period", f"{self.verification.stability.largest:.4g}"))
+        return [("Charge design", ("quantity", "value"), rows)] + super().tables()
 
     def to_dict(self):
         shape, d = self.design.shape, self.charges

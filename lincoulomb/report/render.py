@@ -11,6 +11,7 @@ import re
 
 from matplotlib import mathtext
 
+from ..core.fmt import markdown_table
 from .document import Equation, Figure, Table
 
 __all__ = ["markdown", "html_page", "equation_png"]
@@ -20,10 +21,6 @@ def _md_text(text):
     """Text safe in GitHub Markdown: no raw HTML tag, comment or entity can come from it (user text included)."""
     text = re.sub(r"&(?=#?\w+;)", "&amp;", str(text))
     return re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
-
-
-def _md_cell(text):
-    return _md_text(text).replace("|", "\\|").replace("\n", " ")
 
 
 def markdown(report):
@@ -36,10 +33,7 @@ def markdown(report):
             if isinstance(block, Figure):
                 out += [f"![{block.name}]({block.name})", "", f"*{_md_text(block.caption)}*", ""]
             elif isinstance(block, Table):
-                out.append("| " + " | ".join(_md_cell(h) for h in block.headers) + " |")
-                out.append("|" + "|".join("---" for _ in block.headers) + "|")
-                out += ["| " + " | ".join(_md_cell(c) for c in row) + " |" for row in block.rows]
-                out.append("")
+                out += [markdown_table(block.headers, block.rows)]
             elif isinstance(block, Equation):
                 out += ["$$", block.latex, "$$", ""]
             else:

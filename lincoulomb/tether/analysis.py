@@ -41,9 +41,22 @@ class TetherAnalysis(Verdict):
         self.missing = tuple(missing)
 
     def __repr__(self):
-        done = [name for name in ("check", "linear", "nonlinear", "residual", "root_locus", "saturation",
+        done = [name for name in ("check", "linear", "_nonlinear", "residual", "root_locus", "saturation",
                                   "comparison") if name in self.__dict__]
-        return f"TetherAnalysis({self.design.name!r}, computed: {', '.join(done) or 'nothing yet'})"
+        return f"<TetherAnalysis {self.design.name!r}, computed: {', '.join(d.strip('_') for d in done) or 'nothing yet'}>"
+
+    def tables(self):
+        """The check's tables and, once computed, the comparison (a notebook never starts a long study)."""
+        from ..core.fmt import num
+
+        tables = self.check.tables()[:-1] + Verdict.tables(self)
+        if "comparison" in self.__dict__:
+            rows = [(r.name, num(r.min_decay_rate_nd, ".4f"), num(r.gain_margin_db, ".2f"),
+                     num(r.phase_margin_deg, ".1f"), num(r.nonlinear_final_ptp_dL_m, ".3g"), num(r.passed))
+                    for r in self.comparison]
+            tables.append(("Comparison", ("candidate", "slowest decay [Ω]", "GM [dB]", "PM [°]", "nl residual δL [m]",
+                                          "requirements"), rows))
+        return tables
 
     @cached_property
     def linear(self):

@@ -31,9 +31,9 @@ def closed_loop_polynomial(law):
     return [float(c) for c in characteristic_polynomial(a)]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class CheckResult(Verdict):
-    """Everything ``lincoulomb check`` reports about a design."""
+    """Everything ``lincoulomb check`` reports about a design (in a notebook: its poles, margins and verdicts)."""
 
     design: object
     polynomial: list
@@ -41,6 +41,24 @@ class CheckResult(Verdict):
     symbolic_routh: object
     figures: object
     requirements: tuple
+
+    def tables(self):
+        """Poles, stability figures and requirement verdicts, as in the report."""
+        from ..core.fmt import num
+
+        f, m = self.figures, self.figures.margins
+        poles = [(f"{mode.pole.real:+.5f} {mode.pole.imag:+.5f}j", f"{mode.damping:.4f}",
+                  f"{mode.natural_frequency:.4f}") for mode in f.modes]
+        poles += [(f"{p.real:+.5f} {p.imag:+.5f}j", "—", "uncontrollable θ") for p in f.uncontrollable_nd]
+        conditions = self.symbolic_routh.reduced_conditions() if self.symbolic_routh is not None else []
+        figures = [("Routh–Hurwitz", f"{self.routh.verdict}" + (f" ({', '.join(conditions)})" if conditions else "")),
+                   ("slowest decay [Ω]", f"{f.min_decay_rate_nd:.4f}"),
+                   ("gain margin [dB]", num(m.gain_margin_db if self.routh.stable else None, ".3f")),
+                   ("phase margin [°]", num(m.phase_margin_deg if self.routh.stable else None, ".1f")),
+                   ("2 % settling δL, ψ [orbits]", f"{num(f.settling_orbits_dL, '.3f')}, "
+                                                   f"{num(f.settling_orbits_psi, '.3f')}")]
+        return [("Closed-loop poles [Ω]", ("pole", "damping", "ω_n"), poles),
+                ("Stability", ("figure", "value"), figures)] + super().tables()
 
     def symbolic_conditions(self):
         """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""

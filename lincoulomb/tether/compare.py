@@ -82,7 +82,7 @@ def _effort(response, q_ref):
     return float(trapezoid(np.abs(response.charge_product - q_ref), response.t))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class ComparisonRow(Verdict):
     """One candidate of the comparison: its figures (None where a figure does not exist) and verdicts."""
 
@@ -104,6 +104,18 @@ class ComparisonRow(Verdict):
     lq_cost: float
     nonlinear_error: str | None
     requirements: tuple
+
+    @property
+    def title(self):
+        return self.name
+
+    def tables(self):
+        """This row of the comparison table, as in compare.md."""
+        from ..core.fmt import num
+
+        row = self.to_dict()
+        return [("Comparison row", tuple(h for _, h, _ in COLUMNS),
+                 [tuple(num(row.get(k), spec) if spec != "s" else num(row.get(k)) for k, _, spec in COLUMNS)])]
 
     def to_dict(self):
         out = {k: getattr(self, k) for k in (
