@@ -140,3 +140,35 @@ def test_report_never_replaces_a_directory_that_is_not_a_report(tmp_path, capsys
     assert main(["report", str(PAPER), "--out", str(folder), "--quiet"]) == 2
     assert (folder / "thesis.tex").read_text() == "precious"
     assert "was not written by lincoulomb" in capsys.readouterr().err
+
+
+def _gfm_tables(text):
+    """Every table of a Markdown text as GFM parses it: (header cells, [cells of each body row])."""
+    from markdown_it import MarkdownIt
+
+    tokens = MarkdownIt("commonmark").enable("table").parse(text)
+    tables, current, row = [], None, None
+    for tok in tokens:
+        if tok.type == "table_open":
+            current = {"head": [], "body": []}
+        elif tok.type == "tr_open":
+            row = []
+        elif tok.type in ("th_open", "td_open"):
+            row.append(tok.type)
+        elif tok.type == "tr_close":
+            (current["head"] if row and row[0] == "th_open" else current["body"]).append(len(row))
+        elif tok.type == "table_close":
+            tables.append(current)
+    return tables
+
+
+def test_report_and_comparison_markdown_are_valid_gfm_tables(paper_report, tmp_path):
+    text = (paper_report / "report.md").read_text()
+    tables = _gfm_tables(text)
+    assert len(tables) == text.count("\n|---")            # every table GFM recognises, and only those
+    for table in tables:
+        (width,) = table["head"]
+        assert table["body"] and all(n == width for n in table["body"])
+    assert main(["compare", str(PAPER), "--no-builtin", "--out", str(tmp_path / "c")]) == 0
+    (compare_table,) = _gfm_tables((tmp_path / "c" / "compare.md").read_text())
+    assert compare_table["head"] == [15] and compare_table["body"] == [15]     # |q| and ∫|δQ| escaped
