@@ -6,7 +6,11 @@ two-craft tether. The first kind whose ``detect`` accepts the file wins, so the
 tether, the default, comes last.
 """
 
+from __future__ import annotations
+
+import os
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from .barycenter.designfile import KIND as BARYCENTER
 from .core.designfile import read_design_file
@@ -14,13 +18,16 @@ from .core.errors import DesignFileError
 from .invariant.designfile import KIND as INVARIANT
 from .tether.designfile import KIND as TETHER
 
+if TYPE_CHECKING:
+    from .tether.params import TetherDesign
+
 __all__ = ["KINDS", "design_kind", "load_design", "load_tether_design", "load_alternatives"]
 
 #: Every design kind, in detection order.
 KINDS = (INVARIANT, BARYCENTER, TETHER)
 
 
-def design_kind(data):
+def design_kind(data: dict) -> str:
     """Name of the kind of a parsed design file (``"tether"``, ``"invariant"``, ``"barycenter"``)."""
     return next(kind.name for kind in KINDS if kind.detect(data))
 
@@ -29,7 +36,7 @@ def _article(noun):
     return f"{'an' if noun[0] in 'aeiou' else 'a'} {noun}"
 
 
-def load_design(path, kind=None):
+def load_design(path: str | os.PathLike, kind: str | None = None) -> Any:
     """Load a design file and return the parameter object of its kind.
 
     Parameters
@@ -52,12 +59,12 @@ def load_design(path, kind=None):
     return found.load(data, Path(path))
 
 
-def load_tether_design(path):
+def load_tether_design(path: str | os.PathLike) -> TetherDesign:
     """Load a two-craft tether design file into a `lincoulomb.tether.TetherDesign`."""
     return load_design(path, "tether")
 
 
-def load_alternatives(design):
+def load_alternatives(design: TetherDesign) -> tuple[list[tuple[str, TetherDesign]], list[str]]:
     """The ``[report] alternatives`` of a tether design: (loaded, missing).
 
     ``loaded`` is a list of (file name, TetherDesign); ``missing`` lists one line

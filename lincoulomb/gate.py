@@ -9,6 +9,10 @@ could not be judged. The status of an entry is 0 (every requirement holds), 1
 status is the worst of them.
 """
 
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,7 +68,7 @@ class GateEntry:
         return out
 
 
-def design_paths(paths):
+def design_paths(paths: Iterable[str | os.PathLike]) -> list[Path]:
     """The design files named by ``paths``: files as given, folders expanded to their ``*.toml`` (sorted).
 
     Raises
@@ -85,7 +89,7 @@ def design_paths(paths):
     return out
 
 
-def check_one(path):
+def check_one(path: str | os.PathLike) -> GateEntry:
     """The `GateEntry` of one design file."""
     from .designs import KINDS, load_design
     from .core.designfile import read_design_file
@@ -115,7 +119,8 @@ def check_one(path):
     return GateEntry(str(path), design.name, kind, result=result)
 
 
-def run_gate(paths, progress=None):
+def run_gate(paths: Iterable[str | os.PathLike],
+             progress: Callable[[Path], None] | None = None) -> list[GateEntry]:
     """`GateEntry` of every design file under ``paths`` (see `design_paths`), in order.
 
     ``progress``, if given, is called with each path before it is checked.
@@ -128,6 +133,6 @@ def run_gate(paths, progress=None):
     return entries
 
 
-def gate_status(entries):
+def gate_status(entries: Iterable[GateEntry]) -> int:
     """The worst status of the entries (0, 1 or 2)."""
     return max((e.status for e in entries), default=0)

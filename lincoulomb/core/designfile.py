@@ -21,8 +21,10 @@ import os
 import re
 import stat
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from .errors import DesignFileError, ParameterError
 from .text import one_line, show
@@ -57,8 +59,8 @@ class DesignKind:
 
     name: str
     noun: str
-    detect: object
-    load: object
+    detect: Callable[[dict], bool]
+    load: Callable[[dict, Path], Any]
 
 
 def _depth(value):

@@ -30,6 +30,9 @@ stability conditions ``first_column[k] > 0`` as CasADi expressions and Functions
 Natarajan & Schaub (2006) apply this to Eq. (44) to obtain Eq. (45).
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -149,7 +152,7 @@ def _aux_derivative(row, degree):
     return out + [0.0] * (len(row) - len(out))
 
 
-def routh_array(coefficients, symbols=None):
+def routh_array(coefficients: Sequence, symbols: Sequence | None = None) -> RouthArray:
     """Build the Routh array of a polynomial, numeric or symbolic.
 
     Parameters
@@ -181,7 +184,7 @@ def routh_array(coefficients, symbols=None):
                                       for c in coeffs]))
 
 
-def routh_hurwitz(coefficients):
+def routh_hurwitz(coefficients: Sequence) -> str | None:
     """Numeric Routh-Hurwitz verdict of a polynomial; shorthand for ``routh_array(c).verdict``."""
     return routh_array(coefficients).verdict
 

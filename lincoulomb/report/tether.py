@@ -11,7 +11,7 @@ import sympy as sp
 from ..core.fmt import num, requirement_rows, verdict
 from ..lti.symbolic import to_sympy
 from ..tether.polynomial import pd_characteristic_polynomial
-from ..tether.laws import PDLaw
+from ..tether.laws.pd import PDLaw
 from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
 from .document import Equation, Figure, Section, Table
 

@@ -15,10 +15,17 @@ report, the CLI and notebooks read its typed results; nothing is recomputed.
 (True, 0.8779)
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 from ..core.errors import SimulationError
 from ..core.verdict import RequirementResult, Verdict
+
+if TYPE_CHECKING:
+    from .params import TetherDesign
 
 __all__ = ["TetherAnalysis"]
 
@@ -35,7 +42,8 @@ class TetherAnalysis(Verdict):
         Alternatives that could not be loaded, with the reason (reported, not fatal).
     """
 
-    def __init__(self, design, alternatives=(), missing=()):
+    def __init__(self, design: TetherDesign, alternatives: Sequence[tuple[str, TetherDesign]] = (),
+                 missing: Sequence[str] = ()) -> None:
         self.design = design
         self.alternatives = tuple(alternatives)
         self.missing = tuple(missing)

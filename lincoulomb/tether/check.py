@@ -6,11 +6,14 @@ the requirement verdicts into one `CheckResult`, which `to_dict` turns into the
 JSON of ``lincoulomb check --json``.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 import numpy as np
 import sympy as sp
 
-from .laws import PDLaw
+from .laws.pd import PDLaw
 from ..core.verdict import RequirementResult, Verdict
 from .linear import IN_PLANE, closed_loop_matrix
 from .nonlinear.equilibrium import reference_equilibrium
@@ -19,10 +22,14 @@ from .stability import stability_figures
 from ..lti.symbolic import characteristic_polynomial
 from .polynomial import pd_routh_array
 
+if TYPE_CHECKING:
+    from .params import TetherDesign
+    from .response import Response
+
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
 
-def closed_loop_polynomial(law):
+def closed_loop_polynomial(law: Any) -> list[float]:
     """Numeric characteristic polynomial of the coupled closed loop, highest power first.
 
     Computed in CasADi from det(lambda I - A_cl), independently of the eigenvalues.
@@ -205,7 +212,7 @@ def _requirements(design, routh, figures, violated):
     return tuple(rows)
 
 
-def check_design(design, linear=None):
+def check_design(design: TetherDesign, linear: Response | None = None) -> CheckResult:
     """Run the stability check of a `lincoulomb.tether.TetherDesign`.
 
     Parameters

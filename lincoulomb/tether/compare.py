@@ -13,14 +13,21 @@ design's horizon, so the rows can be compared. Each row is read off a
 report's own) is not simulated again.
 """
 
+from __future__ import annotations
+
 import dataclasses
 import math
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..core.verdict import RequirementResult, Verdict
 from .linear import state_scaling
+
+if TYPE_CHECKING:
+    from .params import Requirements, TetherDesign
 
 __all__ = ["COLUMNS", "ComparisonRow", "candidates", "compare_row", "compare"]
 
@@ -169,7 +176,9 @@ def _on_common_terms(design, reference, requirements):
     return design if changed == design else changed
 
 
-def compare(designs, builtin=True, analyses=None, requirements=None, progress=None):
+def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,
+            requirements: Requirements | None = None,
+            progress: Callable[[str], None] | None = None) -> list[ComparisonRow]:
     """Compare the built-in candidates (on the first design) and every design given.
 
     Parameters
@@ -214,9 +223,9 @@ def compare(designs, builtin=True, analyses=None, requirements=None, progress=No
         rows.append(compare_row(design.name, analysis(_on_common_terms(design, first, requirements)), weights,
                                 source=str(source)))
     if builtin:
-        given = [tuple(np.round(d.law.gain_nd, 12)) for _, d in designs]
+        given: list[tuple[float, ...]] = [tuple(np.round(d.law.gain_nd, 12).tolist()) for _, d in designs]
         for name, design in builtins:
-            if tuple(np.round(design.law.gain_nd, 12)) not in given:   # a design file already has this law
+            if tuple(np.round(design.law.gain_nd, 12).tolist()) not in given:   # a design file already has this law
                 progress(name)
                 rows.append(compare_row(name, analysis(design), weights))
     return rows

@@ -39,7 +39,7 @@ from ..core.constants import MU_EARTH, R_EARTH
 from ..core.designfile import DesignKind, Table, context
 from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
-from .laws import PDLaw
+from .laws.pd import PDLaw
 from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
 
 __all__ = ["KIND", "BOUNDS", "tether_from_dict"]

@@ -4,6 +4,8 @@ Natarajan & Schaub, "Linear Dynamics and Stability Analysis of a Two-Craft
 Coulomb Tether Formation", JGCD 29(4), 2006, Sec. II.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
@@ -22,12 +24,13 @@ __all__ = [
 ]
 
 
-def orbit_rate_from_radius(radius, mu=MU_EARTH):
+def orbit_rate_from_radius(radius: float, mu: float = MU_EARTH) -> float:
     r"""Circular orbit rate :math:`\Omega = \sqrt{\mu / r_c^3}` [rad/s] (Natarajan & Schaub, Eq. 39)."""
     return math.sqrt(mu / radius**3)
 
 
-def reference_charge_product(m1, m2, separation, orbit_rate, coulomb_constant=COULOMB_CONSTANT):
+def reference_charge_product(m1: float, m2: float, separation: float, orbit_rate: float,
+                             coulomb_constant: float = COULOMB_CONSTANT) -> float:
     r"""Charge product of the static nadir formation [C^2].
 
     Natarajan & Schaub (2006), Eq. (7):

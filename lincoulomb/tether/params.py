@@ -6,12 +6,30 @@ condition, the simulation settings and the requirements.
 """
 
 from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
 
 from ..core.errors import ParameterError
 from ..core.validate import finite
 from .formation import TwoCraftFormation
 
-__all__ = ["InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
+__all__ = ["ChargeLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
+
+
+class ChargeLaw(Protocol):
+    """What every charge law offers (`lincoulomb.tether.laws.PDLaw`, `LQRLaw`)."""
+
+    name: str
+
+    @property
+    def gain_nd(self) -> np.ndarray:
+        """K over the canonical in-plane states (psi, psi', x, x'), u = -K z."""
+        ...
+
+    def describe(self) -> str:
+        """A short human-readable description."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -154,7 +172,7 @@ class TetherDesign:
 
     name: str
     formation: TwoCraftFormation
-    law: object
+    law: ChargeLaw
     initial: InitialState = field(default_factory=InitialState)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     requirements: Requirements = field(default_factory=Requirements)

@@ -4,12 +4,18 @@
 simulation produce, in SI units, so renderers and metrics treat them alike.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .formation import equal_magnitude_charges
 from .linear import IN_PLANE, canonical_model, closed_loop_matrix, state_scaling
+
+if TYPE_CHECKING:
+    from .params import TetherDesign
 
 __all__ = ["Response", "linear_response", "settling_time", "time_grid"]
 
@@ -79,7 +85,7 @@ def time_grid(formation, settings, orbits=None):
     return np.linspace(0.0, orbits * formation.orbit_period, count)
 
 
-def settling_time(t, y, fraction=0.02):
+def settling_time(t: np.ndarray, y: np.ndarray, fraction: float = 0.02) -> float | None:
     """Time after which ``|y|`` stays within ``fraction`` of its peak ``max |y|``.
 
     Returns None when the last sample is still outside the band (not settled
@@ -99,7 +105,7 @@ def settling_time(t, y, fraction=0.02):
     return float(t[last + 1])
 
 
-def linear_response(design, orbits=None):
+def linear_response(design: TetherDesign, orbits: float | None = None) -> Response:
     """Simulate the closed-loop linear model of a design from its initial state.
 
     The canonical closed loop (`lincoulomb.tether.linear.closed_loop`) is solved

@@ -33,7 +33,7 @@ import control as ct
 import numpy as np
 
 from ..core.errors import SimulationError
-from .laws import PDLaw
+from .laws.pd import PDLaw
 from .stability import coupled_poles, modes
 from .polynomial import pd_characteristic_polynomial, pd_gain_symbols
 

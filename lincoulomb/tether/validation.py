@@ -6,8 +6,12 @@ oscillation of the nonlinear dL, the theta frequency, the charges, and the
 second-order prediction of the residual (`lincoulomb.nonlinear.residual`).
 """
 
+from __future__ import annotations
+
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,6 +20,9 @@ from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response
 from .response import linear_response
 from .stability import coupled_poles
+
+if TYPE_CHECKING:
+    from .params import TetherDesign
 
 __all__ = ["MODELS", "Validation", "validate", "compare_models", "model_metrics", "oscillation_frequency",
            "ResidualRun", "ResidualStudy", "residual_study"]
@@ -62,7 +69,7 @@ class Validation:
     metrics: dict
 
 
-def validate(design, models=MODELS, orbits=None):
+def validate(design: TetherDesign, models: Sequence[str] = MODELS, orbits: float | None = None) -> Validation:
     """Simulate ``design`` with the chosen models and compare them.
 
     Parameters
@@ -164,7 +171,7 @@ class ResidualStudy:
         return [run.to_dict() for run in self.runs]
 
 
-def residual_study(design):
+def residual_study(design: TetherDesign) -> ResidualStudy:
     """Run the residual study of a design (`ResidualStudy`): six nonlinear runs, and one more when the
     design's initial pitch rate is not zero.
 

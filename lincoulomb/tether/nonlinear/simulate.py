@@ -10,7 +10,11 @@ with Q_eq the reference equilibrium (`lincoulomb.nonlinear.equilibrium`) and z
 the in-plane canonical state (psi, psi', x, x').
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -25,6 +29,9 @@ from ..stability import coupled_poles
 from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
+
+if TYPE_CHECKING:
+    from ..params import InitialState, TetherDesign
 
 __all__ = ["Simulator", "integrate", "nonlinear_response", "nonlinear_responses"]
 
@@ -215,7 +222,8 @@ def _response(design, t, outcome, collision_fraction):
                     commanded_charge_product=None if design.max_abs_charge is None else commanded * q_scale)
 
 
-def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION):
+def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravity: bool = True,
+                       collision_fraction: float = COLLISION_FRACTION) -> Response:
     """Simulate a design with the nonlinear inertial model (Eq. 48) and return a `Response`.
 
     Parameters
@@ -242,8 +250,9 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
     return _response(design, t, _outcome(sim.run, x0), collision_fraction)
 
 
-def nonlinear_responses(design, initials, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION,
-                        threads=2):
+def nonlinear_responses(design: TetherDesign, initials: Sequence[InitialState], orbits: float | None = None,
+                        gravity: bool = True, collision_fraction: float = COLLISION_FRACTION,
+                        threads: int = 2) -> list[Response | SimulationError]:
     """`nonlinear_response` of ``design`` from many initial states at once (the batch runner).
 
     Parameters
