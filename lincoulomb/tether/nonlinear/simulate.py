@@ -52,6 +52,11 @@ class Simulator:
     stiffness : float, optional
         Largest |closed-loop pole| in 1/Omega; a non-stiff loop is integrated with
         functional iteration (`lincoulomb.core.integrate.options`).
+    collision_fraction : float, optional
+        The state freezes once L falls below this fraction of L_ref: a collision
+        then ends the run at once (and is reported from the samples) instead of
+        exhausting the integrator's steps at the 1/L^2 singularity. Runs that stay
+        above it are unchanged.
     bound : float, optional
         Largest |Q|/|Q_ref| the charges can make, q_max^2/|Q_ref| for two craft.
         Both continuous and sampled control apply the two-craft allocation in
@@ -61,7 +66,8 @@ class Simulator:
         and serves formations of more craft.
     """
 
-    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None):
+    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None,
+                 collision_fraction=None):
         self.tau = np.asarray(tau, dtype=float)
         self.bound = bound
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
@@ -69,8 +75,12 @@ class Simulator:
         self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
         self.hill_map = model.hill.map(self.tau.size)
         tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol, "stiffness": stiffness}
+        ode = model.ode
+        if collision_fraction is not None:
+            alive = ca.dot(model.x[6:9], model.x[6:9]) > collision_fraction**2
+            ode = ca.if_else(alive, ode, ca.SX.zeros(ode.shape))
         if control_steps is None:
-            ode = ca.substitute(model.ode, model.q, q_applied)
+            ode = ca.substitute(ode, model.q, q_applied)
             self.flow = integrator("nonlinear_tether", {"x": model.x, "ode": ode}, self.tau[1:],
                                    method=settings.integrator, **tolerances)
             # one Function from the initial state to every output: the states, their exact Hill coordinates
@@ -84,7 +94,7 @@ class Simulator:
         else:
             # one integrator over s in [0, 1] with the duration h and the held q as parameters
             h, q_held = ca.SX.sym("h"), ca.SX.sym("q_held")
-            ode = h * ca.substitute(model.ode, model.q, q_held)
+            ode = h * ca.substitute(ode, model.q, q_held)
             self.flow = integrator("nonlinear_tether_held", {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode},
                                    method=settings.integrator, **tolerances)
             control_steps = np.asarray(control_steps, dtype=float)
@@ -162,7 +172,8 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 
 @lru_cache(maxsize=64)
-def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None):
+def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None,
+                      collision_fraction=None):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -173,7 +184,7 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
     # only the measured states enter: the PD law never builds the psi expressions into the ODE
     q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
-    return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness)
+    return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction)
 
 
 def _outcome(fn, *args):
@@ -190,7 +201,7 @@ def _step(flow, x0, p):
         return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
 
 
-def _simulator(design, orbits, gravity):
+def _simulator(design, orbits, gravity, collision_fraction):
     formation, settings = design.formation, design.simulation
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
     t = time_grid(formation, settings, orbits)
@@ -201,7 +212,7 @@ def _simulator(design, orbits, gravity):
     # the closed loop's fastest pole (the uncontrollable theta pair at 2 is always there) sets the stiffness
     stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound, stiffness)
+                            bound, stiffness, collision_fraction)
     return sim, equilibrium, t
 
 
@@ -245,7 +256,7 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
         If the integrator fails, a state becomes non-finite or the craft collide
         (see ``collision_fraction``).
     """
-    sim, equilibrium, t = _simulator(design, orbits, gravity)
+    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction)
     x0 = initial_state(design.formation, design.initial, equilibrium)
     return _response(design, t, _outcome(sim.run, x0), collision_fraction)
 
@@ -271,7 +282,7 @@ def nonlinear_responses(design: TetherDesign, initials: Sequence[InitialState], 
         failed. Every response equals the one `nonlinear_response` gives for that
         initial state (a test asserts it).
     """
-    sim, equilibrium, t = _simulator(design, orbits, gravity)
+    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction)
     x0s = np.array([initial_state(design.formation, initial, equilibrium) for initial in initials])
     outcomes = sim.run_batch(x0s, threads) if len(x0s) else []
     return [_outcome(_response, design, t, outcome, collision_fraction) for outcome in outcomes]
