@@ -156,3 +156,20 @@ def test_unstable_design_has_no_gain_margin_interval(capsys, write_design):
     text = PAPER.replace("n = 12.0\nalpha = 2.28", "c1 = 12.0\nc2 = -1.0")
     code, out, _ = run(capsys, "check", str(write_design(text)), "--json")
     assert code == 1 and json.loads(out)["gain_margin_interval"] == [None, None]
+
+
+@pytest.mark.parametrize("args", [["check", "natarajan2006.toml"], ["simulate", "natarajan2006.toml", "--model",
+                                  "linear", "--orbits", "0.5"], ["compare", "natarajan2006.toml", "--no-builtin"],
+                                  ["barycenter", "schaub-kim-table1.toml"]])
+def test_text_output_falls_back_to_ascii_where_the_terminal_cannot_show_unicode(tmp_path, args):
+    import os
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "lincoulomb", args[0], str(DESIGNS / args[1]), *args[2:]]
+    if args[0] in ("simulate", "compare"):
+        command += ["--out", str(tmp_path / "out")]
+    env = {**os.environ, "PYTHONIOENCODING": "ascii"}
+    done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr
+    done.stdout.encode("ascii")

@@ -31,7 +31,7 @@ def render_text(result, stream=None):
     none = sym["none"]
     d = result.to_dict()
     q1, q2 = d["reference_charges_C"]
-    lines = [f"design {d['design']}: {result.design.law.describe()}",
+    lines = [f"design {d['design']}: {result.design.law.describe(sym)}",
              f"  Q_ref = {d['reference_charge_product_C2'] * 1e12:.6g} {sym['uC2']}, "
              f"q1 = {q1 * 1e6:.5g} {sym['uC']}, q2 = {q2 * 1e6:.5g} {sym['uC']}",
              "  characteristic polynomial (nd): " + " ".join(f"{c:+.6g}" for c in d["characteristic_polynomial_nd"]),

@@ -27,8 +27,8 @@ class ChargeLaw(Protocol):
         """K over the canonical in-plane states (psi, psi', x, x'), u = -K z."""
         ...
 
-    def describe(self) -> str:
-        """A short human-readable description."""
+    def describe(self, symbols: dict | None = None) -> str:
+        """A short human-readable description (in `lincoulomb.core.fmt` symbols, Unicode by default)."""
         ...
 
 

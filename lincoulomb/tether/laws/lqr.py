@@ -100,7 +100,8 @@ class LQRLaw:
         z0 = np.asarray(z0, dtype=float)
         return float(z0 @ np.array(self.riccati) @ z0)
 
-    def describe(self):
+    def describe(self, symbols=None):
+        """Short human-readable description (the same in every alphabet)."""
         return (f"LQR, q = [{', '.join(f'{v:.4g}' for v in self.q_diag)}], r = {self.r:.4g} "
                 f"(K = [{', '.join(f'{v:.4g}' for v in self.gain)}])")
 

@@ -85,8 +85,13 @@ class PDLaw:
         scale = formation.reduced_mass * formation.separation**2 / formation.coulomb_constant
         return scale * (-big_c1 * dL - big_c2 * dL_dot)
 
-    def describe(self):
-        """Short human-readable description."""
+    def describe(self, symbols=None):
+        """Short human-readable description (``symbols``: `lincoulomb.core.fmt.UNICODE` by default, or ``ASCII``)."""
+        from ...core.fmt import UNICODE
+
+        sym = UNICODE if symbols is None else symbols
+        gains = f"{sym['C1']} = {self.c1:.6g}, {sym['C2']} = {self.c2:.6g}"
         if self.n is not None:
-            return f"PD, n = {self.n:g}, alpha = {self.alpha:g} (C~1 = {self.c1:.6g}, C~2 = {self.c2:.6g})"
-        return f"PD, C~1 = {self.c1:.6g}, C~2 = {self.c2:.6g}"
+            alpha = "α" if sym is UNICODE else "alpha"
+            return f"PD, n = {self.n:g}, {alpha} = {self.alpha:g} ({gains})"
+        return f"PD, {gains}"
