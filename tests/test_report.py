@@ -172,3 +172,19 @@ def test_report_and_comparison_markdown_are_valid_gfm_tables(paper_report, tmp_p
     assert main(["compare", str(PAPER), "--no-builtin", "--out", str(tmp_path / "c")]) == 0
     (compare_table,) = _gfm_tables((tmp_path / "c" / "compare.md").read_text())
     assert compare_table["head"] == [15] and compare_table["body"] == [15]     # |q| and ∫|δQ| escaped
+
+
+def test_an_unstable_design_gets_a_report_that_says_why(tmp_path, capsys):
+    text = PAPER.read_text().split("[report]")[0].replace("n = 12.0\nalpha = 2.28", "c1 = -200.0\nc2 = -50.0")
+    text = text.replace("dL_m = 0.5", "dL_m = -10.0\ndL_dot_m_s = -0.005")
+    design = tmp_path / "unstable.toml"
+    design.write_text(text)
+    assert main(["report", str(design), "--out", str(tmp_path / "r"), "--quiet"]) == 1
+    assert capsys.readouterr().err == ""
+    md = (tmp_path / "r" / "report.md").read_text()
+    assert "**The nonlinear simulation failed:** the craft collided" in md
+    assert "The nonlinear simulation failed, so only the linear model is drawn." in md
+    row = next(line for line in md.splitlines() if line.startswith("| natarajan2006 |"))
+    assert row.split(" | ")[3:5] == ["—", "—"]                     # no margins for an unstable loop
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    assert metrics["check"]["margins_defined"] is False and metrics["residual_study"] is None

@@ -95,8 +95,12 @@ def _main_thread():
 
 
 def _run(args, command):
+    import warnings
+
     from ..core.errors import ParameterError, SimulationError
 
+    # matplotlib's tick locator overflows on a diverging history (a legal result): not the user's business
+    warnings.filterwarnings("ignore", category=RuntimeWarning, module="matplotlib")
     try:
         return args.run(args)
     except ParameterError as exc:

@@ -155,8 +155,9 @@ def compare_row(name, analysis, cost_weights, source="built-in"):
         poles_nd=tuple((float(p.real), float(p.imag)) for p in fig.poles_nd),
         min_decay_rate_nd=fig.min_decay_rate_nd,
         min_damping=min(m.damping for m in fig.modes),
-        gain_margin_db=fig.margins.gain_margin_db,
-        phase_margin_deg=fig.margins.phase_margin_deg if math.isfinite(fig.margins.phase_margin_deg) else None,
+        gain_margin_db=fig.margins.gain_margin_db if check.routh.stable else None,     # undefined when unstable
+        phase_margin_deg=(fig.margins.phase_margin_deg if check.routh.stable
+                          and math.isfinite(fig.margins.phase_margin_deg) else None),
         settling_orbits_linear_dL=lin.settling_orbits("dL"),
         settling_orbits_linear_psi=lin.settling_orbits("psi"),
         settling_orbits_nonlinear_dL=metrics.get("settling_orbits_dL"),
