@@ -14,6 +14,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import Any
 from pathlib import Path
 
 from .core.errors import ParameterError, SimulationError
@@ -43,7 +44,7 @@ class GateEntry:
     path: str
     name: str | None = None
     kind: str | None = None
-    result: object = None
+    result: Any = None
     error: str | None = None
     failure: str | None = None
 

@@ -6,14 +6,22 @@ the total momentum changes only by the gravity torque, and the OEB sum of the
 CB's osculating elements grows as the square of the separations.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..core.verdict import RequirementResult, Verdict
 
 from .momentum import oeb_scaling
 from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
 from .table2_study import table2
+
+if TYPE_CHECKING:
+    from .momentum import ScalingResult
+    from .params import BarycenterDesign
+    from .table2_study import Table2Result
 
 __all__ = ["MOMENTUM_TOLERANCE", "EXPONENT_RANGE", "BarycenterResult", "analyze_barycenter"]
 
@@ -68,9 +76,9 @@ def _checks(momentum, chief):
 class BarycenterResult(Verdict):
     """The Table 2 study, the momentum study (or None) and the physics checks (`requirements`) of a design."""
 
-    design: object
-    table: object
-    scaling: object
+    design: BarycenterDesign
+    table: Table2Result
+    scaling: ScalingResult | None
     momentum: dict | None
     requirements: tuple
 

@@ -5,7 +5,10 @@ bound, simulates the design (`verify_design`) and compares the results with the
 requirements; `InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -14,6 +17,11 @@ from .charges import charge_bound, design_charges
 from .shape import effective_mu
 from .simulate import initial_state, verify_design
 
+if TYPE_CHECKING:
+    from .charges import ChargeBound, ChargeDesign
+    from .params import InvariantDesign
+    from .simulate import Verification
+
 __all__ = ["InvariantResult", "analyze_invariant"]
 
 
@@ -21,11 +29,14 @@ __all__ = ["InvariantResult", "analyze_invariant"]
 class InvariantResult(Verdict):
     """Charge design, bound check and nonlinear verification of an `InvariantDesign`."""
 
-    design: object
-    charges: object
-    bound: object
-    verification: object
+    design: InvariantDesign
+    charges: ChargeDesign
+    bound: ChargeBound | None
+    verification: Verification | None
     requirements: tuple
+    initial_positions: np.ndarray
+    initial_velocities: np.ndarray
+    mean_motion_from_charges: np.ndarray
 
     def tables(self):
         """The charge design and the verdicts, as in the report."""
@@ -41,12 +52,7 @@ class InvariantResult(Verdict):
 
     def to_dict(self):
         shape, d = self.design.shape, self.charges
-        positions, velocities = initial_state(shape)
-        mu_charges = effective_mu(shape.masses, shape.apoapsis_positions, d.products, shape.coulomb_constant,
-                                  shape.debye_length if shape.shielding_compensated else None)
         radii = np.abs(shape.apoapsis_positions)
-        with np.errstate(invalid="ignore"):
-            n_charges = np.sqrt(mu_charges / shape.semi_major_axes**3)
         eq29, search = d.eq29, d.bracketing
         return {
             "passed": self.passed,
@@ -82,9 +88,9 @@ class InvariantResult(Verdict):
             "charge_products_C2": d.products,
             "charges_uC": d.charges * 1e6,
             "max_abs_charge_uC": d.max_abs_charge * 1e6,
-            "mean_motion_from_charges_rad_s": n_charges,
+            "mean_motion_from_charges_rad_s": self.mean_motion_from_charges,
             "charge_bound": None if self.bound is None else self.bound.to_dict(),
-            "initial_state": {"positions_m": positions, "velocities_m_s": velocities},
+            "initial_state": {"positions_m": self.initial_positions, "velocities_m_s": self.initial_velocities},
             "verification": None if self.verification is None else self.verification.to_dict(),
             "requirements": [r.to_dict() for r in self.requirements],
         }
@@ -133,4 +139,10 @@ def analyze_invariant(design, simulate=True):
             detail = "" if ok else (f"{label} reaches {dev[key]:.3g}{unit} over the {settings.periods:g}-period "
                                     f"window, limit {limit:.3g}{unit}{note}")
             requirements.append(RequirementResult(key, dev[key], limit, ok, detail))
-    return InvariantResult(design, charges, bound, verification, tuple(requirements))
+    positions, velocities = initial_state(shape)
+    mu_charges = effective_mu(shape.masses, shape.apoapsis_positions, charges.products, shape.coulomb_constant,
+                              shape.debye_length if shape.shielding_compensated else None)
+    with np.errstate(invalid="ignore"):
+        n_charges = np.sqrt(mu_charges / shape.semi_major_axes**3)      # the mean motion the charges give
+    return InvariantResult(design, charges, bound, verification, tuple(requirements), positions, velocities,
+                           n_charges)

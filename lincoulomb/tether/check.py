@@ -23,8 +23,10 @@ from ..lti.symbolic import characteristic_polynomial
 from .polynomial import pd_routh_array
 
 if TYPE_CHECKING:
+    from ..lti.routh import RouthArray
     from .params import TetherDesign
     from .response import Response
+    from .stability import StabilityFigures
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
@@ -42,12 +44,12 @@ def closed_loop_polynomial(law: Any) -> list[float]:
 class CheckResult(Verdict):
     """Everything ``lincoulomb check`` reports about a design (in a notebook: its poles, margins and verdicts)."""
 
-    design: object
-    polynomial: list
-    routh: object
-    symbolic_routh: object
-    figures: object
-    requirements: tuple
+    design: TetherDesign
+    polynomial: list[float]
+    routh: RouthArray
+    symbolic_routh: RouthArray | None
+    figures: StabilityFigures
+    requirements: tuple[RequirementResult, ...]
 
     def tables(self):
         """Poles, stability figures and requirement verdicts, as in the report."""

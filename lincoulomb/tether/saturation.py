@@ -13,8 +13,11 @@ psi) from which the saturated loop still converges, by bisection over nonlinear
 simulations, and compares it with this static limit.
 """
 
+from __future__ import annotations
+
 import dataclasses
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +25,9 @@ from ..core.errors import ParameterError, SimulationError
 from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response, nonlinear_responses
 from .response import linear_response
+
+if TYPE_CHECKING:
+    from .response import Response
 
 __all__ = ["capture_separation", "converges", "bisect_initial", "bisect_initials", "SaturationStudy", "saturation_study"]
 
@@ -113,8 +119,8 @@ class SaturationStudy:
     """Histories and limits of a design with bounded charges."""
 
     max_abs_charge: float
-    linear: object
-    nonlinear: object
+    linear: Response
+    nonlinear: Response | None
     nonlinear_error: str | None
     converged: bool
     saturated_fraction_linear: float

@@ -23,6 +23,7 @@ from .stability import coupled_poles
 
 if TYPE_CHECKING:
     from .params import TetherDesign
+    from .response import Response
 
 __all__ = ["MODELS", "Validation", "validate", "compare_models", "model_metrics", "oscillation_frequency",
            "ResidualRun", "ResidualStudy", "residual_study"]
@@ -63,9 +64,9 @@ def model_metrics(response):
 class Validation:
     """Linear and nonlinear responses of a design and the figures comparing them."""
 
-    design: object
-    linear: object
-    nonlinear: object
+    design: TetherDesign
+    linear: Response | None
+    nonlinear: Response | None
     metrics: dict
 
 
