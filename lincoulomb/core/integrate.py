@@ -11,6 +11,10 @@ Every capability integrates through here:
 * `batch` runs many initial states and/or parameter sets in one call
   (CasADi ``map`` over the built integrator, with threads), giving the same
   numbers as single runs.
+* `fixed_step` builds CasADi's explicit fourth-order Runge-Kutta steps
+  (``casadi.simpleRK``) as one SX Function: no error control and no failure
+  mode, and bit-identical results alone or in a map of any size (Monte Carlo
+  studies, `lincoulomb.robust`).
 * `COLLISION_FRACTION` is the one collision threshold: craft closer than this
   fraction of the capability's reference separation have collided (each
   capability's simulate function lets the caller override it).
@@ -26,8 +30,8 @@ import numpy as np
 
 from .errors import ParameterError, SimulationError
 
-__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "options", "integrator", "quiet", "solve", "batch", "check_finite",
-           "check_collision"]
+__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "options", "integrator", "fixed_step", "quiet", "solve", "batch",
+           "check_finite", "check_collision"]
 
 #: Craft closer than this fraction of the reference separation have collided.
 COLLISION_FRACTION = 0.1
@@ -63,6 +67,31 @@ def integrator(name, dae, grid=None, t0=0.0, tf=1.0, method="cvodes", **option_v
     if grid is None:
         return ca.integrator(name, method, dae, t0, tf, opts)
     return ca.integrator(name, method, dae, t0, [float(t) for t in grid], opts)
+
+
+def fixed_step(name, x, p, ode, substeps=1):
+    """CasADi's classical fourth-order Runge-Kutta over one interval, as an SX Function (x0, p, h) -> xf.
+
+    ``casadi.simpleRK`` with ``substeps`` equal steps of h/substeps, expanded to SX so that a map
+    over many samples evaluates one instruction list per sample. Without error control it never
+    fails (a diverging state becomes non-finite, to be checked with `check_finite`), and each
+    sample's numbers are the same whether it runs alone or in a map of any size.
+
+    Parameters
+    ----------
+    x, p : casadi.SX
+        State and parameter symbols (column vectors; ``p`` may be empty).
+    ode : casadi.SX
+        dx/dt as an expression of ``x`` and ``p``.
+    substeps : int
+        Runge-Kutta steps per call.
+    """
+    import casadi as ca
+
+    f = ca.Function(f"{name}_ode", [x, p], [ode])
+    rk = ca.simpleRK(f, int(substeps), 4)
+    x0, p0, h = ca.SX.sym("x0", x.numel()), ca.SX.sym("p", p.numel()), ca.SX.sym("h")
+    return ca.Function(name, [x0, p0, h], [rk(x0, p0, h)], ["x0", "p", "h"], ["xf"]).expand()
 
 
 class _Captured:
@@ -144,7 +173,7 @@ def solve(function, what=None, **inputs):
     return {k: np.asarray(v) for k, v in out.items()}
 
 
-def batch(function, inputs, threads=2):
+def batch(function, inputs, threads=2, capture=True):
     """Run ``function`` (an integrator) on many inputs at once with CasADi ``map``; same numbers as single runs.
 
     Parameters
@@ -155,6 +184,10 @@ def batch(function, inputs, threads=2):
         Input name -> array of shape (n_in, N): column k is sample k (``x0``, ``p``).
     threads : int
         Worker threads of the map.
+    capture : bool
+        Capture the solver's chatter (`quiet`). False for runs of `fixed_step` Functions, which print
+        nothing and cannot fail: no file-descriptor redirection, so several threads of one process
+        (a Dask worker) may batch at once.
 
     Returns
     -------
@@ -172,6 +205,8 @@ def batch(function, inputs, threads=2):
         raise ParameterError("inputs", "every batched input needs the same number of samples")
     count = sizes.pop()
     mapped = function.map(count, "thread", max(1, int(threads)))
+    if not capture:
+        return {k: np.asarray(v) for k, v in mapped(**inputs).items()}
     return solve(mapped, what=f"{function.name()} (batch of {count})", **inputs)
 
 

@@ -26,6 +26,8 @@
     max_abs_uC = 1.47                 # bound on every craft's |q|
     [report]                          # optional
     alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
+    [uncertainty]                     # optional: the Monte Carlo of `lincoulomb robust`
+    samples = 1000                    # keys and distributions: lincoulomb.robust.designfile
 
 Every value has a documented range (`BOUNDS` and the README's design-key
 table); a value outside it, or one whose derived quantities would not be
@@ -41,6 +43,7 @@ from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
 from .laws import PDLaw
 from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
+from ..robust.designfile import BOUNDS as UNCERTAINTY_BOUNDS, KEYS as UNCERTAINTY_KEYS, uncertainty_from_table
 
 __all__ = ["KIND", "BOUNDS", "tether_from_dict"]
 
@@ -65,15 +68,20 @@ BOUNDS = {
     "simulation.rel_tol": (1e-14, 1e-2),
     "simulation.abs_tol": (1e-16, 1e-2),
     "charge.max_abs_uC": (1e-6, 1e6),
+    "requirements.min_success_rate": (0.0, 1.0),
+    "requirements.min_debye_length_m": (0, 1e12),
+    "requirements.min_control_period_s": (0, 1e9),
+    **UNCERTAINTY_BOUNDS,
 }
 
-TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "uncertainty")
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
                   "debye_length_m")
 CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
 SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
                    "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
-REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits")
+REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
+                    "min_success_rate", "min_debye_length_m", "min_control_period_s")
 
 _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
                      "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
@@ -204,6 +212,9 @@ def _requirements(t):
         min_phase_margin_deg=t.number("min_phase_margin_deg", minimum=-180.0, maximum=180.0),
         min_decay_rate_nd=t.number("min_decay_rate_nd", minimum=-1e6, maximum=1e6),
         max_settling_orbits=t.number("max_settling_orbits", positive=True, maximum=1e6),
+        min_success_rate=t.number("min_success_rate", minimum=0.0, maximum=1.0),
+        min_debye_length_m=t.number("min_debye_length_m", positive=True, maximum=1e12),
+        min_control_period_s=t.number("min_control_period_s", positive=True, maximum=1e9),
     )
 
 
@@ -240,9 +251,12 @@ def tether_from_dict(data, path):
     bound = None
     if charge is not None:
         bound = charge.number("max_abs_uC", required=True, minimum=1e-6, maximum=1e6) * 1e-6
+    uncertainty = uncertainty_from_table(top.table("uncertainty", UNCERTAINTY_KEYS), formation, settings,
+                                         MAX_CONTROL_STEPS)
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
                         requirements=requirements, max_abs_charge=bound,
-                        alternatives=alternatives(top.table("report", ("alternatives",)), path))
+                        alternatives=alternatives(top.table("report", ("alternatives",)), path),
+                        uncertainty=uncertainty)
 
 
 def _is_tether(data):

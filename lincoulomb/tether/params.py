@@ -116,17 +116,28 @@ class Requirements:
     min_decay_rate_nd : float, optional
         Smallest decay rate -max Re(pole) of the coupled modes, in units of Omega.
     max_settling_orbits : float, optional
-        Largest 2 % settling time of dL and psi in the linear simulation [orbits].
+        Largest 2 % settling time of dL and psi in the linear simulation [orbits]; also the
+        settling limit of every Monte Carlo sample (`lincoulomb.robust`).
+    min_success_rate : float, optional
+        Smallest Monte Carlo success rate, judged on the lower end of its 95 % confidence
+        interval (`lincoulomb.robust`).
+    min_debye_length_m : float, optional
+        The design must stay stable down to this Debye length [m] (`lincoulomb.robust`).
+    min_control_period_s : float, optional
+        The sampled loop must stay stable at least up to this control period [s] (`lincoulomb.robust`).
     """
 
     min_gain_margin_db: float | None = None
     min_phase_margin_deg: float | None = None
     min_decay_rate_nd: float | None = None
     max_settling_orbits: float | None = None
+    min_success_rate: float | None = None
+    min_debye_length_m: float | None = None
+    min_control_period_s: float | None = None
 
     def __post_init__(self):
         for name in ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd",
-                     "max_settling_orbits"):
+                     "max_settling_orbits", "min_success_rate", "min_debye_length_m", "min_control_period_s"):
             value = getattr(self, name)
             if value is not None:
                 object.__setattr__(self, name, finite(name, value))
@@ -150,6 +161,8 @@ class TetherDesign:
     alternatives : tuple of str
         Design files to compare this design with in its report (paths as given,
         resolved against the design file's folder).
+    uncertainty : lincoulomb.robust.params.Uncertainty, optional
+        What is uncertain about the design (``[uncertainty]``), for `lincoulomb.robust`; None if nothing.
     """
 
     name: str
@@ -160,6 +173,7 @@ class TetherDesign:
     requirements: Requirements = field(default_factory=Requirements)
     max_abs_charge: float | None = None
     alternatives: tuple = ()
+    uncertainty: object = None
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
