@@ -447,7 +447,8 @@ class MonteCarloResult:
         return {
             "samples": self.samples, "seed": st.seed,
             "control": "sampled" if st.sampled else "continuous",
-            "integration": (f"CasADi fixed-step RK4 (casadi.simpleRK), {st.spec.substeps} step(s) per "
+            "integration": (f"CasADi fixed-step RK4 (casadi.simpleRK), steps of at most 2 pi/{STEPS_PER_ORBIT} "
+                            f"in Omega t, up to {st.spec.substeps} per "
                             + ("control period" if st.sampled else "output interval")),
             "distributions": {name: d.to_dict() for (name, _), d in zip(SLOTS, st.distributions) if not d.fixed},
             "measurement_noise_std": dict(zip(NOISE, st.uncertainty.noise)),

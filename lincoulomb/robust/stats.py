@@ -34,7 +34,7 @@ def wilson_interval(successes, n, confidence=0.95):
     >>> [round(v, 4) for v in wilson_interval(0, 10)]
     [0.0, 0.2775]
     >>> [round(v, 4) for v in wilson_interval(95, 100)]
-    [0.8883, 0.9785]
+    [0.8882, 0.9785]
     """
     from scipy.stats import norm
 

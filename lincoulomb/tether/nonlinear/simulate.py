@@ -16,7 +16,7 @@ import casadi as ca
 import numpy as np
 
 from ...core.allocation import ChargeAllocator
-from ...core.errors import SimulationError
+from ...core.errors import ParameterError, SimulationError
 from ...core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
 from ..formation import equal_magnitude_charges
 from ..response import Response, time_grid
@@ -46,11 +46,20 @@ class Simulator:
         (the product clipped to the bound, charges of equal magnitude) inside the
         integration; sampled control calls the OSQP allocator
         (`lincoulomb.allocation.ChargeAllocator`) at every control step.
+    delay : int
+        Samples of computational delay of sampled control: the command computed at control instant
+        k is held from instant k + delay on (``initial_command`` until then).
+    initial_command : float, optional
+        The Q/|Q_ref| held before the first delayed command arrives (needed when ``delay`` > 0).
     """
 
-    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None):
+    def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, delay=0,
+                 initial_command=None):
         self.tau = np.asarray(tau, dtype=float)
         self.bound = bound
+        if delay and (control_steps is None or initial_command is None):
+            raise ParameterError("delay", "a computational delay needs sampled control and an initial command")
+        self.delay, self.initial_command = int(delay), initial_command
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
         self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
@@ -90,7 +99,8 @@ class Simulator:
         allocator = None if self.bound is None else ChargeAllocator(2, 1.0)
         x = x0.copy()
         command = float(self.q_fun(x))
-        held = self._held(command, allocator)
+        pending = [self.initial_command] * self.delay + [command]    # computed, not yet applied
+        held = self._held(pending.pop(0), allocator)
         states, commanded, applied = [x.copy()], [command], [held]
         with quiet():
             for k in range(1, self.events.size):
@@ -100,7 +110,8 @@ class Simulator:
                                           "orbits")
                 if self.is_control[k]:
                     command = float(self.q_fun(x))
-                    held = self._held(command, allocator)
+                    pending.append(command)
+                    held = self._held(pending.pop(0), allocator)
                 if self.is_output[k]:
                     states.append(x.copy())
                     commanded.append(command)
@@ -122,7 +133,7 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 
 @lru_cache(maxsize=64)
-def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound):
+def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, delay=0):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -133,7 +144,7 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
     # only the measured states enter: the PD law never builds the psi expressions into the ODE
     q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
-    return Simulator(model, tau, q_expr, settings, control_steps, bound)
+    return Simulator(model, tau, q_expr, settings, control_steps, bound, delay, q_eq if delay else None)
 
 
 def _step(flow, x0, p):
@@ -143,7 +154,7 @@ def _step(flow, x0, p):
         return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
 
 
-def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION):
+def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COLLISION_FRACTION, delay=0):
     """Simulate a design with the nonlinear inertial model (Eq. 48) and return a `Response`.
 
     Parameters
@@ -158,6 +169,9 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
     collision_fraction : float
         The craft have collided when L falls below this fraction of L_ref
         (`lincoulomb.core.integrate.COLLISION_FRACTION`).
+    delay : int
+        Samples of computational delay of sampled control (``control_period``): the charge computed
+        at a control instant is applied ``delay`` periods later, the equilibrium charge until then.
 
     Raises
     ------
@@ -173,8 +187,10 @@ def nonlinear_response(design, orbits=None, gravity=True, collision_fraction=COL
     gain = tuple(float(k) for k in design.law.gain_nd)
     q_scale = abs(formation.reference_charge_product)
     bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
+    if delay and settings.control_period is None:
+        raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound)
+                            bound, int(delay))
     states, commanded, applied = sim.run(x0)
     hill = sim.hill(states)
     length = hill[0] * formation.separation

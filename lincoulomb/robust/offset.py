@@ -1,0 +1,243 @@
+r"""The separation a fixed-charge law holds in a plasma it was not designed for.
+
+A design's law commands Q = Q_eq + dQ with Q_eq its reference equilibrium: the vacuum Q_ref of
+Natarajan & Schaub's Eq. (7) (``q0 = Q_eq/|Q_ref| = -1``) or Q_ref/f for the design's own Debye
+length. Flown in a plasma of Debye length lambda (r = L_ref/lambda), a static nadir state
+(psi = 0, all rates 0, l = L/L_ref = 1 + x) must satisfy the radial balance of the polar model
+(Eq. P2 of `lincoulomb.robust.parametric`), :math:`3\Omega^2 L + k_c Q f(L)/(\mu_r L^2) = 0`; with
+:math:`|Q_{ref}| = 3\Omega^2 L_{ref}^3 \mu_r / k_c` and the law's Q/|Q_ref| = k (q0 - K_x x) + b,
+
+.. math::  (1 + x)^3 + \big(k\,(q_0 - K_x x) + b\big)\, f\big(r (1 + x)\big) = 0                 (O1)
+
+(K_x = C~1/3 for the PD law). It depends on r, q0, k K_x and b only, not on C~2, Omega or the
+masses. In vacuum with q0 = -1, k = 1, b = 0, x = 0 is a root. In a plasma the root moves to x > 0:
+the shielded attraction is weaker and the gravity gradient stretches the pair until the law's
+extra |Q| balances it. To first order, from Eq. (P6) about the shielded equilibrium,
+
+.. math::  x_1 = \frac{3\,(1 + f(r)\,q_0)}{3 f(r) K_x - s(r)}
+           \;\approx\; \frac{3 r^2}{2(C_1 - 9)} \quad(\text{vacuum law, PD})                     (O2)
+
+Following the branch through x = 0 as lambda falls, its equilibrium stays stable until a real
+pole of the linearization about it reaches 0: a fold (saddle-node) of (O1), below whose Debye
+length the law holds no formation at all and the craft drift apart. `holding_limit` finds it by
+continuation and bisection; `offset_study` tabulates (O1) and checks it against nonlinear
+simulations (`lincoulomb.robust.montecarlo`, the design's law in the sampled plasma).
+"""
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from ..core.integrate import quiet
+from ..tether.nonlinear.equilibrium import reference_equilibrium
+from .parametric import shielding, stiffness
+
+__all__ = ["law_charge", "equilibrium_residual", "first_order_offset", "equilibrium_offset", "offset_poles",
+           "holding_limit", "OffsetResult", "offset_study"]
+
+
+def law_charge(design):
+    """(q0, K_x) of a design: its equilibrium charge product over |Q_ref| and the law's gain on x."""
+    f = design.formation
+    q0 = reference_equilibrium(f, design.simulation.reference_charge).charge_product / abs(f.reference_charge_product)
+    return float(q0), float(design.law.gain_nd[2])
+
+
+def equilibrium_residual(x, r, q0, kx, k=1.0, b=0.0):
+    """Left side of Eq. (O1) (floats, arrays or CasADi expressions)."""
+    return (1 + x) ** 3 + (k * (q0 - kx * x) + b) * shielding(r * (1 + x))
+
+
+def first_order_offset(r, q0, kx, k=1.0):
+    """x_1 of Eq. (O2), the linear-model offset (x = dL/L_ref)."""
+    f = shielding(r)
+    return 3.0 * (1.0 + f * q0) / (3.0 * k * f * kx - stiffness(r))
+
+
+@lru_cache(maxsize=1)
+def _offset_solver():
+    x, par = ca.SX.sym("x"), ca.SX.sym("par", 5)      # r, q0, K_x, k, b
+    residual = equilibrium_residual(x, par[0], par[1], par[2], par[3], par[4])
+    fun = ca.Function("o1", [x, par], [residual])
+    solver = ca.rootfinder("offset", "newton", fun, {"abstol": 1e-14, "abstolStep": 1e-16, "max_iter": 60,
+                                                     "error_on_fail": True, "show_eval_warnings": False})
+    return fun, solver
+
+
+def equilibrium_offset(r, q0, kx, k=1.0, b=0.0, guess=None):
+    """Root x of Eq. (O1) near ``guess`` (default the first-order offset), CasADi Newton; None if none.
+
+    >>> round(equilibrium_offset(25 / 100, -1.0, 4.0) * 25, 6)      # Table 1, vacuum law, lambda = 100 m
+    0.91155
+    """
+    fun, solver = _offset_solver()
+    par = [r, q0, kx, k, b]
+    if guess is None:
+        guess = first_order_offset(r, q0, kx, k)
+        guess = guess if math.isfinite(guess) and abs(guess) < 1.0 else 0.0
+    try:
+        with quiet():
+            root = float(solver(guess, par))
+    except RuntimeError:
+        return None
+    return root if abs(float(fun(root, par))) < 1e-12 and root > -1.0 else None
+
+
+@lru_cache(maxsize=1)
+def _pole_jacobian():
+    s, par, gain = ca.SX.sym("s", 4), ca.SX.sym("par", 4), ca.SX.sym("K", 4)    # par: x_eq, r, q0, k; then b
+    b = ca.SX.sym("b")
+    psi, dpsi, ell, dell = s[0], s[1], s[2], s[3]
+    r, q0, k = par[1], par[2], par[3]
+    q = k * (q0 - ca.dot(gain, ca.vertcat(psi, dpsi, ell - 1, dell))) + b
+    acc_l = ell * dpsi**2 + 2 * ell * dpsi + 3 * ell * ca.cos(psi) ** 2 + 3 * q * shielding(r * ell) / ell**2
+    acc_psi = -3 * ca.sin(psi) * ca.cos(psi) - 2 * dell * (dpsi + 1) / ell
+    rhs = ca.vertcat(dpsi, acc_psi, dell, acc_l)
+    jac = ca.substitute(ca.jacobian(rhs, s), s, ca.vertcat(0, 0, 1 + par[0], 0))
+    return ca.Function("offset_jacobian", [par, gain, b], [jac])
+
+
+def offset_poles(x_eq, r, q0, gain, k=1.0, b=0.0):
+    """Closed-loop in-plane poles (tau units) about an equilibrium of Eq. (O1).
+
+    CasADi jacobian of the polar model of Eqs. (P2)-(P3) in canonical units,
+    l'' = l psi'^2 + 2 l psi' + 3 l cos^2 psi + 3 q f(r l)/l^2,
+    psi'' = -3 sin psi cos psi - 2 l'(psi' + 1)/l, with q = k (q0 - K z) + b, z = (psi, psi', l - 1, l').
+    """
+    return np.linalg.eigvals(np.array(_pole_jacobian()([x_eq, r, q0, k], list(gain), b)))
+
+
+def _holds(r, q0, gain, guess):
+    x = equilibrium_offset(r, q0, float(gain[2]), guess=guess)
+    if x is None or np.max(offset_poles(x, r, q0, gain).real) >= 0:
+        return None
+    return x
+
+
+def holding_limit(r0, q0, gain, r_max=50.0, steps=400):
+    """Largest Debye ratio r the law holds a stable equilibrium at, following the branch from r0.
+
+    Continuation in r on a logarithmic grid from ``r0`` (the design's nominal plasma), Newton from
+    the previous root, then bisection (50 halvings) between the last holding and the first failing r.
+
+    Returns
+    -------
+    (r_limit, x_limit) : float, float
+        r_limit is inf (and x_limit None) if the branch holds up to ``r_max``; 0.0 if it does not
+        hold even at r0.
+    """
+    x = _holds(r0, q0, gain, 0.0)
+    if x is None:
+        return 0.0, None
+    start = max(r0, 1e-4)
+    previous = r0
+    for r in np.geomspace(start, r_max, steps)[1:]:
+        found = _holds(r, q0, gain, x)
+        if found is None:
+            good, bad = previous, r
+            for _ in range(50):
+                mid = 0.5 * (good + bad)
+                trial = _holds(mid, q0, gain, x)
+                if trial is None:
+                    bad = mid
+                else:
+                    good, x = mid, trial
+            return good, x
+        previous, x = r, found
+    return math.inf, None
+
+
+@dataclass(frozen=True)
+class OffsetResult:
+    """The separation the design's law holds in plasmas it was not designed for (`offset_study`).
+
+    Attributes
+    ----------
+    law_debye_length : float or None
+        The Debye length the law's equilibrium charge assumes [m] (None: vacuum).
+    rows : tuple of dict
+        Per Debye length: ``debye_length_m``, ``offset_m`` (Eq. O1; None where nothing holds),
+        ``first_order_m`` (Eq. O2), ``charge_product_ratio`` (Q/Q_ref held), ``slowest_decay_nd``.
+    holding_debye_length : float
+        Smallest Debye length at which the law holds a stable equilibrium [m] (0 if every one).
+    checks : tuple of dict
+        Nonlinear simulations (5 orbits from the nadir, theta = 0) against Eq. (O1).
+    curve : dict
+        ``debye_length_m``, ``offset_m`` (Eq. O1, NaN where nothing holds), ``first_order_m`` on a dense
+        logarithmic grid, for the figure.
+    """
+
+    law_debye_length: float | None
+    rows: tuple
+    holding_debye_length: float
+    holding_offset: float | None
+    checks: tuple
+    curve: dict
+
+    def to_dict(self):
+        return {"law_debye_length_m": self.law_debye_length, "equation": "(1 + x)^3 + k*(q0 - K_x*x)*f(r*(1 + x)) = 0",
+                "offsets": list(self.rows), "min_holding_debye_length_m": self.holding_debye_length,
+                "offset_at_min_holding_m": self.holding_offset, "nonlinear_checks": list(self.checks)}
+
+
+def _lengths(design):
+    u = design.uncertainty
+    if u is not None and u.debye_length is not None and u.debye_length[0] < u.debye_length[1]:
+        return tuple(float(v) for v in np.geomspace(u.debye_length[0], u.debye_length[1], 5))
+    return tuple(design.formation.separation * m for m in (4.0, 8.0, 20.0, 40.0, 56.0))
+
+
+def _simulated_offset(design, debye_length, orbits=5.0):
+    """Final dL [m] of the design's law from the nadir state in a plasma of ``debye_length``."""
+    from ..tether.params import InitialState
+    from .montecarlo import sample_run, study
+    from .params import Uncertainty
+
+    trial = dataclasses.replace(design, initial=InitialState(),
+                                simulation=dataclasses.replace(design.simulation, orbits=orbits),
+                                uncertainty=Uncertainty(samples=1, debye_length=(debye_length, debye_length)))
+    run = sample_run(study(trial), 0)
+    return float(run.dL[-1])
+
+
+def offset_study(design):
+    """The `OffsetResult` of a design: Eq. (O1) over a range of Debye lengths, its holding limit, and
+    nonlinear checks at the shortest and longest Debye lengths it holds."""
+    f = design.formation
+    q0, kx = law_charge(design)
+    gain = tuple(float(v) for v in design.law.gain_nd)
+    r0 = 0.0 if f.debye_length is None else f.separation / f.debye_length
+    r_limit, x_limit = holding_limit(r0, q0, gain)
+    holding = 0.0 if r_limit == math.inf else (math.inf if r_limit == 0.0 else f.separation / r_limit)
+    rows = []
+    for lam in _lengths(design):
+        r = f.separation / lam
+        x = equilibrium_offset(r, q0, kx) if r <= r_limit else None
+        poles = None if x is None else offset_poles(x, r, q0, gain)
+        rows.append({"debye_length_m": lam, "offset_m": None if x is None else x * f.separation,
+                     "first_order_m": float(first_order_offset(r, q0, kx)) * f.separation,
+                     "charge_product_ratio": None if x is None else abs(q0 - kx * x),
+                     "slowest_decay_nd": None if poles is None else float(-np.max(poles.real))})
+    held = [row for row in rows if row["offset_m"] is not None]
+    checks = []
+    for row in ([held[0], held[-1]] if len(held) > 1 else held):
+        simulated = _simulated_offset(design, row["debye_length_m"])
+        checks.append({"debye_length_m": row["debye_length_m"], "predicted_m": row["offset_m"],
+                       "simulated_m": simulated, "difference_m": simulated - row["offset_m"]})
+    lengths = _lengths(design)
+    grid = np.geomspace(max(lengths[0] / 2.0, 1.001 * holding if math.isfinite(holding) else lengths[0]),
+                        lengths[-1], 60)
+    branch, x = [], 0.0
+    for lam in grid[::-1]:        # follow the branch from the long Debye lengths inwards
+        r = f.separation / lam
+        x = equilibrium_offset(r, q0, kx, guess=x) if r <= r_limit and x is not None else None
+        branch.append(np.nan if x is None else x * f.separation)
+    curve = {"debye_length_m": grid, "offset_m": np.array(branch[::-1]),
+             "first_order_m": np.array([first_order_offset(f.separation / lam, q0, kx) * f.separation for lam in grid])}
+    return OffsetResult(law_debye_length=f.debye_length, rows=tuple(rows), holding_debye_length=holding,
+                        holding_offset=None if x_limit is None else x_limit * f.separation, checks=tuple(checks),
+                        curve=curve)
