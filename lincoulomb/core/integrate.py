@@ -187,7 +187,8 @@ def batch(function, inputs, threads=2, capture=True):
     capture : bool
         Capture the solver's chatter (`quiet`). False for runs of `fixed_step` Functions, which print
         nothing and cannot fail: no file-descriptor redirection, so several threads of one process
-        (a Dask worker) may batch at once.
+        (a Dask worker) may batch at once; the inputs and outputs then go through the Function's
+        buffer, without conversion.
 
     Returns
     -------
@@ -204,10 +205,41 @@ def batch(function, inputs, threads=2, capture=True):
     if len(sizes) != 1:
         raise ParameterError("inputs", "every batched input needs the same number of samples")
     count = sizes.pop()
-    mapped = function.map(count, "thread", max(1, int(threads)))
+    mapped = _mapped(function, count, max(1, int(threads)))
     if not capture:
-        return {k: np.asarray(v) for k, v in mapped(**inputs).items()}
+        return _buffered(mapped, inputs)
     return solve(mapped, what=f"{function.name()} (batch of {count})", **inputs)
+
+
+_MAPS = {}
+
+
+def _mapped(function, count, threads):
+    """``function.map(count, "thread", threads)``, built once (building the map of a long run costs ~0.1 s)."""
+    key = (hash(function), count, threads)
+    if key not in _MAPS:
+        if len(_MAPS) >= 64:
+            _MAPS.pop(next(iter(_MAPS)))
+        _MAPS[key] = (function, function.map(count, "thread", threads))   # the Function kept: its hash stays unique
+    return _MAPS[key][1]
+
+
+def _buffered(mapped, inputs):
+    """Evaluate ``mapped`` through its buffer: NumPy in, NumPy out (column-major = transposed C order)."""
+    buffer, trigger = mapped.buffer()
+    args = [np.ascontiguousarray(np.asarray(inputs[name], dtype=float).reshape(mapped.size_in(i)).T)
+            for i, name in enumerate(mapped.name_in())]
+    for i, arg in enumerate(args):
+        buffer.set_arg(i, memoryview(arg.reshape(-1)))
+    out = {}
+    for i, name in enumerate(mapped.name_out()):
+        rows, cols = mapped.size_out(i)
+        out[name] = np.empty((cols, rows))
+        buffer.set_res(i, memoryview(out[name].reshape(-1)))
+    trigger()
+    if buffer.ret():
+        raise SimulationError(f"the CasADi {mapped.name()} evaluation failed")
+    return {name: value.T for name, value in out.items()}
 
 
 def check_finite(states, t=None, unit="", what="state"):

@@ -18,7 +18,10 @@ Dask is an optional dependency: ``pip install 'lincoulomb[dask]'``.
 
 from ..core.errors import ParameterError
 
-__all__ = ["run_distributed"]
+__all__ = ["CONNECT_TIMEOUT", "run_distributed"]
+
+#: How long to wait for the scheduler before giving up.
+CONNECT_TIMEOUT = "10s"
 
 
 def _client(address):
@@ -27,7 +30,7 @@ def _client(address):
     except ImportError:
         raise ParameterError("--scheduler", "needs Dask: pip install 'lincoulomb[dask]'") from None
     try:
-        return Client(address, timeout="10s", set_as_default=False)
+        return Client(address, timeout=CONNECT_TIMEOUT, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
         raise ParameterError("--scheduler", f"cannot connect to {address!r} ({type(exc).__name__}: "
                                             f"{str(exc).splitlines()[0] if str(exc) else 'no answer'})") from None
@@ -59,7 +62,7 @@ def run_distributed(address, study, ranges, progress=None):
         shared = client.scatter(study, broadcast=True)
         futures = [client.submit(run_chunk, shared, range(start, stop), 1, pure=False) for start, stop in ranges]
         parts = []
-        for done, future in enumerate(as_completed(futures), start=1):
+        for done, future in enumerate(as_completed(futures, loop=client.loop), start=1):
             parts.append(future.result())
             if progress is not None:
                 progress(done, len(futures))

@@ -33,7 +33,7 @@ import numpy as np
 from ..core.integrate import fixed_step
 from ..tether.nonlinear.equations import STATE_SIZE, differential_gravity, tether_model
 
-__all__ = ["STEPS_PER_ORBIT", "MODEL_PARAMETERS", "OUTPUTS", "RunSpec", "run_function", "outputs"]
+__all__ = ["STEPS_PER_ORBIT", "MODEL_PARAMETERS", "OUTPUTS", "RunSpec", "step_function", "run_function", "outputs"]
 
 #: Runge-Kutta steps per orbit at least (the step is at most 2 pi / STEPS_PER_ORBIT in tau).
 STEPS_PER_ORBIT = 200
@@ -97,14 +97,16 @@ def _law(spec, hill, noise=None):
     return spec.q_eq - sum((k * zk for k, zk in zip(spec.gain, z) if k != 0.0), ca.SX(0))
 
 
-@lru_cache(maxsize=64)
-def run_function(spec):
-    """The CasADi Function of one run: (xa0, noise) -> y (`RunSpec`, `OUTPUTS`).
+@lru_cache(maxsize=16)
+def step_function(spec, compiled=False):
+    """One step of a run: (xa, noise) -> (xa after the step, the `OUTPUTS` at its start); ``n_steps`` unused.
 
-    xa0 stacks the initial state (12) and the parameters `MODEL_PARAMETERS`; ``noise`` (4 n_steps,
-    step-major) is added to the measured z = (psi, psi', x, x') at each control step (ignored for
-    continuous control); y stacks the `OUTPUTS` of every step (4 n_steps, step-major).
+    With ``compiled`` the step is C code (`lincoulomb.core.codegen.compiled`): the same numbers, faster.
     """
+    if compiled:
+        from ..core.codegen import compiled as compile_c
+
+        return compile_c(step_function(spec, False))
     nominal = tether_model(spec.formation)
     x = nominal.x
     # the measurement: exact Hill coordinates of the nominal model's kinematics (they do not
@@ -128,6 +130,21 @@ def run_function(spec):
         unused = ca.SX.sym("noise", 4)
         step = ca.Function("law_step", [xa, unused], [ca.vertcat(rk(x, params, h), p),
                                                       ca.vertcat(hill[0], hill[1], hill[2], q)])
+    return step
+
+
+@lru_cache(maxsize=64)
+def run_function(spec, compiled=False):
+    """The CasADi Function of one run: (xa0, noise) -> y (`RunSpec`, `OUTPUTS`).
+
+    xa0 stacks the initial state (12) and the parameters `MODEL_PARAMETERS`; ``noise`` (4 n_steps,
+    step-major) is added to the measured z = (psi, psi', x, x') at each control step (ignored for
+    continuous control); y stacks the `OUTPUTS` of every step (4 n_steps, step-major). ``compiled``
+    makes the step C code (`step_function`), with the same results.
+    """
+    import dataclasses
+
+    step = step_function(dataclasses.replace(spec, n_steps=0), compiled)
     run = step.mapaccum("run_accumulated", spec.n_steps)
     xa0 = ca.MX.sym("xa0", STATE_SIZE + len(MODEL_PARAMETERS))
     noise_all = ca.MX.sym("noise", 4 * spec.n_steps)

@@ -51,6 +51,9 @@ OUTCOMES = ("success", "status", "settling_orbits", "settling_orbits_dL", "settl
             "final_orbit_max_abs_dL_m", "min_separation_m")
 #: Samples per chunk run in one batch call (the memory of a chunk grows with the number of steps).
 CHUNK_SIZE = 128
+#: Studies of at least this many samples run C code of the step (`lincoulomb.core.codegen`, about 0.5 s to
+#: compile per run Function); smaller ones CasADi's virtual machine. The numbers are the same, bit for bit.
+COMPILE_FROM = 256
 
 
 #: Ratio of the run lengths (in steps) that sampled-control runs are rounded up to: samples whose control
@@ -263,11 +266,12 @@ _INVALID = {"success": False, "status": "invalid draw", "settling_orbits": math.
 def _runs(st, specs, inputs, threads):
     """Run output rows of each sample: one batch call per distinct `RunSpec` among ``specs``."""
     rows = [None] * len(specs)
+    compiled = st.samples >= COMPILE_FROM
     for spec in dict.fromkeys(s for s in specs if s is not None):
         members = [j for j, s in enumerate(specs) if s == spec]
         xa = np.array([inputs[j][0] for j in members]).T
         noise = np.array([inputs[j][1] for j in members]).T
-        y = batch(run_function(spec), {"xa0": xa, "noise": noise}, threads, capture=False)["y"]
+        y = batch(run_function(spec, compiled), {"xa0": xa, "noise": noise}, threads, capture=False)["y"]
         runs = outputs(y, spec.n_steps)
         for col, j in enumerate(members):
             rows[j] = {name: (v[:, col] if v.ndim > 1 else v) for name, v in runs.items()}

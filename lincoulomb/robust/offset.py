@@ -204,9 +204,10 @@ def _simulated_offset(design, debye_length, orbits=5.0):
     return float(run.dL[-1])
 
 
+@lru_cache(maxsize=8)
 def offset_study(design):
     """The `OffsetResult` of a design: Eq. (O1) over a range of Debye lengths, its holding limit, and
-    nonlinear checks at the shortest and longest Debye lengths it holds."""
+    nonlinear checks at the shortest and longest Debye lengths it holds (computed once per design)."""
     f = design.formation
     q0, kx = law_charge(design)
     gain = tuple(float(v) for v in design.law.gain_nd)

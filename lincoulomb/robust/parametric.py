@@ -169,6 +169,16 @@ def law_routh(gain):
     return routh_array(coefficients, symbols=[_R, _K])
 
 
+@lru_cache(maxsize=1)
+def _pd_texts():
+    """(polynomial, conditions, reduced conditions) of the PD law as text: the same for every PD design."""
+    from ..lti.symbolic import readable
+
+    return (tuple(readable(c) for c in parametric_characteristic_polynomial()),
+            tuple(parametric_routh().readable_conditions()),
+            tuple(str(c) for c in reduced_parametric_conditions(parametric_routh().conditions)))
+
+
 def reduced_parametric_conditions(conditions=None, nonnegative=("r",)):
     """Simplest conjunction equivalent to all(conditions > 0), using r >= 0 (r = L_ref/lambda).
 
@@ -458,8 +468,11 @@ def _fd_max_real(formation, debye_length, gain):
     return float(np.linalg.eigvals((a - b @ k6)[IN_PLANE, IN_PLANE]).real.max())
 
 
+@lru_cache(maxsize=8)
 def parametric_analysis(design):
-    """The `ParametricResult` of a `lincoulomb.tether.TetherDesign` (PD law: closed forms; any law: numeric)."""
+    """The `ParametricResult` of a `lincoulomb.tether.TetherDesign` (PD law: closed forms; any law: numeric).
+
+    Computed once per design (a hashable, frozen `TetherDesign`)."""
     from ..lti.symbolic import readable
     from ..tether.laws import PDLaw
 
@@ -467,10 +480,8 @@ def parametric_analysis(design):
     gain = tuple(float(v) for v in law.gain_nd)
     r0 = 0.0 if formation.debye_length is None else formation.separation / formation.debye_length
     if isinstance(law, PDLaw):
-        routh = parametric_routh()
         symbols = ("C1", "C2", "r", "k")
-        polynomial = tuple(readable(c) for c in parametric_characteristic_polynomial())
-        reduced = tuple(str(c) for c in reduced_parametric_conditions())
+        polynomial, conditions, reduced = _pd_texts()
         r_star = min_debye_ratio(law.c1) if law.c2 > 0 else 0.0
         interval = gain_interval(law.c1, law.c2, r0)
         closed = True
@@ -479,6 +490,7 @@ def parametric_analysis(design):
         symbols = ("r", "k")
         a, b = parametric_matrices(_R, _K)
         polynomial = tuple(readable(c) for c in characteristic_polynomial(a - ca.mtimes(b, ca.DM(gain).T)))
+        conditions = tuple(routh.readable_conditions())
         reduced = tuple(str(c) for c in reduced_parametric_conditions(routh.conditions))
         r_star = min_stable_debye_ratio(gain)
         interval = _numeric_gain_interval(gain, r0)
@@ -490,7 +502,7 @@ def parametric_analysis(design):
                  "max_real_pole_nd": [_fd_max_real(formation, lam_min * 1.001, gain),
                                       _fd_max_real(formation, lam_min * 0.999, gain)],
                  "method": "central finite differences of the nonlinear inertial model (step 1e-5)"}
-    return ParametricResult(symbols=symbols, polynomial=polynomial, conditions=tuple(routh.readable_conditions()),
+    return ParametricResult(symbols=symbols, polynomial=polynomial, conditions=conditions,
                             reduced_conditions=reduced, debye_ratio=r0, min_debye_ratio=r_star,
                             min_debye_length=lam_min, gain_interval=interval, closed_form=closed,
                             linearization_error=_linearization_error(formation, r0), boundary_check=check)

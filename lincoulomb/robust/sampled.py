@@ -25,13 +25,14 @@ each bound and compares the growth per orbit with the prediction rho^(periods pe
 import dataclasses
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
 from .parametric import closed_loop_matrix, parametric_matrices
 
-__all__ = ["in_plane", "zoh", "zoh_expm", "sampled_closed_loop", "spectral_radius", "max_stable_period",
+__all__ = ["in_plane", "zoh", "zoh_expm", "zoh_eig", "sampled_closed_loop", "spectral_radius", "max_stable_period",
            "NONLINEAR_FACTORS", "SamplingResult", "sampling_analysis"]
 
 #: Control periods of the nonlinear checks, as fractions of each bound.
@@ -41,12 +42,40 @@ CHECK_ORBITS = 6.0
 CHECK_DL_FRACTION = 4e-4
 
 
-def in_plane(r=0.0, k=1.0):
-    """Numeric in-plane canonical (A, B) of Eq. (P6) (r = L_ref/lambda, k the actuator gain)."""
+@lru_cache(maxsize=32)
+def _in_plane(r, k):
     import casadi as ca
 
-    a, b = parametric_matrices(float(r), float(k))
+    a, b = parametric_matrices(r, k)
     return np.array(ca.DM(ca.evalf(a))), np.array(ca.DM(ca.evalf(b)))
+
+
+def in_plane(r=0.0, k=1.0):
+    """Numeric in-plane canonical (A, B) of Eq. (P6) (r = L_ref/lambda, k the actuator gain)."""
+    a, b = _in_plane(float(r), float(k))
+    return a.copy(), b.copy()
+
+
+@lru_cache(maxsize=32)
+def _block_eigen(r, k):
+    a, b = _in_plane(r, k)
+    big = np.zeros((5, 5))
+    big[:4, :4], big[:4, 4:] = a, b
+    w, v = np.linalg.eig(big)
+    return w, v, np.linalg.inv(v)
+
+
+def zoh_eig(r, k, period):
+    """(Phi, Gamma) of Eq. (S1) through the eigendecomposition of [[A, B], [0, 0]] (computed once per r, k).
+
+    The block matrix is diagonalizable: its eigenvalues are 0 and those of A, which solve
+    lambda^4 + (7 - s) lambda^2 - 3 s = 0 with s = s(r) >= 9, four distinct non-zero roots. So
+    exp(M T) = V exp(Lambda T) V^-1 at the cost of one small product per period: the fast path of the
+    scans and the figure (SciPy's ``expm`` and python-control refine the bounds).
+    """
+    w, v, vi = _block_eigen(float(r), float(k))
+    e = ((v * np.exp(w * period)) @ vi).real
+    return e[:4, :4], e[:4, 4:]
 
 
 def zoh(a, b, period):
@@ -78,11 +107,15 @@ def sampled_closed_loop(gain, period, delay=0, r=0.0, k=1.0, method="control"):
         K over (psi, psi', x, x') of u = -K z.
     period : float
         Control period T in tau = Omega t units.
-    method : {"control", "expm"}
-        Discretization by python-control or by the block exponential.
+    method : {"control", "expm", "eig"}
+        Discretization by python-control, by SciPy's block exponential or by the eigendecomposition
+        of the block matrix (`zoh_eig`).
     """
-    a, b = in_plane(r, k)
-    phi, gam = (zoh if method == "control" else zoh_expm)(a, b, period)
+    if method == "eig":
+        phi, gam = zoh_eig(r, k, period)
+    else:
+        a, b = in_plane(r, k)
+        phi, gam = (zoh if method == "control" else zoh_expm)(a, b, period)
     kk = np.asarray(gain, dtype=float).reshape(1, 4)
     if delay == 0:
         return phi - gam @ kk
@@ -100,9 +133,11 @@ def max_stable_period(gain, delay=0, r=0.0, k=1.0, method="control", t_max=40.0)
     """Longest stable control period T* (tau units): the first crossing of rho = 1 from T = 0.
 
     rho(T) is scanned upward from 0 in steps of 0.02/max|p| (p the continuous closed-loop poles) up to
-    ``t_max`` (with the block exponential: python-control's ``sample_system`` costs a thousand times
-    more per call); the first interval that reaches rho >= 1 is refined with brentq (xtol 1e-13) on
-    the discretization ``method``. Returns inf when rho stays below 1. The continuous loop must be stable.
+    ``t_max`` with the eigendecomposition (`zoh_eig`: python-control's ``sample_system`` and SciPy's
+    ``expm`` cost a hundred to a thousand times more per call); the first interval that reaches
+    rho >= 1 is refined with brentq (xtol 1e-13) on the discretization ``method``, python-control's
+    root bracketed tightly about the block exponential's. Returns inf when rho stays below 1. The
+    continuous loop must be stable.
     """
     from scipy.optimize import brentq
 
@@ -112,11 +147,22 @@ def max_stable_period(gain, delay=0, r=0.0, k=1.0, method="control", t_max=40.0)
     step = 0.02 / np.max(np.abs(poles))
     lo = 0.0
     for hi in np.arange(step, t_max + step / 2, step):
-        if spectral_radius(gain, hi, delay, r, k, "expm") >= 1.0:
-            rho = lambda t: spectral_radius(gain, t, delay, r, k, method) - 1.0  # noqa: E731
-            return float(brentq(rho, max(lo, 1e-12), hi, xtol=1e-13, rtol=4 * np.finfo(float).eps))
+        if spectral_radius(gain, hi, delay, r, k, "eig") >= 1.0:
+            break
         lo = hi
-    return math.inf
+    else:
+        return math.inf
+    scan = "eig" if method == "eig" else "expm"
+    scan_rho = lambda t: spectral_radius(gain, t, delay, r, k, scan) - 1.0  # noqa: E731
+    t_star = brentq(scan_rho, max(lo, 1e-12), hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
+    if method in ("expm", "eig"):
+        return float(t_star)
+    # python-control's root, bracketed tightly about the block exponential's (wide bracket if it falls outside)
+    rho = lambda t: spectral_radius(gain, t, delay, r, k, method) - 1.0  # noqa: E731
+    near = (t_star * (1 - 1e-8), t_star * (1 + 1e-8))
+    if rho(near[0]) < 0 < rho(near[1]):
+        lo, hi = near
+    return float(brentq(rho, max(lo, 1e-12), hi, xtol=1e-13, rtol=4 * np.finfo(float).eps))
 
 
 def _critical(gain, period, delay, r):
@@ -146,9 +192,10 @@ def _nonlinear_check(design, period_tau, delay, gain, r):
     from ..tether.nonlinear import nonlinear_response
     from ..tether.params import InitialState
 
-    trial = dataclasses.replace(design, initial=InitialState(dL=dl0),
+    # 50 outputs per orbit resolve the per-orbit envelope; each output is one more CVODES restart
+    trial = dataclasses.replace(design, initial=InitialState(dL=dl0), max_abs_charge=None,
                                 simulation=dataclasses.replace(design.simulation, control_period=period_tau / f.orbit_rate,
-                                                               orbits=CHECK_ORBITS), max_abs_charge=None)
+                                                               orbits=CHECK_ORBITS, samples_per_orbit=50))
     per_orbit = 2.0 * math.pi / period_tau
     predicted = spectral_radius(gain, period_tau, delay, r) ** per_orbit
     out = {"delay_samples": delay, "control_period_s": period_tau / f.orbit_rate, "initial_dL_m": dl0,
@@ -168,7 +215,7 @@ class SamplingResult:
     """Longest stable control periods of a design and the nonlinear runs either side (`sampling_analysis`).
 
     Periods are in seconds; ``curve`` holds the spectral radius against the period for the figure
-    (block exponential; python-control's ZOH agrees to 1e-10).
+    (`zoh_eig`; python-control's ZOH agrees to 1e-10).
     """
 
     orbit_rate: float
@@ -195,8 +242,11 @@ class SamplingResult:
                 "nonlinear_checks": list(self.checks)}
 
 
+@lru_cache(maxsize=8)
 def sampling_analysis(design, nonlinear=True):
-    """The `SamplingResult` of a design (its nominal plasma, k = 1); ``nonlinear`` runs the checks."""
+    """The `SamplingResult` of a design (its nominal plasma, k = 1); ``nonlinear`` runs the checks.
+
+    Computed once per design (a hashable, frozen `TetherDesign`)."""
     f = design.formation
     gain = tuple(float(v) for v in design.law.gain_nd)
     r = 0.0 if f.debye_length is None else f.separation / f.debye_length
@@ -208,8 +258,8 @@ def sampling_analysis(design, nonlinear=True):
     top = 2.0 * max(finite) if finite else 2.0 * math.pi
     periods = np.linspace(top / 240, top, 240)
     curve = {"period_s": periods / f.orbit_rate,
-             "rho": [spectral_radius(gain, t, 0, r, method="expm") for t in periods],
-             "rho_delayed": [spectral_radius(gain, t, 1, r, method="expm") for t in periods]}
+             "rho": [spectral_radius(gain, t, 0, r, method="eig") for t in periods],
+             "rho_delayed": [spectral_radius(gain, t, 1, r, method="eig") for t in periods]}
     checks = []
     if nonlinear:
         for delay in (0, 1):
