@@ -82,7 +82,10 @@ def _text(analysis, d, sym):
         sens = mc["sensitivity"]
         ranked = sens[sens["ranked_by"]]
         lines.append(f"    most influential ({sens['ranked_by']}, Spearman): "
-                     + (", ".join(f"{n} {ranked[n]:+.3f}" for n in sens["most_influential"]) or "none"))
+                     + (", ".join(f"{n} {ranked[n]:+.3f}" for n in sens["most_influential"]) or "none")
+                     + ("" if "derived" not in sens else
+                        f"; derived: effective gain k mu_r0/mu_r {num(sens['derived']['effective_gain'], '+.3f')}, "
+                        f"its distance from 1 {num(sens['derived']['effective_gain_error'], '+.3f')}"))
         for w in mc["worst"][:3]:
             params = ", ".join(f"{k}={v:.4g}" for k, v in w["parameters"].items())
             lines.append(f"    sample {w['index']}: {w['status']}, final-orbit max |{sym['dL']}| "

@@ -348,6 +348,14 @@ def _robustness(design, robust):
         section.add("Which parameters drive failure: Spearman rank correlation of each uncertain parameter with "
                     "failure, settling time and final-orbit |δL|:",
                     Table(("parameter", "failure", "settling", "final |δL|"), rows))
+        if "derived" in sens:
+            section.add("The masses and the actuator act together: the law sizes the charge for the nominal reduced "
+                        "mass μ_r0, so the loop sees the effective gain k μ_r0/μ_r on the whole charge product. Its "
+                        f"rank correlation with {sens['ranked_by'].replace('_', ' ')} is "
+                        f"{num(sens['derived']['effective_gain'], '+.3f')}, and that of its distance from 1 "
+                        f"{num(sens['derived']['effective_gain_error'], '+.3f')}: any gain off 1 leaves a steady "
+                        "offset of the separation (the static balance (1 + x)³ = k μ_r0/μ_r (1 + K_x x), Eq. O1), and "
+                        "a gain too far below 1 leaves no equilibrium near nadir at all: the craft drift apart.")
         rows = tuple((str(w["index"]), w["status"], num(w["settling_orbits"], ".3g", none="—"),
                       num(w["final_orbit_max_abs_dL_m"], ".3g"),
                       ", ".join(f"{k} {v:.5g}" for k, v in w["parameters"].items())) for w in m["worst"])

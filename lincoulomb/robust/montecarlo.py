@@ -409,9 +409,17 @@ class MonteCarloResult:
             rows.append(row)
         return rows
 
+    def effective_gain(self):
+        """k mu_r0/mu_r of each sample: the factor between the charge the law commands for the nominal masses
+        and the one the true masses need, times the actuator gain (the loop's gain on the whole Q)."""
+        f = self.study.design.formation
+        m1, m2 = self.column("m1_kg"), self.column("m2_kg")
+        return self.column("actuator_gain") * f.reduced_mass * (m1 + m2) / (m1 * m2)
+
     @cached_property
     def sensitivity(self):
-        """Spearman rank correlations with each uncertain parameter, and the two most influential ones."""
+        """Spearman rank correlations with each uncertain parameter, the two most influential ones, and the
+        correlations with the derived effective gain (`effective_gain`) and its distance from 1."""
         columns = {name: self.column(name) for name in self.study.varied}
         failure = (~self.data["success"].astype(bool)).astype(float)
         out = {"measure": "Spearman rank correlation (scipy.stats.spearmanr)",
@@ -424,6 +432,13 @@ class MonteCarloResult:
                         key=lambda name: -abs(out[basis][name]))
         out["ranked_by"] = basis
         out["most_influential"] = ranked[:2]
+        if {"m1_kg", "m2_kg", "actuator_gain"} & set(self.study.varied):
+            gain = self.effective_gain()
+            outcome = failure if basis == "failure" else self.data[basis].astype(float)
+            out["derived"] = {"effective_gain": rank_correlations({"k": gain}, outcome)["k"],
+                              "effective_gain_error": rank_correlations({"k": np.abs(gain - 1.0)}, outcome)["k"],
+                              "definition": "effective_gain = k mu_r0/mu_r (actuator gain times nominal over "
+                                            "true reduced mass); effective_gain_error = |effective_gain - 1|"}
         return out
 
     def rows(self):
