@@ -11,6 +11,7 @@ computational delay), `model` (the nonlinear closed loop with uncertain paramete
 from ..core.lazy import lazy_exports
 
 __all__ = [
+    "RobustAnalysis",
     "Uncertainty",
     "parametric_analysis",
     "monte_carlo",
@@ -20,6 +21,7 @@ __all__ = [
 ]
 
 lazy_exports(__name__, globals(), {
+    "RobustAnalysis": "analysis",
     "Uncertainty": "params",
     "parametric_analysis": "parametric",
     "monte_carlo": "montecarlo",
