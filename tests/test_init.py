@@ -8,17 +8,18 @@ from lincoulomb.cli import main
 
 KINDS = {
     "tether": ("check", "lincoulomb.tether.designfile",
-               ("TOP_KEYS", "FORMATION_KEYS", "CONTROL_KEYS", "SIMULATION_KEYS", "REQUIREMENT_KEYS")),
-    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS",)),
+               ("TOP_KEYS", "FORMATION_KEYS", "CONTROL_KEYS", "SIMULATION_KEYS", "REQUIREMENT_KEYS"),
+               ("lincoulomb.robust.designfile", "KEYS")),
+    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS",), None),
     "barycenter": ("barycenter", "lincoulomb.barycenter.designfile",
-                   ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS")),
+                   ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS"), None),
 }
 
 
 @pytest.mark.parametrize("kind", sorted(KINDS))
 def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    command, _, _ = KINDS[kind]
+    command = KINDS[kind][0]
     assert main(["init", kind, f"my-{kind}"]) == 0
     assert main([command, f"my-{kind}.toml"]) == 0
     assert main(["check", f"my-{kind}.toml"]) == 0
@@ -28,9 +29,11 @@ def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, cap
 def test_template_mentions_every_key_of_its_kind(kind):
     import importlib
 
-    _, module_name, tables = KINDS[kind]
+    _, module_name, tables, extra = KINDS[kind]
     module = importlib.import_module(module_name)
     keys = {key for table in tables for key in getattr(module, table)}
+    if extra is not None:
+        keys |= set(getattr(importlib.import_module(extra[0]), extra[1]))
     text = module.TEMPLATE
     missing = [k for k in keys if not re.search(rf"(^|[#\s\[]){re.escape(k)}\b", text, re.M)]
     assert not missing

@@ -20,7 +20,7 @@ import casadi as ca
 import numpy as np
 
 from ...core.allocation import two_craft_charges
-from ...core.errors import SimulationError
+from ...core.errors import ParameterError, SimulationError
 from ...core.integrate import (COLLISION_FRACTION, check_collision, check_finite, evaluate, evaluate_batch,
                                integrator, quiet, solve)
 from ..formation import equal_magnitude_charges
@@ -64,12 +64,20 @@ class Simulator:
         clipped to the bound, charges of equal magnitude), a hundred times faster
         than the OSQP allocator (`ChargeAllocator`), which reproduces it (tested)
         and serves formations of more craft.
+    delay : int
+        Samples of computational delay of sampled control: the command computed at control instant
+        k is held from instant k + delay on (``initial_command`` until then).
+    initial_command : float, optional
+        The Q/|Q_ref| held before the first delayed command arrives (needed when ``delay`` > 0).
     """
 
     def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None,
-                 collision_fraction=None):
+                 collision_fraction=None, delay=0, initial_command=None):
         self.tau = np.asarray(tau, dtype=float)
         self.bound = bound
+        if delay and (control_steps is None or initial_command is None):
+            raise ParameterError("delay", "a computational delay needs sampled control and an initial command")
+        self.delay, self.initial_command = int(delay), initial_command
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
         self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
@@ -139,7 +147,8 @@ class Simulator:
             return self._unpack(evaluate(self.whole, x0, self._shapes(x0)), x0)
         x = x0.copy()
         command = float(self.q_fun(x))
-        held = self._held(command)
+        pending = [self.initial_command] * self.delay + [command]    # computed, not yet applied
+        held = self._held(pending.pop(0))
         states, commanded, applied = [x.copy()], [command], [held]
         with quiet():
             for k in range(1, self.events.size):
@@ -149,7 +158,8 @@ class Simulator:
                                           "orbits")
                 if self.is_control[k]:
                     command = float(self.q_fun(x))
-                    held = self._held(command)
+                    pending.append(command)
+                    held = self._held(pending.pop(0))
                 if self.is_output[k]:
                     states.append(x.copy())
                     commanded.append(command)
@@ -173,7 +183,7 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 @lru_cache(maxsize=64)
 def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None,
-                      collision_fraction=None):
+                      collision_fraction=None, delay=0):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -184,7 +194,8 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
     # only the measured states enter: the PD law never builds the psi expressions into the ODE
     q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
-    return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction)
+    return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction, delay,
+                     q_eq if delay else None)
 
 
 def _outcome(fn, *args):
@@ -201,7 +212,7 @@ def _step(flow, x0, p):
         return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
 
 
-def _simulator(design, orbits, gravity, collision_fraction):
+def _simulator(design, orbits, gravity, collision_fraction, delay=0):
     formation, settings = design.formation, design.simulation
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
     t = time_grid(formation, settings, orbits)
@@ -211,8 +222,10 @@ def _simulator(design, orbits, gravity, collision_fraction):
     bound = None if design.max_abs_charge is None else design.max_abs_charge**2 / q_scale
     # the closed loop's fastest pole (the uncontrollable theta pair at 2 is always there) sets the stiffness
     stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
+    if delay and settings.control_period is None:
+        raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound, stiffness, collision_fraction)
+                            bound, stiffness, collision_fraction, int(delay))
     return sim, equilibrium, t
 
 
@@ -234,7 +247,7 @@ def _response(design, t, outcome, collision_fraction):
 
 
 def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravity: bool = True,
-                       collision_fraction: float = COLLISION_FRACTION) -> Response:
+                       collision_fraction: float = COLLISION_FRACTION, delay: int = 0) -> Response:
     """Simulate a design with the nonlinear inertial model (Eq. 48) and return a `Response`.
 
     Parameters
@@ -249,6 +262,9 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
     collision_fraction : float
         The craft have collided when L falls below this fraction of L_ref
         (`lincoulomb.core.integrate.COLLISION_FRACTION`).
+    delay : int
+        Samples of computational delay of sampled control (``control_period``): the charge computed
+        at a control instant is applied ``delay`` periods later, the equilibrium charge until then.
 
     Raises
     ------
@@ -256,7 +272,7 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
         If the integrator fails, a state becomes non-finite or the craft collide
         (see ``collision_fraction``).
     """
-    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction)
+    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction, delay)
     x0 = initial_state(design.formation, design.initial, equilibrium)
     return _response(design, t, _outcome(sim.run, x0), collision_fraction)
 
