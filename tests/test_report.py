@@ -43,11 +43,16 @@ def test_report_files_and_numbers(paper_report):
 def test_markdown_references_its_figures_with_captions(paper_report):
     text = (paper_report / "report.md").read_text()
     figures = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", text)
-    assert set(figures) == {"response.png", "rootlocus.png"}
+    assert set(figures) == {"response.png", "rootlocus.png", "stability_region.png", "poles.png", "loop.png",
+                            "residual.png"}
     for name in figures:
         assert (paper_report / name).read_bytes()[:4] == b"\x89PNG"
         assert re.search(rf"\]\({re.escape(name)}\)\n\n\*[^*]+Look at", text)
     assert "C_{1} > 9" in text and "-2.07911 μC²" in text
+    # the loop caption states the Nyquist count the metrics hold, and the open loop's unstable pole
+    nyquist = json.loads((paper_report / "metrics.json").read_text())["nyquist"]
+    assert nyquist["encirclements"] == -1 and nyquist["closed_loop_unstable"] == 0 and nyquist["consistent"]
+    assert "N = −1, so Z = N + P = 0" in text and "+2.508" in text and "P = 1" in text
 
 
 def test_html_is_self_contained(paper_report):

@@ -61,6 +61,8 @@ def momentum_figure(scaling):
     (b) Max over time of |S_k| (solid) and of the element differences (dashed) against the
     separation scale, normalised to the smallest scale, with s and s^2 guides.
     """
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
     fig = new_figure(figsize=(12.0, 4.6))
     ax1, ax2 = fig.subplots(1, 2)
     h = min(scaling.histories, key=lambda run: abs(np.log(run.scale)))
@@ -87,6 +89,14 @@ def momentum_figure(scaling):
         ax2.loglog(s, z / z[0], "--" + _MARKERS[j], color=f"C{j}", ms=3, lw=0.9)
     ax2.loglog(s, (s / s[0])**2, "k:", lw=1.5, label="s²")
     ax2.loglog(s, s / s[0], "k-.", lw=1.0, label="s")
+    ticks = FuncFormatter(lambda v, _: f"{v:g}")
+    ax2.set_xticks(s)
+    ax2.xaxis.set_major_formatter(ticks)
+    ax2.xaxis.set_minor_formatter(NullFormatter())
+    top = max(float(np.max(scaling.max_abs_oeb_sum / scaling.max_abs_oeb_sum[0])), float((s[-1] / s[0])**2))
+    ax2.set_yticks([2.0**k for k in range(int(np.floor(np.log2(top))) + 1)])
+    ax2.yaxis.set_major_formatter(ticks)
+    ax2.yaxis.set_minor_formatter(NullFormatter())
     ax2.set_xlabel("separation scale s (charges × s^1.5)")
     ax2.set_ylabel("max over time, normalised to the smallest s")
     ax2.set_title("(b) (1/M) Σ m_i δα_i of the CB's elements (solid), δα_i (dashed)", fontsize=10)

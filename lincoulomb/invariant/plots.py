@@ -30,7 +30,11 @@ def _gamma_range(design):
 
 
 def gamma_figure(design, bound=None, title=""):
-    """Reality cubic and charge magnitudes against gamma (``design``: a `ChargeDesign`; ``bound`` in C)."""
+    """Reality cubic (a) and charge magnitudes (b) against gamma (``design``: a `ChargeDesign`; ``bound`` in C).
+
+    gamma and the cubic are drawn in μC² (the cubic as its signed cube root, whose
+    sign is the reality condition), so no axis needs an exponent.
+    """
     lo, hi = _gamma_range(design)
     g = np.linspace(lo, hi, 4001)
     q = products_on_line(design.nominal, design.null, g)
@@ -39,33 +43,38 @@ def gamma_figure(design, bound=None, title=""):
     mags = np.where(ok, charge_magnitudes(q), np.nan) * 1e6
     linf = np.where(ok, max_abs_charge(design.nominal, design.null, g), np.nan) * 1e6
     scale = design.max_abs_charge * 1e6
+    x = g * 1e12
     fig = new_figure(figsize=(7.5, 7.0))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(g, cubic, color="k")
+    ax1.plot(x, np.cbrt(cubic) * 1e12, color="k")
     ax1.axhline(0.0, color="0.5", lw=0.8)
-    ax1.fill_between(g, 0, 1, where=~ok, transform=ax1.get_xaxis_transform(), color="0.85", hatch="//",
+    ax1.fill_between(x, 0, 1, where=~ok, transform=ax1.get_xaxis_transform(), color="0.85", hatch="//",
                      edgecolor="0.6", lw=0, label="imaginary charges")
     ax1.axvline(0.0, color="0.5", ls=":", lw=0.8)
-    ax1.set_ylabel(r"$Q_{12}Q_{13}Q_{23}$ [C$^6$]")
-    ax1.set_title("(a) reality condition, Eq. (26)" + (f" - {literal(title)}" if title else ""))
+    ax1.set_ylabel(r"$\sqrt[3]{Q_{12}Q_{13}Q_{23}}$ [μC²]")
+    ax1.set_title("(a) reality condition, Eq. (26)" + (f" - {literal(title)}" if title else ""), loc="left",
+                  fontsize=10)
     ax1.legend(loc="best", fontsize=8)
     for k in range(3):
-        ax2.plot(g, mags[k], color=_COLOURS[k], lw=1.2, label=f"$|q_{k + 1}|$")
-    ax2.plot(g, linf, color="k", lw=2.0, alpha=0.5, label=r"$L_\infty$")
+        ax2.plot(x, mags[k], color=_COLOURS[k], lw=1.2, label=f"$|q_{k + 1}|$")
+    ax2.plot(x, linf, color="k", lw=2.0, alpha=0.5, label=r"$L_\infty$")
     cands = [c for c in design.eq29.candidates if c.admissible and lo <= c.gamma <= hi]
     if cands:
-        ax2.plot([c.gamma for c in cands], [c.max_abs_charge * 1e6 for c in cands], "o", mfc="none", color="k",
-                 label="Eq. (29) candidates")
-    ax2.plot([design.gamma], [scale], "*", color="red", ms=12,
-             label=fr"optimum $\gamma$ = {design.gamma:.4g} C$^2$")
+        ax2.plot([c.gamma * 1e12 for c in cands], [c.max_abs_charge * 1e6 for c in cands], "o", mfc="none",
+                 color="k", label="Eq. (29) candidates")
+    ax2.plot([design.gamma * 1e12], [scale], "*", color="red", ms=12,
+             label=fr"optimum $\gamma$ = {design.gamma * 1e12:.4g} μC²")
     if bound is not None:
-        ax2.axhline(bound * 1e6, color="red", ls="--", lw=1.0, label=f"bound {bound * 1e6:.4g} uC")
-    ax2.fill_between(g, 0, 1, where=~ok, transform=ax2.get_xaxis_transform(), color="0.85", lw=0)
+        ax2.axhline(bound * 1e6, color="red", ls="--", lw=1.0, label=f"bound {bound * 1e6:.4g} μC")
+    ax2.fill_between(x, 0, 1, where=~ok, transform=ax2.get_xaxis_transform(), color="0.85", lw=0)
     ax2.set_ylim(0.0, 4.0 * max(scale, 0 if bound is None else bound * 1e6))
-    ax2.set_xlabel(r"$\gamma$ [C$^2$]")
-    ax2.set_ylabel("charge magnitude [uC]")
-    ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)")
+    ax2.set_xlabel(r"$\gamma$ [μC²]")
+    ax2.set_ylabel("charge magnitude [μC]")
+    ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)", loc="left", fontsize=10)
     ax2.legend(loc="upper right", fontsize=8)
+    for ax in (ax1, ax2):
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.get_major_formatter().set_useOffset(False)
     fig.tight_layout()
     return fig
 

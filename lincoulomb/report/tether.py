@@ -12,7 +12,8 @@ from ..core.fmt import num, requirement_rows, verdict
 from ..lti.symbolic import to_sympy
 from ..tether.polynomial import pd_characteristic_polynomial
 from ..tether.laws import PDLaw
-from ..tether.plots import response_figure, rootlocus_figure, saturation_figure
+from ..tether.plots import (bode_nyquist_figure, pole_map_figure, region_points, residual_figure, response_figure,
+                            rootlocus_figure, saturation_figure, stability_region_figure)
 from .document import Equation, Figure, Section, Table
 
 __all__ = ["STEPS", "sections", "tether_sections"]
@@ -128,14 +129,26 @@ def _poles(design, check):
     return section
 
 
+def _rootlocus_caption(study):
+    d, o = study.design, study.optimum
+    text = (f"Loci of the four coupled poles as n sweeps ({study.n_values[0]:.3g}, {study.n_values[-1]:g}] for "
+            f"α = {', '.join(f'{a:g}' for a in study.alphas)} (a), as α sweeps [0, {study.alpha_values[-1]:g}] at "
+            f"n = {study.fixed_n:g} (b, python-control), the slowest decay rate over (n, α) (c), zoomed where the "
+            "design and the optimum lie close, and the decay rates of the slow (solid) and the fast (dashed) pole "
+            "pair against n (d). Look at where the design's poles (circles) sit against the optimum (stars): at the "
+            "optimum both pairs meet with equal real parts, the decay rate peaks sharply")
+    if d.n is not None:
+        text += f", and the design's slowest decay is {d.min_decay_rate_nd:.3f} Ω against {o.min_decay_rate_nd:.3f} Ω"
+    else:
+        text += f" at {o.min_decay_rate_nd:.3f} Ω (the design is not a PD law with C̃1 > 9, so it has no (n, α))"
+    return text + ". Beyond the optimum's n one pair speeds up while the other slows (d)."
+
+
 def _root_locus(study):
     d, o = study.design, study.optimum
     section = Section("Root-locus study")
     section.add(Figure("rootlocus.png", rootlocus_figure(study),
-                       "Loci of the four coupled poles as n sweeps (9, 20] for several α (a), as α sweeps at "
-                       "the design's n (b, python-control), and the slowest decay rate over (n, α) (c). Look at "
-                       "where the design's poles (circles) sit against the optimum (stars): the optimum is the "
-                       "point where both pole pairs meet with equal real parts."))
+                       _rootlocus_caption(study)))
     rows = [("design", num(d.n, ".6g"), num(d.alpha, ".6g"), num(d.c1, ".6g"), num(d.c2, ".6g"),
              f"{d.min_decay_rate_nd:.6f}", ", ".join(f"{p.real:.4f}{p.imag:+.4f}j" for p in d.poles_nd[::2])),
             ("optimum (CasADi NLP)", f"{o.n:.6g}", f"{o.alpha:.6g}", f"{o.c1:.6g}", f"{o.c2:.6g}",
@@ -154,8 +167,8 @@ def _root_locus(study):
 
 
 def _response_caption(lin, nl, theta_amplitude):
-    text = ("δL, ψ, θ and the charge q1 (Fig. 5 of the paper): solid linear model, dashed nonlinear inertial model "
-            "(CasADi CVODES). ")
+    text = ("δL (a), ψ (b), θ (c) and the charge q1 (d), as Fig. 5 of the paper: solid blue the linear model, dashed "
+            "orange the nonlinear inertial model (CasADi CVODES). ")
     if nl is None:
         return text + "The nonlinear simulation failed, so only the linear model is drawn."
     settles = lin["settling_orbits_dL"]
@@ -205,6 +218,8 @@ def _validation(analysis):
                  for run in study.runs)
     section.add(Table(("θ(0) [rad]", "reference charge", "measured last-orbit ptp δL [m]",
                        "second-order prediction [m]"), rows))
+    if max(run.theta for run in study.runs) > 0:
+        section.add(Figure("residual.png", residual_figure(analysis), _residual_caption(study)))
     ex = m["exact_equilibrium"]
     section.add(f"Exact equilibrium: Q = {ex['charge_product_C2'] * 1e12:.12g} μC², "
                 f"{ex['relative_difference_from_Q_ref']:+.3g} relative to Q_ref, formation rate "
@@ -215,13 +230,125 @@ def _validation(analysis):
     return section
 
 
+def _pole_list(poles):
+    """Poles as text, a conjugate pair as one ±: ``−2.508, +2.508, ±2.072j``."""
+    out = []
+    for p in sorted(poles, key=lambda p: (p.real, abs(p.imag))):
+        if p.imag < 0:
+            continue
+        real = f"{p.real:+.4g}" if abs(p.real) > 1e-9 * max(1.0, abs(p)) else ""
+        imag = f"{p.imag:.4g}j" if p.imag > 0 else ""
+        out.append(real + (f" ± {imag}" if real and imag else (f"±{imag}" if imag else "")))
+    return ", ".join(out).replace("-", "−")
+
+
+def _residual_caption(study):
+    top = max(run.theta for run in study.runs)
+    at = {(run.theta, run.reference_charge): run for run in study.runs}
+    full, half, zero = at[(top, "linearized")], at.get((top / 2, "linearized")), at.get((0.0, "linearized"))
+    text = ("Last-orbit peak-to-peak of the nonlinear δL against θ(0): circles about the linearized equilibrium "
+            "(Eq. 7), crosses about the exact one")
+    if full.predicted_ptp_dL is None:
+        return text + ". The loop is unstable, so there is no steady forced response to draw over them."
+    k = full.predicted_ptp_dL / top**2
+    text += (f", and the line the second-order law {k:.4g} m/rad² × θ0². Look at how the points sit on the "
+             f"parabola whatever the reference charge: at θ(0) = {top:g} rad the measured "
+             f"{full.measured_ptp_dL * 100:.3g} cm against the predicted {full.predicted_ptp_dL * 100:.3g} cm")
+    if half is not None:
+        text += (f"; at half the angle about a quarter of it ({half.measured_ptp_dL * 100:.3g} cm against "
+                 f"{half.predicted_ptp_dL * 100:.3g} cm)")
+    if zero is not None:
+        text += f"; with θ(0) = 0 only the decaying transient is left ({zero.measured_ptp_dL * 100:.2g} cm)"
+    return text + "."
+
+
+def _region_caption(analysis):
+    design, optimum, pd_rows, others = region_points(analysis)
+    law = analysis.design.law
+    rates = {row.name: row.min_decay_rate_nd for row in analysis.comparison}
+    requirement = analysis.design.requirements.min_decay_rate_nd
+    text = ("The PD gains (C̃1, C̃2), shaded where CasADi evaluates every condition of the symbolic Routh array of "
+            "Eq. (44) positive, the quadrant C̃1 > 9, C̃2 > 0 of Eq. (45); the lines are the slowest decay rate"
+            + (f", dashed red the required {requirement:g} Ω" if requirement is not None else "") + ". ")
+    rate = analysis.check.figures.min_decay_rate_nd
+    if design is not None:
+        text += f"Look at the design (circle, C̃1 = {design[0]:.4g}, C̃2 = {design[1]:.4g}), decaying at {rate:.3f} Ω"
+        if requirement is not None:
+            text += " (inside the requirement contour)" if rate >= requirement else " (outside the requirement contour)"
+        text += (f", against the optimum's {analysis.root_locus.optimum.min_decay_rate_nd:.3f} Ω (star, "
+                 f"{optimum[0]:.4g}, {optimum[1]:.4g}); the inset zooms where markers would overlap. ")
+    else:
+        text += (f"The design ({law.name.upper()}) feeds back ψ and ψ′ as well, so it has no point in this plane. "
+                 f"Look at the star, the root-locus optimum ({optimum[0]:.4g}, {optimum[1]:.4g}), decaying at "
+                 f"{analysis.root_locus.optimum.min_decay_rate_nd:.3f} Ω, and where the PD laws compared sit "
+                 "against the contours. ")
+    if pd_rows:
+        text += "Also marked: " + "; ".join(f"{name} ({p[0]:.4g}, {p[1]:.4g}), {rates[name]:.3f} Ω"
+                                            for name, p in pd_rows) + ". "
+    if others:
+        text += ("Not in this plane, since they feed back ψ and ψ′ as well: " + "; ".join(others) + ".")
+    return text.strip()
+
+
+def _pole_caption(analysis):
+    figures = analysis.check.figures
+    design = analysis.design
+    requirement = design.requirements.min_decay_rate_nd
+    damping = sorted({round(m.damping, 3) for m in figures.modes})
+    text = (f"Closed-loop poles in units of Ω (1 Ω = {design.formation.orbit_rate:.4g} rad/s): the four coupled ψ–δL "
+            "poles (crosses), with damping ratio " + " and ".join(f"{z:.3f}" for z in damping)
+            + f" and slowest decay {figures.min_decay_rate_nd:.3f} Ω")
+    if requirement is not None:
+        ok = figures.min_decay_rate_nd >= requirement
+        text += (f", {'left of' if ok else 'right of'} the required {requirement:g} Ω (dashed; the shaded half-plane "
+                 "misses it)")
+    text += ("; the θ libration pair " + _pole_list(figures.uncontrollable_nd) + " Ω (diamonds) is uncontrollable "
+             "by charge and stays on the imaginary axis whatever the gains. "
+             "Look at the pair nearest the imaginary axis: it sets the settling of the response.")
+    return text
+
+
+def _loop_caption(analysis):
+    test = analysis.nyquist
+    margins, stable = analysis.check.figures.margins, analysis.check.routh.stable
+    poles = _pole_list(test.open_loop_poles)
+    p, n, z = len(test.open_loop_unstable), test.encirclements, test.predicted_unstable
+    text = ("Bode (a, b) and Nyquist (c) of the loop broken at the charge input, L(s) = K(sI − A)⁻¹B, drawn by "
+            f"python-control. The open loop at Q_ref has the poles {poles} Ω: P = {p} in the right half-plane; "
+            "poles on the imaginary axis lie outside the Nyquist contour, which passes to their right (their "
+            "infinite arcs are drawn scaled, dotted). ")
+    turns = "no encirclement" if n == 0 else (f"{abs(n)} {'counterclockwise' if n < 0 else 'clockwise'} "
+                                              f"encirclement{'s' if abs(n) > 1 else ''}")
+    text += (f"Look at −1 in (c): {turns}, N = {n:d}".replace("-", "−")
+             + f", so Z = N + P = {z} closed-loop poles in the right half-plane")
+    if test.consistent:
+        text += (", as the eigenvalues and the Routh–Hurwitz test say. " if z == 0 else
+                 f", as the eigenvalues say ({test.closed_loop_unstable}). ")
+    else:
+        text += (f", but the eigenvalues give {test.closed_loop_unstable}: the frequency grid of the curve is too "
+                 "coarse near −1, trust the eigenvalues. ")
+    if not stable:
+        return text + "The closed loop is not asymptotically stable, so the margins are undefined."
+    if margins.gain_margin_db is not None:
+        at = "ω → 0" if margins.phase_crossover_nd == 0 else f"{margins.phase_crossover_nd:.3g} Ω"
+        text += f"Gain margin {num(margins.gain_margin_db, '.2f')} dB at {at}"
+        if margins.gain_margin_lower > 0:
+            text += f" (reducing the loop gain by the factor {margins.gain_margin_lower:.4g} destabilizes)"
+        text += ", "
+    if np.isfinite(margins.phase_margin_deg):
+        text += f"phase margin {margins.phase_margin_deg:.1f}° at {margins.gain_crossover_nd:.3g} Ω, "
+    return text + (f"and the curve comes no closer to −1 than the stability margin {margins.stability_margin:.3f} "
+                   "(the circle).")
+
+
 def _saturation(design, study):
     s = study.to_dict()
     section = Section("Charge bound and allocation")
     section.add(Figure("saturation.png", saturation_figure(study, f"{design.name}: |q| ≤ "
                                                                   f"{design.max_abs_charge * 1e6:g} μC"),
-                       "δL, ψ and the charge product with bounded charges: thin lines what the law commands, thick "
-                       "lines what the bounded charges achieve. Look at the start and at the dotted bound −q_max²: "
+                       "δL (a), ψ (b) and the charge product (c) with bounded charges, blue linear and orange "
+                       "nonlinear: in (c) thin lines what the law commands, thick lines what the bounded charges "
+                       "achieve. Look at the start and at the dotted bound −q_max²: "
                        "where the command asks for more attraction, the achieved product sits on the bound, and "
                        "the saturated fraction of the run is in the table below."))
     rows = (("time saturated (linear / nonlinear)", f"{s['saturated_fraction_linear']:.2%} / "
@@ -284,8 +411,12 @@ def tether_sections(analysis, progress):
         progress.step("saturation study")
     saturation = analysis.saturation
     progress.step("figures")
-    sections = [_parameters(design), _stability(design, check), _poles(design, check), _root_locus(study),
-                _validation(analysis)]
+    stability = _stability(design, check).add(
+        Figure("stability_region.png", stability_region_figure(analysis), _region_caption(analysis)))
+    poles = _poles(design, check).add(
+        Figure("poles.png", pole_map_figure(analysis), _pole_caption(analysis)),
+        Figure("loop.png", bode_nyquist_figure(analysis), _loop_caption(analysis)))
+    sections = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
     if saturation is not None:
         sections.append(_saturation(design, saturation))
     sections += [_comparison(design, rows, analysis.missing), _requirements(analysis)]
@@ -293,6 +424,7 @@ def tether_sections(analysis, progress):
         "kind": "tether",
         "passed": analysis.passed,
         "check": check.to_dict(),
+        "nyquist": analysis.nyquist.to_dict(),
         "simulation": result.metrics,
         "residual_study": None if residual is None else residual.to_dict(),
         "exact_reference": None if residual is None else residual.exact_reference,

@@ -41,7 +41,7 @@ class TetherAnalysis(Verdict):
         self.missing = tuple(missing)
 
     def __repr__(self):
-        done = [name for name in ("check", "linear", "nonlinear", "residual", "root_locus", "saturation",
+        done = [name for name in ("check", "nyquist", "linear", "nonlinear", "residual", "root_locus", "saturation",
                                   "comparison") if name in self.__dict__]
         return f"TetherAnalysis({self.design.name!r}, computed: {', '.join(done) or 'nothing yet'})"
 
@@ -77,6 +77,13 @@ class TetherAnalysis(Verdict):
         from .check import check_design
 
         return check_design(self.design, self.linear)
+
+    @cached_property
+    def nyquist(self):
+        """The Nyquist criterion on the loop broken at the charge input (`lincoulomb.tether.stability.NyquistTest`)."""
+        from .stability import nyquist_test
+
+        return nyquist_test(self.design.law)
 
     @cached_property
     def validation(self):

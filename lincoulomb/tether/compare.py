@@ -84,11 +84,16 @@ def _effort(response, q_ref):
 
 @dataclass(frozen=True)
 class ComparisonRow(Verdict):
-    """One candidate of the comparison: its figures (None where a figure does not exist) and verdicts."""
+    """One candidate of the comparison: its figures (None where a figure does not exist) and verdicts.
+
+    ``gain_nd`` is the law's state-feedback gain K on (psi, psi', x, x'); a law with
+    no psi gains is the PD law C~1 = 3 K[2], C~2 = 3 K[3].
+    """
 
     name: str
     source: str
     law: str
+    gain_nd: tuple
     poles_nd: tuple
     min_decay_rate_nd: float
     min_damping: float
@@ -107,10 +112,11 @@ class ComparisonRow(Verdict):
 
     def to_dict(self):
         out = {k: getattr(self, k) for k in (
-            "name", "source", "law", "poles_nd", "min_decay_rate_nd", "min_damping", "gain_margin_db",
+            "name", "source", "law", "gain_nd", "poles_nd", "min_decay_rate_nd", "min_damping", "gain_margin_db",
             "phase_margin_deg", "settling_orbits_linear_dL", "settling_orbits_linear_psi", "lq_cost",
             "nonlinear_error", "settling_orbits_nonlinear_dL", "settling_orbits_nonlinear_psi",
             "nonlinear_final_ptp_dL_m", "peak_abs_q_uC", "charge_effort_C2_s")}
+        out["gain_nd"] = list(self.gain_nd)
         out["poles_nd"] = [list(p) for p in self.poles_nd]
         out["passed"] = self.passed
         out["failed"] = [r.name for r in self.failures]
@@ -133,6 +139,7 @@ def compare_row(name, analysis, cost_weights, source="built-in"):
                                            analysis.nonlinear_error or ""),)
     return ComparisonRow(
         name=name, source=source, law=design.law.describe(),
+        gain_nd=tuple(float(k) for k in np.ravel(design.law.gain_nd)),
         poles_nd=tuple((float(p.real), float(p.imag)) for p in fig.poles_nd),
         min_decay_rate_nd=fig.min_decay_rate_nd,
         min_damping=min(m.damping for m in fig.modes),

@@ -7,12 +7,13 @@ Routh array in (C1, C2) reduces to Eq. (45), C~1 > 9 and C~2 > 0.
 from functools import lru_cache
 
 import casadi as ca
+import numpy as np
 
 from ..lti.routh import routh_array
 from ..lti.symbolic import characteristic_polynomial
 from .linear import IN_PLANE, canonical_matrices
 
-__all__ = ["pd_gain_symbols", "pd_characteristic_polynomial", "pd_routh_array"]
+__all__ = ["pd_gain_symbols", "pd_characteristic_polynomial", "pd_routh_array", "pd_routh_stable"]
 
 _GAINS = (ca.SX.sym("C1"), ca.SX.sym("C2"))
 
@@ -56,3 +57,21 @@ def pd_characteristic_polynomial(c1=None, c2=None):
 def pd_routh_array():
     """The symbolic Routh array of Eq. (44) in (C1, C2), built once: it is the same for every PD design."""
     return routh_array(pd_characteristic_polynomial(), symbols=list(pd_gain_symbols()))
+
+
+def pd_routh_stable(c1, c2):
+    """The Routh-Hurwitz verdict of the PD law over arrays of gains, from the CasADi conditions.
+
+    Evaluates `pd_routh_array`'s ``stable_function`` at every point at once (CasADi
+    ``map``): True where every first-column condition is positive, which is
+    C~1 > 9 and C~2 > 0 (Eq. 45). Points on a boundary (a vanishing entry) are
+    False: not asymptotically stable.
+
+    >>> pd_routh_stable([12.0, 8.0, 12.0], [3.9, 3.9, -0.1]).tolist()
+    [True, False, False]
+    """
+    c1, c2 = np.broadcast_arrays(np.asarray(c1, dtype=float), np.asarray(c2, dtype=float))
+    if c1.size == 0:
+        return np.zeros(c1.shape, dtype=bool)
+    batch = pd_routh_array().stable_function().map(c1.size)
+    return np.asarray(batch(c1.reshape(1, -1), c2.reshape(1, -1))).reshape(c1.shape) > 0.5

@@ -38,7 +38,7 @@ from .stability import coupled_poles, modes
 from .polynomial import pd_characteristic_polynomial, pd_gain_symbols
 
 __all__ = [
-    "GainPoint", "gain_point", "pd_coefficients", "max_real_part_quartic", "decay_rate_grid",
+    "GainPoint", "gain_point", "pd_coefficients", "max_real_part_quartic", "decay_rate", "decay_rate_grid",
     "pd_poles", "loci_over_n", "loci_over_alpha", "mode_decay_rates", "optimal_pd_gains",
     "RootLocusStudy", "root_locus_study",
 ]
@@ -130,12 +130,22 @@ def max_real_part_quartic(a, b, c, d):
     return (y - a / 4).reshape(shape)
 
 
+def decay_rate(c1, c2):
+    """Slowest decay rate -max Re(pole) [Omega] of the PD closed loop for arrays of gains C~1, C~2.
+
+    Vectorized through `max_real_part_quartic`; negative where the loop is unstable.
+
+    >>> round(float(decay_rate(12.0, 4.0)), 6), round(float(decay_rate(8.0, 4.0)), 4) < 0
+    (1.0, True)
+    """
+    co = pd_coefficients(c1, c2)
+    return -max_real_part_quartic(co[1] / co[0], co[2] / co[0], co[3] / co[0], co[4] / co[0])
+
+
 def decay_rate_grid(n_values, alpha_values):
     """Slowest decay rate -max Re(pole) [Omega] on the (alpha, n) grid, shape (len(alpha), len(n))."""
     n, alpha = np.meshgrid(np.asarray(n_values, dtype=float), np.asarray(alpha_values, dtype=float))
-    c2 = alpha * np.sqrt(n - 9.0)
-    co = pd_coefficients(n, c2)
-    return -max_real_part_quartic(co[1] / co[0], co[2] / co[0], co[3] / co[0], co[4] / co[0])
+    return decay_rate(n, alpha * np.sqrt(n - 9.0))
 
 
 def pd_poles(c1, c2):

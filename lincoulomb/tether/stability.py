@@ -13,8 +13,8 @@ from ..lti.routh import routh_array
 from .linear import IN_PLANE, canonical_matrices, closed_loop_matrix, uncontrollable_modes
 from .response import linear_response
 
-__all__ = ["Mode", "Margins", "StabilityFigures", "loop_matrices", "loop_transfer", "loop_margins",
-           "coupled_poles", "modes", "stability_figures"]
+__all__ = ["Mode", "Margins", "StabilityFigures", "NyquistTest", "loop_matrices", "loop_transfer", "loop_margins",
+           "nyquist_test", "coupled_poles", "modes", "stability_figures"]
 
 
 @dataclass(frozen=True)
@@ -143,6 +143,70 @@ def loop_margins(law):
     return Margins(gain_margin=float(gm), phase_margin_deg=float(pm), stability_margin=float(sm),
                    phase_crossover_nd=float(wpc), gain_crossover_nd=float(wgc),
                    gain_margin_lower=float(lower), gain_margin_upper=float(upper))
+
+
+@dataclass(frozen=True)
+class NyquistTest:
+    """The Nyquist criterion on the loop broken at the charge input (see `nyquist_test`).
+
+    Attributes
+    ----------
+    encirclements : int
+        N, the clockwise encirclements of -1 by the Nyquist curve (python-control's
+        ``count``); negative numbers are counterclockwise encirclements.
+    open_loop_poles : tuple of complex
+        The poles of the loop [Omega]; those on the imaginary axis lie outside the
+        Nyquist contour, which python-control indents to their right.
+    open_loop_unstable : tuple of complex
+        The open-loop poles in the open right half-plane; P is their number.
+    closed_loop_unstable : int
+        Closed-loop poles in the open right half-plane, counted on the eigenvalues
+        (independently of the curve).
+    response : control.NyquistResponseData
+        The curve itself (`lincoulomb.tether.plots.bode_nyquist_figure` draws it).
+    """
+
+    encirclements: int
+    open_loop_poles: tuple
+    open_loop_unstable: tuple
+    closed_loop_unstable: int
+    response: object
+
+    @property
+    def predicted_unstable(self):
+        """Z = N + P: the closed-loop poles in the right half-plane the criterion predicts."""
+        return self.encirclements + len(self.open_loop_unstable)
+
+    @property
+    def consistent(self):
+        """Whether Z = N + P equals the count on the closed-loop eigenvalues."""
+        return self.predicted_unstable == self.closed_loop_unstable
+
+    def to_dict(self):
+        return {"encirclements": self.encirclements,
+                "open_loop_unstable_poles_nd": [[float(p.real), float(p.imag)] for p in self.open_loop_unstable],
+                "predicted_closed_loop_unstable": self.predicted_unstable,
+                "closed_loop_unstable": self.closed_loop_unstable, "consistent": self.consistent}
+
+
+def nyquist_test(law):
+    """The `NyquistTest` of a law: python-control's Nyquist curve and encirclement count of its loop.
+
+    The open loop (the in-plane motion at the reference charge) has one unstable
+    pole for every law, sqrt(1 + sqrt(28)) = 2.508 Omega, so a stabilizing law
+    encircles -1 once counterclockwise: N = -1, P = 1, Z = N + P = 0.
+    """
+    import control as ct
+
+    a, _, _ = loop_matrices(law)
+    poles = np.linalg.eigvals(a)
+    tol = 1e-9 * max(1.0, float(np.abs(poles).max()))
+    response = ct.nyquist_response(loop_transfer(law), warn_encirclements=False, warn_nyquist=False)
+    closed = coupled_poles(law)
+    return NyquistTest(encirclements=int(response.count),
+                       open_loop_poles=tuple(complex(p) for p in poles[np.lexsort((poles.imag, poles.real))]),
+                       open_loop_unstable=tuple(complex(p) for p in poles if p.real > tol),
+                       closed_loop_unstable=int(np.count_nonzero(closed.real > 0)), response=response)
 
 
 def coupled_poles(law):
