@@ -82,6 +82,12 @@ def test_nyquist_count_agrees_with_the_eigenvalues_of_unstable_loops(c1, c2, rhp
     assert test.closed_loop_unstable == int(np.count_nonzero(np.roots(pd_coefficients(c1, c2)).real > 0)) == rhp
 
 
+def test_nyquist_criterion_does_not_apply_with_closed_loop_poles_on_the_axis():
+    test = nyquist_test(PDLaw(14.0, 0.0))                  # C~2 = 0: two undamped pairs, the curve runs through -1
+    assert test.closed_loop_on_axis == 4 and not test.applies and not test.consistent
+    assert test.closed_loop_unstable == 0
+
+
 def test_routh_region_from_casadi_is_eq45_and_the_numeric_test():
     rng = np.random.default_rng(2006)
     c1, c2 = rng.uniform(-5, 30, 400), rng.uniform(-5, 15, 400)

@@ -242,6 +242,13 @@ def _pole_list(poles):
     return ", ".join(out).replace("-", "−")
 
 
+def _slowest_mode(rate):
+    """What the slowest mode does, from its decay rate [Ω] (negative: it grows)."""
+    if abs(rate) <= 1e-9:
+        return "the slowest mode sits on the imaginary axis (marginal: it neither decays nor grows)"
+    return f"the slowest mode {'decays' if rate > 0 else 'grows'} at {abs(rate):.3f} Ω"
+
+
 def _residual_caption(study):
     top = max(run.theta for run in study.runs)
     at = {(run.theta, run.reference_charge): run for run in study.runs}
@@ -272,11 +279,16 @@ def _region_caption(analysis):
             + (f", dashed red the required {requirement:g} Ω" if requirement is not None else "") + ". ")
     rate = analysis.check.figures.min_decay_rate_nd
     if design is not None:
-        text += f"Look at the design (circle, C̃1 = {design[0]:.4g}, C̃2 = {design[1]:.4g}), decaying at {rate:.3f} Ω"
-        if requirement is not None:
-            text += " (inside the requirement contour)" if rate >= requirement else " (outside the requirement contour)"
+        text += f"Look at the design (circle, C̃1 = {design[0]:.4g}, C̃2 = {design[1]:.4g})"
+        if rate <= 1e-9:
+            text += (", on the edge of the shaded region: " if abs(rate) <= 1e-9
+                     else ", outside the shaded region: ") + _slowest_mode(rate)
+        else:
+            text += f", decaying at {rate:.3f} Ω"
+            if requirement is not None:
+                text += " inside the requirement contour" if rate >= requirement else " outside the requirement contour"
         text += (f", against the optimum's {analysis.root_locus.optimum.min_decay_rate_nd:.3f} Ω (star, "
-                 f"{optimum[0]:.4g}, {optimum[1]:.4g}); the inset zooms where markers would overlap. ")
+                 f"{optimum[0]:.4g}, {optimum[1]:.4g}). ")
     else:
         text += (f"The design ({law.name.upper()}) feeds back ψ and ψ′ as well, so it has no point in this plane. "
                  f"Look at the star, the root-locus optimum ({optimum[0]:.4g}, {optimum[1]:.4g}), decaying at "
@@ -294,10 +306,12 @@ def _pole_caption(analysis):
     figures = analysis.check.figures
     design = analysis.design
     requirement = design.requirements.min_decay_rate_nd
-    damping = sorted({round(m.damping, 3) for m in figures.modes})
+    damping = [num(z, ".3f") for z in sorted({round(m.damping, 3) + 0.0 for m in figures.modes})]
+    rate = figures.min_decay_rate_nd
     text = (f"Closed-loop poles in units of Ω (1 Ω = {design.formation.orbit_rate:.4g} rad/s): the four coupled ψ–δL "
-            "poles (crosses), with damping ratio " + " and ".join(f"{z:.3f}" for z in damping)
-            + f" and slowest decay {figures.min_decay_rate_nd:.3f} Ω")
+            f"poles (crosses), with damping ratio{'s' if len(damping) > 1 else ''} "
+            + (", ".join(damping[:-1]) + " and " if len(damping) > 1 else "") + damping[-1]
+            + (f" and slowest decay {rate:.3f} Ω" if rate > 1e-9 else "; " + _slowest_mode(rate)))
     if requirement is not None:
         ok = figures.min_decay_rate_nd >= requirement
         text += (f", {'left of' if ok else 'right of'} the required {requirement:g} Ω (dashed; the shaded half-plane "
@@ -319,14 +333,18 @@ def _loop_caption(analysis):
             "infinite arcs are drawn scaled, dotted). ")
     turns = "no encirclement" if n == 0 else (f"{abs(n)} {'counterclockwise' if n < 0 else 'clockwise'} "
                                               f"encirclement{'s' if abs(n) > 1 else ''}")
-    text += (f"Look at −1 in (c): {turns}, N = {n:d}".replace("-", "−")
-             + f", so Z = N + P = {z} closed-loop poles in the right half-plane")
-    if test.consistent:
-        text += (", as the eigenvalues and the Routh–Hurwitz test say. " if z == 0 else
-                 f", as the eigenvalues say ({test.closed_loop_unstable}). ")
+    if not test.applies:
+        text += (f"Look at −1 in (c): {test.closed_loop_on_axis} closed-loop poles lie on the imaginary axis, so the "
+                 "curve passes through −1 and the encirclement count is undefined. ")
     else:
-        text += (f", but the eigenvalues give {test.closed_loop_unstable}: the frequency grid of the curve is too "
-                 "coarse near −1, trust the eigenvalues. ")
+        text += (f"Look at −1 in (c): {turns}, N = {n:d}".replace("-", "−")
+                 + f", so Z = N + P = {z} closed-loop poles in the right half-plane")
+        if test.consistent:
+            text += (", as the eigenvalues and the Routh–Hurwitz test say. " if z == 0 else
+                     ", as the eigenvalues say. ")
+        else:
+            text += (f", but the eigenvalues give {test.closed_loop_unstable}: the curve's frequency grid misses a "
+                     "crossing near −1; trust the eigenvalues. ")
     if not stable:
         return text + "The closed loop is not asymptotically stable, so the margins are undefined."
     if margins.gain_margin_db is not None:

@@ -388,7 +388,7 @@ def stability_region_figure(analysis, rows=None):
 
 def _margins_text(margins, stable):
     if not stable:
-        return "margins undefined: the closed loop is not asymptotically stable"
+        return "margins undefined (the closed loop is not asymptotically stable)"
     gm = "no gain margin" if margins.gain_margin_db is None else f"GM {_signed(margins.gain_margin_db, '.2f')} dB"
     pm = ("no gain crossover" if not np.isfinite(margins.phase_margin_deg)
           else f"PM {margins.phase_margin_deg:.1f}°".replace("-", "−"))
@@ -472,10 +472,15 @@ def bode_nyquist_figure(analysis, omega=None):
     ax_nyq.set_ylabel("Im L(jω)")
     unstable = ", ".join(f"{p.real:+.4g}" + (f"{p.imag:+.3g}j" if p.imag else "") for p in test.open_loop_unstable)
     n, p, z = test.encirclements, len(test.open_loop_unstable), test.predicted_unstable
-    turn = "counterclockwise" if n < 0 else "clockwise"
-    _panel(ax_nyq, "c", f"Nyquist: N = {_signed(n, 'd')} ({abs(n)} {turn}), P = {p}"
-           + (f" ({unstable} Ω)" if p else "")
-           + f",\nZ = N + P = {z} closed-loop poles in the right half-plane")
+    turns = "none" if n == 0 else f"{abs(n)} {'counterclockwise' if n < 0 else 'clockwise'}"
+    poles = f"P = {p}" + (f" ({unstable} Ω)" if p else "")
+    if test.applies:
+        text = (f"Nyquist: N = {_signed(n, 'd') if n else '0'} ({turns}), {poles},\n"
+                f"Z = N + P = {z} closed-loop poles in the right half-plane")
+    else:
+        text = (f"Nyquist: {poles}; closed-loop poles on the imaginary axis,\n"
+                "so the curve passes through −1 and N is undefined")
+    _panel(ax_nyq, "c", text)
     ax_nyq.legend(loc="lower right", fontsize=8)
     _plain(ax_nyq)
     fig.tight_layout()
@@ -496,7 +501,7 @@ def pole_map_figure(analysis, damping=(0.2, 0.4, 0.6, 0.8)):
     requirement = analysis.design.requirements.min_decay_rate_nd
     everything = np.concatenate([poles, theta])
     x0 = min(float(everything.real.min()) * 1.5, -1.0)
-    x1 = max(float(everything.real.max()) * 1.3, 0.3 * -x0)
+    x1 = max(float(everything.real.max()) * 1.3, 0.15 * -x0)
     y1 = max(float(np.abs(everything.imag).max()) * 1.15, 1.0)
     fig = new_figure(figsize=(10.0, 5.6))
     ax = fig.subplots()
@@ -508,7 +513,8 @@ def pole_map_figure(analysis, damping=(0.2, 0.4, 0.6, 0.8)):
         ax.text(-zeta * reach * 0.97, s * reach * 0.97, f"ζ = {zeta:g}", fontsize=8, color="0.35", ha="left",
                 va="top", bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1})
     rate = figures.min_decay_rate_nd
-    ax.axvline(-rate, color=LINEAR, ls=":", lw=1.3, label=f"slowest decay {rate:.3f} Ω")
+    ax.axvline(-rate, color=LINEAR, ls=":", lw=1.3,
+               label=f"slowest decay {rate:.3f} Ω" if rate > 0 else f"fastest growth {-rate:.3f} Ω")
     if requirement is not None:
         ax.axvline(-requirement, color=BOUND, ls="--", lw=1.2, label=f"required decay {requirement:g} Ω")
         ax.axvspan(-requirement, x1, color=BOUND, alpha=0.06, lw=0)
@@ -521,7 +527,7 @@ def pole_map_figure(analysis, damping=(0.2, 0.4, 0.6, 0.8)):
     for mode in figures.modes:
         if mode.pole.imag > 0:
             ax.annotate(f"ζ = {mode.damping:.3f}", (mode.pole.real, mode.pole.imag), textcoords="offset points",
-                        xytext=(8, 5), fontsize=8.5, color=LINEAR,
+                        xytext=(-9, 5), ha="right", fontsize=8.5, color=LINEAR,
                         bbox={"facecolor": "white", "alpha": 0.85, "lw": 0, "pad": 1})
     ax.set_xlim(x0, x1)
     ax.set_ylim(-y1, y1)

@@ -162,6 +162,9 @@ class NyquistTest:
     closed_loop_unstable : int
         Closed-loop poles in the open right half-plane, counted on the eigenvalues
         (independently of the curve).
+    closed_loop_on_axis : int
+        Closed-loop poles on the imaginary axis (within 1e-9 of their scale): the
+        curve then passes through -1 and the count means nothing.
     response : control.NyquistResponseData
         The curve itself (`lincoulomb.tether.plots.bode_nyquist_figure` draws it).
     """
@@ -170,6 +173,7 @@ class NyquistTest:
     open_loop_poles: tuple
     open_loop_unstable: tuple
     closed_loop_unstable: int
+    closed_loop_on_axis: int
     response: object
 
     @property
@@ -178,15 +182,21 @@ class NyquistTest:
         return self.encirclements + len(self.open_loop_unstable)
 
     @property
+    def applies(self):
+        """Whether the criterion applies: no closed-loop pole on the imaginary axis (the curve misses -1)."""
+        return self.closed_loop_on_axis == 0
+
+    @property
     def consistent(self):
-        """Whether Z = N + P equals the count on the closed-loop eigenvalues."""
-        return self.predicted_unstable == self.closed_loop_unstable
+        """Whether the criterion applies and Z = N + P equals the count on the closed-loop eigenvalues."""
+        return self.applies and self.predicted_unstable == self.closed_loop_unstable
 
     def to_dict(self):
         return {"encirclements": self.encirclements,
                 "open_loop_unstable_poles_nd": [[float(p.real), float(p.imag)] for p in self.open_loop_unstable],
                 "predicted_closed_loop_unstable": self.predicted_unstable,
-                "closed_loop_unstable": self.closed_loop_unstable, "consistent": self.consistent}
+                "closed_loop_unstable": self.closed_loop_unstable, "closed_loop_on_axis": self.closed_loop_on_axis,
+                "consistent": self.consistent}
 
 
 def nyquist_test(law):
@@ -203,10 +213,13 @@ def nyquist_test(law):
     tol = 1e-9 * max(1.0, float(np.abs(poles).max()))
     response = ct.nyquist_response(loop_transfer(law), warn_encirclements=False, warn_nyquist=False)
     closed = coupled_poles(law)
+    closed_tol = 1e-9 * max(1.0, float(np.abs(closed).max()))
     return NyquistTest(encirclements=int(response.count),
                        open_loop_poles=tuple(complex(p) for p in poles[np.lexsort((poles.imag, poles.real))]),
                        open_loop_unstable=tuple(complex(p) for p in poles if p.real > tol),
-                       closed_loop_unstable=int(np.count_nonzero(closed.real > 0)), response=response)
+                       closed_loop_unstable=int(np.count_nonzero(closed.real > closed_tol)),
+                       closed_loop_on_axis=int(np.count_nonzero(np.abs(closed.real) <= closed_tol)),
+                       response=response)
 
 
 def coupled_poles(law):
