@@ -64,7 +64,10 @@ def _terminate(signum, frame):
 
 def main(argv=None):
     """Run the command line; returns the exit status."""
+    from ..core import interrupt
+
     previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
+    interrupt.install()
     command = "lincoulomb"
     try:
         parser = build_parser()
@@ -76,7 +79,9 @@ def main(argv=None):
             parser.print_help()
             return EXIT_BAD_INPUT
         command = f"lincoulomb {args.command}"
-        return _run(args, command)
+        code = _run(args, command)
+        interrupt.check()                  # a Ctrl-C that a library swallowed still ends the run as one
+        return code
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
@@ -84,6 +89,7 @@ def main(argv=None):
         print(f"{command}: terminated", file=sys.stderr)
         return EXIT_TERMINATED
     finally:
+        interrupt.uninstall()
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
 

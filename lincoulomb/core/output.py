@@ -37,6 +37,7 @@ import signal
 import tempfile
 from pathlib import Path
 
+from . import interrupt
 from .errors import ParameterError
 from .text import one_line
 from .version import __version__
@@ -281,6 +282,7 @@ class OutputDirectory:
         os.unlink(tmp / _BUILDING)
         os.chmod(tmp, 0o777 & ~_umask())
         with _signals_blocked():
+            interrupt.check()          # a Ctrl-C swallowed somewhere: do not replace the previous results
             old = None
             if path.exists():
                 old = path.parent / f".{path.name}.{_OLD}{os.getpid()}"
