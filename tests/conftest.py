@@ -1,3 +1,10 @@
+import os
+
+# one BLAS thread: the three-craft designs solve hundreds of small DAREs, and on the shared 2-core machine a
+# threaded BLAS makes each of them ~30x slower (72 ms against 2.6 ms for one 6-state dlqr)
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 from pathlib import Path
 
 import pytest

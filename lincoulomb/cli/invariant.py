@@ -11,9 +11,10 @@ def add_parser(sub):
     p = sub.add_parser(NAME, help="charges that hold a three-craft collinear invariant shape (Hogan & Schaub 2010)",
                        description="Charge products, the null-space parameter gamma of least largest charge "
                                    "(checked by an independent search), the charges, and a CasADi/CVODES "
-                                   "verification of the shape. Exit 0 if every requirement holds, 1 if a "
-                                   "requirement (charge bound, verification) fails or the simulation fails, "
-                                   "2 on bad input.")
+                                   "verification of the shape; with a [control] section also the feedback "
+                                   "that holds it (discrete LQR, allocation) and its nonlinear proof. Exit 0 "
+                                   "if every requirement holds, 1 if a requirement (charge bound, "
+                                   "verification, held shape) fails or the simulation fails, 2 on bad input.")
     p.add_argument("design", help="design file (TOML) with a [shape] table")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     add_output_options(p, "result.json and the PNG figures; nothing is written without it")
@@ -62,8 +63,56 @@ def render_text(result):
         lines.append(f"    open loop {'unstable' if s['unstable'] else 'not unstable'}: Floquet multiplier "
                      f"{s['max_floquet_multiplier']:.4g} per period, e-folding time "
                      f"{s['e_folding_time_periods']:.3g} periods")
+    if "control" in d:
+        lines.extend(_control_lines(d["control"], sym))
     lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(r.detail for r in result.failures))
     return "\n".join(lines)
+
+
+def _control_lines(c, sym):
+    """The controller and its nonlinear proof, for `render_text`."""
+    if not c["designed"]:
+        return [f"  control: no hold law ({c['error']})"]
+    lines = [f"  control: {c['law']}, every {c['control_period_s']:.6g} s ({c['steps_per_period']} steps per period), "
+             f"{c['weights']} weights (separation error {c['max_separation_error_m']:.3g} m, charge margin "
+             f"{c['charge_margin']:.3g}), charges within {c['charge_bound_uC']:.6g} {sym['uC']}",
+             f"    reachable {c['reachability_rank']} of 12 states, in-plane shape {c['reduced_rank']} of 6; "
+             "uncontrollable: " + ", ".join(sorted({m["direction"] for m in c["uncontrollable"]}))]
+    if "continuous_lqr" in c:
+        cl = c["continuous_lqr"]
+        lines.append(f"    continuous LQR slowest decay {cl['slowest_decay']:.4g} n; flown every control period it "
+                     f"{'holds' if cl['stable_when_sampled'] else 'diverges'} (spectral radius "
+                     f"{cl['sampled_spectral_radius_per_step']:.4g} per step), hence the discrete LQR")
+        lines.append("    closed-loop eigenvalues [n]: " + ", ".join(f"{re:.4g}{im:+.4g}j" for re, im in
+                                                                     c["closed_loop_eigenvalues"] if im >= 0))
+        off = c["momentum_offset_m_per_1e-3"]
+        lines.append(f"    angular-momentum mismatch 1e-3 without feed-forward: shape held {off['r12'] * 1e3:.4g} mm "
+                     f"(r12) and {off['r23'] * 1e3:.4g} mm (r23) off")
+    lines.append(f"    largest |Floquet multiplier| of the sampled closed loop {c['max_abs_floquet_multiplier']:.4g} "
+                 "per period")
+    nl = c["nonlinear"]
+    lines.append(f"    nonlinear proof, {nl['periods']:g} periods, errors over the last {nl['last_periods']:g}:")
+    for case in nl["cases"]:
+        if not case["completed"]:
+            lines.append(f"      {case['name']}: stopped: {case['error']}")
+            continue
+        lines.append(f"      {case['name']}: separation {case['max_separation_error_m']:.3g} m, line distance "
+                     f"{case['max_collinearity_error_m']:.3g} m (in plane {case['max_collinearity_in_plane_m']:.3g}),"
+                     f" |r23/r12 - chi| {case['max_ratio_error']:.3g}, peak |q| {case['max_abs_charge_uC']:.6g} "
+                     f"{sym['uC']}, saturated {100 * case['saturated_fraction']:.3g} %")
+    ol = c["open_loop"]
+    lines.append(f"    open loop from the in-plane case: separation error {ol['max_separation_error_m']:.3g} m"
+                 + (f", stopped after {ol['completed_periods']:.3g} periods ({ol['error']})" if ol["error"] else ""))
+    cap = c["capture"]
+    if cap is not None:
+        if cap["largest_perturbation_m"] is None:
+            lines.append("    capture: not even the in-plane case is captured")
+        else:
+            lines.append(f"    capture ({cap['periods']:g}-period runs): up to {cap['largest_perturbation_m']:.4g} m of "
+                         "initial error along the in-plane case"
+                         + (" (the search limit)" if cap["limited_by_search"]
+                            else f", fails at {cap['smallest_failed_m']:.4g} m"))
+    return lines
 
 
 def output_files(result):
@@ -80,6 +129,12 @@ def output_files(result):
         figures["trajectories.png"] = lambda: trajectory_figure(shape, v.window, title)
         figures["separations.png"] = lambda: separation_figure(shape, v.window, title)
         figures["deviations.png"] = lambda: deviation_figure(shape, v, title)
+    control = result.control
+    if control is not None and control.law is not None:
+        from ..invariant.plots import hold_charge_figure, hold_error_figure
+
+        figures["hold_errors.png"] = lambda: hold_error_figure(control, title)
+        figures["hold_charges.png"] = lambda: hold_charge_figure(control, title)
     files = {name: png_bytes(make()) for name, make in figures.items()}
     data = result.to_dict()
     data["files"] = {name: FIGURES[name] for name in files}

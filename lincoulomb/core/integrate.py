@@ -10,7 +10,8 @@ Every capability integrates through here:
   failure becomes a `SimulationError` with the solver's reason in one line.
 * `batch` runs many initial states and/or parameter sets in one call
   (CasADi ``map`` over the built integrator, with threads), giving the same
-  numbers as single runs.
+  numbers as single runs; `batch_step` does so for one step of several
+  sampled-data runs, reporting which sample failed instead of raising.
 * `COLLISION_FRACTION` is the one collision threshold: craft closer than this
   fraction of the capability's reference separation have collided (each
   capability's simulate function lets the caller override it).
@@ -26,8 +27,8 @@ import numpy as np
 
 from .errors import ParameterError, SimulationError
 
-__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "options", "integrator", "quiet", "solve", "batch", "check_finite",
-           "check_collision"]
+__all__ = ["COLLISION_FRACTION", "MAX_STEPS", "options", "integrator", "quiet", "solve", "batch", "batch_step",
+           "check_finite", "check_collision"]
 
 #: Craft closer than this fraction of the reference separation have collided.
 COLLISION_FRACTION = 0.1
@@ -173,6 +174,27 @@ def batch(function, inputs, threads=2):
     count = sizes.pop()
     mapped = function.map(count, "thread", max(1, int(threads)))
     return solve(mapped, what=f"{function.name()} (batch of {count})", **inputs)
+
+
+def batch_step(function, x0, p, what=None):
+    """One call of an integrator ``function`` for every column of ``x0`` and ``p`` (`batch`), never raising.
+
+    Returns ``(xf, errors)``: the final states (same shape as ``x0``) and None when every sample
+    succeeded, else a list with the `SimulationError` message of each failed sample (None for the
+    others) and NaN in its column, found by rerunning the samples singly.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    p = np.asarray(p, dtype=float)
+    try:
+        return np.asarray(batch(function, {"x0": x0, "p": p})["xf"]).reshape(x0.shape), None
+    except SimulationError:
+        out, errors = np.full(x0.shape, np.nan), [None] * x0.shape[1]
+        for j in range(x0.shape[1]):
+            try:
+                out[:, j] = np.asarray(solve(function, what=what, x0=x0[:, j], p=p[:, j])["xf"]).ravel()
+            except SimulationError as exc:
+                errors[j] = str(exc)
+        return out, errors
 
 
 def check_finite(states, t=None, unit="", what="state"):

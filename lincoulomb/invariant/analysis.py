@@ -2,7 +2,9 @@
 
 `analyze_invariant` runs the charge design (`design_charges`), checks the charge
 bound, simulates the design (`verify_design`) and compares the results with the
-requirements; `InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
+requirements; with a ``[control]`` section it also designs the feedback that holds
+the shape and proves it nonlinearly (`lincoulomb.invariant.closedloop`).
+`InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
 """
 
 from dataclasses import dataclass
@@ -26,6 +28,7 @@ class InvariantResult(Verdict):
     bound: object
     verification: object
     requirements: tuple
+    control: object = None
 
     def to_dict(self):
         shape, d = self.design.shape, self.charges
@@ -74,6 +77,7 @@ class InvariantResult(Verdict):
             "charge_bound": None if self.bound is None else self.bound.to_dict(),
             "initial_state": {"positions_m": positions, "velocities_m_s": velocities},
             "verification": None if self.verification is None else self.verification.to_dict(),
+            **({} if self.control is None else {"control": self.control.to_dict()}),
             "requirements": [r.to_dict() for r in self.requirements],
         }
 
@@ -121,4 +125,10 @@ def analyze_invariant(design, simulate=True):
             detail = "" if ok else (f"{label} reaches {dev[key]:.3g}{unit} over the {settings.periods:g}-period "
                                     f"window, limit {limit:.3g}{unit}{note}")
             requirements.append(RequirementResult(key, dev[key], limit, ok, detail))
-    return InvariantResult(design, charges, bound, verification, tuple(requirements))
+    control = None
+    if design.control is not None and simulate:
+        from .closedloop import analyze_control, hold_requirements
+
+        control = analyze_control(design, charges)
+        requirements.extend(hold_requirements(design, control))
+    return InvariantResult(design, charges, bound, verification, tuple(requirements), control)

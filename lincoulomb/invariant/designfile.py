@@ -21,18 +21,49 @@
     max_collinearity_error_m = 5e-4       # default 1e-5 r12
     max_separation_error_m = 5e-4         # default 1e-5 r12
 
+A held shape (`lincoulomb.invariant.hold`) adds::
+
+    [control]
+    law = "lqr"                           # discrete LQR on the exact sampled in-plane shape model
+    max_separation_error_m = 0.05         # Bryson: allowed r12, r23 and line-distance error (1e-3 r12)
+    charge_margin = 0.1                   # Bryson: allowed charge change / largest design charge
+    # or q_diag = [6 values], r_diag = [3 values] (scaled units, see the README)
+    control_period_s = 144.0              # default P / 100; P must be a whole number of periods
+    method = "frozen"                     # elliptic: "frozen" (a DARE per phase) or "periodic"
+    momentum_feedforward = true
+    bending_damper = 0.5                  # fraction of the charge margin for the out-of-plane damper
+    [hold]                                # optional: the nonlinear proof
+    periods = 20.0
+    separation_errors_m = [0.05, -0.03]
+    bend_rad = 1e-3
+    out_of_plane_bend_rad = 1e-3
+    angular_momentum_error = 1e-3
+    capture = true
+    capture_periods = 5.0
+    [requirements]
+    hold_max_separation_error_m = 0.05    # and hold_max_ratio_error, hold_max_collinearity_error_m,
+                                          # hold_max_saturated_fraction, min_capture_m, max_floquet_multiplier
+
 Every error is a `DesignFileError` naming the key; the bounds are the README's.
 """
 
 from ..core.designfile import DesignKind, Table, context
-from .params import InvariantDesign, InvariantShape, VerificationSettings
+from .params import ControlSettings, HoldLimits, HoldSettings, InvariantDesign, InvariantShape, VerificationSettings
 
 __all__ = ["KIND", "invariant_from_dict", "load_invariant_design"]
 
 #: Largest samples of a verification window (periods x samples_per_period).
 MAX_SAMPLES = 1_000_000
 
-TOP_KEYS = ("name", "formation", "shape", "charge", "simulation", "requirements")
+TOP_KEYS = ("name", "formation", "shape", "charge", "simulation", "requirements", "control", "hold")
+CONTROL_KEYS = ("law", "max_separation_error_m", "charge_margin", "q_diag", "r_diag", "control_period_s", "method",
+                "momentum_feedforward", "bending_damper")
+HOLD_KEYS = ("periods", "separation_errors_m", "bend_rad", "out_of_plane_bend_rad", "angular_momentum_error",
+             "capture", "capture_periods")
+#: Control steps per period a design may ask for.
+MIN_STEPS, MAX_STEPS = 8, 10_000
+#: Largest closed-loop control steps of one run (periods x steps).
+MAX_RUN_STEPS = 1_000_000
 
 # constructor argument -> design-file key, so constructor errors name what the user wrote
 _FORMATION = {"masses": "masses_kg", "debye_length": "debye_length_m", "coulomb_constant": "coulomb_constant"}
@@ -41,6 +72,16 @@ _SHAPE = {"separations": "separations_m", "periapsis_separations": "periapsis_se
 _SETTINGS = {"periods": "periods", "samples_per_period": "samples_per_period"}
 _LIMITS = {"max_ratio_error": "max_ratio_error", "max_collinearity_error": "max_collinearity_error_m",
            "max_separation_error": "max_separation_error_m"}
+_HOLD_LIMITS = {"max_ratio_error": "hold_max_ratio_error", "max_separation_error": "hold_max_separation_error_m",
+                "max_collinearity_error": "hold_max_collinearity_error_m",
+                "max_saturated_fraction": "hold_max_saturated_fraction", "min_capture": "min_capture_m",
+                "max_floquet_multiplier": "max_floquet_multiplier"}
+_CONTROL = {"law": "law", "max_separation_error": "max_separation_error_m", "charge_margin": "charge_margin",
+            "q_weights": "q_diag", "r_weights": "r_diag", "steps": "control_period_s", "method": "method",
+            "momentum_feedforward": "momentum_feedforward", "bending_damper": "bending_damper"}
+_HOLD = {"periods": "periods", "separation_errors": "separation_errors_m", "bend": "bend_rad",
+         "out_of_plane_bend": "out_of_plane_bend_rad", "angular_momentum_error": "angular_momentum_error",
+         "capture": "capture", "capture_periods": "capture_periods"}
 
 
 def invariant_from_dict(data, path=None):
@@ -76,7 +117,7 @@ def invariant_from_dict(data, path=None):
             raise sim.error("samples_per_period", f"gives periods x samples_per_period = "
                                                   f"{settings['periods'] * settings['samples_per_period']:.4g} "
                                                   f"samples; at most {MAX_SAMPLES:g}")
-    req = top.table("requirements", tuple(_LIMITS.values()))
+    req = top.table("requirements", tuple(_LIMITS.values()) + tuple(_HOLD_LIMITS.values()))
     if req is not None:
         for field, key in _LIMITS.items():
             value = req.number(key, positive=True, maximum=1e6)
@@ -89,8 +130,84 @@ def invariant_from_dict(data, path=None):
                                None if periapsis is None else tuple(periapsis), debye, **extra)
     with context(top, {}, sim, _SETTINGS, req, _LIMITS):
         verification = VerificationSettings(**settings)
+    held = _control(top, req, shape)
     with context(top, {}, c, {"max_abs_charge": "max_abs_uC"}):
-        return InvariantDesign(name, shape, bound, verification)
+        return InvariantDesign(name, shape, bound, verification, *held)
+
+
+def _control(top, req, shape):
+    """(ControlSettings, HoldSettings, HoldLimits) of the ``[control]``, ``[hold]`` and hold requirements."""
+    ctl = top.table("control", CONTROL_KEYS)
+    hold = top.table("hold", HOLD_KEYS)
+    hold_req = [k for k in _HOLD_LIMITS.values() if req is not None and req.has(k)]
+    if ctl is None:
+        if hold is not None:
+            raise top.error("hold", "the nonlinear proof of a held shape needs a [control] section")
+        if hold_req:
+            raise req.error(hold_req[0], "is a requirement of a held shape; add a [control] section")
+        return None, HoldSettings(), HoldLimits()
+    if shape.elliptic and shape.debye_length is not None:
+        raise ctl.error("law", "an elliptic shape under Debye shielding is not an invariant shape (its charges are "
+                               "designed for vacuum), so there is no design orbit to hold; remove debye_length_m")
+    values = {"law": ctl.string("law", required=True, choices=("lqr",)),
+              "method": ctl.string("method", default="frozen", choices=("frozen", "periodic")),
+              "momentum_feedforward": ctl.boolean("momentum_feedforward", default=True),
+              "bending_damper": ctl.number("bending_damper", default=0.0, minimum=0.0, maximum=0.95)}
+    weights = [ctl.has("q_diag"), ctl.has("r_diag")]
+    bryson = [ctl.has("max_separation_error_m"), ctl.has("charge_margin")]
+    if any(weights):
+        if ctl.has("max_separation_error_m"):
+            raise ctl.error("max_separation_error_m", "is a Bryson limit; give q_diag and r_diag, or "
+                                                      "max_separation_error_m and charge_margin")
+        values["q_weights"] = tuple(ctl.numbers("q_diag", required=True, count=6, minimum=0.0, maximum=1e12))
+        values["r_weights"] = tuple(ctl.numbers("r_diag", required=True, count=3, minimum=1e-12, maximum=1e12))
+    r12 = shape.separations[0]
+    if bryson[0] or not any(weights):
+        values["max_separation_error"] = ctl.number("max_separation_error_m", minimum=1e-6 * r12, maximum=r12)
+    values["charge_margin"] = ctl.number("charge_margin", default=0.1, minimum=1e-3, maximum=10.0)
+    period = ctl.number("control_period_s", positive=True)
+    if period is not None:
+        steps = shape.period / period
+        if not MIN_STEPS <= steps <= MAX_STEPS:
+            raise ctl.error("control_period_s", f"gives {steps:.6g} control steps per period; {MIN_STEPS} to "
+                                                f"{MAX_STEPS} (the period is {shape.period:g} s)")
+        if abs(steps - round(steps)) > 1e-6 * steps:
+            raise ctl.error("control_period_s", f"must divide the period {shape.period:g} s into whole control "
+                                                f"steps; {period:g} s gives {steps:.6g}")
+        values["steps"] = int(round(steps))
+    h = {}
+    if hold is not None:
+        h["periods"] = hold.number("periods", default=20.0, positive=True, maximum=1000.0)
+        seps = hold.numbers("separation_errors_m", count=2, minimum=-0.5 * min(shape.periapsis),
+                            maximum=0.5 * min(shape.periapsis))
+        if seps is not None:
+            h["separation_errors"] = tuple(seps)
+        for field, key, limit in (("bend", "bend_rad", 1.0), ("out_of_plane_bend", "out_of_plane_bend_rad", 1.0),
+                                  ("angular_momentum_error", "angular_momentum_error", 0.5)):
+            value = hold.number(key, minimum=-limit, maximum=limit)
+            if value is not None:
+                h[field] = value
+        h["capture"] = hold.boolean("capture", default=True)
+        h["capture_periods"] = hold.number("capture_periods", default=5.0, minimum=1.0, maximum=100.0)
+    steps = values.get("steps", 100)
+    for field, length in (("periods", h.get("periods", 20.0)), ("capture_periods", h.get("capture_periods", 5.0))):
+        if length * steps > MAX_RUN_STEPS:
+            raise hold.error(field, f"gives {length * steps:.4g} control steps in one run; at most {MAX_RUN_STEPS:g}")
+    limits = {}
+    for field, key in _HOLD_LIMITS.items():
+        if key in hold_req:
+            if field == "max_saturated_fraction":
+                limits[field] = req.number(key, minimum=0.0, maximum=1.0)
+            elif field == "max_floquet_multiplier":
+                limits[field] = req.number(key, positive=True, maximum=1.0)
+            else:
+                limits[field] = req.number(key, positive=True, maximum=1e6)
+    with context(ctl, _CONTROL):
+        control = ControlSettings(**values)
+    with context(top, {}, hold, _HOLD):
+        settings = HoldSettings(**h)
+    with context(top, {}, req, _HOLD_LIMITS):
+        return control, settings, HoldLimits(**limits)
 
 
 def load_invariant_design(path):

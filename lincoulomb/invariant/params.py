@@ -29,7 +29,8 @@ from ..core.errors import ParameterError
 from ..core.validate import check_positive
 from .shape import craft_positions, mean_motion, semi_major_axis, shape_ratio, vis_viva_speed
 
-__all__ = ["InvariantShape", "VerificationSettings", "InvariantDesign", "CHI_RTOL"]
+__all__ = ["InvariantShape", "VerificationSettings", "InvariantDesign", "ControlSettings", "HoldSettings", "HoldLimits",
+           "CHI_RTOL"]
 
 #: Relative tolerance on the equality of the apoapsis and periapsis shape ratios.
 CHI_RTOL = 1e-9
@@ -223,14 +224,192 @@ class VerificationSettings:
 
 
 @dataclass(frozen=True)
+class ControlSettings:
+    """The charge feedback that holds the shape (`lincoulomb.invariant.hold`), from a design's ``[control]``.
+
+    Parameters
+    ----------
+    law : str
+        ``"lqr"``: discrete LQR on the exact sampled in-plane shape model (the only law).
+    max_separation_error : float, optional
+        Bryson's rule: allowed error of r12, r23 and of craft 2's distance from the line [m]; 1e-3 of the
+        apoapsis r12 by default (`allowed_error`; 5 cm for the paper's shapes).
+    charge_margin : float
+        Bryson's rule: allowed charge change over the largest design charge (0.1); also sets the
+        charge bound (1 + margin) max|q| when the design gives none.
+    q_weights, r_weights : tuple, optional
+        LQR weights instead of Bryson's: 6 diagonal entries on (r12, r23, beta, rates) in units of r12,
+        rad and 1/n, and 3 on the products in units of the largest design product.
+    steps : int
+        Control steps per period (100): the control period is P / steps.
+    method : {"frozen", "periodic"}
+        Elliptic shapes: one DARE per phase (default) or the exact periodic LQR.
+    momentum_feedforward : bool
+        Scale the products by the measured angular momentum (True).
+    bending_damper : float
+        Fraction of the charge margin spent damping the out-of-plane bending (0: off), below 1.
+    """
+
+    law: str = "lqr"
+    max_separation_error: float | None = None
+    charge_margin: float = 0.1
+    q_weights: tuple | None = None
+    r_weights: tuple | None = None
+    steps: int = 100
+    method: str = "frozen"
+    momentum_feedforward: bool = True
+    bending_damper: float = 0.0
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        if self.law != "lqr":
+            raise ParameterError("law", f"must be 'lqr', got {self.law!r}")
+        if self.method not in ("frozen", "periodic"):
+            raise ParameterError("method", f"must be 'frozen' or 'periodic', got {self.method!r}")
+        if self.max_separation_error is not None:
+            set_(self, "max_separation_error", check_positive("max_separation_error", self.max_separation_error))
+        set_(self, "charge_margin", check_positive("charge_margin", self.charge_margin))
+        if (self.q_weights is None) != (self.r_weights is None):
+            raise ParameterError("q_weights" if self.q_weights is None else "r_weights",
+                                 "give both LQR weight lists, or neither (Bryson's rule)")
+        if self.q_weights is not None:
+            q = tuple(float(v) for v in self.q_weights)
+            r = tuple(float(v) for v in self.r_weights)
+            if len(q) != 6 or min(q) < 0 or max(q[:3]) <= 0:
+                raise ParameterError("q_weights", "must be 6 non-negative values with a positive weight on r12, r23 "
+                                                  "or beta")
+            if len(r) != 3 or min(r) <= 0:
+                raise ParameterError("r_weights", "must be 3 positive values")
+            set_(self, "q_weights", q)
+            set_(self, "r_weights", r)
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 8:
+            raise ParameterError("steps", f"must be an integer >= 8, got {self.steps!r}")
+        if not 0.0 <= float(self.bending_damper) < 1.0:
+            raise ParameterError("bending_damper", f"must be in [0, 1), got {self.bending_damper!r}")
+
+    def allowed_error(self, shape):
+        """The allowed separation error [m]: ``max_separation_error`` or 1e-3 of the apoapsis r12."""
+        return 1e-3 * shape.separations[0] if self.max_separation_error is None else self.max_separation_error
+
+    def weights(self):
+        """(Q, R) diagonal matrices, or None for Bryson's rule."""
+        if self.q_weights is None:
+            return None
+        return np.diag(self.q_weights), np.diag(self.r_weights)
+
+
+@dataclass(frozen=True)
+class HoldSettings:
+    """The nonlinear proof of a held shape: the perturbed initial states, the run length, the capture search.
+
+    Parameters
+    ----------
+    periods : float
+        Length of every closed-loop run [periods] (20); errors are measured over its last 2 periods.
+    separation_errors : (dr12, dr23)
+        Initial separation errors of the in-plane case [m] (5 cm, -3 cm).
+    bend : float
+        Initial in-plane bend of the in-plane case [rad] (1 mrad).
+    out_of_plane_bend : float
+        Initial out-of-plane bend of the out-of-plane case [rad] (1 mrad; 0 skips the case).
+    angular_momentum_error : float
+        Relative angular-momentum mismatch of the momentum case (1e-3; 0 skips the case).
+    capture : bool
+        Search the largest multiple of the in-plane case that the loop still captures (True).
+    capture_periods : float
+        Length of each capture run [periods] (5); held means errors within 1e-3 r12 over the last period.
+    """
+
+    periods: float = 20.0
+    separation_errors: tuple = (0.05, -0.03)
+    bend: float = 1e-3
+    out_of_plane_bend: float = 1e-3
+    angular_momentum_error: float = 1e-3
+    capture: bool = True
+    capture_periods: float = 5.0
+
+    def __post_init__(self):
+        set_ = object.__setattr__
+        set_(self, "periods", check_positive("periods", self.periods))
+        set_(self, "capture_periods", check_positive("capture_periods", self.capture_periods))
+        values = tuple(float(v) for v in self.separation_errors)
+        if len(values) != 2:
+            raise ParameterError("separation_errors", "must have 2 values (dr12, dr23)")
+        set_(self, "separation_errors", values)
+        if not any(values) and self.bend == 0.0:
+            raise ParameterError("separation_errors", "the in-plane case needs a separation error or a bend")
+
+    def cases(self):
+        """The perturbed initial states of the proof: name -> keyword arguments of `perturbed_state`."""
+        dr12, dr23 = self.separation_errors
+        out = {"in-plane": {"dr12": dr12, "dr23": dr23, "bend_in": self.bend}}
+        if self.out_of_plane_bend:
+            out["out-of-plane"] = {"bend_out": self.out_of_plane_bend}
+        if self.angular_momentum_error:
+            out["angular momentum"] = {"dh": self.angular_momentum_error}
+        if len(out) > 1:
+            out["combined"] = {k: v for case in out.values() for k, v in case.items()}
+        return out
+
+
+@dataclass(frozen=True)
+class HoldLimits:
+    """What the held shape must achieve over the last 2 periods of every case of the nonlinear proof.
+
+    Parameters
+    ----------
+    max_ratio_error : float, optional
+        Largest |r23/r12 - chi| (default: the control's allowed separation error / r12).
+    max_separation_error : float, optional
+        Largest error of r12 or r23 [m] (default: the control's allowed separation error).
+    max_collinearity_error : float, optional
+        Largest distance of craft 2 from the line 1-3 [m] (default: the allowed separation error).
+    max_saturated_fraction : float, optional
+        Largest fraction of control steps whose allocation saturates (no limit by default).
+    min_capture : float, optional
+        Smallest acceptable capture limit, as the largest initial position error [m] (no limit by default).
+    max_floquet_multiplier : float, optional
+        Largest |Floquet multiplier| of the sampled closed loop per period (default: below 1, stable).
+    """
+
+    max_ratio_error: float | None = None
+    max_separation_error: float | None = None
+    max_collinearity_error: float | None = None
+    max_saturated_fraction: float | None = None
+    min_capture: float | None = None
+    max_floquet_multiplier: float | None = None
+
+    def __post_init__(self):
+        for name in ("max_ratio_error", "max_separation_error", "max_collinearity_error", "min_capture"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        if self.max_saturated_fraction is not None and not 0.0 <= self.max_saturated_fraction <= 1.0:
+            raise ParameterError("max_saturated_fraction", f"must be in [0, 1], got {self.max_saturated_fraction!r}")
+        if self.max_floquet_multiplier is not None and not 0.0 < self.max_floquet_multiplier <= 1.0:
+            raise ParameterError("max_floquet_multiplier", f"must be in (0, 1], got {self.max_floquet_multiplier!r}")
+
+    def resolved(self, shape, control):
+        """(ratio, separation [m], collinearity [m]) limits with the defaults filled in."""
+        allowed = control.allowed_error(shape)
+        return (allowed / shape.separations[0] if self.max_ratio_error is None else self.max_ratio_error,
+                allowed if self.max_separation_error is None else self.max_separation_error,
+                allowed if self.max_collinearity_error is None else self.max_collinearity_error)
+
+
+@dataclass(frozen=True)
 class InvariantDesign:
-    """A complete invariant-shape design file: the shape, an optional charge bound, the verification."""
+    """A complete invariant-shape design file: the shape, an optional charge bound, the verification, and
+    optionally the feedback that holds the shape (``[control]``) with its nonlinear proof (``[hold]``)."""
 
     name: str
     shape: InvariantShape
     max_abs_charge: float | None = None
     verification: VerificationSettings = VerificationSettings()
+    control: ControlSettings | None = None
+    hold: HoldSettings = HoldSettings()
+    hold_limits: HoldLimits = HoldLimits()
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
             object.__setattr__(self, "max_abs_charge", check_positive("max_abs_charge", self.max_abs_charge))
+

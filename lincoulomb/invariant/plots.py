@@ -7,6 +7,9 @@
 * `separation_figure`: r12 and r23 against time, simulated and designed (Fig. 11).
 * `deviation_figure`: the departures from the design against time, forward run
   and centred window, with the growth the Floquet multiplier predicts.
+* `hold_error_figure`: a held shape's separation and collinearity errors over the
+  proof's periods, every closed-loop case against the open loop.
+* `hold_charge_figure`: the charges of the held shape against their bound.
 """
 
 import numpy as np
@@ -16,7 +19,8 @@ from .linf import max_abs_charge
 from .shape import charge_magnitudes, products_on_line
 from .simulate import design_separations
 
-__all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "FIGURES"]
+__all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "hold_error_figure",
+           "hold_charge_figure", "FIGURES"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green")
 
@@ -148,10 +152,79 @@ def deviation_figure(shape, verification, title=""):
     return fig
 
 
+def _run_errors(plant, run):
+    """Separation error (largest of r12, r23) and craft 2's distance from the line 1-3 [m] at each state."""
+    length = plant.length
+    s, u = run.states[0:3].T * length, run.states[3:6].T * length
+    design = plant.design_state(run.tau)
+    sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - np.linalg.norm(design[0:3], axis=0) * length),
+                     np.abs(np.linalg.norm(u, axis=1) - np.linalg.norm(design[3:6], axis=0) * length))
+    line = (s + u) / np.linalg.norm(s + u, axis=1)[:, None]
+    off = s - np.sum(s * line, axis=1)[:, None] * line
+    return sep, np.linalg.norm(off, axis=1)
+
+
+def hold_error_figure(control, title=""):
+    """Separation and collinearity errors of every case of the nonlinear proof, closed loop against open loop
+    (``control``: a `lincoulomb.invariant.closedloop.ControlResult` with a law)."""
+    plant = control.plant
+    fig = new_figure(figsize=(8.0, 6.4))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    floor = 1e-16
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
+    for k, case in enumerate(control.cases):
+        sep, col = _run_errors(plant, case.run)
+        t = case.run.tau / (2 * np.pi)
+        ax1.semilogy(t, np.maximum(sep, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
+        ax2.semilogy(t, np.maximum(col, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
+    sep, col = _run_errors(plant, control.open_loop)
+    t = control.open_loop.tau / (2 * np.pi)
+    end = " (collision)" if control.open_loop.error and "collide" in control.open_loop.error else ""
+    ax1.semilogy(t, np.maximum(sep, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
+    ax2.semilogy(t, np.maximum(col, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
+    allowed = control.settings.allowed_error(plant.shape)
+    for ax in (ax1, ax2):
+        ax.axhline(allowed, color="red", ls=":", lw=1.0, label=f"allowed {allowed:g} m")
+        ax.set_ylim(floor, 10 * plant.length)
+        ax.grid(True, which="major", alpha=0.3)
+    ax1.set_ylabel("separation error [m]")
+    ax2.set_ylabel("distance of craft 2\nfrom the line 1-3 [m]")
+    ax2.set_xlabel("time [periods]")
+    ax1.set_title("held shape: errors over the proof" + (f" - {literal(title)}" if title else ""))
+    ax1.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    return fig
+
+
+def hold_charge_figure(control, title=""):
+    """Charges of the combined (or in-plane) case of the proof against the charge bound, saturated steps marked."""
+    case = control.cases[-1]
+    run, law = case.run, control.law
+    fig = new_figure(figsize=(8.0, 4.6))
+    ax = fig.subplots()
+    t = run.tau[:-1] / (2 * np.pi)
+    for k in range(3):
+        ax.step(t, run.charges[:, k] * 1e6, where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
+        ax.axhline(control.plant.charges[k] * 1e6, color=_COLOURS[k], ls=":", lw=0.8)
+    for sign in (1, -1):
+        ax.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
+                   label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
+    if run.saturated.any():
+        ax.plot(t[run.saturated], np.full(int(run.saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
+    ax.set_xlabel("time [periods]")
+    ax.set_ylabel("charge [uC]")
+    ax.set_title(f"charges, {case.name} case (dotted: design)" + (f" - {literal(title)}" if title else ""))
+    ax.legend(loc="center right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 #: File name -> what it shows, as written by ``lincoulomb invariant --out``.
 FIGURES = {
     "gamma.png": "reality cubic, charge magnitudes and L-infinity norm against gamma (Figs. 6, 7, 9)",
     "trajectories.png": "orbits of the craft and the line joining them (Figs. 8, 10)",
     "separations.png": "r12 and r23 against time, simulated and designed (Fig. 11)",
     "deviations.png": "departures from the design against time, with the Floquet growth",
+    "hold_errors.png": "held shape: separation and collinearity errors, closed loop against open loop",
+    "hold_charges.png": "held shape: charges against their bound",
 }

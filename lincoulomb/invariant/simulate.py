@@ -106,10 +106,15 @@ def _dynamics(shape, products, spin=0.0):
     ``spin`` is the rate (in units of n, about +z) of the frame the state is
     written in: 0 for the inertial frame, +-1 for a frame in which a circular
     shape is at rest, where Coriolis and centrifugal terms are added.
+    ``products`` are numbers [C^2], or a CasADi expression of them (the control
+    plant, `lincoulomb.invariant.plant`, differentiates the same equations with
+    respect to the products).
     """
     length, time = _units(shape)
     m1, m2, m3 = shape.masses
-    kappa = shape.coulomb_constant * np.asarray(products, dtype=float) * time**2 / length**3
+    if not isinstance(products, (ca.SX, ca.MX)):
+        products = np.asarray(products, dtype=float)
+    kappa = shape.coulomb_constant * products * time**2 / length**3
     x = ca.SX.sym("x", 12)
     s, u, sd, ud = x[0:3], x[3:6], x[6:9], x[9:12]
 

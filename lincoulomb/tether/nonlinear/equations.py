@@ -24,7 +24,8 @@ cancellation:
       - \mathbf r_2\,\frac{\boldsymbol\rho\cdot(\mathbf r_1+\mathbf r_2)\,(r_1^2 + r_1 r_2 + r_2^2)}
       {(r_1 + r_2)\,r_1^3 r_2^3}\right]
 
-using :math:`r_2^2 - r_1^2 = -\boldsymbol\rho\cdot(\mathbf r_1 + \mathbf r_2)`. With
+using :math:`r_2^2 - r_1^2 = -\boldsymbol\rho\cdot(\mathbf r_1 + \mathbf r_2)`
+(`lincoulomb.core.gravity.differential_gravity`, shared with the three-craft tether). With
 :math:`|Q_{ref}| = 3\Omega^2 L^3 \mu_r / k_c` the Coulomb term on rho becomes
 :math:`3\,(Q/|Q_{ref}|)\, f\, \tilde{\boldsymbol\rho}/|\tilde{\boldsymbol\rho}|^3`.
 """
@@ -34,6 +35,7 @@ from dataclasses import dataclass
 import casadi as ca
 
 from ...core.coulomb import debye_factor
+from ...core.gravity import differential_gravity
 
 __all__ = ["TetherModel", "tether_model", "STATE_SIZE"]
 
@@ -43,19 +45,6 @@ STATE_SIZE = 12
 
 def _norm(v):
     return ca.sqrt(ca.dot(v, v))
-
-
-def differential_gravity(r1, r2, rho_scaled, mu):
-    """(g(r1) - g(r2)) / eps where r1 - r2 = eps * rho_scaled, free of cancellation.
-
-    The small separation enters only through ``rho_scaled``; no small difference
-    of large numbers is ever formed.
-    """
-    n1, n2 = _norm(r1), _norm(r2)
-    s = r1 + r2
-    # (|r2|^3 - |r1|^3) / eps = -(rho.s)(n1^2 + n1 n2 + n2^2)/(n1 + n2)
-    cube_diff = -ca.dot(rho_scaled, s) * (n1**2 + n1 * n2 + n2**2) / (n1 + n2)
-    return -mu * (rho_scaled / n1**3 + r2 * cube_diff / (n1**3 * n2**3))
 
 
 @dataclass(frozen=True)

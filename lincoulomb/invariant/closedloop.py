@@ -1,0 +1,291 @@
+r"""The feedback analysis of a held invariant shape (a design with ``[control]``), computed once.
+
+`analyze_control` builds the plant (`lincoulomb.invariant.plant`), the linear model
+and its controllability (PBH on the time-invariant model of a circular shape, the
+one-period reachability of the periodic sampled model of an elliptic one), the
+continuous LQR on the reduced model and what its gain does when sampled, the
+discrete hold law (`lincoulomb.invariant.hold.design_hold_law`) with its Floquet
+multipliers, the nonlinear proof (the perturbed cases of ``[hold]`` run together
+through the batch runner for ``periods`` periods, and the unstable open loop from
+the in-plane case for comparison) and the capture limit along the in-plane case.
+`ControlResult.to_dict` is the ``control`` object of ``lincoulomb invariant --json``.
+"""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.errors import ParameterError
+from ..core.verdict import RequirementResult
+
+__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "LAST_PERIODS"]
+
+#: The proof's errors are measured over the last periods of each run.
+LAST_PERIODS = 2.0
+#: The capture search stops where the in-plane case would bring a separation below this fraction of its
+#: periapsis value or move a craft by more than r12.
+CAPTURE_SEPARATION_FRACTION = 0.2
+
+
+def _c(z):
+    z = complex(z)
+    return [z.real, z.imag]
+
+
+@dataclass(frozen=True)
+class HoldCase:
+    """One case of the nonlinear proof: its initial perturbation, its size [m], its run and metrics."""
+
+    name: str
+    perturbation: dict
+    size: float
+    run: object
+    metrics: dict
+
+    def to_dict(self):
+        return {"name": self.name, "perturbation": self.perturbation, "initial_position_error_m": self.size,
+                **self.metrics}
+
+
+@dataclass(frozen=True)
+class ControlResult:
+    """Everything about the feedback of one design (see the module notes).
+
+    ``law`` is None when no law can be designed (``error`` says why: a charge bound below the least
+    largest equilibrium charge); the other fields are then None too.
+    """
+
+    settings: object
+    hold_settings: object
+    plant: object
+    error: str | None = None
+    law: object = None
+    sampled: object = None
+    uncontrollable: tuple = ()
+    reachability: dict = None
+    reduced: object = None
+    continuous: object = None
+    continuous_sampled_radius: float | None = None
+    momentum_offset: np.ndarray | None = None
+    cases: tuple = ()
+    open_loop: object = None
+    capture: dict | None = None
+
+    @property
+    def worst(self):
+        """The worst value of each proof metric over the cases (None when a case did not complete)."""
+        out = {}
+        for key in ("max_ratio_error", "max_separation_error_m", "max_collinearity_error_m",
+                    "max_collinearity_in_plane_m", "max_collinearity_out_of_plane_m", "max_abs_charge_uC",
+                    "saturated_fraction"):
+            values = [c.metrics[key] for c in self.cases]
+            out[key] = None if any(v is None for v in values) or not all(c.metrics["completed"] for c in self.cases) \
+                else max(values)
+        return out
+
+    def to_dict(self):
+        plant, s = self.plant, self.settings
+        shape = plant.shape
+        out = {"law": "discrete LQR" if self.law is not None else None, "designed": self.law is not None,
+               "error": self.error, "steps_per_period": s.steps, "control_period_s": shape.period / s.steps,
+               "weights": "given" if s.q_weights is not None else "Bryson",
+               "max_separation_error_m": s.allowed_error(shape), "charge_margin": s.charge_margin,
+               "momentum_feedforward": s.momentum_feedforward, "bending_damper": s.bending_damper}
+        if self.law is None:
+            return out
+        law = self.law
+        out["law"] = {"dlqr": "discrete LQR (python-control dlqr) on the exact sampled in-plane shape model",
+                      "frozen": "discrete LQR per phase (python-control dlqr on each exact one-step map), "
+                                "verified by the Floquet multipliers",
+                      "periodic": "exact periodic discrete LQR (python-control dlqr on the cyclic reformulation)"}[
+            law.method]
+        out["method"] = law.method
+        out["charge_bound_uC"] = law.q_max * 1e6
+        out["units"] = ("state z: (r12, r23, beta, r12', r23', beta') minus the design, lengths in apoapsis r12 "
+                        f"({plant.length:g} m), time in 1/n ({plant.time:.6g} s); input dp: products over "
+                        f"{plant.product_scale:.6g} C^2; dp = -K z")
+        circular = not shape.elliptic
+        out["gain"] = law.gains[0]
+        if not circular:
+            out["gains"] = law.gains
+        out["uncontrollable"] = list(self.uncontrollable)
+        out["reachability_rank"] = self.reachability["reachability_rank"]
+        out["reduced_rank"] = self.reachability["reduced_rank"]
+        mult = law.multipliers
+        if circular:
+            z = np.linalg.eigvals(self.sampled.f[0] - self.sampled.g[0] @ law.gains[0])
+            out["closed_loop_eigenvalues"] = [_c(v) for v in np.log(z.astype(complex)) / law.dt]
+            out["closed_loop_eigenvalues_per_step"] = [_c(v) for v in z]
+            out["continuous_lqr"] = {"poles": [_c(v) for v in self.continuous.poles],
+                                     "slowest_decay": self.continuous.slowest_decay,
+                                     "sampled_spectral_radius_per_step": self.continuous_sampled_radius,
+                                     "stable_when_sampled": self.continuous_sampled_radius < 1.0}
+            out["momentum_offset_m_per_1e-3"] = {"r12": float(self.momentum_offset[0]) * 1e-3 * plant.h0 * plant.length,
+                                                 "r23": float(self.momentum_offset[1]) * 1e-3 * plant.h0 * plant.length}
+        out["floquet_multipliers"] = [_c(v) for v in mult]
+        out["max_abs_floquet_multiplier"] = law.max_abs_multiplier
+        omega_b, kappa = law.bending
+        out["bending"] = {"frequency_n": omega_b, "stiffness_per_gamma": kappa, "damper_amplitude": law.damper,
+                          "predicted_amplitude_ratio_per_period":
+                              math.exp(-2 * math.pi * abs(kappa) * law.damper / (4 * omega_b)) if omega_b else None}
+        out["reduction_residuals"] = {**self.reduced.residuals, **self.sampled.residuals} if self.reduced else \
+            dict(self.sampled.residuals)
+        out["nonlinear"] = {"periods": self.hold_settings.periods, "last_periods": LAST_PERIODS, **self.worst,
+                            "completed": all(c.metrics["completed"] for c in self.cases),
+                            "cases": [c.to_dict() for c in self.cases]}
+        ol = self.open_loop
+        out["open_loop"] = {"case": "in-plane", "completed_periods": float(ol.tau[-1] / (2 * math.pi)),
+                            "error": ol.error, "max_separation_error_m": _max_separation_error(plant, ol)}
+        out["capture"] = self.capture
+        return out
+
+
+def _max_separation_error(plant, run):
+    s = np.linalg.norm(run.states[0:3], axis=0) * plant.length
+    u = np.linalg.norm(run.states[3:6], axis=0) * plant.length
+    d = plant.design_state(run.tau)
+    return float(max(np.max(np.abs(s - np.linalg.norm(d[0:3], axis=0) * plant.length)),
+                     np.max(np.abs(u - np.linalg.norm(d[3:6], axis=0) * plant.length))))
+
+
+def _capture_limit(plant, case):
+    """Largest multiple of the in-plane case searched (separations stay above a fraction, moves below r12)."""
+    peri = np.asarray(plant.shape.periapsis)
+    hi = math.inf
+    for dr, r in zip((case.get("dr12", 0.0), case.get("dr23", 0.0)), peri):
+        if dr < 0:
+            hi = min(hi, (1 - CAPTURE_SEPARATION_FRACTION) * r / -dr)
+    from .hold import perturbation_size
+
+    size = perturbation_size(plant, **case)
+    hi = min(hi, plant.length / size)
+    if case.get("bend_in"):
+        hi = min(hi, 1.2 / abs(case["bend_in"]))
+    return hi
+
+
+def analyze_control(design, charges, capture=None):
+    """The `ControlResult` of an `InvariantDesign` with a ``[control]`` section.
+
+    Parameters
+    ----------
+    design : InvariantDesign
+    charges : ChargeDesign
+        Its charge design (`lincoulomb.invariant.design_charges`).
+    capture : bool, optional
+        Run the capture search (default: the design's ``[hold] capture``).
+    """
+    from .control import (bryson_weights, controllability, lqr_design, periodic_controllability, reduced_model,
+                          sampled_model, sampled_momentum_offset, sampled_spectral_radius, uncontrollable_summary)
+    from .hold import design_hold_law, hold_metrics, largest_captured, perturbation_size, perturbed_state, \
+        simulate_hold
+    from .linearize import circular_model
+    from .plant import ShapePlant
+
+    s, h = design.control, design.hold
+    shape = design.shape
+    plant = ShapePlant(shape, tuple(charges.products))
+    allowed = s.allowed_error(shape)
+    try:
+        from .hold import check_charge_bound
+
+        if design.max_abs_charge is not None:
+            check_charge_bound(plant, design.max_abs_charge)
+    except ParameterError as exc:
+        return ControlResult(s, h, plant, error=exc.message)
+    sm = sampled_model(plant, s.steps)
+    weights = s.weights() or bryson_weights(plant, allowed, s.charge_margin)
+    law = design_hold_law(plant, s.steps, allowed, s.charge_margin, design.max_abs_charge, s.method, weights,
+                          s.momentum_feedforward, s.bending_damper, sampled=sm)
+    reduced = continuous = radius = offset = None
+    if not shape.elliptic:
+        model = circular_model(plant)
+        report = controllability(model)
+        uncontrollable = tuple(uncontrollable_summary(report))
+        reachability = {"reachability_rank": report.kalman_rank, "reduced_rank": report.reduced_rank,
+                        "phase_controllable": report.phase_controllable}
+        reduced = reduced_model(model)
+        continuous = lqr_design(reduced, *weights)
+        radius = sampled_spectral_radius(reduced, continuous.gain, sm.dt)
+        offset = sampled_momentum_offset(sm, law.gains[0])
+    else:
+        reachability = periodic_controllability(sm)
+        uncontrollable = tuple(reachability["modes"])
+    cases = h.cases()
+    runs = simulate_hold(law, np.column_stack([perturbed_state(plant, **kw) for kw in cases.values()]), h.periods)
+    held = tuple(HoldCase(name, dict(kw), perturbation_size(plant, **kw), run, hold_metrics(law, run, LAST_PERIODS))
+                 for (name, kw), run in zip(cases.items(), runs))
+    open_loop = simulate_hold(law, perturbed_state(plant, **cases["in-plane"]), h.periods, open_loop=True)[0]
+    found = None
+    if h.capture if capture is None else capture:
+        case = cases["in-plane"]
+        unit = perturbation_size(plant, **case)
+        hi = _capture_limit(plant, case)
+        limits = {"max_separation_error_m": allowed, "max_collinearity_error_m": allowed}
+        search = largest_captured(law, lambda a: perturbed_state(plant, **{k: a * v for k, v in case.items()}),
+                                  1.0, hi, periods=h.capture_periods, limits=limits)
+        found = {"direction": "in-plane case", "periods": h.capture_periods, "criterion_m": allowed,
+                 "largest_perturbation_m": None if search["captured"] is None else search["captured"] * unit,
+                 "smallest_failed_m": None if search["failed"] is None else search["failed"] * unit,
+                 "search_limit_m": hi * unit, "limited_by_search": search["failed"] is None,
+                 "scale": search["captured"], "runs": len(search["runs"])}
+    return ControlResult(s, h, plant, None, law, sm, uncontrollable, reachability, reduced, continuous, radius,
+                         offset, held, open_loop, found)
+
+
+def hold_requirements(design, control):
+    """The requirements of a held shape as `RequirementResult` objects (``[requirements]`` hold keys).
+
+    Always: a law exists within the charge bound, the sampled closed loop is stable (largest |Floquet
+    multiplier| below ``max_floquet_multiplier``, 1 by default), every case of the proof completes with
+    the shape within the limits over its last periods and the charges within the bound. Optional: the
+    saturated fraction and the capture limit.
+    """
+    if control.law is None:
+        return [RequirementResult("hold_law", None, None, False, f"no hold law: {control.error}")]
+    limits = design.hold_limits
+    ratio, separation, collinearity = limits.resolved(design.shape, design.control)
+    law = control.law
+    out = []
+    bound = 1.0 if limits.max_floquet_multiplier is None else limits.max_floquet_multiplier
+    mu = law.max_abs_multiplier
+    ok = mu < bound if limits.max_floquet_multiplier is None else mu <= bound
+    out.append(RequirementResult("max_floquet_multiplier", mu, bound, ok, "" if ok else (
+        f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: largest |Floquet "
+        f"multiplier| {mu:.4g} per period, limit {bound:.4g}")))
+    failed = [c for c in control.cases if not c.metrics["completed"]]
+    worst = control.worst
+    for key, name, limit, unit in (("max_ratio_error", "hold_max_ratio_error", ratio, ""),
+                                   ("max_separation_error_m", "hold_max_separation_error_m", separation, " m"),
+                                   ("max_collinearity_error_m", "hold_max_collinearity_error_m", collinearity, " m")):
+        if failed:
+            out.append(RequirementResult(name, None, limit, False, f"the {failed[0].name} case did not complete: "
+                                                                  f"{failed[0].metrics['error']}"))
+            continue
+        value = worst[key]
+        case = max(control.cases, key=lambda c: c.metrics[key])
+        ok = value <= limit
+        out.append(RequirementResult(name, value, limit, ok, "" if ok else (
+            f"the held shape's {key[4:].replace('_m', '').replace('_', ' ')} reaches {value:.3g}{unit} over the last "
+            f"{LAST_PERIODS:g} of {control.hold_settings.periods:g} periods ({case.name} case), limit {limit:.3g}{unit}")))
+    peak = worst["max_abs_charge_uC"]
+    if peak is not None:
+        ok = peak <= law.q_max * 1e6 * (1 + 1e-9)
+        out.append(RequirementResult("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
+                                     f"a charge reaches {peak:.6g} uC, above the bound {law.q_max * 1e6:.6g} uC"))
+    if limits.max_saturated_fraction is not None:
+        value = worst["saturated_fraction"]
+        ok = value is not None and value <= limits.max_saturated_fraction
+        out.append(RequirementResult("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
+                                     "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
+                                                   f"limit {limits.max_saturated_fraction:.3g}"))
+    if limits.min_capture is not None:
+        cap = control.capture
+        value = None if cap is None else cap["largest_perturbation_m"]
+        ok = value is not None and value >= limits.min_capture
+        detail = "" if ok else ("the capture search is off ([hold] capture = false)" if cap is None else
+                                f"the loop captures the in-plane case up to {value or 0:.4g} m of initial error, "
+                                f"below {limits.min_capture:.4g} m")
+        out.append(RequirementResult("min_capture_m", value, limits.min_capture, ok, detail))
+    return out
