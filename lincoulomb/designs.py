@@ -1,8 +1,8 @@
 """Load any design file: each capability lists its `DesignKind` here.
 
 The kind of a file follows from its sections: ``[shape]`` is a three-craft
-invariant shape, ``[chief]`` an orbit-element barycenter study, anything else a
-two-craft tether. The first kind whose ``detect`` accepts the file wins, so the
+invariant shape, ``[chief]`` an orbit-element barycenter study, ``[trio]`` a
+three-craft Coulomb tether, anything else a two-craft tether. The first kind whose ``detect`` accepts the file wins, so the
 tether, the default, comes last.
 """
 
@@ -13,15 +13,16 @@ from .core.designfile import read_design_file
 from .core.errors import DesignFileError
 from .invariant.designfile import KIND as INVARIANT
 from .tether.designfile import KIND as TETHER
+from .trio.designfile import KIND as TRIO
 
 __all__ = ["KINDS", "design_kind", "load_design", "load_tether_design", "load_alternatives"]
 
 #: Every design kind, in detection order.
-KINDS = (INVARIANT, BARYCENTER, TETHER)
+KINDS = (INVARIANT, BARYCENTER, TRIO, TETHER)
 
 
 def design_kind(data):
-    """Name of the kind of a parsed design file (``"tether"``, ``"invariant"``, ``"barycenter"``)."""
+    """Name of the kind of a parsed design file (``"tether"``, ``"invariant"``, ``"barycenter"``, ``"trio"``)."""
     return next(kind.name for kind in KINDS if kind.detect(data))
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "lincoulomb"
-CAPABILITIES = ("tether", "invariant", "barycenter")
+CAPABILITIES = ("tether", "invariant", "barycenter", "trio")
 SHELLS = ("report", "cli")
 
 

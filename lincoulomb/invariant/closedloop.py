@@ -150,7 +150,8 @@ def _max_separation_error(plant, run):
 
 
 def _capture_limit(plant, case):
-    """Largest multiple of the in-plane case searched (separations stay above a fraction, moves below r12)."""
+    """Largest multiple of the in-plane case searched: the separations stay above a fraction of their periapsis
+    values, no craft moves by more than r12, the bend stays below 1.2 rad."""
     peri = np.asarray(plant.shape.periapsis)
     hi = math.inf
     for dr, r in zip((case.get("dr12", 0.0), case.get("dr23", 0.0)), peri):
@@ -220,15 +221,21 @@ def analyze_control(design, charges, capture=None):
     found = None
     if h.capture if capture is None else capture:
         case = cases["in-plane"]
-        unit = perturbation_size(plant, **case)
         hi = _capture_limit(plant, case)
         limits = {"max_separation_error_m": allowed, "max_collinearity_error_m": allowed}
-        search = largest_captured(law, lambda a: perturbed_state(plant, **{k: a * v for k, v in case.items()}),
-                                  1.0, hi, periods=h.capture_periods, limits=limits)
+
+        def scaled(a):
+            return {k: a * v for k, v in case.items()}
+
+        search = largest_captured(law, lambda a: perturbed_state(plant, **scaled(a)), 1.0, hi,
+                                  periods=h.capture_periods, limits=limits)
+
+        def size(a):
+            return None if a is None else perturbation_size(plant, **scaled(a))
+
         found = {"direction": "in-plane case", "periods": h.capture_periods, "criterion_m": allowed,
-                 "largest_perturbation_m": None if search["captured"] is None else search["captured"] * unit,
-                 "smallest_failed_m": None if search["failed"] is None else search["failed"] * unit,
-                 "search_limit_m": hi * unit, "limited_by_search": search["failed"] is None,
+                 "largest_perturbation_m": size(search["captured"]), "smallest_failed_m": size(search["failed"]),
+                 "search_limit_m": size(hi), "limited_by_search": search["failed"] is None,
                  "scale": search["captured"], "runs": len(search["runs"])}
     return ControlResult(s, h, plant, None, law, sm, uncontrollable, reachability, reduced, continuous, radius,
                          offset, held, open_loop, found)

@@ -45,8 +45,8 @@ from .plant import HZ, PHASE, SHAPE, pair_jacobian
 from .shape import craft_positions
 
 __all__ = ["HoldLaw", "design_hold_law", "check_charge_bound", "bending_parameters", "damper_amplitude",
-           "perturbed_state", "perturbation_size", "HoldRun", "simulate_hold", "hold_metrics", "largest_captured",
-           "ESCAPE_FACTOR", "STEP_TOLERANCES"]
+           "bend_offsets", "perturbed_state", "perturbation_size", "HoldRun", "simulate_hold", "hold_metrics",
+           "largest_captured", "multisection", "ESCAPE_FACTOR", "STEP_TOLERANCES"]
 
 #: A run stops when a separation exceeds this many times its apoapsis value (the formation flew apart).
 ESCAPE_FACTOR = 10.0
@@ -221,7 +221,7 @@ def design_hold_law(plant, steps=100, separation_error=0.05, charge_margin=0.1, 
 
 
 # --- initial states -------------------------------------------------------------------------------
-def _bend_offsets(masses, x):
+def bend_offsets(masses, x):
     """Unit bending pattern w: sum m w = 0, sum m x w = 0, craft 2 one unit off the line 1-3."""
     m = np.asarray(masses, dtype=float)
     lever = (x[1] - x[0]) / (x[2] - x[0])
@@ -250,7 +250,7 @@ def perturbed_state(plant, dr12=0.0, dr23=0.0, bend_in=0.0, bend_out=0.0, dh=0.0
     if r12 <= 0 or r23 <= 0:
         raise ParameterError("dr12" if r12 <= 0 else "dr23", "the perturbed separation must stay positive")
     x = craft_positions(shape.masses, r12, r23 / r12)
-    w = _bend_offsets(shape.masses, x)
+    w = bend_offsets(shape.masses, x)
     offset = r12 * r23 / (r12 + r23)
     pos = np.zeros((3, 3))
     pos[:, 0] = x
@@ -268,11 +268,16 @@ def perturbed_state(plant, dr12=0.0, dr23=0.0, bend_in=0.0, bend_out=0.0, dh=0.0
 
 
 def perturbation_size(plant, dr12=0.0, dr23=0.0, bend_in=0.0, bend_out=0.0, dh=0.0):
-    """Largest initial position error of a `perturbed_state` [m]: a separation error, or craft 2's distance
-    from the line 1-3 (``dh`` moves no craft)."""
-    r12, r23 = plant.shape.periapsis
-    offset = (r12 + dr12) * (r23 + dr23) / (r12 + dr12 + r23 + dr23)
-    return float(max(abs(dr12), abs(dr23), abs(math.sin(bend_in)) * offset, abs(math.sin(bend_out)) * offset))
+    """Largest displacement of a craft from its design position in a `perturbed_state` [m] (``dh`` moves none)."""
+    m = np.asarray(plant.shape.masses, dtype=float)
+
+    def craft(x):
+        s, u = x[0:3] * plant.length, x[3:6] * plant.length
+        r1 = -(m[1] * s + m[2] * (s + u)) / m.sum()
+        return np.array([r1, r1 + s, r1 + s + u])
+
+    moved = craft(perturbed_state(plant, dr12, dr23, bend_in, bend_out)) - craft(perturbed_state(plant))
+    return float(np.max(np.linalg.norm(moved, axis=1)))
 
 
 # --- closed-loop simulation --------------------------------------------------------------------------
@@ -464,11 +469,10 @@ def hold_metrics(law, run, last_periods=2.0):
 def largest_captured(law, perturbation, lo, hi, periods=5.0, tol=0.05, limits=None, batch=3, max_rounds=12):
     """Largest scale a of ``perturbation(a)`` (an initial state) from which the law still holds the shape.
 
-    A multisection through the batch runner: every round runs ``batch`` scales between the
-    largest held and the smallest failed one together (geometrically spaced while they differ
-    by more than a factor 4), until they differ by less than ``tol``. Held means: the run
-    completes and over its last period the separation and collinearity errors are within
-    ``limits`` (default 1e-3 r12 each).
+    A multisection through the batch runner (`multisection`): every round runs ``batch`` scales
+    between the largest held and the smallest failed one together, until they differ by less than
+    ``tol``. Held means: the run completes and over its last period the separation and collinearity
+    errors are within ``limits`` (default 1e-3 r12 each).
 
     Returns
     -------
@@ -490,21 +494,33 @@ def largest_captured(law, perturbation, lo, hi, periods=5.0, tol=0.05, limits=No
             flags.append(ok)
         return flags
 
+    return {**multisection(held, lo, hi, tol, batch, max_rounds), "runs": runs}
+
+
+def multisection(held, lo, hi, tol=0.05, batch=3, max_rounds=12):
+    """Bracket the largest scale for which ``held`` holds, ``batch`` scales per round.
+
+    ``held`` takes a list of scales and returns one flag per scale (run together, e.g. through the batch
+    runner). Scales are spaced geometrically while the bracket spans more than a factor 4, linearly after;
+    the search stops when the bracket is narrower than ``tol`` of its lower end or after ``max_rounds``.
+
+    Returns
+    -------
+    dict
+        ``captured`` (largest scale found to hold; None if not even ``lo``) and ``failed`` (smallest found
+        not to hold; None if ``hi`` holds).
+    """
     ok_lo, ok_hi = held([lo, hi])
     if not ok_lo:
-        return {"captured": None, "failed": float(lo), "runs": runs}
+        return {"captured": None, "failed": float(lo)}
     if ok_hi:
-        return {"captured": float(hi), "failed": None, "runs": runs}
+        return {"captured": float(hi), "failed": None}
     good, bad = float(lo), float(hi)
     for _ in range(max_rounds):
         if bad - good <= tol * good:
             break
-        if bad / good > 4:
-            scales = list(np.geomspace(good, bad, batch + 2)[1:-1])
-        else:
-            scales = list(np.linspace(good, bad, batch + 2)[1:-1])
+        scales = list((np.geomspace if bad / good > 4 else np.linspace)(good, bad, batch + 2)[1:-1])
         flags = held(scales)
-        failed = [a for a, f in zip(scales, flags) if not f]
-        bad = min([bad] + failed)
+        bad = min([bad] + [a for a, f in zip(scales, flags) if not f])
         good = max([good] + [a for a, f in zip(scales, flags) if f and a < bad])
-    return {"captured": good, "failed": bad, "runs": runs}
+    return {"captured": good, "failed": bad}

@@ -19,7 +19,7 @@ __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_file
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
 #: The report module of each design kind (imported when a report of that kind is made).
-_MODULES = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter"}
+_MODULES = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter", "trio": "trio"}
 
 
 def _builder(design):
@@ -32,8 +32,8 @@ def steps(design):
 
 
 def _kind(design):
-    return {"TetherDesign": "tether", "InvariantDesign": "invariant", "BarycenterDesign": "barycenter"}[
-        type(design).__name__]
+    return {"TetherDesign": "tether", "InvariantDesign": "invariant", "BarycenterDesign": "barycenter",
+            "TrioDesign": "trio"}[type(design).__name__]
 
 
 def software_versions():
