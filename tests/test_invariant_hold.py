@@ -170,7 +170,13 @@ def test_capture_bisection_agrees_with_the_linear_momentum_offset(circular_law):
 
 
 @pytest.mark.slow
-def test_largest_captured_separation_error(circular_law):
-    out = largest_captured(circular_law, lambda a: perturbed_state(circular_law.plant, dr12=a), 0.1, 20.0,
-                           periods=5.0, tol=0.05)
-    assert out["captured"] is not None and out["captured"] > 0.5
+def test_large_separation_errors_are_captured(circular_law):
+    """r12 made 20 m (40 %) too long is still captured within 5 periods (the loop holds beyond +100 m with the
+    10 % charge margin); 5 m too short is held although the charges saturate for a fifth of the steps, 12 m too
+    short is lost."""
+    plant = circular_law.plant
+    longer = largest_captured(circular_law, lambda a: perturbed_state(plant, dr12=a), 0.1, 20.0, periods=5.0)
+    assert longer["captured"] == 20.0 and longer["failed"] is None
+    held, lost = _metrics(circular_law, 5.0, {"dr12": -5.0}, {"dr12": -12.0})
+    assert held["completed"] and held["max_separation_error_m"] < 0.05 and held["saturated_fraction"] > 0.1
+    assert not lost["completed"] or lost["max_separation_error_m"] > 0.05

@@ -109,7 +109,7 @@ def _control_lines(c, sym):
             lines.append("    capture: not even the in-plane case is captured")
         else:
             lines.append(f"    capture ({cap['periods']:g}-period runs): up to {cap['largest_perturbation_m']:.4g} m of "
-                         "initial error along the in-plane case"
+                         "initial craft displacement along the in-plane case"
                          + (" (the search limit)" if cap["limited_by_search"]
                             else f", fails at {cap['smallest_failed_m']:.4g} m"))
     return lines

@@ -15,6 +15,14 @@ Modules: `shape` (the physics, pure functions citing the paper's equations),
 parameter objects), `charges` (the charge design and the bound check), `simulate` (the CasADi verification and
 the open-loop stability), `analysis` (the result of ``lincoulomb invariant``),
 `plots` (figures) and `designfile` (the ``[shape]`` design files).
+
+Holding the (open-loop unstable) shape with charge feedback: `plant` (the same
+equations with the charge products as inputs, the shape coordinates, the design
+orbit), `linearize` (linear models, time-invariant or periodic), `control`
+(controllability, the reduced in-plane model, LQR, the exact sampled model and the
+periodic designs), `allocate` (charges from products), `hold` (the sampled law, the
+batched nonlinear proof, the capture search) and `closedloop` (the feedback analysis of
+a design with ``[control]``).
 """
 
 from ..core.lazy import lazy_exports
@@ -42,6 +50,15 @@ __all__ = [
     "analyze_invariant",
     "invariant_from_dict",
     "load_invariant_design",
+    "ShapePlant",
+    "ControlSettings",
+    "HoldSettings",
+    "HoldLimits",
+    "design_hold_law",
+    "simulate_hold",
+    "perturbed_state",
+    "ControlResult",
+    "analyze_control",
 ]
 
 lazy_exports(__name__, globals(), {
@@ -67,4 +84,13 @@ lazy_exports(__name__, globals(), {
     "analyze_invariant": "analysis",
     "invariant_from_dict": "designfile",
     "load_invariant_design": "designfile",
+    "ShapePlant": "plant",
+    "ControlSettings": "params",
+    "HoldSettings": "params",
+    "HoldLimits": "params",
+    "design_hold_law": "hold",
+    "simulate_hold": "hold",
+    "perturbed_state": "hold",
+    "ControlResult": "closedloop",
+    "analyze_control": "closedloop",
 })

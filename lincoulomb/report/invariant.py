@@ -159,7 +159,8 @@ def _control_section(design, control, c):
         capture = "Not even the in-plane case is captured."
     else:
         capture = (f"Scaled up, the in-plane case is captured (errors within {cap['criterion_m']:g} m over the last "
-                   f"of {cap['periods']:g} periods) up to {cap['largest_perturbation_m']:.4g} m of initial error"
+                   f"of {cap['periods']:g} periods) up to {cap['largest_perturbation_m']:.4g} m of initial craft "
+                   "displacement"
                    + (" (the search limit)." if cap["limited_by_search"]
                       else f"; it fails at {cap['smallest_failed_m']:.4g} m."))
     section.add(
