@@ -1,9 +1,9 @@
 """A CI gate over many designs: every design file's verdict, worst status first to the CI.
 
 `run_gate` takes design files and folders (every ``*.toml`` below a folder),
-loads each one, runs the check of its kind (`lincoulomb.tether.check.check_design`,
-`lincoulomb.invariant.analyze_invariant`, `lincoulomb.barycenter.analysis.analyze_barycenter`)
-and returns one `GateEntry` per file: its requirements, or the one-line reason it
+loads each one, runs the check of its kind (`CHECKS`: `lincoulomb.tether.check.check_design`,
+`lincoulomb.invariant.analyze_invariant`, `lincoulomb.barycenter.analysis.analyze_barycenter`,
+`lincoulomb.trio.analysis.analyze_trio`) and returns one `GateEntry` per file: its requirements, or the one-line reason it
 could not be judged. The status of an entry is 0 (every requirement holds), 1
 (a requirement fails, or a simulation fails) or 2 (bad input); the gate's
 status is the worst of them.
@@ -11,6 +11,7 @@ status is the worst of them.
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
@@ -20,7 +21,13 @@ from pathlib import Path
 from .core.errors import ParameterError, SimulationError
 from .core.text import one_line
 
-__all__ = ["GateEntry", "design_paths", "check_one", "run_gate", "gate_status"]
+__all__ = ["CHECKS", "GateEntry", "design_paths", "check_one", "run_gate", "gate_status"]
+
+#: The check of each design kind (`lincoulomb.designs.KINDS`): (module, function of the design).
+CHECKS = {"tether": (".tether.check", "check_design"),
+          "invariant": (".invariant.analysis", "analyze_invariant"),
+          "barycenter": (".barycenter.analysis", "analyze_barycenter"),
+          "trio": (".trio.analysis", "analyze_trio")}
 
 
 @dataclass(frozen=True)
@@ -100,19 +107,9 @@ def check_one(path: str | os.PathLike) -> GateEntry:
         design = load_design(path)
     except ParameterError as exc:
         return GateEntry(str(path), error=one_line(exc))
+    module, function = CHECKS[kind]
     try:
-        if kind == "tether":
-            from .tether.check import check_design
-
-            result = check_design(design)
-        elif kind == "invariant":
-            from .invariant.analysis import analyze_invariant
-
-            result = analyze_invariant(design)
-        else:
-            from .barycenter.analysis import analyze_barycenter
-
-            result = analyze_barycenter(design)
+        result = getattr(importlib.import_module(module, __package__), function)(design)
     except SimulationError as exc:
         return GateEntry(str(path), design.name, kind, failure=one_line(exc))
     except ParameterError as exc:

@@ -85,3 +85,15 @@ def test_one_margin_convention_in_text_json_and_requirements(tmp_path, capsys, g
             assert rows[key]["value"] is None and not rows[key]["passed"]
             assert "not asymptotically stable" in rows[key]["detail"]
         assert "margins undefined: the closed loop is not asymptotically stable" in out
+
+
+def test_every_design_kind_has_a_check():
+    """The gate dispatches on the design kind: a kind without a check would crash `lincoulomb check`."""
+    import importlib
+
+    from lincoulomb.designs import KINDS
+    from lincoulomb.gate import CHECKS
+
+    assert set(CHECKS) == {k.name for k in KINDS}
+    for module, function in CHECKS.values():
+        assert callable(getattr(importlib.import_module(module, "lincoulomb"), function))

@@ -10,7 +10,10 @@ KINDS = {
     "tether": ("check", "lincoulomb.tether.designfile",
                ("TOP_KEYS", "FORMATION_KEYS", "CONTROL_KEYS", "SIMULATION_KEYS", "REQUIREMENT_KEYS"),
                ("lincoulomb.robust.designfile", "KEYS")),
-    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS",), None),
+    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
+                  ("lincoulomb.invariant.designfile", "_HOLD_LIMITS")),
+    "trio": ("trio", "lincoulomb.trio.designfile", ("TOP_KEYS", "TRIO_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
+             ("lincoulomb.trio.designfile", "_LIMITS")),
     "barycenter": ("barycenter", "lincoulomb.barycenter.designfile",
                    ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS"), None),
 }
@@ -33,7 +36,8 @@ def test_template_mentions_every_key_of_its_kind(kind):
     module = importlib.import_module(module_name)
     keys = {key for table in tables for key in getattr(module, table)}
     if extra is not None:
-        keys |= set(getattr(importlib.import_module(extra[0]), extra[1]))
+        more = getattr(importlib.import_module(extra[0]), extra[1])
+        keys |= set(more.values() if isinstance(more, dict) else more)     # a mapping: field -> design-file key
     text = module.TEMPLATE
     missing = [k for k in keys if not re.search(rf"(^|[#\s\[]){re.escape(k)}\b", text, re.M)]
     assert not missing

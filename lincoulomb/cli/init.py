@@ -1,8 +1,8 @@
-"""``lincoulomb init tether|invariant|barycenter NAME [--out FILE]``: a commented template to start a design from."""
+"""``lincoulomb init tether|invariant|barycenter|trio NAME [--out FILE]``: a commented template to start a design from."""
 
 NAME = "init"
 
-KINDS = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter"}
+KINDS = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter", "trio": "trio"}
 
 
 def add_parser(sub):

@@ -2,7 +2,9 @@
 
 `analyze_invariant` runs the charge design (`design_charges`), checks the charge
 bound, simulates the design (`verify_design`) and compares the results with the
-requirements; `InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
+requirements; with a ``[control]`` section it also designs the feedback that holds
+the shape and proves it nonlinearly (`lincoulomb.invariant.closedloop`).
+`InvariantResult.to_dict` is the JSON of ``lincoulomb invariant --json``.
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ class InvariantResult(Verdict):
     initial_positions: np.ndarray
     initial_velocities: np.ndarray
     mean_motion_from_charges: np.ndarray
+    control: object = None
 
     def tables(self):
         """The charge design and the verdicts, as in the report."""
@@ -92,6 +95,7 @@ class InvariantResult(Verdict):
             "charge_bound": None if self.bound is None else self.bound.to_dict(),
             "initial_state": {"positions_m": self.initial_positions, "velocities_m_s": self.initial_velocities},
             "verification": None if self.verification is None else self.verification.to_dict(),
+            **({} if self.control is None else {"control": self.control.to_dict()}),
             "requirements": [r.to_dict() for r in self.requirements],
         }
 
@@ -144,5 +148,11 @@ def analyze_invariant(design, simulate=True):
                               shape.debye_length if shape.shielding_compensated else None)
     with np.errstate(invalid="ignore"):
         n_charges = np.sqrt(mu_charges / shape.semi_major_axes**3)      # the mean motion the charges give
+    control = None
+    if design.control is not None and simulate:
+        from .closedloop import analyze_control, hold_requirements
+
+        control = analyze_control(design, charges)
+        requirements.extend(hold_requirements(design, control))
     return InvariantResult(design, charges, bound, verification, tuple(requirements), positions, velocities,
-                           n_charges)
+                           n_charges, control)
