@@ -78,6 +78,7 @@ def main(argv=None):
             return exc.code
         if args.command is None:
             parser.print_help()
+            print(f"lincoulomb: error: no command given; choose one of {', '.join(COMMANDS)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         command = f"lincoulomb {args.command}"
         code = _run(args, command)

@@ -63,21 +63,23 @@ class DesignKind:
     load: Callable[[dict, Path], Any]
 
 
-def _depth(value):
-    """Nesting depth of tables and arrays, without recursion."""
-    deepest, stack = 0, [(value, 0)]
+def _too_deep(value):
+    """The dotted key (as TOML writes it) holding tables or arrays nested deeper than `MAX_DEPTH`, or None.
+
+    Walks without recursion; the key names the value's tables down to the first array.
+    """
+    stack = [(value, 0, "")]
     while stack:
-        item, level = stack.pop()
-        if isinstance(item, dict):
-            stack.extend((v, level + 1) for v in item.values())
-        elif isinstance(item, list):
-            stack.extend((v, level + 1) for v in item)
-        else:
+        item, level, key = stack.pop()
+        if not isinstance(item, (dict, list)):
             continue
-        deepest = max(deepest, level + 1)
-        if deepest > MAX_DEPTH:
-            break
-    return deepest
+        if level + 1 > MAX_DEPTH:
+            return key or "design"
+        if isinstance(item, dict):
+            stack.extend((v, level + 1, f"{key}.{_quote(k)}" if key else _quote(k)) for k, v in item.items())
+        else:
+            stack.extend((v, level + 1, key) for v in item)
+    return None
 
 
 def read_design_file(path):
@@ -122,8 +124,9 @@ def read_design_file(path):
         raise DesignFileError(label, f"invalid TOML: {exc}") from None
     except RecursionError:
         raise DesignFileError(label, f"nested more than {MAX_DEPTH} levels deep") from None
-    if _depth(parsed) > MAX_DEPTH:
-        raise DesignFileError(label, f"nested more than {MAX_DEPTH} levels deep")
+    deep = _too_deep(parsed)
+    if deep is not None:
+        raise DesignFileError(deep, f"nested more than {MAX_DEPTH} levels deep (in {one_line(label)})")
     return parsed
 
 

@@ -14,6 +14,7 @@ from ..tether.polynomial import pd_characteristic_polynomial
 from ..tether.laws.pd import PDLaw
 from ..tether.plots import (bode_nyquist_figure, pole_map_figure, region_points, residual_figure, response_figure,
                             rootlocus_figure, saturation_figure, stability_region_figure)
+from ..core.text import one_line
 from .document import Equation, Figure, Section, Table
 
 __all__ = ["STEPS", "sections", "tether_sections"]
@@ -577,5 +578,5 @@ def sections(design, progress):
 
     alternatives, missing = load_alternatives(design)
     for reason in missing:
-        progress.warn(f"alternative not compared: {reason}")
+        progress.warn(f"alternative not compared: {one_line(reason)}")
     return tether_sections(TetherAnalysis(design, alternatives, missing), progress)

@@ -231,9 +231,11 @@ def alternatives(t, path):
     out = []
     for name in names:
         pure = PurePosixPath(name.replace("\\", "/"))
-        if not name or pure.is_absolute() or Path(name).is_absolute() or ".." in pure.parts or "\0" in name:
+        if not name or pure.is_absolute() or Path(name).is_absolute() or ".." in pure.parts:
             raise t.error("alternatives", f"must be paths relative to the design file that stay in its folder, "
                                           f"got {show(name)}")
+        if not name.isprintable() or len(name) > 4096:
+            raise t.error("alternatives", f"must be printable one-line paths, got {show(name)}")
         out.append(str(folder / pure))
     # read when a report needs them, so a design file copied elsewhere still checks
     return tuple(out)

@@ -1,0 +1,1450 @@
+"""Hostile design-file corpus for lincoulomb (issue 10: bad input exits 2 with one line naming the key).
+
+Every case is built by mutating the shipped designs (parsed with tomllib, mutated as a dict and written
+back with a small TOML writer), so the corpus follows their content: if a shipped design changes, the
+mutations change with it; if a key a mutation needs disappears, `corpus()` fails loudly.
+
+A `Case` is a record
+
+    (id, cls, kind, commands, text | special, expect (allowed exit codes), keys (substrings), ...)
+
+and the helpers below do everything the two drivers (``test_hostile.py``, ``run_corpus.py``) share:
+`prepare` lays a case out in a temporary directory, `snapshot` records the directory tree, `judge`
+turns (case, command, result, tree before, tree after) into a list of failure labels.
+
+    python hostile_cases.py            # corpus size by class
+    python hostile_cases.py --list     # one line per case
+    python hostile_cases.py --show ID  # the design text of one case
+
+The designs directory is ``$HOSTILE_DESIGNS`` or the repository's ``designs/``.
+"""
+
+import dataclasses
+import datetime
+import difflib
+import hashlib
+import math
+import os
+import re
+import shutil
+import stat
+import sys
+import tomllib
+from collections import Counter
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+DESIGNS = Path(os.environ.get("HOSTILE_DESIGNS", HERE.parent / "designs"))
+
+#: The commands that load each kind of design.
+KIND_COMMANDS = {
+    "tether": ("check", "simulate", "rootlocus", "compare", "report", "robust"),
+    "invariant": ("invariant", "report", "check"),
+    "barycenter": ("barycenter", "report", "check"),
+    "trio": ("trio", "report", "check"),
+}
+ALL_COMMANDS = ("check", "simulate", "rootlocus", "compare", "report", "robust", "invariant", "barycenter", "trio")
+#: Commands with an --out option (check has none).
+TAKES_OUT = {"simulate", "rootlocus", "compare", "report", "robust", "invariant", "barycenter", "trio"}
+#: The base design of each kind (mutations of other shipped designs are used where a key needs them).
+BASE = {"tether": "natarajan2006.toml", "invariant": "hogan2010-circular.toml",
+        "barycenter": "schaub-kim-table1.toml", "trio": "trio-geo.toml"}
+DESIGN_FILE = "hostile.toml"          # the file name every case is written to
+FILE = "{file}"                        # placeholder in `Case.keys`: the design's file name
+
+#: Every valid key of every section, per kind (README "Design files"): the typo cases cover all of them.
+SCHEMA = {
+    "tether": {
+        "": ["name", "formation", "control", "simulation", "requirements", "charge", "report"],
+        "formation": ["masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
+                      "debye_length_m"],
+        "control": ["law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2"],
+        "simulation": ["dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
+                       "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol",
+                       "abs_tol"],
+        "requirements": ["min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
+                         "min_success_rate", "min_debye_length_m", "min_control_period_s"],
+        "charge": ["max_abs_uC"],
+        "report": ["alternatives"],
+        "uncertainty": ["samples", "seed", "mass_rel_std", "actuator_gain_std", "charge_bias_std_C2", "noise_L_m",
+                        "noise_psi_rad", "noise_L_dot_m_s", "noise_psi_dot_rad_s", "dL_m", "psi_rad", "theta_rad",
+                        "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "debye_length_m", "eccentricity",
+                        "control_period_s", "settling_band_dL_m", "settling_band_psi_rad"],
+    },
+    "invariant": {
+        "": ["name", "formation", "shape", "charge", "simulation", "requirements", "control", "hold"],
+        "formation": ["masses_kg", "debye_length_m", "coulomb_constant"],
+        "shape": ["separations_m", "periapsis_separations_m", "period_s"],
+        "charge": ["max_abs_uC"],
+        "simulation": ["periods", "samples_per_period"],
+        "requirements": ["max_ratio_error", "max_collinearity_error_m", "max_separation_error_m",
+                         "hold_max_ratio_error", "hold_max_separation_error_m", "hold_max_collinearity_error_m",
+                         "hold_max_saturated_fraction", "min_capture_m", "max_floquet_multiplier"],
+        "control": ["law", "max_separation_error_m", "charge_margin", "q_diag", "r_diag", "control_period_s",
+                    "method", "momentum_feedforward", "bending_damper"],
+        "hold": ["periods", "separation_errors_m", "bend_rad", "out_of_plane_bend_rad", "angular_momentum_error",
+                 "capture", "capture_periods"],
+    },
+    "barycenter": {
+        "": ["name", "chief", "craft", "study", "momentum"],
+        "chief": ["a_m", "e", "i_deg", "raan_deg", "argp_deg", "M_deg", "mu_m3_s2"],
+        "craft": ["masses_kg"],
+        "study": ["max_separation_m", "steps", "sizing", "eval_M_deg"],
+        "momentum": ["masses_kg", "positions_m", "velocities_m_s", "charges_C", "charge_periods_s",
+                     "charge_phases_deg", "orbits", "samples", "j2", "debye_length_m", "scales", "coulomb_constant"],
+    },
+    "trio": {
+        "": ["name", "trio", "charge", "control", "hold", "requirements"],
+        "trio": ["masses_kg", "separations_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant"],
+        "charge": ["max_abs_uC"],
+        "control": ["law", "max_separation_error_m", "max_along_track_error_m", "charge_margin", "q_diag", "r_diag",
+                    "control_period_s"],
+        "hold": ["orbits", "separation_errors_m", "pitch_rad", "bend_rad", "tilt_rad", "out_of_plane_bend_rad",
+                 "capture", "capture_orbits"],
+        "requirements": ["hold_max_separation_error_m", "hold_max_pitch_rad", "hold_max_bend_m",
+                         "hold_max_saturated_fraction", "min_capture_m", "max_floquet_multiplier"],
+    },
+}
+
+#: Plausible values for optional keys no shipped design has (a typo of such a key is added with one).
+HINTS = {
+    "coulomb_constant": 8.99e9, "debye_length_m": 1000.0, "orbit_radius_m": 4.2164e7, "c1": 12.0, "c2": 4.0,
+    "q_diag": [1.0, 0.0, 1.0, 0.0], "r": 1.0, "max_dL_m": 0.5, "max_psi_rad": 0.1, "max_dQ_C2": 6.2e-13,
+    "dL_dot_m_s": 0.0, "psi_dot_rad_s": 0.0, "theta_dot_rad_s": 0.0, "samples_per_orbit": 200,
+    "reference_charge": "exact", "control_period_s": 600.0, "integrator": "idas", "rel_tol": 1e-10,
+    "abs_tol": 1e-12, "min_gain_margin_db": -3.0, "min_phase_margin_deg": 15.0, "max_abs_uC": 1.49,
+    "alternatives": ["natarajan2006-optimum.toml"], "periapsis_separations_m": [40.0, 20.0],
+    "max_ratio_error": 1e-5, "max_collinearity_error_m": 5e-4, "max_separation_error_m": 5e-4,
+    "mu_m3_s2": 3.986004418e14, "eval_M_deg": -19.0, "velocities_m_s": [[0, 0, 0], [0, 0, 0], [0, 0, 0]],
+    "debye_length_m_momentum": 100.0,
+}
+
+
+# ------------------------------------------------------------------------------------------------------------
+# TOML writer (tomllib only reads)
+
+_BARE = re.compile(r"^[A-Za-z0-9_-]+$")
+_CTRL = re.compile(r'[\x00-\x1f\x7f"\\]')
+_ESC = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+
+
+def toml_string(s):
+    """A TOML basic string (control characters escaped; fast for long plain strings)."""
+    return '"' + _CTRL.sub(lambda m: _ESC.get(m.group(), f"\\u{ord(m.group()):04x}"), s) + '"'
+
+
+def toml_key(k):
+    return k if _BARE.match(k) else toml_string(k)
+
+
+def toml_value(v):
+    if hasattr(v, "__toml__"):            # pre-rendered TOML (e.g. a 1500-deep nesting)
+        return v.__toml__()
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if math.isnan(v):
+            return "nan"
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return repr(v)
+    if isinstance(v, str):
+        return toml_string(v)
+    if isinstance(v, (datetime.datetime, datetime.date, datetime.time)):
+        return v.isoformat()
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{toml_key(k)} = {toml_value(x)}" for k, x in v.items()) + "}"
+    raise TypeError(f"cannot write {type(v).__name__} as TOML")
+
+
+def dump_toml(doc):
+    """TOML text of a dict: scalars and arrays first, then one [header] per sub-table."""
+    lines = []
+
+    def table(d, path):
+        for k, v in d.items():
+            if not isinstance(v, dict):
+                lines.append(f"{toml_key(k)} = {toml_value(v)}")
+        for k, v in d.items():
+            if isinstance(v, dict):
+                sub = path + [k]
+                lines.append("")
+                lines.append("[" + ".".join(toml_key(p) for p in sub) + "]")
+                table(v, sub)
+
+    table(doc, [])
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------------------------------------------------
+# shipped designs and dict mutations
+
+def shipped(name):
+    """Parsed shipped design (a fresh deep copy)."""
+    with open(DESIGNS / name, "rb") as handle:
+        return tomllib.load(handle)
+
+
+def shipped_names():
+    return sorted(p.name for p in DESIGNS.glob("*.toml"))
+
+
+def _split(path):
+    return path.split(".") if path else []
+
+
+def _parent(doc, path, create=False):
+    parts = _split(path)
+    d = doc
+    for p in parts[:-1]:
+        if p not in d:
+            if not create:
+                raise KeyError(f"{path}: no table {p!r} in the shipped design (has it changed?)")
+            d[p] = {}
+        d = d[p]
+    return d, parts[-1]
+
+
+def get(doc, path):
+    d, k = _parent(doc, path)
+    if k not in d:
+        raise KeyError(f"{path}: not in the shipped design (has it changed?)")
+    return d[k]
+
+
+def set_(doc, path, value, create=False):
+    d, k = _parent(doc, path, create=True)
+    if not create and k not in d:
+        raise KeyError(f"{path}: not in the shipped design (has it changed?)")
+    d[k] = value
+    return doc
+
+
+def delete(doc, path):
+    d, k = _parent(doc, path)
+    del d[k]
+    return doc
+
+
+def rename(doc, path, new):
+    """Rename the key at ``path`` to ``new``, keeping its place and value."""
+    d, k = _parent(doc, path)
+    if k not in d:
+        raise KeyError(f"{path}: not in the shipped design (has it changed?)")
+    items = [(new if kk == k else kk, vv) for kk, vv in d.items()]
+    d.clear()
+    d.update(items)
+    return doc
+
+
+def mutate(base, *ops):
+    """Deep copy of shipped design ``base`` with ``ops`` applied: (fn, path, arg...) tuples."""
+    doc = shipped(base)
+    for op in ops:
+        fn, *args = op
+        fn(doc, *args)
+    return doc
+
+
+# ------------------------------------------------------------------------------------------------------------
+# the case record
+
+@dataclasses.dataclass(frozen=True)
+class Case:
+    id: str
+    cls: str                      # class of hostility (see CLASSES)
+    kind: str                     # tether, invariant, barycenter or "any"
+    commands: tuple               # the commands this case is run with
+    text: object = None           # str or bytes of the design file (None for a special)
+    special: str = None           # fifo, devzero, devnull, urandom, directory, missing, symlink-loop, bigname
+    expect: tuple = (2,)          # allowed exit codes
+    keys: tuple = ()              # substrings the stderr line must hold; "a|b" means either; {file} = file name
+    suggest: str = None           # for unknown keys: the valid key the message must suggest
+    args: tuple = ()              # extra command-line arguments
+    designs: tuple = ()           # extra design files (name, text) beside the case's (compare/report several)
+    argv: tuple = None            # full argv override ({design}, {out}, {work} placeholders)
+    out_state: str = "absent"     # absent, file (a file where --out points), foreign (a non-report directory)
+    isolate: bool = False         # run in a forked/child process with a timeout and a memory limit
+    legal: bool = False           # a legal design: must not exit 2 and must write its outputs
+    slow: bool = False            # takes over 10 s even on a fixed tool (left to -m slow in test_hostile)
+    check_html: bool = False      # legal name with HTML in it: report.md/html must escape it
+    base: str = None              # the shipped design it was made from
+    note: str = ""
+
+    def design_bytes(self):
+        if isinstance(self.text, bytes):
+            return self.text
+        if self.text is not None:
+            return self.text.encode("utf-8")
+        if self.special == "bigname":
+            doc = shipped(self.base)
+            doc["name"] = "BIGNAME"
+            # a TOML literal string: tomllib parses it in about 1 s (a basic string takes 7 s)
+            text = dump_toml(doc).replace('"BIGNAME"', "'" + "x" * (50 * 1024 * 1024) + "'", 1)
+            return text.encode("utf-8")
+        return None
+
+
+CLASSES = {
+    "overflow": "overflow/underflow of derived quantities (extreme values that pass a plain finiteness check)",
+    "size": "size keys without bounds (runs that would never end or exhaust memory)",
+    "size-extra": "further size keys (beyond the brief's list): list lengths, tolerances",
+    "parser": "parser abuse: nesting, special files, encodings, junk, big files",
+    "name": "design names that must be refused (control characters, separators, dot names, empty, wrong type)",
+    "key": "unknown keys: typos of every key of every section, newline/CR/unicode keys, stray sections",
+    "type": "wrong types: strings, booleans, arrays, tables, dates for numbers and the reverse; inf/nan",
+    "range": "negative, zero or physically impossible values (L <= 0, orbit inside the Earth, e >= 1, ...)",
+    "alternatives": "[report] alternatives escaping the design's directory or of the wrong type",
+    "kind": "a design of one kind given to a command of another",
+    "flags": "bad command-line flags",
+    "multi": "several designs, one bad: nothing may be written",
+    "legal-name": "legal but awkward names (mathtext, HTML): must work, be shown literally/escaped",
+    "missing-alternative": "a missing alternative: warn and still write the report",
+    "exit1": "simulations that fail (exit 1): one reason line, no CasADi WARNING lines",
+}
+
+
+def _case(cases, **kw):
+    kind = kw.get("kind")
+    kw.setdefault("commands", KIND_COMMANDS.get(kind, ALL_COMMANDS))
+    doc = kw.pop("doc", None)
+    if doc is not None:
+        kw["text"] = dump_toml(doc)
+    for k in ("keys", "commands", "expect", "args", "designs"):
+        if k in kw and isinstance(kw[k], (str, int)):
+            kw[k] = (kw[k],)
+    cases.append(Case(**kw))
+
+
+# ------------------------------------------------------------------------------------------------------------
+# typo machinery
+
+def levenshtein(a, b):
+    prev = list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        cur = [i]
+        for j, cb in enumerate(b, 1):
+            cur.append(min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (ca != cb)))
+        prev = cur
+    return prev[-1]
+
+
+def typo(key, valid):
+    """A deterministic misspelling of ``key``: two adjacent letters swapped (or a letter dropped)."""
+    letters = [i for i in range(len(key) - 1) if key[i].isalpha() and key[i + 1].isalpha() and key[i] != key[i + 1]]
+    if len(key) >= 4 and letters:
+        mid = len(key) // 2
+        i = min(letters, key=lambda i: (abs(i - mid), i))
+        t = key[:i] + key[i + 1] + key[i] + key[i + 2:]
+    elif len(key) >= 2:
+        t = key[:-1] + key[-1].upper() * 2 if key[-1].isalpha() else key + key[-1]
+    else:
+        t = key.upper() + key.upper()
+    assert t != key and t not in valid, (key, t)
+    return t
+
+
+def unique_nearest(wrong, valid, expected):
+    """True when ``expected`` is the unambiguous nearest of ``valid`` to ``wrong`` (Levenshtein and difflib)
+    and the suggestion can be told from the echo of the wrong key (not a substring of it)."""
+    if expected in wrong or len(expected) < 3:
+        return False
+    dist = sorted((levenshtein(wrong, v), v) for v in valid)
+    if dist[0][1] != expected or (len(dist) > 1 and dist[1][0] == dist[0][0]):
+        return False
+    close = difflib.get_close_matches(wrong, valid, n=1, cutoff=0.6)
+    return close == [expected]
+
+
+def _base_with(kind, section, key):
+    """A shipped design of ``kind`` that has ``section.key`` (None if none has it)."""
+    names = [BASE[kind]] + [n for n in shipped_names() if n != BASE[kind]]
+    for n in names:
+        doc = shipped(n)
+        if _kind_of(doc) != kind:
+            continue
+        d = doc.get(section) if section else doc
+        if isinstance(d, dict) and key in d:
+            return n
+    return None
+
+
+def _kind_of(doc):
+    return ("invariant" if "shape" in doc else "barycenter" if "chief" in doc else "trio" if "trio" in doc
+            else "tether")
+
+
+# ------------------------------------------------------------------------------------------------------------
+# the corpus
+
+def corpus():
+    cases = []
+    _overflow(cases)
+    _size(cases)
+    _parser(cases)
+    _names(cases)
+    _keys(cases)
+    _types(cases)
+    _ranges(cases)
+    _alternatives(cases)
+    _kinds(cases)
+    _flags(cases)
+    _multi(cases)
+    _legal(cases)
+    _exit1(cases)
+    ids = Counter(c.id for c in cases)
+    dup = [i for i, n in ids.items() if n > 1]
+    assert not dup, f"duplicate case ids: {dup}"
+    return cases
+
+
+T, I, B = BASE["tether"], BASE["invariant"], BASE["barycenter"]
+LQR, OPT, SAT, ELL = "natarajan2006-lqr.toml", "natarajan2006-optimum.toml", "natarajan2006-saturated.toml", \
+    "hogan2010-elliptic.toml"
+
+
+def _radius(base, value):
+    """The formation of ``base`` given by an orbit radius instead of the rate."""
+    return ((rename, "formation.orbit_rate_rad_s", "orbit_radius_m"), (set_, "formation.orbit_radius_m", value))
+
+
+def _overflow(cases):
+    def c(id, base, ops, key, kind="tether", **kw):
+        _case(cases, id=f"overflow-{id}", cls="overflow", kind=kind, base=base, doc=mutate(base, *ops),
+              keys=key, **kw)
+
+    c("orbit-radius-1e308", T, _radius(T, 1e308), "formation.orbit_radius_m")
+    c("orbit-radius-1e-200", T, _radius(T, 1e-200), "formation.orbit_radius_m")
+    c("orbit-radius-5e-324", T, _radius(T, 5e-324), "formation.orbit_radius_m")
+    c("orbit-radius-1e308-lqr", LQR, _radius(LQR, 1e308), "formation.orbit_radius_m")
+    c("orbit-rate-1e103-lqr", LQR, [(set_, "formation.orbit_rate_rad_s", 1e103)], "formation.orbit_rate_rad_s")
+    c("orbit-rate-1e103-pd", T, [(set_, "formation.orbit_rate_rad_s", 1e103)], "formation.orbit_rate_rad_s")
+    c("orbit-rate-1e-300", T, [(set_, "formation.orbit_rate_rad_s", 1e-300)], "formation.orbit_rate_rad_s")
+    c("orbit-rate-5e-324-lqr", LQR, [(set_, "formation.orbit_rate_rad_s", 5e-324)], "formation.orbit_rate_rad_s")
+    c("bryson-max-dQ-1e154", LQR, [(set_, "control.max_dQ_C2", 1e154)], "control.max_dQ_C2")
+    c("bryson-max-dQ-5e-324", LQR, [(set_, "control.max_dQ_C2", 5e-324)], "control.max_dQ_C2")
+    c("bryson-max-psi-5e-324", LQR, [(set_, "control.max_psi_rad", 5e-324)], "control.max_psi_rad")
+    c("bryson-max-psi-1e308", LQR, [(set_, "control.max_psi_rad", 1e308)], "control.max_psi_rad")
+    c("bryson-max-dL-5e-324", LQR, [(set_, "control.max_dL_m", 5e-324)], "control.max_dL_m")
+    c("bryson-max-dL-1e308", LQR, [(set_, "control.max_dL_m", 1e308)], "control.max_dL_m")
+    weights = [(delete, "control.max_dL_m"), (delete, "control.max_psi_rad"), (delete, "control.max_dQ_C2")]
+    c("lqr-q-diag-1e308", LQR, weights + [(set_, "control.q_diag", [1e308, 0.0, 1e308, 0.0], True),
+                                          (set_, "control.r", 1.0, True)], "control.q_diag")
+    c("lqr-r-5e-324", LQR, weights + [(set_, "control.q_diag", [1.0, 0.0, 1.0, 0.0], True),
+                                      (set_, "control.r", 5e-324, True)], "control.r")
+    c("pd-n-1e308", T, [(set_, "control.n", 1e308)], "control.n")
+    c("pd-alpha-1e308", T, [(set_, "control.alpha", 1e308)], "control.alpha")
+    c("pd-c1-1e308", OPT, [(set_, "control.c1", 1e308)], "control.c1")
+    c("dL-1e308", T, [(set_, "simulation.dL_m", 1e308)], "simulation.dL_m",
+      note="brief: simulation.dL_m = 1e308 in compare (OverflowError today); run with every tether command")
+    c("dL-dot-1e308", T, [(set_, "simulation.dL_dot_m_s", 1e308, True)], "simulation.dL_dot_m_s")
+    c("psi-dot-1e308", T, [(set_, "simulation.psi_dot_rad_s", 1e308, True)], "simulation.psi_dot_rad_s")
+    c("masses-1e308", T, [(set_, "formation.masses_kg", [1e308, 1e308])], "formation.masses_kg")
+    c("masses-1e-300", T, [(set_, "formation.masses_kg", [1e-300, 150.0])], "formation.masses_kg")
+    c("separation-1e308", T, [(set_, "formation.separation_m", 1e308)], "formation.separation_m")
+    c("separation-1e-300", T, [(set_, "formation.separation_m", 1e-300)], "formation.separation_m")
+    c("coulomb-constant-1e-308", T, [(set_, "formation.coulomb_constant", 1e-308, True)],
+      "formation.coulomb_constant")
+    c("coulomb-constant-1e308", T, [(set_, "formation.coulomb_constant", 1e308, True)], "formation.coulomb_constant")
+    sep = get(shipped(T), "formation.separation_m")
+    c("debye-underflow", T, [(set_, "formation.debye_length_m", sep / 2500.0, True)], "formation.debye_length_m",
+      note="shielding factor (1 + L/lambda) exp(-L/lambda) underflows to 0: infinite equilibrium charge")
+    c("max-abs-uC-1e200", SAT, [(set_, "charge.max_abs_uC", 1e200)], "charge.max_abs_uC")
+    # barycenter
+    c("chief-a-1e308", B, [(set_, "chief.a_m", 1e308)], "chief.a_m", kind="barycenter")
+    c("chief-a-1e-300", B, [(set_, "chief.a_m", 1e-300)], "chief.a_m", kind="barycenter")
+    c("chief-mu-1e308", B, [(set_, "chief.mu_m3_s2", 1e308, True)], "chief.mu_m3_s2", kind="barycenter")
+    c("chief-mu-5e-324", B, [(set_, "chief.mu_m3_s2", 5e-324, True)], "chief.mu_m3_s2", kind="barycenter")
+    c("craft-masses-1e308", B, [(set_, "craft.masses_kg", [1e308, 1e308])], "craft.masses_kg", kind="barycenter")
+    c("study-max-separation-1e308", B, [(set_, "study.max_separation_m", 1e308)], "study.max_separation_m",
+      kind="barycenter")
+    c("momentum-charges-1e200", B, [(set_, "momentum.charges_C", [1e200, -1e200, 1e200])], "momentum.charges_C",
+      kind="barycenter")
+    c("momentum-masses-1e308", B, [(set_, "momentum.masses_kg", [1e308, 1e308, 1e308])], "momentum.masses_kg",
+      kind="barycenter")
+    c("momentum-positions-1e300", B, [(set_, "momentum.positions_m",
+                                       [[1e300, 0.0, 0.0], [-1e300, 0.0, 0.0], [0.0, 1e300, 0.0]])],
+      "momentum.positions_m", kind="barycenter")
+    c("momentum-charge-periods-5e-324", B, [(set_, "momentum.charge_periods_s", [5e-324, 2700.0, 3600.0])],
+      "momentum.charge_periods_s", kind="barycenter")
+    c("momentum-coulomb-constant-1e308", B, [(set_, "momentum.coulomb_constant", 1e308, True)],
+      "momentum.coulomb_constant", kind="barycenter")
+    # invariant (extreme designs at 1e+-300)
+    for exp in (300, -300):
+        v = 10.0 ** exp
+        c(f"invariant-masses-1e{exp}", I, [(set_, "formation.masses_kg", [v, v, v])], "formation.masses_kg",
+          kind="invariant")
+        c(f"invariant-separations-1e{exp}", I, [(set_, "shape.separations_m", [v, v / 2])], "shape.separations_m",
+          kind="invariant")
+        c(f"invariant-period-1e{exp}", I, [(set_, "shape.period_s", v)], "shape.period_s", kind="invariant")
+    c("invariant-periapsis-1e-300", ELL, [(set_, "shape.periapsis_separations_m", [2e-300, 1e-300])],
+      "shape.periapsis_separations_m", kind="invariant")
+    c("invariant-coulomb-constant-1e-300", I, [(set_, "formation.coulomb_constant", 1e-300, True)],
+      "formation.coulomb_constant", kind="invariant")
+    c("invariant-debye-1e-300", I, [(set_, "formation.debye_length_m", 1e-300, True)], "formation.debye_length_m",
+      kind="invariant")
+    c("invariant-max-abs-uC-5e-324", I, [(set_, "charge.max_abs_uC", 5e-324, True)], "charge.max_abs_uC",
+      kind="invariant")
+
+
+def _size(cases):
+    def c(id, base, ops, key, kind="tether", cls="size", **kw):
+        _case(cases, id=f"{cls}-{id}", cls=cls, kind=kind, base=base, doc=mutate(base, *ops), keys=key,
+              isolate=True, **kw)
+
+    c("orbits-1e6", T, [(set_, "simulation.orbits", 1e6)], "simulation.orbits")
+    c("orbits-1e300", T, [(set_, "simulation.orbits", 1e300)], "simulation.orbits")
+    c("samples-per-orbit-1e9", T, [(set_, "simulation.samples_per_orbit", 10**9, True)],
+      "simulation.samples_per_orbit")
+    c("samples-per-orbit-1e23", T, [(set_, "simulation.samples_per_orbit", 10**23, True)],
+      "simulation.samples_per_orbit", note="beyond TOML's 64-bit integers; tomllib accepts it")
+    c("control-period-1e-9", T, [(set_, "simulation.control_period_s", 1e-9, True)], "simulation.control_period_s")
+    c("control-period-5e-324", T, [(set_, "simulation.control_period_s", 5e-324, True)],
+      "simulation.control_period_s")
+    c("control-period-1e-9-saturated", SAT, [(set_, "simulation.control_period_s", 1e-9, True)],
+      "simulation.control_period_s")
+    c("study-steps-1e8", B, [(set_, "study.steps", 10**8)], "study.steps", kind="barycenter")
+    c("momentum-samples-1e8", B, [(set_, "momentum.samples", 10**8)], "momentum.samples", kind="barycenter")
+    c("momentum-orbits-1e6", B, [(set_, "momentum.orbits", 1e6)], "momentum.orbits", kind="barycenter")
+    c("invariant-periods-1e6", I, [(set_, "simulation.periods", 1e6)], "simulation.periods", kind="invariant")
+    c("invariant-samples-per-period-1e9", I, [(set_, "simulation.samples_per_period", 10**9)],
+      "simulation.samples_per_period", kind="invariant")
+    for kind in ("tether", "invariant", "barycenter"):
+        _case(cases, id=f"size-name-50MB-{kind}", cls="size", kind=kind, base=BASE[kind], special="bigname",
+              keys=("name|" + FILE,), isolate=True,
+              note="a 50 MB name (generated at run time); the file is also over 1 MiB, so naming the file is "
+                   "accepted too (contract ambiguity)")
+    # beyond the brief's list
+    c("momentum-scales-5000", B, [(set_, "momentum.scales", [1.0 + k / 1000 for k in range(5000)], True)],
+      "momentum.scales", kind="barycenter", cls="size-extra")
+    c("craft-masses-200000", B, [(set_, "craft.masses_kg", [1.0] * 200000)], "craft.masses_kg", kind="barycenter",
+      cls="size-extra")
+    c("rel-tol-1e-18-idas", T, [(set_, "simulation.rel_tol", 1e-18, True), (set_, "simulation.abs_tol", 1e-300, True),
+                                (set_, "simulation.integrator", "idas", True)], "simulation.rel_tol|simulation.abs_tol",
+      cls="size-extra", expect=(1, 2), note="hangs today (IDAS with a tolerance below machine precision)")
+
+
+def _parser(cases):
+    for kind, path in (("tether", "simulation.dL_m"), ("invariant", "shape.period_s"),
+                       ("barycenter", "chief.e")):
+        doc = shipped(BASE[kind])
+        text = dump_toml(doc)
+        section, key = path.split(".")
+        line = re.compile(rf"^{re.escape(key)} = .*$", re.M)
+        assert len(line.findall(text)) == 1, path
+
+        def nest(value, line=line, key=key):
+            return line.sub(lambda m: f"{key} = {value}", text, count=1)
+
+        _case(cases, id=f"parser-nested-array-3000-{kind}", cls="parser", kind=kind, base=BASE[kind],
+              text=nest("[" * 3000 + "1.0" + "]" * 3000), keys=(f"{path}|{FILE}",))
+        _case(cases, id=f"parser-nested-inline-table-3000-{kind}", cls="parser", kind=kind, base=BASE[kind],
+              text=nest("{a = " * 3000 + "1.0" + "}" * 3000), keys=(f"{path}|{FILE}",))
+        header = "[" + ".".join(["zz"] * 3000) + "]\nx = 1\n"
+        _case(cases, id=f"parser-nested-tables-3000-{kind}", cls="parser", kind=kind, base=BASE[kind],
+              text=text + header, keys=(f"zz|{FILE}",))
+    text = dump_toml(shipped(T))
+    _case(cases, id="parser-nested-array-3000-name", cls="parser", kind="tether", base=T,
+          text=re.sub(r'^name = .*$', "name = " + "[" * 3000 + "]" * 3000, text, count=1, flags=re.M),
+          keys=("name|" + FILE,))
+    for special, key in (("fifo", FILE), ("devzero", "/dev/zero"), ("devnull", "/dev/null|name"),
+                         ("urandom", "/dev/urandom"), ("directory", "designs"), ("missing", FILE),
+                         ("symlink-loop", FILE), ("symlink-devzero", FILE + "|/dev/zero")):
+        # `check DIR` is the gate over every design below DIR: a legal use, not a parser abuse
+        commands = tuple(c for c in ALL_COMMANDS if c != "check") if special == "directory" else ALL_COMMANDS
+        _case(cases, id=f"parser-{special}", cls="parser", kind="any", commands=commands, special=special,
+              keys=(key,), isolate=special in ("fifo", "devzero", "urandom", "symlink-devzero"))
+    for kind in ("tether", "invariant", "barycenter"):
+        text = dump_toml(shipped(BASE[kind]))
+        pad = "# " + "x" * 98 + "\n"
+        _case(cases, id=f"parser-over-1MiB-{kind}", cls="parser", kind=kind, base=BASE[kind],
+              text=text + pad * (1024 * 1024 // len(pad) + 100), keys=(FILE,),
+              note="a valid design padded with comments past 1 MiB")
+        _case(cases, id=f"parser-bom-{kind}", cls="parser", kind=kind, base=BASE[kind], text="\ufeff" + text,
+              keys=(FILE,), expect=(0, 1, 2), note="BOM: refusing (2, naming the file) or accepting are both legal")
+    text = dump_toml(shipped(T))
+    b = text.encode()
+    _case(cases, id="parser-non-utf8-in-string", cls="parser", kind="tether", base=T,
+          text=b.replace(b'name = "natarajan2006"', b'name = "nat\xffarajan"'), keys=(FILE,))
+    _case(cases, id="parser-non-utf8-in-comment", cls="parser", kind="tether", base=T,
+          text=b"# \xfe\xff latin-1: \xe9\n" + b, keys=(FILE,))
+    _case(cases, id="parser-latin1-key", cls="parser", kind="tether", base=T,
+          text=b.replace(b"[formation]\n", b"[formation]\ns\xe9paration_m = 25.0\n"), keys=(FILE,))
+    _case(cases, id="parser-utf16", cls="parser", kind="tether", base=T, text=text.encode("utf-16"), keys=(FILE,))
+    _case(cases, id="parser-nul-bytes", cls="parser", kind="tether", base=T, text=b + b"\x00" * 64, keys=(FILE,))
+    _case(cases, id="parser-invalid-unclosed-string", cls="parser", kind="tether", base=T,
+          text=text.replace('name = "natarajan2006"', 'name = "natarajan2006'), keys=(FILE,))
+    _case(cases, id="parser-invalid-duplicate-key", cls="parser", kind="tether", base=T,
+          text=text.replace("[formation]\n", "[formation]\nseparation_m = 30.0\n"), keys=(FILE,))
+    _case(cases, id="parser-invalid-duplicate-table", cls="parser", kind="tether", base=T,
+          text=text + "\n[formation]\nseparation_m = 30.0\n", keys=(FILE,))
+    _case(cases, id="parser-invalid-missing-equals", cls="parser", kind="tether", base=T,
+          text=text.replace("separation_m = ", "separation_m "), keys=(FILE,))
+    _case(cases, id="parser-invalid-bare-value", cls="parser", kind="tether", base=T,
+          text=text.replace("[formation]\n", "[formation]\n25.0\n"), keys=(FILE,))
+    _case(cases, id="parser-invalid-python-syntax", cls="parser", kind="tether", base=T,
+          text=text.replace("separation_m = 25.0", "separation_m = 2.5e1 * 1"), keys=(FILE,))
+    rng = __import__("random").Random(2006)
+    _case(cases, id="parser-binary-junk", cls="parser", kind="any", commands=ALL_COMMANDS,
+          text=bytes(rng.randrange(256) for _ in range(4096)), keys=(FILE,))
+    _case(cases, id="parser-png-as-design", cls="parser", kind="any", commands=("check", "invariant"),
+          text=b"\x89PNG\r\n\x1a\n" + bytes(rng.randrange(256) for _ in range(512)), keys=(FILE,))
+    _case(cases, id="parser-empty-file", cls="parser", kind="any", commands=ALL_COMMANDS, text="",
+          keys=("name|" + FILE,))
+    _case(cases, id="parser-whitespace-only", cls="parser", kind="any", commands=("check", "barycenter"),
+          text="\n \t\n# only a comment\n", keys=("name|" + FILE,))
+    _case(cases, id="parser-toml-array-top", cls="parser", kind="tether", base=T,
+          text=text.replace("[formation]", "[[formation]]"), keys=("formation",))
+
+
+NAMES_REFUSED = {
+    "newline": "a\nb", "cr": "a\rb", "crlf": "a\r\nb", "tab": "a\tb", "bell": "a\u0007b", "escape": "\u001b[31mred",
+    "nul": "a\u0000b", "del": "a\u007fb", "nel": "a\u0085b", "line-separator": "a\u2028b", "slash": "a/b",
+    "backslash": "a\\b", "dotdot": "..", "dot": ".", "leading-dot": ".hidden", "dotdot-slash": "../escape",
+    "empty": "", "spaces": "   ", "absolute": "/tmp/x",
+}
+
+
+def _names(cases):
+    for label, value in NAMES_REFUSED.items():
+        _case(cases, id=f"name-{label}", cls="name", kind="tether", base=T, doc=mutate(T, (set_, "name", value)),
+              keys="name")
+    for kind in ("invariant", "barycenter"):
+        for label in ("newline", "dotdot", "empty", "escape"):
+            _case(cases, id=f"name-{label}-{kind}", cls="name", kind=kind, base=BASE[kind],
+                  doc=mutate(BASE[kind], (set_, "name", NAMES_REFUSED[label])), keys="name")
+    for label, value in (("integer", 5), ("bool", True), ("array", ["a"]), ("table", {"a": "b"})):
+        _case(cases, id=f"name-type-{label}", cls="name", kind="tether", base=T, doc=mutate(T, (set_, "name", value)),
+              keys="name")
+    _case(cases, id="name-missing", cls="name", kind="tether", base=T, doc=mutate(T, (delete, "name")), keys="name")
+    _case(cases, id="name-missing-barycenter", cls="name", kind="barycenter", base=B, doc=mutate(B, (delete, "name")),
+          keys="name")
+
+
+def _keys(cases):
+    # the brief's examples, with the suggestion they must carry
+    explicit = [
+        ("tether", T, "formation", "separation_m", "seperation_m"),
+        ("tether", T, "formation", "masses_kg", "masess_kg"),
+        ("tether", T, "formation", "orbit_rate_rad_s", "orbit_rate"),
+        ("tether", T, "simulation", "dL_m", "dl_m"),
+        ("tether", T, "simulation", "orbits", "orbit"),
+        ("tether", T, "control", "alpha", "alfa"),
+        ("invariant", I, "shape", "separations_m", "seperations_m"),
+        ("invariant", I, "shape", "period_s", "peroid_s"),
+        ("barycenter", B, "chief", "raan_deg", "ran_deg"),
+        ("barycenter", B, "momentum", "charges_C", "charges_c"),
+    ]
+    for kind, base, section, key, wrong in explicit:
+        _case(cases, id=f"key-brief-{kind}-{section}-{wrong}", cls="key", kind=kind, base=base,
+              doc=mutate(base, (rename, f"{section}.{key}", wrong)), keys=f"{section}.{wrong}", suggest=key)
+    # a typo of every key of every section
+    for kind, sections in SCHEMA.items():
+        for section, keys in sections.items():
+            for key in keys:
+                wrong = typo(key, keys)
+                where = f"{section}.{wrong}" if section else wrong
+                base = _base_with(kind, section, key)
+                if base is not None:
+                    doc = mutate(base, (rename, f"{section}.{key}" if section else key, wrong))
+                else:               # an optional key no shipped design has: add its typo to the base
+                    base = BASE[kind]
+                    hint = HINTS.get(f"{key}_momentum" if section == "momentum" else key, HINTS.get(key, 1.0))
+                    doc = mutate(base, (set_, where, hint, True))
+                suggest = key if unique_nearest(wrong, keys, key) else None
+                note = ""
+                if section == "" and key in ("shape", "chief", "trio"):     # the section that decides the kind
+                    where, suggest = f"{where}|{FILE}", None
+                    note = ("renaming the kind-defining table turns the file into a tether design: naming the file "
+                            "(wrong kind) is accepted too, and no suggestion is required (contract ambiguity)")
+                _case(cases, id=f"key-typo-{kind}-{section or 'top'}-{key}", cls="key", kind=kind, base=base,
+                      doc=doc, keys=where, suggest=suggest, note=note)
+    # newline / CR / unicode keys
+    # (label, key, written key, fragments the message must hold: "~" = anywhere, "|" = either);
+    # a raw newline/CR/U+2028 would break the one-line rule, so those must come escaped (repr/JSON style)
+    weird = [
+        ("newline", "separation_m", "seper\nation_m", ("~formation.", "~seper\\nation_m")),
+        ("cr", "separation_m", "separation_m\r", ("~formation.", "~separation_m\\r")),
+        ("crlf", "masses_kg", "masses\r\nkg", ("~formation.", "~masses\\r\\nkg")),
+        ("line-separator", "separation_m", "separation\u2028m", ("~formation.", "~separation\\u2028m")),
+        ("nul", "separation_m", "separation\u0000m", ("~formation.",
+                                                        "~separation\\x00m|~separation\\u0000m|~separation\\0m")),
+        ("accent", "separation_m", "s\u00e9paration_m", ("~formation.s\u00e9paration_m",)),
+        ("cyrillic", "separation_m", "separation_\u043c", ("~separation_\u043c|~separation_\\u043c",)),
+        ("fullwidth", "masses_kg", "\uff4d\uff41\uff53\uff53\uff45\uff53_kg",
+         ("~formation.", "~\uff4d\uff41\uff53\uff53\uff45\uff53_kg|~\\uff4d")),
+        ("zero-width", "masses_kg", "masses_kg\u200b", ("~formation.masses_kg", "~\u200b|~\\u200b")),
+        ("rtl-override", "separation_m", "\u202eseparation_m", ("~formation.", "~\u202e|~\\u202e")),
+        ("escape", "separation_m", "\u001b[2Jseparation_m", ("~formation.", "~[2Jseparation_m")),
+        ("emoji", "separation_m", "separation_\U0001F680", ("~\U0001F680|~\\U0001f680|~\\ud83d",)),
+    ]
+    for label, key, wrong, keys in weird:
+        suggest = key if label in ("accent", "cyrillic") else None
+        _case(cases, id=f"key-weird-{label}", cls="key", kind="tether", base=T,
+              doc=mutate(T, (rename, f"formation.{key}", wrong)), keys=keys, suggest=suggest,
+              note="the message must stay on one line (newline/CR keys quoted)")
+    _case(cases, id="key-weird-newline-top", cls="key", kind="tether", base=T,
+          doc=mutate(T, (set_, "na\nme", "x", True)), keys=("~na\\nme",))
+    _case(cases, id="key-weird-newline-invariant", cls="key", kind="invariant", base=I,
+          doc=mutate(I, (rename, "shape.period_s", "period\n_s")), keys=("~shape.", "~period\\n_s"))
+    _case(cases, id="key-weird-cr-barycenter", cls="key", kind="barycenter", base=B,
+          doc=mutate(B, (rename, "chief.a_m", "a_m\r")), keys=("~chief.", "~a_m\\r"))
+    # stray keys and sections
+    for kind in ("tether", "invariant", "barycenter"):
+        _case(cases, id=f"key-unknown-top-{kind}", cls="key", kind=kind, base=BASE[kind],
+              doc=mutate(BASE[kind], (set_, "version", 2, True)), keys="version")
+        _case(cases, id=f"key-unknown-section-{kind}", cls="key", kind=kind, base=BASE[kind],
+              doc=mutate(BASE[kind], (set_, "extra.x", 1.0, True)), keys="extra")
+        _case(cases, id=f"key-unknown-subtable-{kind}", cls="key", kind=kind, base=BASE[kind],
+              doc=mutate(BASE[kind], (set_, f"{list(SCHEMA[kind])[1]}.sub.x", 1.0, True)),
+              keys=f"{list(SCHEMA[kind])[1]}.sub")
+    _case(cases, id="key-wrong-section", cls="key", kind="tether", base=T,
+          doc=mutate(T, (set_, "formation.dL_m", 0.5, True)), keys="formation.dL_m")
+    _case(cases, id="key-rate-and-radius", cls="key", kind="tether", base=T,
+          doc=mutate(T, (set_, "formation.orbit_radius_m", 4.2164e7, True)),
+          keys="formation.orbit_rate_rad_s|formation.orbit_radius_m")
+    _case(cases, id="key-n-alpha-and-c1-c2", cls="key", kind="tether", base=T,
+          doc=mutate(T, (set_, "control.c1", 12.0, True), (set_, "control.c2", 4.0, True)),
+          keys="control.c1|control.c2|control.n")
+
+
+# wrong-type variants: (label, value factory)
+_WRONG = [
+    ("string", lambda v: str(v)), ("bool", lambda v: True), ("array", lambda v: [v]), ("table", lambda v: {"value": v}),
+    ("inf", lambda v: math.inf), ("nan", lambda v: math.nan), ("-inf", lambda v: -math.inf),
+    ("date", lambda v: datetime.date(1979, 5, 27)), ("overflowing-literal", lambda v: "1e400"),
+]
+
+
+def _types(cases):
+    def c(id, base, path, value, kind="tether", key=None):
+        _case(cases, id=f"type-{id}", cls="type", kind=kind, base=base,
+              doc=mutate(base, (set_, path, value, True)), keys=key or path)
+
+    numeric = {
+        "tether": (T, ["formation.separation_m", "formation.orbit_rate_rad_s", "control.n", "control.alpha",
+                       "simulation.dL_m", "simulation.psi_rad", "simulation.theta_rad", "simulation.orbits",
+                       "requirements.min_decay_rate_nd", "requirements.max_settling_orbits"]),
+        "invariant": (I, ["shape.period_s", "simulation.periods", "simulation.samples_per_period"]),
+        "barycenter": (B, ["chief.a_m", "chief.e", "chief.i_deg", "chief.M_deg", "study.max_separation_m",
+                           "study.steps", "momentum.orbits", "momentum.samples"]),
+    }
+    k = 0
+    for kind, (base, paths) in numeric.items():
+        doc = shipped(base)
+        for path in paths:
+            for _ in range(3):          # three variants per key, rotating through the kinds of wrongness
+                label, make = _WRONG[k % len(_WRONG)]
+                k += 1
+                value = make(get(doc, path))
+                if label == "overflowing-literal":       # 1e400 parses to inf: write the literal itself
+                    text = dump_toml(mutate(base, (set_, path, 12345.678)))
+                    text = text.replace("= 12345.678", "= 1e400")
+                    _case(cases, id=f"type-{kind}-{path}-{label}", cls="type", kind=kind, base=base, text=text,
+                          keys=path)
+                else:
+                    c(f"{kind}-{path}-{label}", base, path, value, kind)
+    # arrays
+    for kind, base, path, n in (("tether", T, "formation.masses_kg", 2), ("invariant", I, "formation.masses_kg", 3),
+                                ("invariant", I, "shape.separations_m", 2), ("barycenter", B, "craft.masses_kg", 2),
+                                ("barycenter", B, "momentum.charges_C", 3)):
+        v = get(shipped(base), path)
+        c(f"{kind}-{path}-short", base, path, v[:-1], kind)
+        if path != "craft.masses_kg":          # any number (at least two) of craft is legal there
+            c(f"{kind}-{path}-long", base, path, v + [v[-1]], kind)
+        c(f"{kind}-{path}-nested", base, path, [v], kind)
+        c(f"{kind}-{path}-string-item", base, path, v[:-1] + [str(v[-1])], kind)
+        c(f"{kind}-{path}-empty", base, path, [], kind)
+    v = get(shipped(B), "momentum.positions_m")
+    c("barycenter-positions-2d", B, "momentum.positions_m", [row[:2] for row in v], "barycenter")
+    c("barycenter-positions-flat", B, "momentum.positions_m", [x for row in v for x in row], "barycenter")
+    c("barycenter-positions-nan", B, "momentum.positions_m", [v[0], [math.nan, 0.0, 0.0], v[2]], "barycenter")
+    c("barycenter-positions-bool", B, "momentum.positions_m", [v[0], [True, 0.0, 0.0], v[2]], "barycenter")
+    # strings and booleans where they belong
+    c("tether-law-number", T, "control.law", 5)
+    c("tether-law-case", T, "control.law", "PD")
+    c("tether-law-unknown", T, "control.law", "mpc")
+    c("tether-reference-charge-case", T, "simulation.reference_charge", "Exact")
+    c("tether-integrator-unknown", T, "simulation.integrator", "rk4")
+    c("tether-samples-per-orbit-float", T, "simulation.samples_per_orbit", 200.5)
+    c("tether-samples-per-orbit-float-1e9", T, "simulation.samples_per_orbit", 1e9)
+    c("tether-q-diag-three", LQR, "control.q_diag", [1.0, 0.0, 1.0])
+    c("barycenter-j2-string", B, "momentum.j2", "yes", "barycenter")
+    c("barycenter-j2-int", B, "momentum.j2", 1, "barycenter")
+    c("barycenter-sizing-number", B, "study.sizing", 3, "barycenter")
+    c("barycenter-sizing-unknown", B, "study.sizing", "bogus", "barycenter")
+    c("barycenter-steps-float", B, "study.steps", 10.0, "barycenter")
+    for kind in ("tether", "invariant", "barycenter"):
+        section = list(SCHEMA[kind])[1]
+        c(f"{kind}-section-scalar", BASE[kind], section, 5, kind)
+        c(f"{kind}-section-array", BASE[kind], section, [1, 2], kind)
+
+
+def _ranges(cases):
+    def c(id, base, ops, key, kind="tether", **kw):
+        _case(cases, id=f"range-{id}", cls="range", kind=kind, base=base, doc=mutate(base, *ops), keys=key, **kw)
+
+    sep = get(shipped(T), "formation.separation_m")
+    c("dL-minus-30", T, [(set_, "simulation.dL_m", -(sep + 5.0))], "simulation.dL_m",
+      note="initial L = separation_m + dL_m <= 0: today the craft are silently flipped")
+    c("dL-minus-separation", T, [(set_, "simulation.dL_m", -sep)], "simulation.dL_m")
+    c("dL-minus-30-lqr", LQR, [(set_, "simulation.dL_m", -(sep + 5.0))], "simulation.dL_m")
+    c("orbit-radius-1", T, _radius(T, 1.0), "formation.orbit_radius_m",
+      note="inside the Earth (radius below 6378137 m)")
+    c("orbit-radius-just-inside-earth", T, _radius(T, 6378136.0), "formation.orbit_radius_m")
+    c("orbit-radius-negative", T, _radius(T, -4.2e7), "formation.orbit_radius_m")
+    c("orbit-rate-zero", T, [(set_, "formation.orbit_rate_rad_s", 0.0)], "formation.orbit_rate_rad_s")
+    c("orbit-rate-negative", T, [(set_, "formation.orbit_rate_rad_s", -7.2915e-5)], "formation.orbit_rate_rad_s")
+    c("orbit-rate-inside-earth", T, [(set_, "formation.orbit_rate_rad_s", 1e-2)], "formation.orbit_rate_rad_s",
+      note="rate 1e-2 rad/s: the circular orbit radius is about 3400 km, inside the Earth")
+    c("masses-zero", T, [(set_, "formation.masses_kg", [0.0, 150.0])], "formation.masses_kg")
+    c("masses-negative", T, [(set_, "formation.masses_kg", [150.0, -150.0])], "formation.masses_kg")
+    c("separation-zero", T, [(set_, "formation.separation_m", 0.0)], "formation.separation_m")
+    c("separation-negative", T, [(set_, "formation.separation_m", -sep)], "formation.separation_m")
+    c("coulomb-constant-zero", T, [(set_, "formation.coulomb_constant", 0.0, True)], "formation.coulomb_constant")
+    c("debye-zero", T, [(set_, "formation.debye_length_m", 0.0, True)], "formation.debye_length_m")
+    c("debye-negative", T, [(set_, "formation.debye_length_m", -10.0, True)], "formation.debye_length_m")
+    c("n-9", T, [(set_, "control.n", 9.0)], "control.n")
+    c("n-negative", T, [(set_, "control.n", -1.0)], "control.n")
+    c("max-abs-uC-5e-324", SAT, [(set_, "charge.max_abs_uC", 5e-324)], "charge.max_abs_uC",
+      note="today blames the internal name max_abs_charge")
+    c("max-abs-uC-zero", SAT, [(set_, "charge.max_abs_uC", 0.0)], "charge.max_abs_uC")
+    c("max-abs-uC-negative", SAT, [(set_, "charge.max_abs_uC", -1.49)], "charge.max_abs_uC")
+    c("orbits-zero", T, [(set_, "simulation.orbits", 0.0)], "simulation.orbits")
+    c("orbits-negative", T, [(set_, "simulation.orbits", -3.0)], "simulation.orbits")
+    c("samples-per-orbit-1", T, [(set_, "simulation.samples_per_orbit", 1, True)], "simulation.samples_per_orbit")
+    c("samples-per-orbit-negative", T, [(set_, "simulation.samples_per_orbit", -200, True)],
+      "simulation.samples_per_orbit")
+    c("control-period-zero", T, [(set_, "simulation.control_period_s", 0.0, True)], "simulation.control_period_s")
+    c("rel-tol-zero", T, [(set_, "simulation.rel_tol", 0.0, True)], "simulation.rel_tol")
+    c("rel-tol-2", T, [(set_, "simulation.rel_tol", 2.0, True)], "simulation.rel_tol")
+    c("abs-tol-negative", T, [(set_, "simulation.abs_tol", -1e-12, True)], "simulation.abs_tol")
+    c("max-settling-zero", T, [(set_, "requirements.max_settling_orbits", 0.0)], "requirements.max_settling_orbits")
+    c("bryson-max-dL-zero", LQR, [(set_, "control.max_dL_m", 0.0)], "control.max_dL_m")
+    c("bryson-max-dQ-negative", LQR, [(set_, "control.max_dQ_C2", -6.2e-13)], "control.max_dQ_C2")
+    # invariant
+    c("invariant-masses-zero", I, [(set_, "formation.masses_kg", [0.0, 75.0, 50.0])], "formation.masses_kg",
+      kind="invariant")
+    c("invariant-separations-zero", I, [(set_, "shape.separations_m", [0.0, 25.0])], "shape.separations_m",
+      kind="invariant")
+    c("invariant-separations-negative", I, [(set_, "shape.separations_m", [-50.0, 25.0])], "shape.separations_m",
+      kind="invariant")
+    c("invariant-period-zero", I, [(set_, "shape.period_s", 0.0)], "shape.period_s", kind="invariant")
+    c("invariant-periapsis-above-apoapsis", ELL, [(set_, "shape.periapsis_separations_m", [60.0, 30.0])],
+      "shape.periapsis_separations_m", kind="invariant")
+    c("invariant-periapsis-other-ratio", ELL, [(set_, "shape.periapsis_separations_m", [40.0, 25.0])],
+      "shape.periapsis_separations_m", kind="invariant")
+    c("invariant-max-abs-uC-zero", I, [(set_, "charge.max_abs_uC", 0.0, True)], "charge.max_abs_uC",
+      kind="invariant")
+    c("invariant-periods-zero", I, [(set_, "simulation.periods", 0.0)], "simulation.periods", kind="invariant")
+    c("invariant-samples-per-period-7", I, [(set_, "simulation.samples_per_period", 7)],
+      "simulation.samples_per_period", kind="invariant")
+    c("invariant-max-ratio-error-negative", I, [(set_, "requirements.max_ratio_error", -1e-5, True)],
+      "requirements.max_ratio_error", kind="invariant")
+    # barycenter
+    c("chief-e-1", B, [(set_, "chief.e", 1.0)], "chief.e", kind="barycenter")
+    c("chief-e-1.5", B, [(set_, "chief.e", 1.5)], "chief.e", kind="barycenter")
+    c("chief-e-negative", B, [(set_, "chief.e", -0.1)], "chief.e", kind="barycenter")
+    c("chief-a-zero", B, [(set_, "chief.a_m", 0.0)], "chief.a_m", kind="barycenter")
+    c("chief-a-negative", B, [(set_, "chief.a_m", -6739.6e3)], "chief.a_m", kind="barycenter")
+    c("chief-i-200", B, [(set_, "chief.i_deg", 200.0)], "chief.i_deg", kind="barycenter")
+    c("craft-one", B, [(set_, "craft.masses_kg", [1.0])], "craft.masses_kg", kind="barycenter")
+    c("craft-zero-mass", B, [(set_, "craft.masses_kg", [0.0, 1.0])], "craft.masses_kg", kind="barycenter")
+    c("study-steps-zero", B, [(set_, "study.steps", 0)], "study.steps", kind="barycenter")
+    c("study-max-separation-zero", B, [(set_, "study.max_separation_m", 0.0)], "study.max_separation_m",
+      kind="barycenter")
+    c("momentum-samples-1", B, [(set_, "momentum.samples", 1)], "momentum.samples", kind="barycenter")
+    c("momentum-orbits-zero", B, [(set_, "momentum.orbits", 0.0)], "momentum.orbits", kind="barycenter")
+    p = get(shipped(B), "momentum.positions_m")
+    c("momentum-same-position", B, [(set_, "momentum.positions_m", [p[0], p[0], p[2]])], "momentum.positions_m",
+      kind="barycenter")
+    c("momentum-charge-period-zero", B, [(set_, "momentum.charge_periods_s", [0.0, 2700.0, 3600.0])],
+      "momentum.charge_periods_s", kind="barycenter")
+    c("momentum-scales-one", B, [(set_, "momentum.scales", [1.0])], "momentum.scales", kind="barycenter")
+    c("momentum-scales-equal", B, [(set_, "momentum.scales", [1.0, 1.0])], "momentum.scales", kind="barycenter")
+    c("momentum-debye-zero", B, [(set_, "momentum.debye_length_m", 0.0, True)], "momentum.debye_length_m",
+      kind="barycenter")
+    c("momentum-positions-count", B, [(set_, "momentum.positions_m", p[:2])], "momentum.positions_m",
+      kind="barycenter")
+
+
+def _alternatives(cases):
+    for label, value in (("absolute-etc-passwd", ["/etc/passwd"]), ("escape-etc-passwd", ["../../etc/passwd"]),
+                         ("escape-parent", ["../natarajan2006-optimum.toml"]),
+                         ("escape-via-subdir", ["sub/../../natarajan2006-optimum.toml"]),
+                         ("absolute-real-design", [str(DESIGNS / OPT)]),
+                         ("string", "natarajan2006-optimum.toml"), ("number", [1]), ("nested", [["a.toml"]]),
+                         ("nul", ["a\u0000.toml"]), ("newline", ["a\n.toml"])):
+        _case(cases, id=f"alternatives-{label}", cls="alternatives", kind="tether", base=T,
+              doc=mutate(T, (set_, "report.alternatives", value)), keys="report.alternatives",
+              note="refused at load, so by every tether command (the brief names the report; contract ambiguity)")
+
+
+def _kinds(cases):
+    # `check` takes every kind (it is the gate), so it is no wrong-kind command
+    for kind, commands in (("tether", ("invariant", "barycenter", "trio")), ("invariant", ("simulate", "barycenter")),
+                           ("barycenter", ("invariant", "robust"))):
+        _case(cases, id=f"kind-{kind}-to-others", cls="kind", kind=kind, base=BASE[kind], commands=commands,
+              doc=shipped(BASE[kind]), keys=FILE)
+
+
+def _flags(cases):
+    t = dump_toml(mutate(T, (set_, "simulation.orbits", 1.0)))
+
+    def c(id, cmd, args, key, text=t, kind="tether", **kw):
+        _case(cases, id=f"flags-{id}", cls="flags", kind=kind, commands=(cmd,), text=text, args=args, keys=key,
+              base=T, **kw)
+
+    c("orbits-1e6", "simulate", ("--orbits", "1e6"), "--orbits")
+    c("orbits-nan", "simulate", ("--orbits", "nan"), "--orbits")
+    c("orbits-negative", "simulate", ("--orbits=-1",), "--orbits")
+    c("orbits-word", "simulate", ("--orbits", "three"), "--orbits")
+    c("model-unknown", "simulate", ("--model", "quantum"), "--model")
+    c("alpha-inf", "rootlocus", ("--alpha", "inf"), "--alpha")
+    c("alpha-1e308", "rootlocus", ("--alpha", "1e308"), "--alpha")
+    c("unknown-flag", "check", ("--frobnicate",), "--frobnicate")
+    for cmd in ("simulate", "rootlocus", "compare", "report"):
+        c(f"out-is-a-file-{cmd}", cmd, (), "--out|{out}", out_state="file")
+    c("out-is-a-file-invariant", "invariant", (), "--out|{out}", text=dump_toml(shipped(I)), kind="invariant",
+      out_state="file")
+    c("out-is-a-file-barycenter", "barycenter", (), "--out|{out}", text=dump_toml(shipped(B)), kind="barycenter",
+      out_state="file")
+    c("out-foreign-directory-report", "report", (), "--out", out_state="foreign")
+    _case(cases, id="flags-report-out-two-designs", cls="flags", kind="tether", commands=("report",), text=t,
+          base=T, designs=(("second.toml", t),), keys="--out",
+          argv=("report", "{design}", "{work}/designs/second.toml", "--out", "{out}", "--quiet"))
+    _case(cases, id="flags-missing-design", cls="flags", kind="tether", commands=("simulate",), text=t, base=T,
+          argv=("simulate",), keys="design")
+    _case(cases, id="flags-unknown-command", cls="flags", kind="tether", commands=("frobnicate",), text=t, base=T,
+          argv=("frobnicate", "{design}"), keys="frobnicate")
+    _case(cases, id="flags-no-command", cls="flags", kind="tether", commands=("(none)",), text=t, base=T, argv=(),
+          keys="command", note="no command: the help on stdout, one line on stderr saying a command is missing")
+
+
+def _multi(cases):
+    good = dump_toml(mutate(T, (set_, "simulation.orbits", 1.0)))
+    bad = dump_toml(mutate(T, (set_, "simulation.dL_m", -(get(shipped(T), "formation.separation_m") + 5.0))))
+    _case(cases, id="multi-compare-good-then-bad", cls="multi", kind="tether", commands=("compare",), text=bad,
+          base=T, designs=(("good.toml", good),), keys="simulation.dL_m",
+          argv=("compare", "{work}/designs/good.toml", "{design}", "--out", "{out}"))
+    _case(cases, id="multi-report-good-then-bad", cls="multi", kind="tether", commands=("report",), text=bad,
+          base=T, designs=(("good.toml", good.replace('name = "natarajan2006"', 'name = "good"')),),
+          keys="simulation.dL_m", argv=("report", "{work}/designs/good.toml", "{design}", "--quiet"),
+          note="two designs (no --out): today the first report is written into reports/ before the second fails")
+
+
+def _fast(base, *ops):
+    """A cheap legal variant of a shipped design (short runs), for the cases that must compute."""
+    doc = mutate(base, *ops)
+    sim = doc.get("simulation")
+    if isinstance(sim, dict) and "orbits" in sim:            # tether
+        sim["orbits"] = 1.0
+        sim["samples_per_orbit"] = 60
+    if isinstance(sim, dict) and "periods" in sim:           # invariant
+        sim["periods"] = 1.0
+        sim["samples_per_period"] = 60
+    if "momentum" in doc:                                    # barycenter
+        doc["momentum"].update(orbits=0.1, samples=21, scales=[1.0, 2.0])
+        doc.setdefault("study", {})["steps"] = 3
+    return doc
+
+
+def _legal(cases):
+    for label, name in (("mathtext", "x$^$"), ("mathtext-unbalanced", "$x_{$"), ("dollars", "a$b$c")):
+        for kind, commands in (("tether", ("simulate", "report")), ("invariant", ("invariant", "report")),
+                               ("barycenter", ("barycenter",))):
+            if label != "mathtext" and kind != "tether":
+                continue
+            if label != "mathtext":
+                commands = ("simulate",)
+            _case(cases, id=f"legal-name-{label}-{kind}", cls="legal-name", kind=kind, base=BASE[kind],
+                  commands=commands, doc=_fast(BASE[kind], (set_, "name", name)), expect=(0, 1), legal=True,
+                  note="a legal name: must work (no mathtext crash) and show literally")
+    html_name = "<img onerror=alert(1)>"
+    for kind in ("tether", "invariant", "barycenter"):
+        _case(cases, id=f"legal-name-html-{kind}", cls="legal-name", kind=kind, base=BASE[kind], commands=("report",),
+              doc=_fast(BASE[kind], (set_, "name", html_name)), expect=(0, 1), legal=True, check_html=True,
+              note="accepted, but escaped in report.md (no raw <img) as in report.html")
+    doc = _fast(T, (set_, "report.alternatives", [OPT, "does-not-exist.toml"]))
+    _case(cases, id="missing-alternative-report", cls="missing-alternative", kind="tether", base=T,
+          commands=("report", "check"), doc=doc, expect=(0, 1), legal=True, keys=("does-not-exist.toml",),
+          note="a missing alternative: warn (naming it) and still write the report")
+
+
+def _exit1(cases):
+    # open loop (no feedback) from dL < 0: the craft fall together and collide in the first orbit
+    ops = [(delete, "control.n"), (delete, "control.alpha"), (set_, "control.c1", 0.0, True),
+           (set_, "control.c2", 0.0, True), (set_, "simulation.dL_m", -1.0), (set_, "simulation.orbits", 2.0)]
+    _case(cases, id="exit1-collision", cls="exit1", kind="tether", base=T, commands=("simulate",),
+          doc=mutate(T, *ops), expect=(1,), isolate=True, note="craft collide at about 0.8 orbits")
+    _case(cases, id="exit1-collision-sampled", cls="exit1", kind="tether", base=T, commands=("simulate",),
+          doc=mutate(T, *ops, (set_, "simulation.control_period_s", 600.0, True)), expect=(1,), isolate=True)
+    _case(cases, id="exit1-collision-between-samples", cls="exit1", kind="tether", base=T, commands=("simulate",),
+          doc=mutate(T, (set_, "simulation.dL_m", 0.0), (set_, "simulation.dL_dot_m_s", -1.0, True),
+                     (set_, "simulation.psi_rad", 0.0), (set_, "simulation.theta_rad", 0.0),
+                     (set_, "simulation.orbits", 1.0)), expect=(1,), isolate=True,
+          note="closing at 1 m/s from 25 m: the craft meet within 25 s, between two output samples (430 s apart); "
+               "today they pass through each other (psi jumps by pi) and the run exits 0")
+    p = get(shipped(B), "momentum.positions_m")
+    _case(cases, id="exit1-barycenter-collision", cls="exit1", kind="barycenter", base=B, commands=("barycenter",),
+          doc=mutate(B, (set_, "momentum.positions_m", [[0.5, 0.0, 0.0], [-0.5, 0.0, 0.0], p[2]]),
+                     (set_, "momentum.charges_C", [4.0e-4, -3.0e-4, 3.6e-6]), (set_, "momentum.scales", [1.0, 2.0]),
+                     (set_, "momentum.orbits", 0.1), (set_, "study.steps", 2)), expect=(1,), isolate=True,
+          slow=True, note="CVODES grinds for about 15 s before it gives up")
+    sep = get(shipped(T), "formation.separation_m")
+    _case(cases, id="exit1-nan-debye", cls="exit1", kind="tether", base=T, commands=("simulate", "compare"),
+          doc=mutate(T, (set_, "formation.debye_length_m", sep / 2500.0, True),
+                     (set_, "simulation.orbits", 1.0)), expect=(1, 2), keys=("formation.debye_length_m",),
+          isolate=True, note="NaN in the ODE: today a CasADi WARNING(...) line per run; 2 is fine too if it "
+                             "names formation.debye_length_m")
+
+
+# ------------------------------------------------------------------------------------------------------------
+# laying a case out, snapshotting, judging
+
+@dataclasses.dataclass
+class Prepared:
+    root: Path          # the temporary directory (everything the run may touch)
+    work: Path          # the working directory of the run
+    design: str         # the design path as given on the command line
+    out: Path           # the --out directory
+    argv: list          # the command line after "lincoulomb"
+    file: str           # the design's file name (for {file} in keys)
+
+
+def prepare(case, command, root, out_state=None):
+    """Lay ``case`` out under ``root`` for ``command``; return a `Prepared`.
+
+    ``out_state`` overrides the case's: "earlier" fills --out with an earlier run's results first.
+    """
+    root = Path(root)
+    work = root / "work"
+    designs = work / "designs"
+    designs.mkdir(parents=True, exist_ok=True)
+    for name in shipped_names():                 # siblings, so [report] alternatives resolve
+        shutil.copyfile(DESIGNS / name, designs / name)
+    design = designs / DESIGN_FILE
+    sp = case.special
+    if sp is None or sp == "bigname":
+        design.write_bytes(case.design_bytes())
+    elif sp == "fifo":
+        os.mkfifo(design)
+    elif sp == "devzero":
+        design = Path("/dev/zero")
+    elif sp == "devnull":
+        design = Path("/dev/null")
+    elif sp == "urandom":
+        design = Path("/dev/urandom")
+    elif sp == "directory":
+        design = designs
+    elif sp == "missing":
+        pass
+    elif sp == "symlink-loop":
+        os.symlink(DESIGN_FILE, design)
+    elif sp == "symlink-devzero":
+        os.symlink("/dev/zero", design)
+    else:
+        raise ValueError(sp)
+    for name, text in case.designs:
+        (designs / name).write_text(text)
+    out = root / "out"
+    out_state = out_state or case.out_state
+    if out_state == "file":
+        out.write_text("not a directory\n")
+    elif out_state == "foreign":
+        out.mkdir()
+        (out / "thesis.tex").write_text("precious\n")
+    elif out_state == "earlier":            # what an earlier simulate/report/... run left there
+        out.mkdir()
+        for name in ("metrics.json", "linear.csv", "nonlinear.csv", "response.png", "saturation.png", "report.md",
+                     "report.html", "rootlocus.png", "rootlocus.json", "compare.md", "compare.csv", "result.json",
+                     "gamma.png", "barycenter.json", "fig1_deviations.png"):
+            (out / name).write_text(f"earlier {name}\n" if not name.endswith(".json") else '{"design": "earlier"}\n')
+    subst = {"design": str(design), "out": str(out), "work": str(work)}
+    if case.argv is not None:
+        argv = [a.format(**subst) for a in case.argv]
+    else:
+        argv = [command, str(design)]
+        if command in TAKES_OUT:
+            argv += ["--out", str(out)]
+        if command == "report":
+            argv.append("--quiet")
+        argv += list(case.args)
+    return Prepared(root=root, work=work, design=str(design), out=out, argv=argv, file=Path(design).name)
+
+
+def snapshot(root):
+    """{relative path: (type, size, sha256/target)} of every entry under ``root`` (special files not opened)."""
+    root = Path(root)
+    tree = {}
+    for dirpath, dirnames, filenames in os.walk(root):
+        for name in dirnames + filenames:
+            p = Path(dirpath) / name
+            rel = str(p.relative_to(root))
+            st = os.lstat(p)
+            if stat.S_ISLNK(st.st_mode):
+                tree[rel] = ("link", os.readlink(p))
+            elif stat.S_ISDIR(st.st_mode):
+                tree[rel] = ("dir",)
+            elif stat.S_ISREG(st.st_mode):
+                h = hashlib.sha256()
+                with open(p, "rb") as f:
+                    for chunk in iter(lambda: f.read(1 << 20), b""):
+                        h.update(chunk)
+                tree[rel] = ("file", st.st_size, h.hexdigest())
+            else:
+                tree[rel] = ("special", stat.S_IFMT(st.st_mode))
+    return tree
+
+
+@dataclasses.dataclass
+class Result:
+    code: object            # int, or None on a hang
+    stderr: str
+    elapsed: float
+    timed_out: bool = False
+    crashed: str = ""       # an exception that escaped main() (in process), or a signal
+
+
+def child_env():
+    """Environment of a child run: no debug tracebacks, one BLAS thread, no display."""
+    env = dict(os.environ)
+    env.pop("LINCOULOMB_DEBUG", None)
+    env.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MKL_NUM_THREADS="1", MPLBACKEND="Agg")
+    return env
+
+
+#: Address-space limit of a child run: a memory blow-up becomes a MemoryError, not a swamped machine.
+SUBPROCESS_MEMORY = 3 << 30
+
+
+def run_subprocess(python, prep, timeout=30.0, memory=SUBPROCESS_MEMORY):
+    """``python -m lincoulomb ARGV`` in ``prep.work`` with a timeout and a memory limit; a `Result`."""
+    import resource
+    import signal
+    import subprocess
+    import time
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+
+    start = time.monotonic()
+    proc = subprocess.Popen([python, "-m", "lincoulomb", *prep.argv], cwd=prep.work, env=child_env(),
+                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            start_new_session=True, preexec_fn=limit)
+    timed_out = False
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        timed_out = True
+        os.killpg(proc.pid, signal.SIGKILL)
+        _, err = proc.communicate()
+    elapsed = time.monotonic() - start
+    code = None if timed_out else proc.returncode
+    crashed = ""
+    if code is not None and code < 0:                # killed by a signal: a crash, not an exit code
+        crashed = f"killed by signal {-code} ({signal.Signals(-code).name})"
+        code = None
+    return Result(code=code, stderr=err.decode("utf-8", "replace"), elapsed=elapsed, timed_out=timed_out,
+                  crashed=crashed)
+
+
+def _vm_size():
+    with open("/proc/self/status") as f:
+        for line in f:
+            if line.startswith("VmSize:"):
+                return int(line.split()[1]) * 1024
+    return 0
+
+
+def show_warning(message, category, filename, lineno, file=None, line=None):
+    """Print a warning to sys.stderr as the interpreter does outside pytest."""
+    sys.stderr.write(__import__("warnings").formatwarning(message, category, filename, lineno, line))
+
+
+def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
+    """``lincoulomb.cli.main(ARGV)`` in a forked copy of this process (already imported: fast), in
+    ``prep.work``, with fd 2 captured, a timeout and an address-space limit; a `Result`."""
+    import resource
+    import signal
+    import tempfile
+    import time
+    import traceback
+    import warnings
+
+    err = tempfile.TemporaryFile()
+    r, w = os.pipe()
+    start = time.monotonic()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    pid = os.fork()
+    if pid == 0:                                    # the child: never returns
+        status = b"exc"
+        try:
+            os.close(r)
+            os.setsid()
+            os.chdir(prep.work)
+            null = os.open(os.devnull, os.O_RDWR)
+            os.dup2(null, 0)
+            os.dup2(null, 1)
+            os.dup2(err.fileno(), 2)
+            sys.stdin = open(0, closefd=False)
+            sys.stdout = open(1, "w", closefd=False)
+            sys.stderr = open(2, "w", closefd=False, buffering=1)
+            import faulthandler
+            faulthandler.disable()                  # a crash is reported by the parent, not dumped
+            for sig in (signal.SIGALRM, signal.SIGINT, signal.SIGTERM):
+                signal.signal(sig, signal.SIG_DFL)
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            limit = _vm_size() + memory_extra
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+            warnings.resetwarnings()
+            warnings.simplefilter("default")
+            warnings.showwarning = show_warning
+            os.environ.pop("LINCOULOMB_DEBUG", None)
+            from lincoulomb.cli import main
+            code = main(list(prep.argv))
+            status = str(code).encode()
+        except BaseException:
+            traceback.print_exc()
+        finally:
+            try:
+                sys.stderr.flush()
+                os.write(w, status)
+            finally:
+                os._exit(0)
+    os.close(w)
+    timed_out = False
+    deadline = start + timeout
+    wstatus = 0
+    while True:
+        done, wstatus = os.waitpid(pid, os.WNOHANG)
+        if done:
+            break
+        if time.monotonic() > deadline:
+            timed_out = True
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            break
+        time.sleep(0.01)
+    elapsed = time.monotonic() - start
+    status = os.read(r, 64).decode()
+    os.close(r)
+    err.seek(0)
+    text = err.read().decode("utf-8", "replace")
+    err.close()
+    code, crashed = None, ""
+    if not timed_out:
+        if status.lstrip("-").isdigit():
+            code = int(status)
+        elif os.WIFSIGNALED(wstatus):
+            crashed = f"killed by signal {os.WTERMSIG(wstatus)} ({signal.Signals(os.WTERMSIG(wstatus)).name})"
+        else:
+            crashed = "exception escaped main()" if status == "exc" else "child died"
+    return Result(code=code, stderr=text, elapsed=elapsed, timed_out=timed_out, crashed=crashed)
+
+
+#: Failure labels, in the order of the findings table.
+LABELS = {
+    "exit-3": "exit 3 (internal error)",
+    "traceback": "traceback on stderr",
+    "uncaught-exception": "crash: exception escaped main(), or killed by a signal (segfault)",
+    "hang": "hang (killed at the timeout)",
+    "slow": "refused, but slower than 10 s",
+    "wrong-exit-0": "wrong exit 0 (bad input accepted, or a failed simulation not noticed)",
+    "wrong-exit-1": "wrong exit 1 (bad input reported as a failed design)",
+    "wrong-exit-other": "other wrong exit code",
+    "refused-legal": "legal input refused (exit 2)",
+    "multi-line-stderr": "more than one stderr line",
+    "no-stderr-line": "exit 2 with nothing on stderr",
+    "stderr-over-4KiB": "stderr line over 4 KiB (echoes a huge value)",
+    "key-not-named": "message does not name the key",
+    "no-suggestion": "unknown key: nearest valid key not suggested",
+    "casadi-warnings": "CasADi WARNING(...) lines on stderr",
+    "files-written": "files or directories created",
+    "files-lost": "files removed or changed",
+    "dotfile-leftover": "temporary dot-file left behind",
+    "outputs-missing": "legal design: expected outputs not written",
+    "name-not-literal": "legal name not shown literally",
+    "raw-html": "HTML in the name not escaped in report.md/html",
+    "no-warning": "missing alternative: no warning naming it",
+}
+
+EXPECTED_OUTPUTS = {
+    "simulate": ("response.png", "metrics.json"), "rootlocus": ("rootlocus.png", "rootlocus.json"),
+    "compare": ("compare.md", "compare.csv"), "report": ("report.md", "report.html", "metrics.json"),
+    "invariant": ("gamma.png", "result.json"), "barycenter": ("fig1_deviations.png", "barycenter.json"),
+}
+
+
+def _stderr_lines(text):
+    # strict: every Unicode line boundary counts (\n, \r, \v, \f, \x1c-\x1e, \x85, \u2028, \u2029)
+    return [ln for ln in text.splitlines() if ln.strip()] if text.strip() else []
+
+
+_FULL_KEY = re.compile(r"^[\w.-]*\w$")
+
+
+def _named(key, text):
+    """``key`` occurs in ``text`` as a whole key (not inside a longer one); a fragment (``~frag``) anywhere."""
+    if key.startswith("~"):
+        return key[1:] in text
+    if key == "name":       # "must be a plain file name" is not naming the key `name`
+        text = text.replace("file name", "")
+    if not _FULL_KEY.match(key):
+        return key in text
+    lead = "" if not key[0].isalnum() and key[0] != "_" else r"(?<![\w.])"
+    return re.search(lead + re.escape(key) + r"(?![\w])", text) is not None
+
+
+_PREFIX = re.compile(r"^lincoulomb(?: [\w()-]+)?: (?:error: )?", re.M)
+
+
+def _message(stderr):
+    """stderr without the ``lincoulomb <command>: error:`` prefixes (the command name is not a key)."""
+    return _PREFIX.sub("", stderr)
+
+
+def _key_named(spec, stderr, prep):
+    subst = {"{file}": prep.file, "{out}": str(prep.out)}
+    unquoted = stderr.replace('"', "")     # a key outside TOML's bare-key letters is quoted as TOML writes it
+    for o in spec.split("|"):
+        for k, v in subst.items():
+            o = o.replace(k, v)
+        if _named(o, stderr) or _named(o, unquoted):
+            return True
+    return False
+
+
+def judge(case, command, result, before, after, prep):
+    """Failure labels of one run (empty when it meets the contract)."""
+    problems = []
+    err = result.stderr
+    lines = _stderr_lines(err)
+    if result.crashed:
+        problems.append("uncaught-exception")
+    if result.timed_out:
+        problems.append("hang")
+    code = result.code
+    if "Traceback (most recent call last)" in err:
+        problems.append("traceback")
+    if code == 3:
+        problems.append("exit-3")
+    if code is not None and code not in case.expect and code != 3:
+        if case.legal and code == 2:
+            problems.append("refused-legal")
+        elif code in (0, 1):
+            problems.append(f"wrong-exit-{code}")
+        else:
+            problems.append("wrong-exit-other")
+    if code == 2 and 2 in case.expect:
+        if not lines:
+            problems.append("no-stderr-line")
+        elif len(lines) > 1:
+            problems.append("multi-line-stderr")
+        if any(len(ln) > 4096 for ln in lines):
+            problems.append("stderr-over-4KiB")
+        msg = _message(err)
+        if lines and not all(_key_named(k, msg, prep) for k in case.keys):
+            problems.append("key-not-named")
+        echo = case.keys[0].split("|")[0].lstrip("~") if case.keys else ""
+        if lines and case.suggest and not _named(case.suggest, msg.replace(echo, "", 1)):
+            problems.append("no-suggestion")
+        if result.elapsed > 10:
+            problems.append("slow")
+    elif not case.legal and len(lines) > 1 and "multi-line-stderr" not in problems:
+        if case.cls != "exit1" or len(lines) > 2:
+            problems.append("multi-line-stderr")
+    if "WARNING(" in err:
+        problems.append("casadi-warnings")
+    # the tree
+    added = sorted(set(after) - set(before))
+    removed = sorted(set(before) - set(after))
+    changed = sorted(k for k in set(before) & set(after) if before[k] != after[k])
+    if any(Path(p).name.startswith(".") for p in added):
+        problems.append("dotfile-leftover")
+    if removed or changed:
+        problems.append("files-lost")
+    if case.legal:
+        if code in (0, 1):
+            problems += _judge_outputs(case, command, prep)
+        if case.cls == "missing-alternative" and command == "report" and code in (0, 1):
+            report = prep.out / "report.md"
+            text = err + (report.read_text() if report.is_file() else "")
+            if not all(_key_named(k, text, prep) for k in case.keys):
+                problems.append("no-warning")
+    elif added and not (case.cls == "exit1" and code == 1 and command != "simulate") and not (code == 0 in case.expect):
+        problems.append("files-written")
+    return problems
+
+
+def _judge_outputs(case, command, prep):
+    problems = []
+    out = prep.out
+    if case.cls == "missing-alternative":
+        if command == "report":
+            if not (out / "report.md").is_file():
+                problems.append("outputs-missing")
+        return problems
+    want = EXPECTED_OUTPUTS.get(command, ())
+    if not all((out / f).is_file() for f in want):
+        return ["outputs-missing"]
+    name = tomllib.loads(case.text)["name"]
+    for meta in ("metrics.json", "result.json", "barycenter.json"):
+        if (out / meta).is_file():
+            import json
+            data = json.loads((out / meta).read_text())
+            if isinstance(data, dict) and data.get("design") not in (None, name):
+                problems.append("name-not-literal")
+    if command == "report":
+        md = (out / "report.md").read_text()
+        html = (out / "report.html").read_text()
+        if case.check_html:
+            if "<img" in md.lower() or "<img onerror" in html.lower():
+                problems.append("raw-html")
+        elif name not in md and name.replace("$", "\\$") not in md:
+            problems.append("name-not-literal")
+        if not any(out.glob("*.png")):
+            problems.append("outputs-missing")
+    return problems
+
+
+def describe(problems):
+    return ", ".join(LABELS.get(p, p) for p in problems)
+
+
+def main(argv=None):
+    import argparse
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--list", action="store_true")
+    p.add_argument("--show", metavar="ID")
+    args = p.parse_args(argv)
+    cases = corpus()
+    if args.show:
+        case = next(c for c in cases if c.id == args.show)
+        print(case)
+        data = case.design_bytes()
+        if data is not None:
+            sys.stdout.write(data[:4000].decode("utf-8", "replace"))
+        return 0
+    if args.list:
+        for c in cases:
+            print(f"{c.id:<60} {c.cls:<20} {','.join(c.commands):<40} expect {c.expect} keys {c.keys}")
+        return 0
+    by = Counter(c.cls for c in cases)
+    runs = Counter()
+    for c in cases:
+        runs[c.cls] += len(c.commands)
+    print(f"{'class':<20} {'files':>5} {'runs':>5}  description")
+    for cls, desc in CLASSES.items():
+        print(f"{cls:<20} {by[cls]:>5} {runs[cls]:>5}  {desc}")
+    print(f"{'total':<20} {sum(by.values()):>5} {sum(runs.values()):>5}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,208 @@
+"""The hostile corpus against lincoulomb's command line (issue 10).
+
+Every case of `hostile_cases.corpus()` runs with every command that loads its kind of design, in a
+fresh temporary directory (the working directory, the design beside copies of the shipped ones,
+``--out <tmp>/out``). Each run must: exit with the expected code (2 for bad input), print exactly one
+stderr line naming the key (``section.key``; the file for unreadable files; the flag for bad flags),
+suggest the nearest valid key for an unknown one, print no traceback, and leave the directory tree
+exactly as it was (nothing written, nothing removed, no dot-file leftovers, no out dir).
+
+How a run is made:
+
+* in process (``lincoulomb.cli.main(argv)``, stderr captured at the file-descriptor level with capfd,
+  so C-level CasADi output counts too; warnings printed as outside pytest) for ordinary cases;
+* in a forked copy of this process (same ``main``, already imported, so fast) with a timeout and an
+  address-space limit for the cases that hang or eat memory on a broken tool (fifo, /dev/zero, huge
+  sizes, failing simulations);
+* by subprocess (``python -m lincoulomb``) for a smoke subset of those, the real entry point.
+
+The legal cases (``x$^$`` names must work, an HTML name is escaped, a missing alternative only warns)
+and the failing simulations (exit 1 with one reason line, no CasADi ``WARNING(...)``) have their own
+tests. A corpus case marked slow (a collision CVODES grinds on for 15 s) runs only with ``-m slow``.
+
+    python -m pytest -q test_hostile.py                 # about a minute on a fixed tool
+    python -m pytest -q test_hostile.py -k overflow     # one class
+    python -m pytest -q test_hostile.py -m slow         # the slow case(s) only
+"""
+
+import signal
+import sys
+import time
+import warnings
+
+import pytest
+
+import hostile_cases as hc
+
+CASES = hc.corpus()
+
+#: Time a bad input may take in process before it counts as a hang (the contract: refused quickly).
+INPROC_TIMEOUT = 10.0
+#: Legal designs compute: they get longer.
+LEGAL_TIMEOUT = 120.0
+FORK_TIMEOUT = 20.0
+SUBPROCESS_TIMEOUT = 30.0
+
+#: Run by subprocess as well (the brief: fifo, /dev/zero, huge sizes), one command each.
+SUBPROCESS_SMOKE = {
+    "parser-fifo": "check", "parser-devzero": "simulate", "size-name-50MB-tether": "check",
+    "size-orbits-1e6": "simulate", "size-study-steps-1e8": "barycenter",
+}
+
+
+def _params(select):
+    return [pytest.param(case, cmd, id=f"{case.id}-{cmd}") for case in CASES for cmd in case.commands
+            if select(case)]
+
+
+class _Hang(BaseException):
+    """Raised by SIGALRM inside main(): not an Exception, so main's catch-all does not turn it into exit 3."""
+
+
+def _alarm(signum, frame):
+    raise _Hang()
+
+
+def run_in_process(argv, timeout):
+    from lincoulomb.cli import main
+
+    start = time.monotonic()
+    code, timed_out, crashed = None, False, ""
+    old = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, timeout)
+    try:
+        with warnings.catch_warnings():
+            warnings.resetwarnings()
+            warnings.simplefilter("default")
+            warnings.showwarning = hc.show_warning
+            code = main(list(argv))
+    except _Hang:
+        timed_out = True
+    except BaseException as exc:     # noqa: BLE001 - whatever escapes main() is a finding
+        import traceback
+        traceback.print_exc()
+        crashed = f"{type(exc).__name__}: {exc}"[:300]
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    return hc.Result(code=code, stderr="", elapsed=time.monotonic() - start, timed_out=timed_out, crashed=crashed)
+
+
+def _explain(case, cmd, prep, result, problems, before, after):
+    added = sorted(set(after) - set(before))
+    removed = sorted(set(before) - set(after))
+    err = result.stderr if len(result.stderr) < 2000 else result.stderr[:2000] + "..."
+    return (f"\n{case.id} [{cmd}] ({case.cls}): {hc.describe(problems)}\n  argv: lincoulomb "
+            f"{' '.join(a if len(a) < 80 else a[:80] + '...' for a in prep.argv)}\n  expected exit {case.expect} "
+            f"naming {case.keys}{' suggesting ' + case.suggest if case.suggest else ''}; got {result.code}"
+            f"{' (timed out)' if result.timed_out else ''} in {result.elapsed:.2f} s"
+            f"{'; ' + result.crashed if result.crashed else ''}\n  stderr: {err!r}\n"
+            f"  added: {added[:8]}\n  removed: {removed[:8]}\n  note: {case.note}")
+
+
+def _run_case(case, cmd, tmp_path, how, capfd=None, monkeypatch=None, out_state=None):
+    prep = hc.prepare(case, cmd, tmp_path, out_state=out_state)
+    before = hc.snapshot(tmp_path)
+    if how == "inproc":
+        monkeypatch.chdir(prep.work)
+        capfd.readouterr()
+        result = run_in_process(prep.argv, LEGAL_TIMEOUT if case.legal else INPROC_TIMEOUT)
+        result.stderr = capfd.readouterr().err
+    elif how == "fork":
+        result = hc.run_forked(prep, timeout=LEGAL_TIMEOUT if case.legal else FORK_TIMEOUT)
+    else:
+        result = hc.run_subprocess(sys.executable, prep, timeout=SUBPROCESS_TIMEOUT)
+    after = hc.snapshot(tmp_path)
+    problems = hc.judge(case, cmd, result, before, after, prep)
+    assert not problems, _explain(case, cmd, prep, result, problems, before, after)
+
+
+SEPARATE = {"legal-name", "missing-alternative", "exit1"}
+
+
+@pytest.mark.parametrize("case,cmd", _params(lambda c: not c.isolate and c.cls not in SEPARATE))
+def test_bad_input_in_process(case, cmd, tmp_path, capfd, monkeypatch):
+    """Exit 2, one stderr line naming the key, nothing written or removed."""
+    _run_case(case, cmd, tmp_path, "inproc", capfd, monkeypatch)
+
+
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.isolate and c.cls not in SEPARATE))
+def test_bad_input_forked(case, cmd, tmp_path):
+    """The same for inputs that hang or exhaust memory on a broken tool (fifo, /dev/zero, huge sizes)."""
+    _run_case(case, cmd, tmp_path, "fork")
+
+
+@pytest.mark.parametrize("case,cmd", [pytest.param(c, SUBPROCESS_SMOKE[c.id], id=f"{c.id}-{SUBPROCESS_SMOKE[c.id]}")
+                                      for c in CASES if c.id in SUBPROCESS_SMOKE])
+def test_bad_input_subprocess(case, cmd, tmp_path):
+    """A few of those through the real entry point, ``python -m lincoulomb``."""
+    _run_case(case, cmd, tmp_path, "subprocess")
+
+
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.cls == "legal-name"))
+def test_legal_names(case, cmd, tmp_path, capfd, monkeypatch):
+    """``x$^$`` and friends must work (exit 0/1, figures written, the name literal); an HTML name is
+    escaped in report.md as in report.html."""
+    _run_case(case, cmd, tmp_path, "inproc", capfd, monkeypatch)
+
+
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.cls == "missing-alternative"))
+def test_missing_alternative(case, cmd, tmp_path, capfd, monkeypatch):
+    """A missing alternative: exit 0/1 (not 2), a warning naming it, and the report still written."""
+    _run_case(case, cmd, tmp_path, "inproc", capfd, monkeypatch)
+
+
+@pytest.mark.parametrize("case,cmd", [pytest.param(c, cmd, id=f"{c.id}-{cmd}",
+                                                   marks=[pytest.mark.slow] if c.slow else [])
+                                      for c in CASES if c.cls == "exit1" for cmd in c.commands])
+def test_failed_simulation_one_reason_line(case, cmd, tmp_path):
+    """A simulation that fails (craft collide): exit 1, at most 2 stderr lines, no CasADi WARNING(...)."""
+    _run_case(case, cmd, tmp_path, "fork")
+
+
+def _earlier_output_params():
+    """The first two bad-input cases of each class, with a command that takes --out."""
+    seen, out = {}, []
+    for case in CASES:
+        if case.legal or case.out_state != "absent" or case.argv is not None or case.cls in SEPARATE or case.slow:
+            continue
+        cmds = [c for c in case.commands if c in hc.TAKES_OUT]
+        if not cmds or seen.get(case.cls, 0) >= 2:
+            continue
+        seen[case.cls] = seen.get(case.cls, 0) + 1
+        out.append(pytest.param(case, cmds[0], id=f"{case.id}-{cmds[0]}"))
+    return out
+
+
+@pytest.mark.parametrize("case,cmd", _earlier_output_params())
+def test_earlier_output_survives(case, cmd, tmp_path, capfd, monkeypatch):
+    """--out already holds an earlier run's results: a bad input must leave every file as it was."""
+    _run_case(case, cmd, tmp_path, "fork" if case.isolate else "inproc", capfd, monkeypatch, out_state="earlier")
+
+
+def test_corpus_size():
+    by = {}
+    for c in CASES:
+        by[c.cls] = by.get(c.cls, 0) + 1
+    assert len(CASES) >= 150
+    assert all(by.get(cls, 0) >= 1 for cls in hc.CLASSES), by
+    kinds = {c.kind for c in CASES}
+    assert {"tether", "invariant", "barycenter"} <= kinds
+
+
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.id) for c in CASES if not c.legal and 2 in c.expect])
+def test_expectations_are_satisfiable(case, tmp_path):
+    """The judge itself: an ideal answer (exit 2, one line naming every key and the suggestion, nothing
+    written) passes, so a failure above is the tool's, not an impossible expectation."""
+    cmd = case.commands[0]
+    prep = hc.prepare(case, cmd, tmp_path)
+    names = []
+    for spec in case.keys:
+        first = spec.split("|")[0].lstrip("~").replace("{file}", prep.file).replace("{out}", str(prep.out))
+        names.append(first)
+    line = f"lincoulomb {cmd}: error: {'; '.join(names) or 'input'}: invalid"
+    if case.suggest:
+        line += f" (did you mean {case.suggest}?)"
+    result = hc.Result(code=2, stderr=line + "\n", elapsed=0.01)
+    tree = hc.snapshot(tmp_path)
+    assert hc.judge(case, cmd, result, tree, tree, prep) == []
