@@ -14,9 +14,9 @@ import argparse
 import contextlib
 import importlib
 import os
-import signal
 import sys
 
+from ..core.interrupt import Terminated
 from ..core.text import one_line
 
 __all__ = ["main", "COMMANDS"]
@@ -27,10 +27,6 @@ COMMANDS = ("report", "check", "simulate", "rootlocus", "compare", "robust", "in
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
-
-
-class Terminated(BaseException):
-    """Raised by the SIGTERM handler so that cleanup runs as for Ctrl-C."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -59,15 +55,10 @@ def build_parser():
     return parser
 
 
-def _terminate(signum, frame):
-    raise Terminated()
-
-
 def main(argv=None):
     """Run the command line; returns the exit status."""
     from ..core import interrupt
 
-    previous = signal.signal(signal.SIGTERM, _terminate) if _main_thread() else None
     interrupt.install()
     command = "lincoulomb"
     try:
@@ -82,7 +73,7 @@ def main(argv=None):
             return EXIT_BAD_INPUT
         command = f"lincoulomb {args.command}"
         code = _run(args, command)
-        interrupt.check()                  # a Ctrl-C that a library swallowed still ends the run as one
+        interrupt.check()                  # a Ctrl-C or SIGTERM that a library swallowed still ends the run as one
         return code
     except KeyboardInterrupt:
         print(f"{command}: interrupted", file=sys.stderr)
@@ -92,14 +83,6 @@ def main(argv=None):
         return EXIT_TERMINATED
     finally:
         interrupt.uninstall()
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
-
-
-def _main_thread():
-    import threading
-
-    return threading.current_thread() is threading.main_thread()
 
 
 def _run(args, command):

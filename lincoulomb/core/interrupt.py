@@ -1,51 +1,65 @@
-"""Ctrl-C that is never lost: a SIGINT handler that also remembers the interrupt.
+"""Ctrl-C and SIGTERM that are never lost: signal handlers that also remember the signal.
 
-Python raises `KeyboardInterrupt` wherever the main thread happens to be; raised
-inside a callback (a weakref finalizer of the import system, say) it is printed
-as "ignored" and the run goes on. `install` adds a flag the handler sets, and
-`check` (called before anything is published, `lincoulomb.core.output`) raises
-the interrupt again if it was swallowed, so an interrupted run never replaces
-the previous results.
+Python raises the handler's exception wherever the main thread happens to be;
+raised inside a callback (a weakref finalizer of the import system, say) it is
+printed as "ignored" and the run goes on, to exit 0 as if nothing had happened.
+`install` adds a flag each handler sets, and `check` (called before anything is
+published, `lincoulomb.core.output`, and once more when the command returns)
+raises the signal's exception again if it was swallowed, so an interrupted or
+terminated run never replaces the previous results and never reports success.
 """
 
 import signal
 import threading
 
-__all__ = ["install", "uninstall", "requested", "check"]
-
-_FLAG = threading.Event()
-_previous = None
+__all__ = ["Terminated", "install", "uninstall", "requested", "check"]
 
 
-def _handler(signum, frame):
-    _FLAG.set()
+class Terminated(BaseException):
+    """Raised by the SIGTERM handler so that cleanup runs as for Ctrl-C."""
+
+
+_INTERRUPTED = threading.Event()
+_TERMINATED = threading.Event()
+_previous: dict = {}
+
+
+def _on_sigint(signum, frame):
+    _INTERRUPTED.set()
     raise KeyboardInterrupt
 
 
+def _on_sigterm(signum, frame):
+    _TERMINATED.set()
+    raise Terminated()
+
+
 def install():
-    """Use the remembering SIGINT handler (main thread only); returns whether it was installed."""
-    global _previous
+    """Use the remembering SIGINT and SIGTERM handlers (main thread only); returns whether they were installed."""
     if threading.current_thread() is not threading.main_thread():
         return False
-    _FLAG.clear()
-    _previous = signal.signal(signal.SIGINT, _handler)
+    _INTERRUPTED.clear()
+    _TERMINATED.clear()
+    _previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
+    _previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
     return True
 
 
 def uninstall():
-    """Restore the SIGINT handler that `install` replaced."""
-    global _previous
-    if _previous is not None:
-        signal.signal(signal.SIGINT, _previous)
-        _previous = None
+    """Restore the handlers that `install` replaced."""
+    while _previous:
+        signum, handler = _previous.popitem()
+        signal.signal(signum, handler)
 
 
 def requested():
-    """Whether a Ctrl-C arrived since `install`."""
-    return _FLAG.is_set()
+    """Whether a Ctrl-C or a SIGTERM arrived since `install`."""
+    return _INTERRUPTED.is_set() or _TERMINATED.is_set()
 
 
 def check():
-    """Raise `KeyboardInterrupt` if a Ctrl-C arrived (even one that was swallowed)."""
-    if _FLAG.is_set():
+    """Raise `Terminated` or `KeyboardInterrupt` if the signal arrived (even if its exception was swallowed)."""
+    if _TERMINATED.is_set():
+        raise Terminated()
+    if _INTERRUPTED.is_set():
         raise KeyboardInterrupt
