@@ -4,7 +4,10 @@
 loads each one, runs the check of its kind (`CHECKS`: `lincoulomb.tether.check.check_design`,
 `lincoulomb.invariant.analyze_invariant`, `lincoulomb.barycenter.analysis.analyze_barycenter`,
 `lincoulomb.trio.analysis.analyze_trio`) and returns one `GateEntry` per file: its requirements, or the one-line reason it
-could not be judged. The status of an entry is 0 (every requirement holds), 1
+could not be judged. A two-craft design whose ``[requirements]`` set ``min_success_rate``,
+``min_debye_length_m`` or ``min_control_period_s`` is also judged by `lincoulomb.robust.RobustAnalysis`
+(its parametric bounds, sampled-control bounds and Monte Carlo: seconds, not milliseconds), so
+that the gate never passes a design that ``lincoulomb robust`` fails. The status of an entry is 0 (every requirement holds), 1
 (a requirement fails, or a simulation fails) or 2 (bad input); the gate's
 status is the worst of them.
 """
@@ -21,7 +24,11 @@ from pathlib import Path
 from .core.errors import ParameterError, SimulationError
 from .core.text import one_line
 
-__all__ = ["CHECKS", "GateEntry", "design_paths", "check_one", "run_gate", "gate_status"]
+__all__ = ["CHECKS", "ROBUST_REQUIREMENTS", "GateEntry", "design_paths", "check_one", "robust_requirements",
+           "run_gate", "gate_status"]
+
+#: The [requirements] keys of a two-craft design that only `lincoulomb.robust` can judge.
+ROBUST_REQUIREMENTS = ("min_success_rate", "min_debye_length_m", "min_control_period_s")
 
 #: The check of each design kind (`lincoulomb.designs.KINDS`): (module, function of the design).
 CHECKS = {"tether": (".tether.check", "check_design"),
@@ -42,6 +49,9 @@ class GateEntry:
         The design's name and kind, when it could be read.
     result : object or None
         The check of its kind (with ``requirements``), when it ran.
+    robust : tuple of RequirementResult
+        The verdicts of `lincoulomb.robust.RobustAnalysis` beyond the check's (sampled stability and the
+        `ROBUST_REQUIREMENTS` set), for a two-craft design that sets any of `ROBUST_REQUIREMENTS`.
     error : str or None
         Why the file is bad input (status 2).
     failure : str or None
@@ -52,12 +62,13 @@ class GateEntry:
     name: str | None = None
     kind: str | None = None
     result: Any = None
+    robust: tuple = ()
     error: str | None = None
     failure: str | None = None
 
     @property
     def requirements(self):
-        return () if self.result is None else self.result.requirements
+        return () if self.result is None else tuple(self.result.requirements) + self.robust
 
     @property
     def status(self):
@@ -110,11 +121,22 @@ def check_one(path: str | os.PathLike) -> GateEntry:
     module, function = CHECKS[kind]
     try:
         result = getattr(importlib.import_module(module, __package__), function)(design)
+        robust = robust_requirements(design) if kind == "tether" else ()
     except SimulationError as exc:
         return GateEntry(str(path), design.name, kind, failure=one_line(exc))
     except ParameterError as exc:
         return GateEntry(str(path), design.name, kind, error=one_line(exc))
-    return GateEntry(str(path), design.name, kind, result=result)
+    return GateEntry(str(path), design.name, kind, result=result, robust=robust)
+
+
+def robust_requirements(design) -> tuple:
+    """The verdicts of `lincoulomb.robust.RobustAnalysis` on a tether design that sets any of
+    `ROBUST_REQUIREMENTS` (without its nominal-stability row, which the check has); () otherwise."""
+    if all(getattr(design.requirements, key) is None for key in ROBUST_REQUIREMENTS):
+        return ()
+    from .robust.analysis import RobustAnalysis
+
+    return tuple(r for r in RobustAnalysis(design).requirements if r.name != "asymptotic_stability")
 
 
 def run_gate(paths: Iterable[str | os.PathLike],

@@ -97,3 +97,22 @@ def test_every_design_kind_has_a_check():
     assert set(CHECKS) == {k.name for k in KINDS}
     for module, function in CHECKS.values():
         assert callable(getattr(importlib.import_module(module, "lincoulomb"), function))
+
+
+def test_the_gate_judges_the_robustness_requirements_as_lincoulomb_robust_does(tmp_path, capsys):
+    """A design that `lincoulomb robust` fails (min_success_rate) must not pass `check`; both give the same rows."""
+    from lincoulomb.robust.analysis import RobustAnalysis
+    from lincoulomb.designs import load_tether_design
+
+    path = tmp_path / "robust.toml"
+    path.write_text((DESIGNS / "natarajan2006-robust.toml").read_text().replace("samples = 1000", "samples = 60"))
+    code = main(["check", str(path), "--json"])
+    d = json.loads(capsys.readouterr().out)
+    rows = {r["name"]: r for r in d["requirements"]}
+    robust = {r.name: r for r in RobustAnalysis(load_tether_design(path)).requirements}
+    assert {"sampled_stability", "min_debye_length_m", "min_control_period_s", "min_success_rate"} <= set(rows)
+    for name in ("min_success_rate", "min_control_period_s"):
+        assert rows[name]["value"] == pytest.approx(robust[name].value, rel=1e-12)
+        assert rows[name]["passed"] == bool(robust[name].passed)
+    assert rows["min_success_rate"]["passed"] is False and d["passed"] is False and code == 1
+    assert rows["min_control_period_s"]["value"] > 1800.0            # the sampled bound holds (about 7777 s)

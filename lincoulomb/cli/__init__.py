@@ -88,6 +88,7 @@ def main(argv=None):
 def _run(args, command):
     import warnings
 
+    from ..core import interrupt
     from ..core.errors import ParameterError, SimulationError
 
     # matplotlib's tick locator overflows on a diverging history (a legal result): not the user's business
@@ -95,9 +96,11 @@ def _run(args, command):
     try:
         return args.run(args)
     except ParameterError as exc:
+        interrupt.check()
         print(f"{command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except SimulationError as exc:
+        interrupt.check()
         print(f"{command}: simulation failed: {one_line(exc)}", file=sys.stderr)
         return EXIT_FAILED
     except BrokenPipeError:  # the reader of our output went away (``| head``): nothing more to say
@@ -105,12 +108,14 @@ def _run(args, command):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_BROKEN_PIPE
     except OSError as exc:  # an output path that cannot be written
+        interrupt.check()
         where = exc.filename or "output"
         print(f"{command}: error: {one_line(where)}: {one_line(exc.strerror or exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except (KeyboardInterrupt, Terminated):
         raise
     except Exception as exc:  # a bug: say so in one line, show the traceback on request
+        interrupt.check()          # a library that turned the signal into an error: the run was interrupted
         if os.environ.get("LINCOULOMB_DEBUG"):
             raise
         print(f"{command}: internal error: {type(exc).__name__}: {one_line(exc)} "

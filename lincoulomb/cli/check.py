@@ -23,8 +23,9 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def render_text(result, stream=None):
-    """The terminal summary of a `CheckResult` (Unicode symbols where the stream can show them)."""
+def render_text(result, stream=None, robust=()):
+    """The terminal summary of a `CheckResult` (Unicode symbols where the stream can show them), with the
+    robustness verdicts ``robust`` (`lincoulomb.gate.robust_requirements`) after the check's."""
     from ..core.fmt import num, symbols, verdict
 
     sym = symbols(stream)
@@ -54,10 +55,12 @@ def render_text(result, stream=None):
     else:
         lines.append(f"  {d['margins_note']}")
     lines.append("  requirement                value        limit        result")
-    for r in result.requirements:
+    rows = tuple(result.requirements) + tuple(robust)
+    for r in rows:
         lines.append(f"    {r.name:<24} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} {verdict(r.passed)}")
-    lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(
-        f"{r.name} ({r.detail or num(r.value, none=none)})" for r in result.failures))
+    failures = [r for r in rows if not r.passed]
+    lines.append("FAILED: " + "; ".join(f"{r.name} ({r.detail or num(r.value, none=none)})" for r in failures)
+                 if failures else "PASSED")
     return "\n".join(lines)
 
 
@@ -111,9 +114,13 @@ def run(args):
             print(f"lincoulomb {NAME}: simulation failed: {entry.failure}", file=sys.stderr)
             return status
         if args.json:
-            print(dumps(entry.result.to_dict()))
+            d = entry.result.to_dict()
+            if entry.robust:
+                d["requirements"] = [r.to_dict() for r in entry.requirements]
+                d["passed"] = entry.status == 0
+            print(dumps(d))
         elif entry.kind == "tether":
-            print(render_text(entry.result))
+            print(render_text(entry.result, robust=entry.robust))
         else:
             print(summary_line(entry))
         return status
