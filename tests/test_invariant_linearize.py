@@ -52,9 +52,16 @@ def test_circular_model_matches_finite_differences(circular):
 
 
 def test_circular_eigenvalues_match_the_verification(circular):
-    lam = np.sort_complex(np.linalg.eigvals(circular_model(circular).a))
-    ref = np.sort_complex(relative_equilibrium_eigenvalues(circular.shape, circular.products))
-    assert np.max(np.abs(lam - ref)) < 1e-9
+    from scipy.optimize import linear_sum_assignment
+
+    lam = np.linalg.eigvals(circular_model(circular).a)
+    ref = relative_equilibrium_eigenvalues(circular.shape, circular.products)
+    rows, cols = linear_sum_assignment(np.abs(lam[:, None] - ref[None, :]))      # pair them, whatever the order
+    lam, ref = lam[rows], ref[cols]
+    # the zero pair (spin phase, angular-momentum level) is a Jordan block: round-off splits it by ~sqrt(eps)
+    zero = np.abs(ref) < 1e-6
+    assert zero.sum() == 2 and np.all(np.abs(lam[zero]) < 1e-6)
+    assert np.max(np.abs(lam[~zero] - ref[~zero])) < 1e-9
     assert lam.real.max() == pytest.approx(2.38399, abs=1e-5)          # 3.2e6 per period
 
 
