@@ -564,7 +564,8 @@ def _parser(cases):
         _case(cases, id=f"parser-over-1MiB-{kind}", cls="parser", kind=kind, base=BASE[kind],
               text=text + pad * (1024 * 1024 // len(pad) + 100), keys=(FILE,),
               note="a valid design padded with comments past 1 MiB")
-        _case(cases, id=f"parser-bom-{kind}", cls="parser", kind=kind, base=BASE[kind], text="\ufeff" + text,
+        _case(cases, id=f"parser-bom-{kind}", cls="parser", kind=kind, base=BASE[kind],
+              text="\ufeff" + dump_toml(_settle_free(_fast(BASE[kind]))),
               keys=(FILE,), expect=(0, 1, 2), note="BOM: refusing (2, naming the file) or accepting are both legal")
     text = dump_toml(shipped(T))
     b = text.encode()
@@ -950,6 +951,12 @@ def _fast(base, *ops):
     if "momentum" in doc:                                    # barycenter
         doc["momentum"].update(orbits=0.1, samples=21, scales=[1.0, 2.0])
         doc.setdefault("study", {})["steps"] = 3
+    return doc
+
+
+def _settle_free(doc):
+    """``doc`` without the settling requirement, which a `_fast` run is too short to meet."""
+    doc.get("requirements", {}).pop("max_settling_orbits", None)
     return doc
 
 

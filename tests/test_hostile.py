@@ -100,16 +100,21 @@ def _explain(case, cmd, prep, result, problems, before, after):
             f"  added: {added[:8]}\n  removed: {removed[:8]}\n  note: {case.note}")
 
 
+def _may_compute(case):
+    """A legal design, or one that may be accepted (a BOM): it runs the whole command, so the long timeout."""
+    return case.legal or 0 in case.expect
+
+
 def _run_case(case, cmd, tmp_path, how, capfd=None, monkeypatch=None, out_state=None):
     prep = hc.prepare(case, cmd, tmp_path, out_state=out_state)
     before = hc.snapshot(tmp_path)
     if how == "inproc":
         monkeypatch.chdir(prep.work)
         capfd.readouterr()
-        result = run_in_process(prep.argv, LEGAL_TIMEOUT if case.legal else INPROC_TIMEOUT)
+        result = run_in_process(prep.argv, LEGAL_TIMEOUT if _may_compute(case) else INPROC_TIMEOUT)
         result.stderr = capfd.readouterr().err
     elif how == "fork":
-        result = hc.run_forked(prep, timeout=LEGAL_TIMEOUT if case.legal else FORK_TIMEOUT)
+        result = hc.run_forked(prep, timeout=LEGAL_TIMEOUT if _may_compute(case) else FORK_TIMEOUT)
     else:
         result = hc.run_subprocess(sys.executable, prep, timeout=SUBPROCESS_TIMEOUT)
     after = hc.snapshot(tmp_path)

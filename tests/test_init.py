@@ -25,7 +25,8 @@ def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, cap
     command = KINDS[kind][0]
     assert main(["init", kind, f"my-{kind}"]) == 0
     assert main([command, f"my-{kind}.toml"]) == 0
-    assert main(["check", f"my-{kind}.toml"]) == 0
+    if command != "check" and kind != "trio":    # `lincoulomb trio` is the trio check itself (20 s): not twice
+        assert main(["check", f"my-{kind}.toml"]) == 0
 
 
 @pytest.mark.parametrize("kind", sorted(KINDS))
