@@ -28,6 +28,12 @@
     alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
     [uncertainty]                     # optional: the Monte Carlo of `lincoulomb robust`
     samples = 1000                    # keys and distributions: lincoulomb.robust.designfile
+    [actuator]                        # optional: the craft hold voltages (lincoulomb.actuator)
+    sphere_radii_m = [1.0, 1.0]       # per craft a radius, or a list of radii (multi-sphere craft)
+    sphere_offsets_m = [[[0, 0, 0]], [[0, 0, 0]]]   # optional: per craft one [x, y, z] per sphere
+    max_abs_voltage_kV = 30.0         # optional
+    charging_time_constant_s = 60.0   # optional: first-order charging lag
+    max_abs_current_uA = 1.0          # optional: emitter current limit, |dq/dt| <= I_max
 
 Every value has a documented range (`BOUNDS` and the README's design-key
 table); a value outside it, or one whose derived quantities would not be
@@ -71,17 +77,30 @@ BOUNDS = {
     "requirements.min_success_rate": (0.0, 1.0),
     "requirements.min_debye_length_m": (0, 1e12),
     "requirements.min_control_period_s": (0, 1e9),
+    "requirements.max_abs_voltage_kV": (0, 1e6),
+    "requirements.min_lag_margin": (0, 1e9),
+    "actuator.sphere_radii_m": (1e-3, "half the closest approach of two craft's sphere centres"),
+    "actuator.sphere_offsets_m": (-1e3, 1e3),
+    "actuator.max_abs_voltage_kV": (1e-3, 1e4),
+    "actuator.charging_time_constant_s": (1e-6, 1e9),
+    "actuator.max_abs_current_uA": (1e-6, 1e9),
     **UNCERTAINTY_BOUNDS,
 }
 
-TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "uncertainty")
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "uncertainty",
+            "actuator")
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
                   "debye_length_m")
 CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
 SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
                    "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
 REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
-                    "min_success_rate", "min_debye_length_m", "min_control_period_s")
+                    "min_success_rate", "min_debye_length_m", "min_control_period_s", "max_abs_voltage_kV",
+                    "min_lag_margin")
+ACTUATOR_KEYS = ("sphere_radii_m", "sphere_offsets_m", "max_abs_voltage_kV", "charging_time_constant_s",
+                 "max_abs_current_uA")
+#: Most spheres one craft may have.
+MAX_SPHERES = 100
 
 _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
                      "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
@@ -215,7 +234,64 @@ def _requirements(t):
         min_success_rate=t.number("min_success_rate", minimum=0.0, maximum=1.0),
         min_debye_length_m=t.number("min_debye_length_m", positive=True, maximum=1e12),
         min_control_period_s=t.number("min_control_period_s", positive=True, maximum=1e9),
+        max_abs_voltage_kV=t.number("max_abs_voltage_kV", positive=True, maximum=1e6),
+        min_lag_margin=t.number("min_lag_margin", positive=True, maximum=1e9),
     )
+
+
+def _actuator(t, formation):
+    """The ``[actuator]`` section as `ActuatorParams` (None when absent)."""
+    if t is None:
+        return None
+    from ..actuator.params import ActuatorParams
+
+    raw = t.raw("sphere_radii_m", required=True)
+    if not isinstance(raw, list) or len(raw) != 2:
+        raise t.error("sphere_radii_m", f"must list the two craft's sphere radii (a number or a list of numbers "
+                                        f"per craft), got {show(raw)}")
+    radii = []
+    for craft in raw:
+        values = craft if isinstance(craft, list) else [craft]
+        if not 1 <= len(values) <= MAX_SPHERES:
+            raise t.error("sphere_radii_m", f"must give each craft 1 to {MAX_SPHERES} radii, got {show(craft)}")
+        radii.append(tuple(t._number("sphere_radii_m", v, minimum=1e-3, maximum=formation.separation)
+                           for v in values))
+    offsets = ()
+    if t.has("sphere_offsets_m"):
+        raw = t.raw("sphere_offsets_m")
+        if not isinstance(raw, list) or len(raw) != 2:
+            raise t.error("sphere_offsets_m", f"must list the two craft's sphere offsets, got {show(raw)}")
+        rows = []
+        for k, (craft, r) in enumerate(zip(raw, radii)):
+            if not isinstance(craft, list) or len(craft) != len(r):
+                raise t.error("sphere_offsets_m", f"craft {k + 1}: must give one [x, y, z] per sphere ({len(r)} "
+                                                  f"in sphere_radii_m), got {show(craft)}")
+            row = []
+            for vec in craft:
+                if not isinstance(vec, list) or len(vec) != 3:
+                    raise t.error("sphere_offsets_m", f"craft {k + 1}: each offset must be [x, y, z] in metres, "
+                                                      f"got {show(vec)}")
+                row.append(tuple(t._number("sphere_offsets_m", x, minimum=-1e3, maximum=1e3) for x in vec))
+            rows.append(tuple(row))
+        offsets = tuple(rows)
+    with context(t, {name: name for name in ACTUATOR_KEYS}):
+        actuator = ActuatorParams(
+            sphere_radii_m=tuple(radii), sphere_offsets_m=offsets,
+            max_abs_voltage_kV=t.number("max_abs_voltage_kV", minimum=1e-3, maximum=1e4),
+            charging_time_constant_s=t.number("charging_time_constant_s", minimum=1e-6, maximum=1e9),
+            max_abs_current_uA=t.number("max_abs_current_uA", minimum=1e-6, maximum=1e9),
+        )
+    # the spheres of the two craft must stay apart at the reference separation (craft 1 outward)
+    from ..actuator.elastance import elastance_matrix
+    from ..core.errors import ParameterError
+
+    spheres = actuator.craft_spheres([[formation.separation, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    try:
+        elastance_matrix([c for s in spheres for c in s[0]], [r for s in spheres for r in s[1]])
+    except ParameterError as exc:
+        key = "sphere_offsets_m" if t.has("sphere_offsets_m") else "sphere_radii_m"
+        raise t.error(key, f"at the reference separation {exc.message}") from None
+    return actuator
 
 
 def alternatives(t, path):
@@ -255,10 +331,16 @@ def tether_from_dict(data, path):
         bound = charge.number("max_abs_uC", required=True, minimum=1e-6, maximum=1e6) * 1e-6
     uncertainty = uncertainty_from_table(top.table("uncertainty", UNCERTAINTY_KEYS), formation, settings,
                                          MAX_CONTROL_STEPS)
+    actuator = _actuator(top.table("actuator", ACTUATOR_KEYS), formation)
+    req_table = top.table("requirements", REQUIREMENT_KEYS)
+    if actuator is None and requirements.max_abs_voltage_kV is not None:
+        raise req_table.error("max_abs_voltage_kV", "needs an [actuator] section (the craft's spheres)")
+    if requirements.min_lag_margin is not None and (actuator is None or actuator.charging_time_constant_s is None):
+        raise req_table.error("min_lag_margin", "needs [actuator] charging_time_constant_s")
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
                         requirements=requirements, max_abs_charge=bound,
                         alternatives=alternatives(top.table("report", ("alternatives",)), path),
-                        uncertainty=uncertainty)
+                        uncertainty=uncertainty, actuator=actuator)
 
 
 def _is_tether(data):
@@ -349,4 +431,12 @@ max_settling_orbits = 1.5        # 2 % settling of dL and psi, linear model [orb
 
 # [report]
 # alternatives = ["other-design.toml"]   # designs compared in the report, relative to this file
+
+# [actuator]                     # the craft hold voltages, not charges (check then reports voltages and the lag)
+# sphere_radii_m = [1.0, 1.0]    # per craft a sphere radius [m], or a list of radii (multi-sphere craft)
+# sphere_offsets_m = [[[0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0]]]  # per craft one [x, y, z] per sphere [m], orbit frame
+# max_abs_voltage_kV = 30.0      # largest |potential| a craft holds [kV]; commands are clipped to it
+# charging_time_constant_s = 60.0  # first-order lag of the realised charge [s]
+# max_abs_current_uA = 1.0       # emitter current limit [uA]: |dq/dt| <= I_max
+# (and in [requirements]: max_abs_voltage_kV = 30.0, min_lag_margin = 2.0)
 '''

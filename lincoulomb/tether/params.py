@@ -10,6 +10,7 @@ from typing import Protocol
 
 import numpy as np
 
+from ..actuator.params import ActuatorParams
 from ..core.errors import ParameterError
 from ..core.validate import finite
 from .formation import TwoCraftFormation
@@ -143,6 +144,12 @@ class Requirements:
         The design must stay stable down to this Debye length [m] (`lincoulomb.robust`).
     min_control_period_s : float, optional
         The sampled loop must stay stable at least up to this control period [s] (`lincoulomb.robust`).
+    max_abs_voltage_kV : float, optional
+        Hard limit on every craft's potential [kV]: the voltages at the reference charges and the peak of
+        the nonlinear loop with the actuator must stay within it (needs ``[actuator]``).
+    min_lag_margin : float, optional
+        Smallest ratio of the largest tolerable charging time constant to the actual one (needs
+        ``[actuator] charging_time_constant_s``).
     """
 
     min_gain_margin_db: float | None = None
@@ -152,10 +159,13 @@ class Requirements:
     min_success_rate: float | None = None
     min_debye_length_m: float | None = None
     min_control_period_s: float | None = None
+    max_abs_voltage_kV: float | None = None
+    min_lag_margin: float | None = None
 
     def __post_init__(self):
         for name in ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd",
-                     "max_settling_orbits", "min_success_rate", "min_debye_length_m", "min_control_period_s"):
+                     "max_settling_orbits", "min_success_rate", "min_debye_length_m", "min_control_period_s",
+                     "max_abs_voltage_kV", "min_lag_margin"):
             value = getattr(self, name)
             if value is not None:
                 object.__setattr__(self, name, finite(name, value))
@@ -181,6 +191,10 @@ class TetherDesign:
         resolved against the design file's folder).
     uncertainty : lincoulomb.robust.params.Uncertainty, optional
         What is uncertain about the design (``[uncertainty]``), for `lincoulomb.robust`; None if nothing.
+    actuator : lincoulomb.actuator.params.ActuatorParams, optional
+        The craft's spheres, voltage limit and charging dynamics (``[actuator]``); None: charges appear
+        as commanded.  The tether's craft hold their body frames aligned with the orbit frame (x radial
+        outward, y along-track, z orbit normal), so sphere offsets are given in it.
     """
 
     name: str
@@ -192,6 +206,7 @@ class TetherDesign:
     max_abs_charge: float | None = None
     alternatives: tuple = ()
     uncertainty: object = None
+    actuator: ActuatorParams | None = None
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
