@@ -1,0 +1,300 @@
+r"""A two-craft design flown in Basilisk (AVS Lab): the exported scenario script and its comparison.
+
+`scenario_script` writes a self-contained Basilisk scenario of a design's closed loop (the text of
+``lincoulomb export basilisk``): two `spacecraft.Spacecraft` under point-mass gravity with the design's
+mu, starting from the design's initial state (the inertial states are computed here, by
+`lincoulomb.tether.nonlinear.kinematics.initial_state`, and written as numbers), Basilisk's
+``msmForceTorque`` with the design's spheres, and a Python module that every control period evaluates
+the design's law on the measured states, turns the commanded charges into craft voltages through the
+elastance at the current geometry (V = S_c q, `lincoulomb.actuator.elastance`), clips them to the
+voltage limit and writes them to msmForceTorque.  Running it writes the CSV columns of
+``lincoulomb simulate`` plus the two voltages.
+
+`basilisk_comparison` runs that script (imported from its text, in process) at several dynamics steps
+and compares δL with lincoulomb's nonlinear sampled-control result
+(`lincoulomb.tether.nonlinear.nonlinear_response`, CVODES at tolerance 1e-10, the same control period).
+Basilisk holds each step's MSM force over the step (extForceTorque reads it once per step), so its
+error is first order in the step.  Between control instants the craft hold voltages, not charges:
+the charges msmForceTorque solves for drift with the separation; the comparison reports that drift.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..core.errors import ParameterError
+
+__all__ = ["MARKER", "DEFAULT_CONTROL_PERIOD_S", "DEFAULT_STEP_S", "ScenarioNumbers", "scenario_numbers",
+           "scenario_script", "load_scenario", "BasiliskRun", "BasiliskComparison", "basilisk_comparison"]
+
+#: The first line of every exported script: lincoulomb replaces a file only if it carries it.
+MARKER = b"# written by lincoulomb export basilisk: lincoulomb may replace this file (keep this line)"
+#: The control period of a design without ``simulation.control_period_s`` [s].
+DEFAULT_CONTROL_PERIOD_S = 60.0
+#: The default Basilisk dynamics step [s] (it must divide the control period).
+DEFAULT_STEP_S = 10.0
+#: msmForceTorque.cpp hard-codes k_c.
+BASILISK_COULOMB_CONSTANT = 8.99e9
+
+
+@dataclass(frozen=True)
+class ScenarioNumbers:
+    """Every number the exported scenario needs (SI units)."""
+
+    design_name: str
+    mu: float
+    masses_kg: tuple
+    separation_m: float
+    orbit_rate: float
+    orbit_period_s: float
+    q_ref_abs: float
+    q_equilibrium: float
+    gain: tuple
+    control_period_s: float
+    control_period_stated: bool
+    max_abs_charge_c: float | None
+    max_abs_voltage_v: float | None
+    sphere_radii_m: tuple
+    sphere_offsets_m: tuple
+    r1: tuple
+    v1: tuple
+    r2: tuple
+    v2: tuple
+    duration_s: float
+    law: str
+
+
+def _actuator(design):
+    actuator = getattr(design, "actuator", None)
+    if actuator is None:
+        raise ParameterError("[actuator]", "the Basilisk scenario needs the craft's spheres: add an [actuator] "
+                                           "section with sphere_radii_m (and max_abs_voltage_kV)")
+    if actuator.n_craft != 2:
+        raise ParameterError("actuator.sphere_radii_m", f"a two-craft tether needs 2 craft, got {actuator.n_craft}")
+    return actuator
+
+
+def scenario_numbers(design) -> ScenarioNumbers:
+    """The numbers of the scenario of a two-craft `TetherDesign` with an ``[actuator]`` section.
+
+    Raises
+    ------
+    ParameterError
+        Without ``[actuator]``, with a Debye length (msmForceTorque has no plasma shielding) or a
+        Coulomb constant other than Basilisk's 8.99e9.
+    """
+    from ..tether.nonlinear.equilibrium import reference_equilibrium
+    from ..tether.nonlinear.kinematics import initial_state
+
+    actuator = _actuator(design)
+    f, settings = design.formation, design.simulation
+    if f.debye_length is not None:
+        raise ParameterError("formation.debye_length_m", "Basilisk's msmForceTorque has no plasma shielding; "
+                                                         "remove the Debye length to export the design")
+    if f.coulomb_constant != BASILISK_COULOMB_CONSTANT:
+        raise ParameterError("formation.coulomb_constant", f"Basilisk's msmForceTorque uses k_c = 8.99e9, "
+                                                           f"the design {f.coulomb_constant!r}")
+    equilibrium = reference_equilibrium(f, settings.reference_charge)
+    x0 = initial_state(f, design.initial, equilibrium)
+    r_ref, l_ref, w = f.orbit_radius, f.separation, f.orbit_rate
+    big_r, big_v = x0[0:3] * r_ref, x0[3:6] * r_ref * w
+    rho, rho_dot = x0[6:9] * l_ref, x0[9:12] * l_ref * w
+    big_m = f.total_mass
+    r1, r2 = big_r + f.m2 / big_m * rho, big_r - f.m1 / big_m * rho
+    v1, v2 = big_v + f.m2 / big_m * rho_dot, big_v - f.m1 / big_m * rho_dot
+    period = settings.control_period
+    return ScenarioNumbers(
+        design_name=design.name, mu=f.mu, masses_kg=(f.m1, f.m2), separation_m=l_ref, orbit_rate=w,
+        orbit_period_s=f.orbit_period, q_ref_abs=abs(f.reference_charge_product),
+        q_equilibrium=equilibrium.charge_product, gain=tuple(float(k) for k in np.ravel(design.law.gain_nd)),
+        control_period_s=DEFAULT_CONTROL_PERIOD_S if period is None else float(period),
+        control_period_stated=period is not None, max_abs_charge_c=design.max_abs_charge,
+        max_abs_voltage_v=actuator.max_abs_voltage_V, sphere_radii_m=actuator.sphere_radii_m,
+        sphere_offsets_m=actuator.sphere_offsets_m, r1=tuple(map(float, r1)), v1=tuple(map(float, v1)),
+        r2=tuple(map(float, r2)), v2=tuple(map(float, v2)), duration_s=settings.orbits * f.orbit_period,
+        law=design.law.describe())
+
+
+def _vec(v):
+    return "(" + ", ".join(repr(float(x)) for x in v) + ")"
+
+
+def scenario_script(design, source: str | None = None) -> str:
+    """The Basilisk scenario script of ``design`` (Python source text); ``source`` names the design file."""
+    from ..core.version import __version__
+    from .scenario_body import BODY
+
+    n = scenario_numbers(design)
+    offsets = "(" + ", ".join("(" + ", ".join(_vec(o) for o in craft) + ",)" for craft in n.sphere_offsets_m) + ")"
+    radii = "(" + ", ".join(_vec(r)[:-1] + ",)" for r in n.sphere_radii_m) + ")"
+    period_note = ("simulation.control_period_s of the design" if n.control_period_stated else
+                   f"the design sets no simulation.control_period_s: lincoulomb's default {DEFAULT_CONTROL_PERIOD_S} s")
+    head = f'''#!/usr/bin/env python3
+{MARKER.decode()}
+"""Basilisk scenario of the lincoulomb design {n.design_name!r}{f" ({source})" if source else ""}.
+
+Written by lincoulomb {__version__} (`lincoulomb export basilisk`).  Two point-mass craft on the design's
+circular orbit under point-mass gravity, starting from the design's initial state; Basilisk's
+msmForceTorque with the design's spheres turns the craft voltages into forces; every control period a
+Python module evaluates the design's law ({n.law}) on the measured states and writes the voltages that
+hold the commanded charges at the current geometry, clipped to the voltage limit.
+
+    python {n.design_name}-basilisk.py [--step S] [--csv FILE] [--orbits N] [--output-step S]
+
+writes the columns of `lincoulomb simulate` (t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C,
+q2_C) plus V1_V and V2_V.  q1_C and q2_C are the charges msmForceTorque solves for at each row: equal to
+the commanded ones at the control instants, drifting with the separation in between (the voltages are
+held, not the charges).  Needs Basilisk (pip install bsk) and NumPy only.
+"""
+
+import argparse
+import math
+import sys
+
+import numpy as np
+from Basilisk.architecture import messaging, sysModel
+from Basilisk.simulation import extForceTorque, msmForceTorque, spacecraft
+from Basilisk.utilities import SimulationBaseClass, simHelpers, simIncludeGravBody
+
+# ---------------------------------------------------------------------------------------------------
+# The design's numbers (SI units), computed by lincoulomb at export time.
+# ---------------------------------------------------------------------------------------------------
+DESIGN_NAME = {n.design_name!r}
+MU = {n.mu!r}                          # gravitational parameter [m^3/s^2]
+MASSES_KG = {_vec(n.masses_kg)}
+L_REF = {n.separation_m!r}                        # reference separation [m]
+ORBIT_RATE = {n.orbit_rate!r}               # Omega [rad/s]; the orbit period is {n.orbit_period_s:.6g} s
+COULOMB_CONSTANT = {BASILISK_COULOMB_CONSTANT!r}             # k_c [N m^2/C^2], msmForceTorque's value
+Q_REF_ABS = {n.q_ref_abs!r}         # |Q_ref| = 3 Omega^2 L^3 m1 m2 / (k_c (m1 + m2)) [C^2] (Eq. 7)
+Q_EQUILIBRIUM = {n.q_equilibrium!r}    # the charge product the loop runs about [C^2]
+# the law: Q = Q_EQUILIBRIUM - Q_REF_ABS * GAIN . (psi, psi', dL/L_REF, dL'/L_REF), ' = d/d(ORBIT_RATE t)
+GAIN = {_vec(n.gain)}
+CONTROL_PERIOD_S = {n.control_period_s!r}            # {period_note}
+MAX_ABS_CHARGE_C = {n.max_abs_charge_c!r}           # [charge] max_abs_uC (None: unbounded)
+MAX_ABS_VOLTAGE_V = {n.max_abs_voltage_v!r}          # [actuator] max_abs_voltage_kV (None: unbounded)
+SPHERE_RADII_M = {radii}        # per craft its spheres' radii
+SPHERE_OFFSETS_M = {offsets}  # body-frame centres
+# inertial initial states [m, m/s]: the centre of mass on its circular orbit on the x axis, moving along y
+R1_0 = {_vec(n.r1)}
+V1_0 = {_vec(n.v1)}
+R2_0 = {_vec(n.r2)}
+V2_0 = {_vec(n.v2)}
+DURATION_S = {n.duration_s!r}          # simulation.orbits of the design
+DEFAULT_STEP_S = {DEFAULT_STEP_S!r}
+'''
+    return head + BODY
+
+
+def load_scenario(script: str, name: str = "lincoulomb_basilisk_scenario") -> types.ModuleType:
+    """The scenario script as a module (executed from its text; Basilisk is imported)."""
+    module = types.ModuleType(name)
+    module.__file__ = f"<{name}>"
+    exec(compile(script, module.__file__, "exec"), module.__dict__)
+    return module
+
+
+@dataclass(frozen=True)
+class BasiliskRun:
+    """One Basilisk run of the scenario at one dynamics step."""
+
+    step_s: float
+    t: np.ndarray                 # [s], every control period
+    dL: np.ndarray                # Basilisk's δL [m]
+    max_abs_diff_dL_m: float      # against lincoulomb at the same instants
+    max_abs_voltage_V: float
+    max_charge_drift: float       # largest |q(t) / q(t_k) - 1| of craft 1 between control instants
+
+
+@dataclass(frozen=True)
+class BasiliskComparison:
+    """lincoulomb's nonlinear sampled loop against the exported Basilisk scenario at several steps.
+
+    Attributes
+    ----------
+    t, dL : lincoulomb's δL [m] at the control instants (the Basilisk rows).
+    runs : one `BasiliskRun` per step, in the order given.
+    order : slope of log max|ΔδL| against log step (1 for a first-order error), None with one step.
+    extrapolated_diff_dL_m : max|δL_0 - δL_lincoulomb| with δL_0 the Richardson extrapolation to a zero step
+        of the two finest runs (first order: δL_0 = (r δL_fine - δL_coarse)/(r - 1), r the step ratio):
+        what remains once the step's error is removed (the charge drift of the held voltages, the
+        integrators' tolerances); None with one step.
+    """
+
+    design: str
+    control_period_s: float
+    orbits: float
+    t: np.ndarray
+    dL: np.ndarray
+    runs: tuple
+    order: float | None
+    extrapolated_diff_dL_m: float | None
+
+    def to_dict(self):
+        return {"design": self.design, "control_period_s": self.control_period_s, "orbits": self.orbits,
+                "order": self.order, "extrapolated_diff_dL_m": self.extrapolated_diff_dL_m,
+                "runs": [{"step_s": r.step_s, "max_abs_diff_dL_m": r.max_abs_diff_dL_m,
+                          "max_abs_voltage_V": r.max_abs_voltage_V, "max_charge_drift": r.max_charge_drift}
+                         for r in self.runs]}
+
+
+def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None = None) -> BasiliskComparison:
+    """Run the exported scenario of ``design`` at each Basilisk step and compare δL with lincoulomb.
+
+    lincoulomb's side is `nonlinear_response` with the scenario's control period (the design's, or
+    `DEFAULT_CONTROL_PERIOD_S`), sampled at the control instants by interpolating its output (a cubic
+    spline through ``samples_per_orbit`` raised so that the samples are at most a control period apart).
+    """
+    from scipy.interpolate import CubicSpline
+
+    from ..tether.nonlinear import nonlinear_response
+
+    numbers = scenario_numbers(design)
+    orbits = design.simulation.orbits if orbits is None else float(orbits)
+    if not (math.isfinite(orbits) and orbits > 0):
+        raise ParameterError("orbits", f"must be positive, got {orbits!r}")
+    period = numbers.control_period_s
+    per_orbit = max(design.simulation.samples_per_orbit, int(math.ceil(numbers.orbit_period_s / period)) * 4)
+    settings = dataclasses.replace(design.simulation, control_period=period, samples_per_orbit=per_orbit)
+    reference = nonlinear_response(dataclasses.replace(design, simulation=settings), orbits=orbits)
+    spline = CubicSpline(reference.t, reference.dL)
+    module = load_scenario(scenario_script(design))
+    runs = []
+    t_ref = dl_ref = None
+    for step in steps_s:
+        columns = module.run(float(step), orbits * numbers.orbit_period_s, period)
+        t, dl = columns["t_s"], columns["dL_m"]
+        keep = t <= reference.t[-1]
+        t, dl = t[keep], dl[keep]
+        if t_ref is None:
+            t_ref, dl_ref = t, spline(t)
+        runs.append(BasiliskRun(step_s=float(step), t=t, dL=dl,
+                                max_abs_diff_dL_m=float(np.max(np.abs(dl - spline(t)))),
+                                max_abs_voltage_V=float(np.max(np.abs([columns["V1_V"], columns["V2_V"]]))),
+                                max_charge_drift=_charge_drift(module, float(step), period)))
+    order = extrapolated = None
+    if len(runs) > 1:
+        errs = np.array([r.max_abs_diff_dL_m for r in runs])
+        steps = np.array([r.step_s for r in runs])
+        order = float(np.polyfit(np.log(steps), np.log(errs), 1)[0])
+        fine, coarse = sorted(runs, key=lambda r: r.step_s)[:2]
+        ratio = coarse.step_s / fine.step_s
+        n = min(fine.t.size, coarse.t.size)
+        zero_step = (ratio * fine.dL[:n] - coarse.dL[:n]) / (ratio - 1.0)
+        extrapolated = float(np.max(np.abs(zero_step - spline(fine.t[:n]))))
+    return BasiliskComparison(design=design.name, control_period_s=period, orbits=orbits, t=t_ref, dL=dl_ref,
+                              runs=tuple(runs), order=order, extrapolated_diff_dL_m=extrapolated)
+
+
+def _charge_drift(module, step, period, periods=20):
+    """Largest relative change of craft 1's charge within a control period, over the first ``periods``."""
+    columns = module.run(step, periods * period, step)
+    q = columns["q1_C"]
+    t = columns["t_s"]
+    k = np.floor(t / period + 1e-9).astype(int)
+    start = np.array([q[np.argmax(k == j)] for j in k])
+    return float(np.max(np.abs(q / start - 1.0)))
