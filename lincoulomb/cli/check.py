@@ -53,6 +53,11 @@ def render_text(result, stream=None):
                      f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
     else:
         lines.append(f"  {d['margins_note']}")
+    if result.actuator is not None:
+        from ..tether.check import actuator_rows
+
+        lines.append("  actuator:")
+        lines += [f"    {name}: {value}" for name, value in actuator_rows(result.actuator, sym)]
     lines.append("  requirement                value        limit        result")
     for r in result.requirements:
         lines.append(f"    {r.name:<24} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} {verdict(r.passed)}")

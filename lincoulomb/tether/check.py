@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from .params import TetherDesign
     from .response import Response
     from .stability import StabilityFigures
+    from ..actuator.analysis import ActuatorCheck
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
@@ -50,6 +51,7 @@ class CheckResult(Verdict):
     symbolic_routh: RouthArray | None
     figures: StabilityFigures
     requirements: tuple[RequirementResult, ...]
+    actuator: ActuatorCheck | None = None
 
     def tables(self):
         """Poles, stability figures and requirement verdicts, as in the report."""
@@ -66,8 +68,11 @@ class CheckResult(Verdict):
                    ("phase margin [°]", num(m.phase_margin_deg if self.routh.stable else None, ".1f")),
                    ("2 % settling δL, ψ [orbits]", f"{num(f.settling_orbits_dL, '.3f')}, "
                                                    f"{num(f.settling_orbits_psi, '.3f')}")]
-        return [("Closed-loop poles [Ω]", ("pole", "damping", "ω_n"), poles),
-                ("Stability", ("figure", "value"), figures)] + super().tables()
+        out = [("Closed-loop poles [Ω]", ("pole", "damping", "ω_n"), poles),
+               ("Stability", ("figure", "value"), figures)]
+        if self.actuator is not None:
+            out.append(("Actuator", ("figure", "value"), actuator_rows(self.actuator)))
+        return out + super().tables()
 
     def symbolic_conditions(self):
         """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""
@@ -136,6 +141,8 @@ class CheckResult(Verdict):
                 for p in sorted(f.uncontrollable_nd, key=lambda p: p.imag)],
             "requirements": [r.to_dict() for r in self.requirements],
         }
+        if self.actuator is not None:
+            out["actuator"] = self.actuator.to_dict()
         return out
 
 
@@ -166,6 +173,59 @@ def gain_margin_distance_db(margins):
     down = -20.0 * np.log10(lower) if lower > 0 else np.inf
     up = 20.0 * np.log10(upper) if np.isfinite(upper) else np.inf
     return float(min(down, up)), (-down if down <= up else up)
+
+
+def actuator_rows(a, sym=None):
+    """(figure, value) rows of an `ActuatorCheck`: what ``check`` prints and the report tabulates.
+
+    ``sym``: the symbols of `lincoulomb.core.fmt.symbols` (Unicode by default).
+    """
+    from ..core.fmt import UNICODE, num
+
+    sym = UNICODE if sym is None else sym
+    none = sym["none"]
+    tau = "tau~*" if sym is not UNICODE else "τ̃*"
+    ua = "uA" if sym["uC"] == "uC" else "μA"
+    v1, v2 = a.reference_voltages_V
+    rows = [("voltages at the reference charges [kV]", f"{v1 / 1e3:+.4f}, {v2 / 1e3:+.4f}")]
+    if a.max_abs_voltage_V is not None:
+        rows.append(("voltage limit [kV], margin", f"{a.max_abs_voltage_V / 1e3:g}, {a.voltage_margin:.1%} left"))
+    lag = a.lag
+    bound = f"{lag.tau_s:.5g}" if np.isfinite(lag.tau_s) else "none (any lag)"
+    rows.append(("largest tolerable charging time constant [s]", f"{bound} ({tau} = {lag.tau_nd:.5g}, {lag.method})"))
+    if a.charging_time_constant_s is not None:
+        rows.append(("charging time constant [s], lag margin",
+                     f"{a.charging_time_constant_s:g}, {num(a.lag_margin, '.4g', none='inf')}"))
+    nl = a.nonlinear
+    if nl is not None:
+        rows.append(("nonlinear loop with the actuator: peak |V| [kV] (commanded)",
+                     f"{nl.peak_voltage / 1e3:.4f} ({nl.peak_commanded_voltage / 1e3:.4f})"))
+        rows.append((f"nonlinear loop with the actuator: settling {sym['dL']}, {sym['psi']} [orbits]",
+                     f"{num(nl.response.settling_orbits('dL'), '.3f', none=none)}, "
+                     f"{num(nl.response.settling_orbits('psi'), '.3f', none=none)}"))
+        rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{nl.peak_current * 1e6:.4g}"))
+    elif a.nonlinear_error is not None:
+        rows.append(("nonlinear loop with the actuator", a.nonlinear_error))
+    return rows
+
+
+def _actuator_requirements(design, a):
+    req = design.requirements
+    rows = []
+    if req.max_abs_voltage_kV is not None:
+        peak = a.peak_commanded_voltage_V / 1e3
+        where = "at the reference charges" + ("" if a.nonlinear is None else " and over the nonlinear run")
+        ok = peak <= req.max_abs_voltage_kV and a.nonlinear_error is None
+        rows.append(RequirementResult("max_abs_voltage_kV", peak, req.max_abs_voltage_kV, ok,
+                                      f"largest |V| the law asks for [kV], {where}"
+                                      + ("" if a.nonlinear_error is None else f"; {a.nonlinear_error}")))
+    if req.min_lag_margin is not None:
+        margin = a.lag_margin
+        rows.append(RequirementResult("min_lag_margin", _finite_or_none(margin), req.min_lag_margin,
+                                      margin is not None and margin >= req.min_lag_margin,
+                                      f"largest tolerable charging time constant {a.lag.tau_s:.5g} s over the "
+                                      f"actual {a.charging_time_constant_s:g} s"))
+    return tuple(rows)
 
 
 def _requirements(design, routh, figures, violated):
@@ -234,5 +294,11 @@ def check_design(design: TetherDesign, linear: Response | None = None) -> CheckR
     figures = stability_figures(design, linear)
     partial = CheckResult(design, polynomial, routh, symbolic, figures, ())
     violated = partial.violated_conditions()
-    return CheckResult(design, polynomial, routh, symbolic, figures,
-                       _requirements(design, routh, figures, violated))
+    requirements = _requirements(design, routh, figures, violated)
+    actuator = None
+    if design.actuator is not None:        # only then: the actuator modules load here
+        from ..actuator.analysis import actuator_check
+
+        actuator = actuator_check(design)
+        requirements += _actuator_requirements(design, actuator)
+    return CheckResult(design, polynomial, routh, symbolic, figures, requirements, actuator)

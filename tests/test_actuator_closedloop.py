@@ -1,0 +1,129 @@
+"""The nonlinear loop with real actuators, the [actuator] section and what check reports (issue 15)."""
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lincoulomb.actuator.closedloop import actuator_response, reference_voltages
+from lincoulomb.actuator.elastance import K_C, msm_forces
+from lincoulomb.core.errors import DesignFileError
+from lincoulomb.designs import load_design
+
+ROOT = Path(__file__).resolve().parents[1]
+DESIGN = ROOT / "designs" / "natarajan2006-voltage.toml"
+
+
+@pytest.fixture(scope="module")
+def design():
+    return load_design(DESIGN)
+
+
+def _with(design, **changes):
+    return dataclasses.replace(design, actuator=dataclasses.replace(design.actuator, **changes))
+
+
+def test_reference_voltages_closed_form(design):
+    # q1 = -q2 = 1.4419 uC (Eqs. 21-22) between 1 m spheres 25 m apart: V = +-k_c q (1/R - 1/L)
+    q = design.formation.reference_charges[0]
+    v = reference_voltages(design)
+    assert v == pytest.approx([K_C * q * (1 - 1 / 25), -K_C * q * (1 - 1 / 25)], rel=1e-14)
+
+
+def test_fast_actuator_reproduces_the_charge_loop(design):
+    # an unbounded, nearly instantaneous actuator: charges -> voltages -> charges is the identity, and the
+    # loop is the charge-commanding nonlinear loop of lincoulomb.tether.nonlinear
+    from lincoulomb.tether.nonlinear.simulate import nonlinear_response
+
+    fast = _with(design, charging_time_constant_s=1e-3, max_abs_voltage_kV=None, max_abs_current_uA=None)
+    r = actuator_response(fast, orbits=1.0)
+    n = nonlinear_response(design, orbits=1.0)
+    assert np.max(np.abs(r.response.dL - n.dL)) < 1e-6 * design.formation.separation
+    assert np.max(np.abs(r.response.q1 - n.q1)) < 1e-4 * abs(n.q1[0])
+    # the realised voltages are what the elastance gives for the realised charges (the MSM forces agree too)
+    k = 37
+    L = design.formation.separation + r.response.dL[k]
+    spheres = [(np.array([[L, 0, 0]]), np.array([1.0])), (np.array([[0.0, 0, 0]]), np.array([1.0]))]
+    forces, _ = msm_forces(spheres, r.voltages[:, k])
+    assert forces[0][0] == pytest.approx(K_C * r.response.q1[k] * r.response.q2[k] / L**2, rel=1e-9)
+
+
+def test_voltage_limit_clips_and_current_limit_saturates(design):
+    clipped = actuator_response(_with(design, max_abs_voltage_kV=12.6), orbits=1.5)
+    # the realised charges lag the clipped targets by 1 s while L moves: within 1e-5 of the limit
+    assert clipped.peak_voltage <= 12.6e3 * (1 + 1e-5)
+    assert clipped.peak_commanded_voltage > 12.6e3 and clipped.voltage_saturated_fraction > 0
+    rate = actuator_response(_with(design, max_abs_current_uA=1.2e-5), orbits=1.5)
+    assert rate.peak_current <= 1.2e-11 * (1 + 1e-9)
+    assert rate.current_saturated_fraction > 0
+
+
+def test_check_reports_the_actuator(design):
+    from lincoulomb.tether.check import check_design
+
+    result = check_design(design)
+    a = result.actuator
+    assert a.lag.tau_s == pytest.approx(design.law.c2 / design.law.c1 / design.formation.orbit_rate, rel=1e-12)
+    assert a.lag.eigen_below < 0 < a.lag.eigen_above
+    assert a.lag_margin == pytest.approx(a.lag.tau_s / 1.0)
+    names = [r.name for r in result.requirements]
+    assert "max_abs_voltage_kV" in names and "min_lag_margin" in names
+    d = json.loads(json.dumps(result.to_dict()))
+    assert d["actuator"]["voltage_margin"] == pytest.approx(1 - a.reference_voltages_V[0] / 30e3)
+    # a lag beyond the bound fails min_lag_margin
+    slow = check_design(_with(design, charging_time_constant_s=5000.0))
+    assert not {r.name: r for r in slow.requirements}["min_lag_margin"].passed
+
+
+@pytest.mark.parametrize("section,message_key", [
+    ("sphere_radii_m = [1.0]", "actuator.sphere_radii_m"),
+    ("sphere_radii_m = [1.0, -1.0]", "actuator.sphere_radii_m"),
+    ("sphere_radii_m = [1.0, 24.5]", "actuator.sphere_radii_m"),          # the spheres would touch
+    ("sphere_radii_m = [1.0, \"a\"]", "actuator.sphere_radii_m"),
+    ("sphere_radii_m = [[0.5, 0.5], 1.0]", "actuator.sphere_offsets_m|actuator.sphere_radii_m"),
+    ("sphere_radii_m = [[0.5, 0.5], 1.0]\nsphere_offsets_m = [[[0, 1, 0]], [[0, 0, 0]]]", "actuator.sphere_offsets_m"),
+    ("sphere_radii_m = [1.0, 1.0]\nsphere_offsets_m = [[[0, 0]], [[0, 0, 0]]]", "actuator.sphere_offsets_m"),
+    ("sphere_radii_m = [1.0, 1.0]\nmax_abs_voltage_kV = 0", "actuator.max_abs_voltage_kV"),
+    ("sphere_radii_m = [1.0, 1.0]\ncharging_time_constant_s = -1", "actuator.charging_time_constant_s"),
+    ("sphere_radii_m = [1.0, 1.0]\nmax_abs_current_uA = true", "actuator.max_abs_current_uA"),
+    ("sphere_radii_m = [1.0, 1.0]\nvoltage = 3", "actuator.voltage"),
+])
+def test_bad_actuator_keys_name_the_key(tmp_path, section, message_key):
+    base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
+    path = tmp_path / "bad.toml"
+    path.write_text(base + "\n[actuator]\n" + section + "\n")
+    with pytest.raises(DesignFileError) as err:
+        load_design(path)
+    assert any(k == err.value.field for k in message_key.split("|")), err.value
+
+
+def test_actuator_requirements_need_the_section(tmp_path):
+    base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
+    path = tmp_path / "bad.toml"
+    path.write_text(base.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\nmin_lag_margin = 2"))
+    with pytest.raises(DesignFileError) as err:
+        load_design(path)
+    assert err.value.field == "requirements.min_lag_margin"
+
+
+def test_multi_sphere_craft_load_and_report_voltages(tmp_path):
+    base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
+    path = tmp_path / "multi.toml"
+    path.write_text(base + "\n[actuator]\nsphere_radii_m = [[0.5, 0.5], 1.0]\n"
+                           "sphere_offsets_m = [[[0, 1.5, 0], [0, -1.5, 0]], [[0, 0, 0]]]\n")
+    d = load_design(path)
+    v = reference_voltages(d)
+    # a two-sphere craft at the same charge holds a lower potential than one 0.5 m sphere would
+    assert 0 < v[0] < K_C * d.formation.reference_charges[0] / 0.5
+
+
+def test_check_cli_prints_the_actuator(capsys):
+    from lincoulomb.cli import main
+
+    assert main(["check", str(DESIGN)]) == 0
+    out = capsys.readouterr().out
+    assert "largest tolerable charging time constant [s]: 4513.3" in out
+    assert "voltages at the reference charges [kV]: +12.4443, -12.4443" in out
+    assert "min_lag_margin" in out
