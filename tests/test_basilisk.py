@@ -125,3 +125,154 @@ def test_several_spheres_per_craft(separation):
     assert relative(tl, tb) < 1e-9
     assert relative(np.concatenate(ql), np.concatenate(qb)) < 1e-9
     assert np.all(np.abs(tb) > 0)          # the offsets make torques: the check is not of zeros
+
+
+# --------------------------------------------------------------------------------------------------
+# The exported scenario: `lincoulomb export basilisk` and the comparison with lincoulomb's nonlinear loop
+# --------------------------------------------------------------------------------------------------
+
+import csv  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+
+from conftest import DESIGNS  # noqa: E402
+
+from lincoulomb.cli import main  # noqa: E402
+
+VOLTAGE_DESIGN = DESIGNS / "natarajan2006-voltage.toml"
+
+
+def _export(capfd, *argv):
+    code = main(["export", *map(str, argv)])
+    out, err = capfd.readouterr()
+    return code, out, err
+
+
+def _one_line_error(code, err, *names):
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err and "internal error" not in err
+    for name in names:
+        assert name in lines[0]
+
+
+def test_export_writes_a_marked_script_and_replaces_only_its_own(tmp_path, capfd):
+    out = tmp_path / "scenario.py"
+    code, stdout, _ = _export(capfd, "basilisk", VOLTAGE_DESIGN, "--out", out)
+    assert code == 0 and str(out) in stdout
+    text = out.read_text()
+    assert text.startswith("#!/usr/bin/env python3\n# written by lincoulomb export basilisk")
+    compile(text, str(out), "exec")                       # valid Python
+    assert "import lincoulomb" not in text and "from lincoulomb" not in text       # self-contained
+    assert _export(capfd, "basilisk", VOLTAGE_DESIGN, "--out", out)[0] == 0      # its own file: replaced
+    code, stdout, _ = _export(capfd, "basilisk", VOLTAGE_DESIGN)              # no --out: stdout
+    assert code == 0 and stdout == text
+
+
+def test_export_refuses_a_foreign_file(tmp_path, capfd):
+    foreign = tmp_path / "mine.py"
+    foreign.write_text("print('my own scenario')\n")
+    code, _, err = _export(capfd, "basilisk", VOLTAGE_DESIGN, "--out", foreign)
+    _one_line_error(code, err, "--out", str(foreign))
+    assert foreign.read_text() == "print('my own scenario')\n"
+
+
+@pytest.mark.parametrize("edit, names", [
+    (lambda t: (DESIGNS / "natarajan2006.toml").read_text(), ["[actuator]", "sphere_radii_m"]),   # no spheres
+    (lambda t: t.replace("orbit_rate_rad_s = 7.2915e-5", "orbit_rate_rad_s = 7.2915e-5\ndebye_length_m = 200.0"),
+     ["formation.debye_length_m"]),
+    (lambda t: t.replace("orbit_rate_rad_s = 7.2915e-5", "orbit_rate_rad_s = 7.2915e-5\ncoulomb_constant = 8.9875e9"),
+     ["formation.coulomb_constant"]),
+    (lambda t: t.replace("sphere_radii_m = [1.0, 1.0]", "sphere_radii_m = [1.0, -1.0]"), ["sphere_radii_m"]),
+])
+def test_export_bad_input_is_one_line_exit_2(tmp_path, capfd, edit, names):
+    design = tmp_path / "bad.toml"
+    design.write_text(edit(VOLTAGE_DESIGN.read_text()))
+    out = tmp_path / "scenario.py"
+    code, _, err = _export(capfd, "basilisk", design, "--out", out)
+    _one_line_error(code, err, *names)
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("argv, names", [
+    (["vizard", VOLTAGE_DESIGN], ["vizard"]),
+    (["basilisk", "/no/such/design.toml"], ["/no/such/design.toml"]),
+    (["basilisk", DESIGNS / "trio-geo.toml"], ["trio-geo.toml"]),
+    (["basilisk", VOLTAGE_DESIGN, "--out", "/no/such/dir/s.py"], ["--out"]),
+])
+def test_export_bad_arguments(capfd, argv, names):
+    code, _, err = _export(capfd, *argv)
+    _one_line_error(code, err, *names)
+
+
+def test_exported_scenario_runs_and_writes_simulates_columns(tmp_path, capfd):
+    """`python scenario.py --step S --csv FILE`: the columns of `lincoulomb simulate` plus the voltages; the
+    first row is the design's initial state; the charges at the control instants hold the equal magnitudes
+    of Eqs. 21-22 (the voltages were solved for them at that geometry)."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.tether.nonlinear import nonlinear_response
+
+    script = tmp_path / "scenario.py"
+    assert _export(capfd, "basilisk", VOLTAGE_DESIGN, "--out", script)[0] == 0
+    table = tmp_path / "run.csv"
+    done = subprocess.run([sys.executable, str(script), "--step", "30", "--orbits", "0.02", "--csv", str(table)],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    with open(table) as handle:
+        rows = list(csv.reader(handle))
+    design = load_tether_design(VOLTAGE_DESIGN)
+    simulate_columns = nonlinear_response(design, orbits=0.01).csv_text().splitlines()[0].split(",")
+    assert rows[0] == simulate_columns + ["V1_V", "V2_V"]
+    data = np.array(rows[1:], dtype=float)
+    first = dict(zip(rows[0], data[0]))
+    assert first["dL_m"] == pytest.approx(design.initial.dL, abs=1e-7)       # 4.2e7 m positions: ~1e-8 m
+    assert first["psi_rad"] == pytest.approx(design.initial.psi, abs=1e-9)
+    assert first["theta_rad"] == pytest.approx(design.initial.theta, abs=1e-9)
+    q1, q2 = data[:, rows[0].index("q1_C")], data[:, rows[0].index("q2_C")]
+    assert np.allclose(q1, -q2, rtol=1e-12, atol=0)
+    assert data.shape[0] == int(0.02 * design.formation.orbit_period // 60.0) + 1        # a row per 60 s period
+    from lincoulomb.actuator.basilisk import load_scenario
+
+    with pytest.raises(SystemExit) as stop:                 # a step that does not divide the control period
+        load_scenario(script.read_text()).main(["--step", "7", "--orbits", "0.01", "--csv", str(table)])
+    assert stop.value.code == 2 and "must divide the control period" in capfd.readouterr().err
+
+
+def _with_actuator(text, actuator):
+    return text.split("[actuator]")[0] + "[actuator]\n" + actuator
+
+
+def test_voltage_limit_clips_and_charges_follow_voltages(tmp_path):
+    """A 10 kV limit on 1 m spheres: the paper's manoeuvre asks 12.9 kV at first, so the voltages clip at
+    exactly 10 kV; the charges msmForceTorque solves are then those of the clipped voltages,
+    q1 = V (1/R - 1/L)^-1 / k_c for V1 = -V2 = V (two equal spheres)."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.actuator.basilisk import load_scenario, scenario_script
+
+    path = tmp_path / "clipped.toml"
+    path.write_text(_with_actuator(VOLTAGE_DESIGN.read_text(), "sphere_radii_m = [1.0, 1.0]\n"
+                                                               "max_abs_voltage_kV = 10.0\n"
+                                                               "charging_time_constant_s = 1.0\n"))
+    module = load_scenario(scenario_script(load_tether_design(path)))
+    columns = module.run(60.0, 1200.0)
+    v1, v2 = columns["V1_V"], columns["V2_V"]
+    assert np.max(np.abs(v1)) == 10e3 and np.all(v1 == -v2)
+    length = columns["dL_m"][0] + 25.0
+    assert columns["q1_C"][0] == pytest.approx(10e3 / (K_C * (1.0 - 1.0 / length)), rel=1e-12)
+
+
+def test_comparison_is_first_order_in_the_step():
+    """A short window (0.2 orbit) at 60 and 30 s steps: halving the step halves the difference to lincoulomb
+    (Basilisk holds each step's force), and Richardson's zero-step extrapolation leaves less than a tenth."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.actuator.basilisk import basilisk_comparison
+
+    result = basilisk_comparison(load_tether_design(VOLTAGE_DESIGN), steps_s=(60.0, 30.0), orbits=0.2)
+    coarse, fine = result.runs
+    assert 1.7 < coarse.max_abs_diff_dL_m / fine.max_abs_diff_dL_m < 2.3
+    assert 0.8 < result.order < 1.2
+    assert result.extrapolated_diff_dL_m < 0.1 * fine.max_abs_diff_dL_m
+    # the held voltages let the charges drift within a control period, but only by parts per million
+    assert 0 < fine.max_charge_drift < 1e-5
+    assert coarse.max_charge_drift == 0.0          # one step per period: no row between control instants

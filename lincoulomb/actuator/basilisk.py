@@ -227,6 +227,7 @@ class BasiliskComparison:
 
     design: str
     control_period_s: float
+    orbit_rate: float
     orbits: float
     t: np.ndarray
     dL: np.ndarray
@@ -286,7 +287,8 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
         n = min(fine.t.size, coarse.t.size)
         zero_step = (ratio * fine.dL[:n] - coarse.dL[:n]) / (ratio - 1.0)
         extrapolated = float(np.max(np.abs(zero_step - spline(fine.t[:n]))))
-    return BasiliskComparison(design=design.name, control_period_s=period, orbits=orbits, t=t_ref, dL=dl_ref,
+    return BasiliskComparison(design=design.name, control_period_s=period, orbit_rate=numbers.orbit_rate,
+                              orbits=orbits, t=t_ref, dL=dl_ref,
                               runs=tuple(runs), order=order, extrapolated_diff_dL_m=extrapolated)
 
 

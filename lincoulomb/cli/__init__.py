@@ -23,7 +23,7 @@ __all__ = ["main", "COMMANDS"]
 
 #: Command modules, in the order ``--help`` lists them.
 COMMANDS = ("report", "check", "simulate", "rootlocus", "compare", "robust", "invariant", "barycenter", "trio",
-            "init")
+            "export", "init")
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
