@@ -276,3 +276,19 @@ def test_comparison_is_first_order_in_the_step():
     # the held voltages let the charges drift within a control period, but only by parts per million
     assert 0 < fine.max_charge_drift < 1e-5
     assert coarse.max_charge_drift == 0.0          # one step per period: no row between control instants
+
+
+def test_a_basilisk_setup_becomes_an_actuator_section(write_design):
+    """Basilisk's unit-test spheres (craft 1: radii 1, 2 at r_SB_B (1,2,3), (4,5,6)) and a 1.5 m single
+    sphere, as the [actuator] section lincoulomb reads back unchanged."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.actuator.basilisk import actuator_section
+
+    radii = [[1.0, 2.0], [1.5]]
+    offsets = [[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], [[0.0, 0.0, 0.0]]]
+    text = actuator_section(radii, offsets, max_abs_voltage_kV=30.0, charging_time_constant_s=2.0)
+    design = load_tether_design(write_design((DESIGNS / "natarajan2006.toml").read_text().split("[report]")[0]
+                                             + text))
+    assert design.actuator.sphere_radii_m == ((1.0, 2.0), (1.5,))
+    assert design.actuator.sphere_offsets_m == (((1.0, 2.0, 3.0), (4.0, 5.0, 6.0)), ((0.0, 0.0, 0.0),))
+    assert design.actuator.max_abs_voltage_kV == 30.0 and design.actuator.charging_time_constant_s == 2.0

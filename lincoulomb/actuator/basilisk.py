@@ -30,7 +30,7 @@ import numpy as np
 from ..core.errors import ParameterError
 
 __all__ = ["MARKER", "DEFAULT_CONTROL_PERIOD_S", "DEFAULT_STEP_S", "ScenarioNumbers", "scenario_numbers",
-           "scenario_script", "load_scenario", "BasiliskRun", "BasiliskComparison", "basilisk_comparison"]
+           "scenario_script", "load_scenario", "actuator_section", "BasiliskRun", "BasiliskComparison", "basilisk_comparison"]
 
 #: The first line of every exported script: lincoulomb replaces a file only if it carries it.
 MARKER = b"# written by lincoulomb export basilisk: lincoulomb may replace this file (keep this line)"
@@ -252,7 +252,7 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
     """
     from scipy.interpolate import CubicSpline
 
-    from ..tether.nonlinear import nonlinear_response
+    from ..tether.nonlinear.simulate import nonlinear_response
 
     numbers = scenario_numbers(design)
     orbits = design.simulation.orbits if orbits is None else float(orbits)
@@ -264,14 +264,16 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
     reference = nonlinear_response(dataclasses.replace(design, simulation=settings), orbits=orbits)
     spline = CubicSpline(reference.t, reference.dL)
     module = load_scenario(scenario_script(design))
+    if not steps_s:
+        raise ParameterError("steps_s", "needs at least one Basilisk step")
     runs = []
-    t_ref = dl_ref = None
+    t_ref = dl_ref = np.empty(0)
     for step in steps_s:
         columns = module.run(float(step), orbits * numbers.orbit_period_s, period)
         t, dl = columns["t_s"], columns["dL_m"]
         keep = t <= reference.t[-1]
         t, dl = t[keep], dl[keep]
-        if t_ref is None:
+        if not t_ref.size:
             t_ref, dl_ref = t, spline(t)
         runs.append(BasiliskRun(step_s=float(step), t=t, dL=dl,
                                 max_abs_diff_dL_m=float(np.max(np.abs(dl - spline(t)))),
@@ -300,3 +302,39 @@ def _charge_drift(module, step, period, periods=20):
     k = np.floor(t / period + 1e-9).astype(int)
     start = np.array([q[np.argmax(k == j)] for j in k])
     return float(np.max(np.abs(q / start - 1.0)))
+
+
+def actuator_section(radii, offsets=None, max_abs_voltage_kV=None, charging_time_constant_s=None,
+                     max_abs_current_uA=None) -> str:
+    """The ``[actuator]`` section of a design file for a Basilisk multi-sphere set-up (TOML text).
+
+    ``radii`` and ``offsets`` are, per craft, what the Basilisk script hands to
+    ``MsmForceTorque.addSpacecraftToModel`` (the radii list and the body-frame sphere positions r_SB_B
+    [m]); Basilisk's scenarios read them from CSV rows x, y, z, r (``GOESR_bus_80_sphs.csv``).  The
+    text is validated as lincoulomb will read it (`ActuatorParams`).
+
+    >>> print(actuator_section([[1.0], [0.5, 0.5]], [[[0, 0, 0]], [[0, 0.8, 0], [0, -0.8, 0]]], 30.0))
+    [actuator]
+    sphere_radii_m = [[1.0], [0.5, 0.5]]
+    sphere_offsets_m = [[[0.0, 0.0, 0.0]], [[0.0, 0.8, 0.0], [0.0, -0.8, 0.0]]]
+    max_abs_voltage_kV = 30.0
+    <BLANKLINE>
+    """
+    from .params import ActuatorParams
+
+    params = ActuatorParams(tuple(tuple(r) for r in radii),
+                            () if offsets is None else tuple(tuple(tuple(v) for v in o) for o in offsets),
+                            max_abs_voltage_kV, charging_time_constant_s, max_abs_current_uA)
+
+    def toml(value):
+        if isinstance(value, (list, tuple)):
+            return "[" + ", ".join(toml(v) for v in value) + "]"
+        return repr(float(value))
+
+    lines = ["[actuator]", f"sphere_radii_m = {toml(params.sphere_radii_m)}"]
+    if offsets is not None:
+        lines.append(f"sphere_offsets_m = {toml(params.sphere_offsets_m)}")
+    for key in ("max_abs_voltage_kV", "charging_time_constant_s", "max_abs_current_uA"):
+        if getattr(params, key) is not None:
+            lines.append(f"{key} = {toml(getattr(params, key))}")
+    return "\n".join(lines) + "\n"
