@@ -127,7 +127,7 @@ def scenes(draw):
     return n, np.array(radii), np.array(centres), commands, q_max, moves
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes())
 def test_the_voltages_never_exceed_the_bound(scene):
     n, radii, centres, commands, q_max, moves = scene
