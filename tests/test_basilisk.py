@@ -292,3 +292,27 @@ def test_a_basilisk_setup_becomes_an_actuator_section(write_design):
     assert design.actuator.sphere_radii_m == ((1.0, 2.0), (1.5,))
     assert design.actuator.sphere_offsets_m == (((1.0, 2.0, 3.0), (4.0, 5.0, 6.0)), ((0.0, 0.0, 0.0),))
     assert design.actuator.max_abs_voltage_kV == 30.0 and design.actuator.charging_time_constant_s == 2.0
+
+
+@pytest.mark.slow
+def test_comparison_on_the_shipped_voltage_design_over_three_orbits():
+    """The paper's manoeuvre (natarajan2006-voltage, 1 m spheres, 30 kV, 60 s control period) over its 3
+    orbits at 20, 10 and 5 s Basilisk steps: each halving of the step halves the difference to lincoulomb's
+    nonlinear loop (first order), and the zero-step extrapolation agrees with lincoulomb to a tenth of the
+    finest run's difference."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.actuator.basilisk import basilisk_comparison
+
+    design = load_tether_design(VOLTAGE_DESIGN)
+    result = basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), drift_effect=True)
+    errs = [r.max_abs_diff_dL_m for r in result.runs]
+    assert all(1.8 < a / b < 2.2 for a, b in zip(errs, errs[1:]))
+    assert 0.9 < result.order < 1.1
+    # what does not shrink with the step: the drift of the charges under held voltages (and the rest)
+    assert result.extrapolated_diff_dL_m < 0.2 * errs[-1]
+    assert result.drift_effect_dL_m < 0.2 * errs[-1]
+    assert all(0 < r.max_charge_drift < 1e-5 for r in result.runs)
+    assert max(r.max_abs_voltage_V for r in result.runs) < 30e3       # the limit never bites on this manoeuvre
+    # holding the charges instead (lincoulomb's sampled model) leaves only Basilisk's step: exactly first order
+    held = basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), hold="charge")
+    assert 0.98 < held.order < 1.02

@@ -223,6 +223,8 @@ class BasiliskComparison:
         of the two finest runs (first order: δL_0 = (r δL_fine - δL_coarse)/(r - 1), r the step ratio):
         what remains once the step's error is removed (the charge drift of the held voltages, the
         integrators' tolerances); None with one step.
+    drift_effect_dL_m : max|δL(voltages held) - δL(charges held)| of two Basilisk runs at the finest step:
+        what the drift of the charges under held voltages does to δL (None unless asked for).
     """
 
     design: str
@@ -234,17 +236,26 @@ class BasiliskComparison:
     runs: tuple
     order: float | None
     extrapolated_diff_dL_m: float | None
+    hold: str = "voltage"
+    drift_effect_dL_m: float | None = None
 
     def to_dict(self):
         return {"design": self.design, "control_period_s": self.control_period_s, "orbits": self.orbits,
-                "order": self.order, "extrapolated_diff_dL_m": self.extrapolated_diff_dL_m,
+                "order": self.order, "extrapolated_diff_dL_m": self.extrapolated_diff_dL_m, "hold": self.hold,
+                "drift_effect_dL_m": self.drift_effect_dL_m,
                 "runs": [{"step_s": r.step_s, "max_abs_diff_dL_m": r.max_abs_diff_dL_m,
                           "max_abs_voltage_V": r.max_abs_voltage_V, "max_charge_drift": r.max_charge_drift}
                          for r in self.runs]}
 
 
-def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None = None) -> BasiliskComparison:
+def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None = None, hold: str = "voltage",
+                        drift_effect: bool = False) -> BasiliskComparison:
     """Run the exported scenario of ``design`` at each Basilisk step and compare δL with lincoulomb.
+
+    ``hold`` is what the craft hold between control instants in Basilisk: "voltage" (a power supply, the
+    exported scenario's default) or "charge" (voltages re-solved every step: lincoulomb's sampled model).
+    ``drift_effect`` adds a run at the finest step with the other hold, to measure what the charge drift
+    does to δL.
 
     lincoulomb's side is `nonlinear_response` with the scenario's control period (the design's, or
     `DEFAULT_CONTROL_PERIOD_S`), sampled at the control instants by interpolating its output (a cubic
@@ -269,7 +280,7 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
     runs = []
     t_ref = dl_ref = np.empty(0)
     for step in steps_s:
-        columns = module.run(float(step), orbits * numbers.orbit_period_s, period)
+        columns = module.run(float(step), orbits * numbers.orbit_period_s, period, hold)
         t, dl = columns["t_s"], columns["dL_m"]
         keep = t <= reference.t[-1]
         t, dl = t[keep], dl[keep]
@@ -289,14 +300,21 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
         n = min(fine.t.size, coarse.t.size)
         zero_step = (ratio * fine.dL[:n] - coarse.dL[:n]) / (ratio - 1.0)
         extrapolated = float(np.max(np.abs(zero_step - spline(fine.t[:n]))))
+    drift = None
+    if drift_effect:
+        finest = min(runs, key=lambda r: r.step_s)
+        other = module.run(finest.step_s, orbits * numbers.orbit_period_s, period,
+                           "charge" if hold == "voltage" else "voltage")["dL_m"][:finest.t.size]
+        drift = float(np.max(np.abs(other - finest.dL[:other.size])))
     return BasiliskComparison(design=design.name, control_period_s=period, orbit_rate=numbers.orbit_rate,
                               orbits=orbits, t=t_ref, dL=dl_ref,
-                              runs=tuple(runs), order=order, extrapolated_diff_dL_m=extrapolated)
+                              runs=tuple(runs), order=order, extrapolated_diff_dL_m=extrapolated,
+                              hold=hold, drift_effect_dL_m=drift)
 
 
 def _charge_drift(module, step, period, periods=20):
     """Largest relative change of craft 1's charge within a control period, over the first ``periods``."""
-    columns = module.run(step, periods * period, step)
+    columns = module.run(step, periods * period, step, "voltage")
     q = columns["q1_C"]
     t = columns["t_s"]
     k = np.floor(t / period + 1e-9).astype(int)

@@ -113,9 +113,11 @@ class ChargeController(sysModel.SysModel):
     the spacecraft (which have just written their states at this time) and before msmForceTorque.
     """
 
-    def __init__(self, period_ns):
+    def __init__(self, period_ns, hold="voltage"):
         super().__init__()
         self.period_ns = period_ns
+        self.hold = hold              # "voltage" (a real power supply); "charge" re-solves V = S_c q every step
+        self.charges = None
         self.stateInMsgs = [messaging.SCStatesMsgReader(), messaging.SCStatesMsgReader()]
         self.voltOutMsgs = [messaging.VoltMsg(), messaging.VoltMsg()]
         self.commands = []            # (t [s], commanded Q, applied charges, voltages) at each control instant
@@ -125,28 +127,34 @@ class ChargeController(sysModel.SysModel):
             msg.write(messaging.VoltMsgPayload(voltage=0.0), CurrentSimNanos, self.moduleID)
 
     def UpdateState(self, CurrentSimNanos):
-        if CurrentSimNanos % self.period_ns:
+        control = CurrentSimNanos % self.period_ns == 0
+        if not control and self.hold == "voltage":
             return
         states = [reader() for reader in self.stateInMsgs]
         r = [np.array(s.r_BN_N) for s in states]
         v = [np.array(s.v_BN_N) for s in states]
         sigmas = [np.array(s.sigma_BN) for s in states]
-        command, charges = charge_law(hill_coordinates(r[0], v[0], r[1], v[1])[0])
-        volts = craft_elastance(r, sigmas) @ charges
+        if control:
+            command, self.charges = charge_law(hill_coordinates(r[0], v[0], r[1], v[1])[0])
+        volts = craft_elastance(r, sigmas) @ self.charges
         if MAX_ABS_VOLTAGE_V is not None:
             volts = np.clip(volts, -MAX_ABS_VOLTAGE_V, MAX_ABS_VOLTAGE_V)
         for msg, volt in zip(self.voltOutMsgs, volts):
             msg.write(messaging.VoltMsgPayload(voltage=float(volt)), CurrentSimNanos, self.moduleID)
-        self.commands.append((CurrentSimNanos * 1e-9, command, charges, volts))
+        if control:
+            self.commands.append((CurrentSimNanos * 1e-9, command, self.charges, volts))
 
 
-def run(step_s=DEFAULT_STEP_S, duration_s=DURATION_S, output_step_s=None):
+def run(step_s=DEFAULT_STEP_S, duration_s=DURATION_S, output_step_s=None, hold="voltage"):
     """Fly the closed loop in Basilisk; returns the CSV columns (a dict of arrays) at every output step.
 
     step_s : the dynamics task rate [s] (Basilisk's RK4 step; the MSM force is computed at its start and
         held over it); it must divide CONTROL_PERIOD_S.
     duration_s : simulated time [s] (rounded down to whole steps).
     output_step_s : spacing of the rows [s], a multiple of step_s (default: CONTROL_PERIOD_S).
+    hold : "voltage" (default): the craft hold the voltages of each control instant, as a power supply
+        does, and their charges drift with the geometry; "charge": the voltages are re-solved every step
+        for the commanded charges (lincoulomb's sampled model, which holds charges; for comparisons).
     """
     step_ns = int(round(step_s * 1e9))
     period_ns = int(round(CONTROL_PERIOD_S * 1e9))
@@ -179,7 +187,9 @@ def run(step_s=DEFAULT_STEP_S, duration_s=DURATION_S, output_step_s=None):
         sim.AddModelToTask("dynTask", sc, 100)
         crafts.append(sc)
 
-    controller = ChargeController(period_ns)
+    if hold not in ("voltage", "charge"):
+        raise ValueError(f"hold must be 'voltage' or 'charge', got {hold!r}")
+    controller = ChargeController(period_ns, hold)
     controller.ModelTag = "chargeController"
     sim.AddModelToTask("dynTask", controller, 90)
 
@@ -249,11 +259,14 @@ def main(argv=None):
                         help="simulated time in orbits (default: the design's, %(default)s)")
     parser.add_argument("--output-step", type=float, default=None,
                         help="row spacing [s], a multiple of --step (default: the control period)")
+    parser.add_argument("--hold", choices=("voltage", "charge"), default="voltage",
+                        help="what the craft hold between control instants (default: voltage, as a power "
+                             "supply; charge: the voltages re-solved every step, lincoulomb's sampled model)")
     args = parser.parse_args(argv)
     if not (args.step > 0 and args.orbits > 0):
         parser.error("--step and --orbits must be positive")
     try:
-        columns = run(args.step, args.orbits * 2.0 * math.pi / ORBIT_RATE, args.output_step)
+        columns = run(args.step, args.orbits * 2.0 * math.pi / ORBIT_RATE, args.output_step, args.hold)
     except ValueError as exc:
         parser.error(str(exc))
     write_csv(columns, args.csv)
