@@ -35,7 +35,7 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["lag_symbol", "augmented_matrix", "lag_characteristic_polynomial", "lag_routh_array",
-           "law_lag_routh_array", "pd_max_lag_nd", "max_lag_nd", "max_real_pole", "LAG_SEARCH_RANGE"]
+           "law_lag_routh_array", "pd_max_lag_nd", "max_lag_nd", "max_real_pole", "LAG_SEARCH_RANGE", "lag_sweep"]
 
 #: The τ̃ range `max_lag_nd` searches (a lag beyond 1e3/Ω, 2.2 years at LEO... is "tolerates any").
 LAG_SEARCH_RANGE = (1e-8, 1e3)
@@ -163,3 +163,18 @@ def max_lag_nd(gain, iterations=60):
         else:
             hi = mid
     return lo, (lo, hi)
+
+
+def lag_sweep(law, orbit_rate, tau_star_nd=None, tau_actual_nd=None, count=241):
+    """(τ_c [s], largest Re(pole) [Ω]) over a log grid of lags: from three decades below τ̃* (or below the
+    design's lag τ̃, if smaller) to ten times τ̃* (1e-4 to 10 without a finite bound).
+
+    The eigenvalues of `augmented_matrix` at each lag: the figure of the lag margin.
+    """
+    if tau_star_nd is not None and np.isfinite(tau_star_nd) and tau_star_nd > 0:
+        lo = tau_star_nd * 1e-3 if tau_actual_nd is None else min(tau_star_nd * 1e-3, tau_actual_nd / 3.0)
+        grid = np.geomspace(lo, tau_star_nd * 10.0, count)
+    else:
+        grid = np.geomspace(1e-4, 10.0, count)
+    gain = np.asarray(law.gain_nd, dtype=float)
+    return grid / orbit_rate, np.array([max_real_pole(gain, t) for t in grid])

@@ -20,8 +20,8 @@ from .document import Equation, Figure, Section, Table
 __all__ = ["STEPS", "sections", "tether_sections"]
 
 #: Steps announced to the progress bar (the saturation step only with a charge bound, the robustness step only
-#: with an [uncertainty] section).
-STEPS = 8
+#: with an [uncertainty] section, the actuator step only with an [actuator] section).
+STEPS = 9
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -389,6 +389,83 @@ def _saturation(design, study):
     return section
 
 
+def _actuator(design, analysis):
+    """The actuator section of a design with ``[actuator]``: voltages and charges, the lag margin."""
+    from ..actuator.plots import lag_figure, voltage_figure
+    from ..tether.check import actuator_rows
+
+    a = analysis.check.actuator
+    act = design.actuator
+    section = Section("Actuators: voltages, charging lag, current limit")
+    radii = ", ".join("/".join(f"{r:g}" for r in craft) for craft in act.sphere_radii_m)
+    section.add(f"Each craft holds a potential, not a charge: spheres of radii {radii} m, "
+                + (f"|V| ≤ {act.max_abs_voltage_kV:g} kV, " if act.max_abs_voltage_kV is not None else "")
+                + (f"charging time constant {act.charging_time_constant_s:g} s, "
+                   if act.charging_time_constant_s is not None else "")
+                + (f"emitter current ≤ {act.max_abs_current_uA:g} μA. " if act.max_abs_current_uA is not None
+                   else ". ")
+                + "The potentials follow from the charges through the elastance matrix, for two single spheres "
+                  "V_i = k_c (q_i/R_i + q_j/L): with the paper's q₁ = −q₂ = q (Eqs. 21–22) and equal radii "
+                  "V = ±k_c q (1/R − 1/L).")
+    section.add(Table(("figure", "value"), tuple(actuator_rows(a))))
+    section.add(Equation(r"\tilde\tau^* = \frac{\tilde C_2}{\tilde C_1}, \qquad "
+                         r"\tau_c^* = \frac{\tilde C_2}{\tilde C_1\,\Omega}"),
+                "The charging lag the PD law tolerates: the Routh–Hurwitz array of the lag-augmented "
+                "loop reduces to C̃1 > 9, τ̃ > 0 and C̃2 > C̃1 τ̃ (lincoulomb.actuator.lag); other "
+                "laws: bisection on the CasADi Routh conditions. At the bound the lag cancels the "
+                "law's damping and both coupled pairs reach the imaginary axis.")
+    if analysis.lag_sweep is not None:
+        section.add(Figure("lag.png", lag_figure(analysis.lag_sweep, a.lag.tau_s, a.charging_time_constant_s,
+                                                 f"{design.name}: lag margin"),
+                           "The largest real part of the poles of the loop with the charging lag, from the "
+                           "eigenvalues of the augmented model, against the time constant. Look where it crosses "
+                           "zero: at the Routh–Hurwitz bound (dashed), which the eigenvalues confirm; the "
+                           "design's time constant (dot) sits far to the left when the lag margin is large."))
+    if a.nonlinear is not None:
+        section.add(Figure("voltages.png", voltage_figure(a.nonlinear, f"{design.name}: nonlinear loop with the "
+                                                                       "actuator"),
+                           "The nonlinear closed loop commanding voltages: the held potentials against what the "
+                           "law's charges would need (a), the realised charges (b), the emitter currents (c) and "
+                           "the response (d). Look at the start of (a): the largest potential is asked for at "
+                           "the initial error, and (c) shows how little current the loop needs."))
+    capture = analysis.actuator_capture
+    if capture is not None:
+        c = capture.to_dict()
+        section.add(f"Capture search (nonlinear, with the voltage clip, the lag and the current limit): the "
+                    f"loop converges from δL(0) up to {num(c['largest_captured_dL_m'], '.4g', ' m')} "
+                    f"(bracket {num(c['bracket_m'], '.5g')} m, searched up to {c['searched_up_to_m']:g} m, "
+                    f"{c['orbits']:g} orbits per run, converged: back to the libration residual band on the last "
+                    "orbit).")
+    elif a.nonlinear_error is not None:
+        section.add(f"Nonlinear loop with the actuator: {a.nonlinear_error}.")
+    section.add(*_basilisk_hook(design))
+    return section
+
+
+def _basilisk_hook(design):
+    """HOOK (issue 15, section 3): the Basilisk comparison figure of the actuator section.
+
+    `lincoulomb.actuator.basilisk` (optional extra ``lincoulomb[basilisk]``) provides the comparison; this
+    hook only calls it when Basilisk is installed and places its figure, else says why it is absent.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("Basilisk") is None:
+        return ("*Basilisk comparison: not shown (Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`).*",)
+    try:
+        from ..actuator.basilisk import basilisk_comparison
+        from ..actuator.basilisk_plots import basilisk_comparison_figure
+    except ImportError as exc:
+        return (f"*Basilisk comparison: not available ({one_line(str(exc))}).*",)
+    comparison = basilisk_comparison(design)
+    return (Figure("basilisk.png", basilisk_comparison_figure(comparison, f"{design.name}: lincoulomb against "
+                                                                          "Basilisk msmForceTorque"),
+                   "δL from lincoulomb's nonlinear sampled loop and from the exported Basilisk scenario "
+                   "(msmForceTorque with the design's spheres) at several Basilisk steps, their difference, and "
+                   "its largest value against the step: Basilisk holds the force over each step, so the "
+                   "difference is first order in the step."),)
+
+
 def _comparison(design, rows, missing):
     rows = [r.to_dict() for r in rows]
     headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
@@ -544,6 +621,9 @@ def tether_sections(analysis, progress):
     sections = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
     if saturation is not None:
         sections.append(_saturation(design, saturation))
+    if design.actuator is not None:
+        progress.step("actuator study")
+        sections.append(_actuator(design, analysis))
     robust = None
     if design.uncertainty is not None:
         from ..robust.analysis import RobustAnalysis
@@ -565,6 +645,9 @@ def tether_sections(analysis, progress):
         "comparison": [r.to_dict() for r in rows],
         "saturation": None if saturation is None else saturation.to_dict(),
     }
+    if design.actuator is not None:
+        capture = analysis.actuator_capture
+        metrics["actuator_capture"] = None if capture is None else capture.to_dict()
     if robust is not None:
         metrics["passed"] = analysis.passed and all(r.passed for r in extra)
         metrics["robust"] = robust.to_dict()

@@ -142,6 +142,28 @@ class TetherAnalysis(Verdict):
         return saturation_study(self.design, linear=self.linear, nonlinear=self._nonlinear)
 
     @cached_property
+    def actuator_capture(self):
+        """Largest initial δL the loop with the ``[actuator]`` still captures (`lincoulomb.actuator.closedloop.
+        CaptureSearch`), None without the section or when the actuator loop is not simulated."""
+        if self.design.actuator is None or self.check.actuator is None or self.check.actuator.nonlinear is None:
+            return None
+        from ..actuator.closedloop import capture_search
+
+        return capture_search(self.design)
+
+    @cached_property
+    def lag_sweep(self):
+        """(tau_c [s], max Re(pole) [Ω]) of the lag-augmented loop over a log grid around the bound, None without
+        ``[actuator]`` (`lincoulomb.actuator.lag.lag_sweep`)."""
+        if self.design.actuator is None:
+            return None
+        from ..actuator.lag import lag_sweep
+
+        tau_c = self.design.actuator.charging_time_constant_s
+        w = self.design.formation.orbit_rate
+        return lag_sweep(self.design.law, w, self.check.actuator.lag.tau_nd, None if tau_c is None else tau_c * w)
+
+    @cached_property
     def comparison(self):
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
         from .compare import compare

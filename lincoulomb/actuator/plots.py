@@ -1,0 +1,78 @@
+"""Figures of the actuator: voltages and charges of the nonlinear loop, the lag margin (matplotlib `Figure`s)."""
+
+import numpy as np
+
+from ..core.figures import literal, new_figure
+
+__all__ = ["voltage_figure", "lag_figure"]
+
+
+def _panel(ax, letter, text):
+    ax.set_title(f"({letter}) {text}", loc="left", fontsize=9.5)
+
+
+def voltage_figure(response, title=""):
+    """The nonlinear loop with the actuator: potentials (a), charges (b), emitter currents (c), δL and ψ (d).
+
+    ``response`` is an `lincoulomb.actuator.closedloop.ActuatorResponse`.  In (a) thick lines are the held
+    (clipped) potentials, thin dashed ones what the law's charges would need, dotted the limit.
+    """
+    fig = new_figure(figsize=(7.5, 9.0))
+    axes = fig.subplots(4, 1, sharex=True)
+    r = response.response
+    t = r.t_orbits
+    for k, colour in ((0, "C0"), (1, "C3")):
+        axes[0].plot(t, response.voltages[k] / 1e3, color=colour, lw=2.0, label=f"V{k + 1} held")
+        axes[0].plot(t, response.commanded_voltages[k] / 1e3, "--", color=colour, lw=0.8, label=f"V{k + 1} commanded")
+        axes[2].plot(t, response.currents[k] * 1e6, color=colour, lw=1.2, label=f"dq{k + 1}/dt")
+    if response.max_abs_voltage is not None:
+        for sign in (1, -1):
+            axes[0].axhline(sign * response.max_abs_voltage / 1e3, color="k", ls=":", lw=0.9,
+                            label="±V_max" if sign > 0 else None)
+    if response.max_abs_current is not None and response.peak_current > 0.2 * response.max_abs_current:
+        for sign in (1, -1):
+            axes[2].axhline(sign * response.max_abs_current * 1e6, color="k", ls=":", lw=0.9,
+                            label="±I_max" if sign > 0 else None)
+    axes[1].plot(t, r.q1 * 1e6, color="C0", label="q1")
+    axes[1].plot(t, r.q2 * 1e6, color="C3", label="q2")
+    axes[3].plot(t, r.dL, color="C2", label="δL [m]")
+    axes[3].plot(t, r.psi, color="C1", label="ψ [rad]")
+    texts = ("craft potentials [kV]: held (thick) and commanded (dashed)", "realised charges [μC]",
+             "emitter currents dq/dt [μA]", "δL [m] and ψ [rad]")
+    for ax, letter, text in zip(axes, "abcd", texts):
+        _panel(ax, letter, text)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7.5, loc="upper right", ncol=2)
+    axes[-1].set_xlabel("time [orbits]")
+    if title:
+        fig.suptitle(literal(title))
+    fig.tight_layout()
+    return fig
+
+
+def lag_figure(sweep, bound_s, actual_s=None, title=""):
+    """Largest real part of the lag-augmented loop's poles against the charging time constant (log axis).
+
+    ``sweep`` = (τ_c [s], max Re(pole) [Ω]) (`lincoulomb.actuator.lag.lag_sweep`); the vertical line is the
+    Routh-Hurwitz bound τ_c*, the marker the design's τ_c.
+    """
+    fig = new_figure(figsize=(7.0, 3.8))
+    ax = fig.subplots()
+    taus, real = sweep
+    ax.semilogx(taus, real, color="C0", lw=1.6, label="max Re(pole), eigenvalues")
+    ax.axhline(0.0, color="k", lw=0.8)
+    if bound_s is not None and np.isfinite(bound_s):
+        ax.axvline(bound_s, color="C3", ls="--", lw=1.2, label=f"Routh–Hurwitz bound τ_c* = {bound_s:.5g} s")
+    if actual_s is not None:
+        lo = taus[0]
+        x = max(actual_s, lo)
+        ax.plot([x], [np.interp(np.log(x), np.log(taus), real)], "o", color="C2",
+                label=f"design τ_c = {actual_s:g} s" + (" (left of the axis)" if actual_s < lo else ""))
+    ax.set_xlabel("charging time constant τ_c [s]")
+    ax.set_ylabel("max Re(pole) [Ω]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(literal(title), fontsize=10)
+    fig.tight_layout()
+    return fig
