@@ -9,7 +9,7 @@ import pytest
 
 from lincoulomb.actuator.closedloop import actuator_response, reference_voltages
 from lincoulomb.actuator.elastance import K_C, msm_forces
-from lincoulomb.core.errors import DesignFileError
+from lincoulomb.core.errors import DesignFileError, SimulationError
 from lincoulomb.designs import load_design
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -127,3 +127,37 @@ def test_check_cli_prints_the_actuator(capsys):
     assert "largest tolerable charging time constant [s]: 4513.3" in out
     assert "voltages at the reference charges [kV]: +12.4443, -12.4443" in out
     assert "min_lag_margin" in out
+
+
+def test_current_limit_below_the_loops_peak_current_loses_the_manoeuvre(design):
+    # the loop without a current limit needs |dq/dt| up to I_peak; with 0.7 I_peak it no longer converges
+    # from the design's initial state, with 1.25 I_peak it does (and the charges never change faster)
+    from lincoulomb.tether.saturation import converges
+
+    free = _with(design, max_abs_current_uA=None)
+    peak = actuator_response(free, orbits=4.0).peak_current
+    for factor, expected in ((0.7, False), (1.25, True)):
+        limited = _with(design, max_abs_current_uA=factor * peak * 1e6)
+        try:
+            r = actuator_response(limited, orbits=4.0)
+            ok = converges(limited, r.response)
+            assert r.peak_current <= factor * peak * (1 + 1e-9)
+        except SimulationError:   # the craft drift apart
+            ok = False
+        assert ok is expected
+
+
+@pytest.mark.slow
+def test_capture_grows_with_the_current_limit(design):
+    from lincoulomb.actuator.closedloop import current_limit_study
+
+    study = current_limit_study(design, factors=(0.9, 1.0, 1.5, 2.0), iterations=8)
+    captured = [c.largest_dL_m for _, _, c in study.rows]
+    assert all(b >= a for a, b in zip(captured, captured[1:]))
+    # well above the peak current the capture is the voltage-limited one of the design's own 10 uA
+    from lincoulomb.actuator.closedloop import capture_search
+
+    assert captured[-1] == pytest.approx(capture_search(design, iterations=8).largest_dL_m, abs=1e-3)
+    # the design's manoeuvre converges exactly when the capture reaches its dL(0)
+    for _, ok, c in study.rows:
+        assert ok == (c.largest_dL_m is not None and c.largest_dL_m >= design.initial.dL)

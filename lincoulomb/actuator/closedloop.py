@@ -44,7 +44,7 @@ if TYPE_CHECKING:
     from ..tether.params import TetherDesign
 
 __all__ = ["TRACKING_TIME_S", "ActuatorResponse", "actuator_response", "actuator_responses", "capture_search",
-           "reference_voltages", "CaptureSearch"]
+           "reference_voltages", "CaptureSearch", "CurrentLimitStudy", "current_limit_study"]
 
 #: Time constant of the emitter's tracking when only a current limit is given [s].
 TRACKING_TIME_S = 1.0
@@ -339,3 +339,42 @@ def capture_search(design: TetherDesign, limit: float | None = None, iterations:
         if hi - lo < 1e-4 * design.formation.separation:
             break
     return CaptureSearch(lo, (lo, hi), limit, CAPTURE_ORBITS)
+
+
+#: Current limits of `current_limit_study`, as multiples of the peak |dq/dt| of the loop without a limit.
+CURRENT_FACTORS = (0.7, 0.8, 0.85, 0.9, 1.0, 1.25, 1.5, 2.0)
+
+
+@dataclass(frozen=True)
+class CurrentLimitStudy:
+    """What the emitter current limit does: per limit, whether the design's manoeuvre converges and the capture.
+
+    ``unlimited_peak_A`` is the peak |dq/dt| of the loop without a current limit (the voltage clip and the lag
+    kept); ``rows`` are (limit [A], design's manoeuvre converges, `CaptureSearch`).
+    """
+
+    unlimited_peak_A: float
+    rows: tuple
+
+    def to_dict(self):
+        return {"unlimited_peak_current_uA": self.unlimited_peak_A * 1e6,
+                "rows": [{"max_abs_current_uA": i * 1e6, "design_converges": ok, **c.to_dict()}
+                         for i, ok, c in self.rows]}
+
+
+def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iterations: int = 10) -> CurrentLimitStudy:
+    """The capture search (`capture_search`) at current limits ``factors`` x the unlimited loop's peak current."""
+    from ..tether.saturation import converges
+
+    free = dataclasses.replace(design, actuator=dataclasses.replace(design.actuator, max_abs_current_uA=None))
+    peak = actuator_response(free, orbits=CAPTURE_ORBITS).peak_current
+    rows = []
+    for factor in factors:
+        limited = dataclasses.replace(design, actuator=dataclasses.replace(design.actuator,
+                                                                           max_abs_current_uA=factor * peak * 1e6))
+        try:
+            ok = converges(limited, actuator_response(limited, orbits=CAPTURE_ORBITS).response)
+        except SimulationError:
+            ok = False
+        rows.append((factor * peak, ok, capture_search(limited, iterations=iterations)))
+    return CurrentLimitStudy(unlimited_peak_A=peak, rows=tuple(rows))

@@ -438,6 +438,19 @@ def _actuator(design, analysis):
                     "orbit).")
     elif a.nonlinear_error is not None:
         section.add(f"Nonlinear loop with the actuator: {a.nonlinear_error}.")
+    study = analysis.current_limit
+    if study is not None:
+        s = study.to_dict()
+        section.add(f"The emitter current limit as a rate saturation |dq/dt| ≤ I_max: without a limit the loop's "
+                    f"largest |dq/dt| is {s['unlimited_peak_current_uA']:.4g} μA. Below that the limit bites; the "
+                    "capture search at each limit (the voltage clip and the lag kept):")
+        section.add(Table(("I_max [μA]", "I_max / unlimited peak", "design's manoeuvre converges",
+                           "largest captured δL(0) [m]"),
+                          tuple((f"{r['max_abs_current_uA']:.4g}",
+                                 f"{r['max_abs_current_uA'] / s['unlimited_peak_current_uA']:.3g}",
+                                 "yes" if r["design_converges"] else "no",
+                                 num(r["largest_captured_dL_m"], ".4g")) for r in s["rows"])))
+        section.add("— : not even δL(0) = 0 converges (the design's ψ(0), θ(0) kept).")
     section.add(*_basilisk_hook(design))
     return section
 
@@ -648,6 +661,8 @@ def tether_sections(analysis, progress):
     if design.actuator is not None:
         capture = analysis.actuator_capture
         metrics["actuator_capture"] = None if capture is None else capture.to_dict()
+        study = analysis.current_limit
+        metrics["current_limit"] = None if study is None else study.to_dict()
     if robust is not None:
         metrics["passed"] = analysis.passed and all(r.passed for r in extra)
         metrics["robust"] = robust.to_dict()

@@ -152,6 +152,16 @@ class TetherAnalysis(Verdict):
         return capture_search(self.design)
 
     @cached_property
+    def current_limit(self):
+        """The current-limit study (`lincoulomb.actuator.closedloop.CurrentLimitStudy`), None without
+        ``[actuator]`` or when the actuator loop is not simulated."""
+        if self.actuator_capture is None:
+            return None
+        from ..actuator.closedloop import current_limit_study
+
+        return current_limit_study(self.design)
+
+    @cached_property
     def lag_sweep(self):
         """(tau_c [s], max Re(pole) [Ω]) of the lag-augmented loop over a log grid around the bound, None without
         ``[actuator]`` (`lincoulomb.actuator.lag.lag_sweep`)."""
