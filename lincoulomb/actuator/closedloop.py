@@ -366,12 +366,14 @@ def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iteration
     """The capture search (`capture_search`) at current limits ``factors`` x the unlimited loop's peak current."""
     from ..tether.saturation import converges
 
-    free = dataclasses.replace(design, actuator=dataclasses.replace(design.actuator, max_abs_current_uA=None))
+    act = design.actuator
+    if act is None:
+        raise ParameterError("actuator", "the design has no [actuator] section")
+    free = dataclasses.replace(design, actuator=dataclasses.replace(act, max_abs_current_uA=None))
     peak = actuator_response(free, orbits=CAPTURE_ORBITS).peak_current
     rows = []
     for factor in factors:
-        limited = dataclasses.replace(design, actuator=dataclasses.replace(design.actuator,
-                                                                           max_abs_current_uA=factor * peak * 1e6))
+        limited = dataclasses.replace(design, actuator=dataclasses.replace(act, max_abs_current_uA=factor * peak * 1e6))
         try:
             ok = converges(limited, actuator_response(limited, orbits=CAPTURE_ORBITS).response)
         except SimulationError:
