@@ -132,6 +132,7 @@ def test_several_spheres_per_craft(separation):
 # --------------------------------------------------------------------------------------------------
 
 import csv  # noqa: E402
+import dataclasses  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
 
@@ -222,7 +223,9 @@ def test_exported_scenario_runs_and_writes_simulates_columns(tmp_path, capfd):
     with open(table) as handle:
         rows = list(csv.reader(handle))
     design = load_tether_design(VOLTAGE_DESIGN)
-    simulate_columns = nonlinear_response(design, orbits=0.01).csv_text().splitlines()[0].split(",")
+    sampled = dataclasses.replace(design, simulation=dataclasses.replace(design.simulation, control_period=60.0))
+    reference = nonlinear_response(sampled, orbits=0.01)
+    simulate_columns = reference.csv_text().splitlines()[0].split(",")
     assert rows[0] == simulate_columns + ["V1_V", "V2_V"]
     data = np.array(rows[1:], dtype=float)
     first = dict(zip(rows[0], data[0]))
@@ -231,6 +234,8 @@ def test_exported_scenario_runs_and_writes_simulates_columns(tmp_path, capfd):
     assert first["theta_rad"] == pytest.approx(design.initial.theta, abs=1e-9)
     q1, q2 = data[:, rows[0].index("q1_C")], data[:, rows[0].index("q2_C")]
     assert np.allclose(q1, -q2, rtol=1e-12, atol=0)
+    # the first command: the script's own Hill coordinates and law against lincoulomb's CasADi ones
+    assert q1[0] == pytest.approx(reference.q1[0], rel=1e-8)
     assert data.shape[0] == int(0.02 * design.formation.orbit_period // 60.0) + 1        # a row per 60 s period
     from lincoulomb.actuator.basilisk import load_scenario
 
@@ -298,8 +303,8 @@ def test_a_basilisk_setup_becomes_an_actuator_section(write_design):
 def test_comparison_on_the_shipped_voltage_design_over_three_orbits():
     """The paper's manoeuvre (natarajan2006-voltage, 1 m spheres, 30 kV, 60 s control period) over its 3
     orbits at 20, 10 and 5 s Basilisk steps: each halving of the step halves the difference to lincoulomb's
-    nonlinear loop (first order), and the zero-step extrapolation agrees with lincoulomb to a tenth of the
-    finest run's difference."""
+    nonlinear loop (first order); the zero-step extrapolation leaves the charge drift of held voltages, and
+    with the charges held (lincoulomb's model) almost nothing."""
     from lincoulomb import load_tether_design
     from lincoulomb.actuator.basilisk import basilisk_comparison
 
@@ -308,11 +313,14 @@ def test_comparison_on_the_shipped_voltage_design_over_three_orbits():
     errs = [r.max_abs_diff_dL_m for r in result.runs]
     assert all(1.8 < a / b < 2.2 for a, b in zip(errs, errs[1:]))
     assert 0.9 < result.order < 1.1
-    # what does not shrink with the step: the drift of the charges under held voltages (and the rest)
-    assert result.extrapolated_diff_dL_m < 0.2 * errs[-1]
-    assert result.drift_effect_dL_m < 0.2 * errs[-1]
+    # what does not shrink with the step is the drift of the charges under held voltages (measured:
+    # 8.2e-5 m left at a zero step, 7.4e-5 m between holding voltages and holding charges)
+    assert result.extrapolated_diff_dL_m < 0.1 * errs[-1]
+    assert result.drift_effect_dL_m < 0.1 * errs[-1]
+    assert result.extrapolated_diff_dL_m < 1.5 * result.drift_effect_dL_m
     assert all(0 < r.max_charge_drift < 1e-5 for r in result.runs)
     assert max(r.max_abs_voltage_V for r in result.runs) < 30e3       # the limit never bites on this manoeuvre
     # holding the charges instead (lincoulomb's sampled model) leaves only Basilisk's step: exactly first order
     held = basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), hold="charge")
     assert 0.98 < held.order < 1.02
+    assert held.extrapolated_diff_dL_m < 0.01 * held.runs[-1].max_abs_diff_dL_m       # measured 4.4e-6 m

@@ -12,7 +12,7 @@ voltage limit and writes them to msmForceTorque.  Running it writes the CSV colu
 
 `basilisk_comparison` runs that script (imported from its text, in process) at several dynamics steps
 and compares δL with lincoulomb's nonlinear sampled-control result
-(`lincoulomb.tether.nonlinear.nonlinear_response`, CVODES at tolerance 1e-10, the same control period).
+(`lincoulomb.tether.nonlinear.nonlinear_response`, CVODES at tolerance 1e-12, the same control period).
 Basilisk holds each step's MSM force over the step (extForceTorque reads it once per step), so its
 error is first order in the step.  Between control instants the craft hold voltages, not charges:
 the charges msmForceTorque solves for drift with the separation; the comparison reports that drift.
@@ -38,6 +38,8 @@ MARKER = b"# written by lincoulomb export basilisk: lincoulomb may replace this 
 DEFAULT_CONTROL_PERIOD_S = 60.0
 #: The default Basilisk dynamics step [s] (it must divide the control period).
 DEFAULT_STEP_S = 10.0
+#: CVODES tolerances of lincoulomb's reference run in `basilisk_comparison` (canonical units).
+REFERENCE_REL_TOL, REFERENCE_ABS_TOL = 1e-12, 1e-14
 #: msmForceTorque.cpp hard-codes k_c.
 BASILISK_COULOMB_CONSTANT = 8.99e9
 
@@ -258,7 +260,7 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
     does to δL.
 
     lincoulomb's side is `nonlinear_response` with the scenario's control period (the design's, or
-    `DEFAULT_CONTROL_PERIOD_S`), sampled at the control instants by interpolating its output (a cubic
+    `DEFAULT_CONTROL_PERIOD_S`) and CVODES tolerances of at most `REFERENCE_REL_TOL`, `REFERENCE_ABS_TOL`, sampled at the control instants by interpolating its output (a cubic
     spline through ``samples_per_orbit`` raised so that the samples are at most a control period apart).
     """
     from scipy.interpolate import CubicSpline
@@ -271,7 +273,11 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
         raise ParameterError("orbits", f"must be positive, got {orbits!r}")
     period = numbers.control_period_s
     per_orbit = max(design.simulation.samples_per_orbit, int(math.ceil(numbers.orbit_period_s / period)) * 4)
-    settings = dataclasses.replace(design.simulation, control_period=period, samples_per_orbit=per_orbit)
+    # CVODES at lincoulomb's default 1e-10 leaves ~1e-4 m in dL over 3 orbits: tighter, so that it is not
+    # mistaken for Basilisk's error (measured: the zero-step residual falls from 1.9e-4 m to 4.4e-6 m)
+    settings = dataclasses.replace(design.simulation, control_period=period, samples_per_orbit=per_orbit,
+                                   rel_tol=min(design.simulation.rel_tol, REFERENCE_REL_TOL),
+                                   abs_tol=min(design.simulation.abs_tol, REFERENCE_ABS_TOL))
     reference = nonlinear_response(dataclasses.replace(design, simulation=settings), orbits=orbits)
     spline = CubicSpline(reference.t, reference.dL)
     module = load_scenario(scenario_script(design))
