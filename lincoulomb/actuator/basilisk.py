@@ -146,7 +146,7 @@ msmForceTorque with the design's spheres turns the craft voltages into forces; e
 Python module evaluates the design's law ({n.law}) on the measured states and writes the voltages that
 hold the commanded charges at the current geometry, clipped to the voltage limit.
 
-    python {n.design_name}-basilisk.py [--step S] [--csv FILE] [--orbits N] [--output-step S]
+    python THIS_SCRIPT.py [--step S] [--csv FILE] [--orbits N] [--output-step S] [--hold voltage|charge]
 
 writes the columns of `lincoulomb simulate` (t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C,
 q2_C) plus V1_V and V2_V.  q1_C and q2_C are the charges msmForceTorque solves for at each row: equal to
