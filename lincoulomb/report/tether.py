@@ -442,8 +442,9 @@ def _actuator(design, analysis):
     if study is not None:
         s = study.to_dict()
         section.add(f"The emitter current limit as a rate saturation |dq/dt| ≤ I_max: without a limit the loop's "
-                    f"largest |dq/dt| is {s['unlimited_peak_current_uA']:.4g} μA. Below that the limit bites; the "
-                    "capture search at each limit (the voltage clip and the lag kept):")
+                    f"largest |dq/dt| from the design's initial state is {s['unlimited_peak_current_uA']:.4g} μA; "
+                    "below it the limit saturates on the design's own manoeuvre, and larger initial errors need "
+                    "more current. The capture search at each limit (the voltage clip and the lag kept):")
         section.add(Table(("I_max [μA]", "I_max / unlimited peak", "design's manoeuvre converges",
                            "largest captured δL(0) [m]"),
                           tuple((f"{r['max_abs_current_uA']:.4g}",
