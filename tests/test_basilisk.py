@@ -281,6 +281,13 @@ def test_comparison_is_first_order_in_the_step():
     # the held voltages let the charges drift within a control period, but only by parts per million
     assert 0 < fine.max_charge_drift < 1e-5
     assert coarse.max_charge_drift == 0.0          # one step per period: no row between control instants
+    from lincoulomb.actuator.basilisk_plots import basilisk_comparison_figure
+    from lincoulomb.core.figures import png_bytes
+
+    fig = basilisk_comparison_figure(result)
+    assert len(fig.axes) == 3 and len(fig.axes[0].lines) == 3          # lincoulomb and the two steps
+    assert png_bytes(fig).startswith(b"\x89PNG")
+    assert result.to_dict()["runs"][1]["step_s"] == 30.0
 
 
 def test_a_basilisk_setup_becomes_an_actuator_section(write_design):
