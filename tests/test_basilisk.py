@@ -331,3 +331,19 @@ def test_comparison_on_the_shipped_voltage_design_over_three_orbits():
     held = basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), hold="charge")
     assert 0.98 < held.order < 1.02
     assert held.extrapolated_diff_dL_m < 0.01 * held.runs[-1].max_abs_diff_dL_m       # measured 4.4e-6 m
+
+
+@pytest.mark.parametrize("name", ['a"""b', "c\\d\\", "x$^$", "it's", "ünï"])
+def test_any_design_name_gives_a_valid_script(name):
+    """The name and file name go into the script's docstring and constants as written: it still compiles
+    and keeps them verbatim."""
+    from lincoulomb import load_tether_design
+    from lincoulomb.actuator.basilisk import scenario_script
+
+    design = dataclasses.replace(load_tether_design(VOLTAGE_DESIGN), name=name)
+    text = scenario_script(design, f'{name}.toml')
+    namespace: dict = {}
+    exec(compile(text.split("\nimport argparse")[0], "scenario", "exec"), namespace)
+    assert f"design {name!r} ({name}.toml)." in namespace["__doc__"]
+    compile(text, "scenario", "exec")
+    assert f"DESIGN_NAME = {name!r}" in text

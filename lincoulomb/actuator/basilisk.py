@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import textwrap
 import types
 from dataclasses import dataclass
 
@@ -136,15 +137,21 @@ def scenario_script(design, source: str | None = None) -> str:
     radii = "(" + ", ".join(_vec(r)[:-1] + ",)" for r in n.sphere_radii_m) + ")"
     period_note = ("simulation.control_period_s of the design" if n.control_period_stated else
                    f"the design sets no simulation.control_period_s: lincoulomb's default {DEFAULT_CONTROL_PERIOD_S} s")
+    summary = textwrap.fill(
+        f"Written by lincoulomb {__version__} (`lincoulomb export basilisk`).  Two point-mass craft on the "
+        "design's circular orbit under point-mass gravity, starting from the design's initial state; "
+        "Basilisk's msmForceTorque with the design's spheres turns the craft voltages into forces; every "
+        f"control period a Python module evaluates the design's law ({n.law}) on the measured states and "
+        "writes the voltages that hold the commanded charges at the current geometry, clipped to the voltage "
+        "limit.", width=104)
+    title = f"Basilisk scenario of the lincoulomb design {n.design_name!r}{f' ({source})' if source else ''}."
+    # user text inside the docstring: no backslash escapes, no closing quotes
+    title, summary = (text.replace("\\", "\\\\").replace('"""', '\\"\\"\\"') for text in (title, summary))
     head = f'''#!/usr/bin/env python3
 {MARKER.decode()}
-"""Basilisk scenario of the lincoulomb design {n.design_name!r}{f" ({source})" if source else ""}.
+"""{title}
 
-Written by lincoulomb {__version__} (`lincoulomb export basilisk`).  Two point-mass craft on the design's
-circular orbit under point-mass gravity, starting from the design's initial state; Basilisk's
-msmForceTorque with the design's spheres turns the craft voltages into forces; every control period a
-Python module evaluates the design's law ({n.law}) on the measured states and writes the voltages that
-hold the commanded charges at the current geometry, clipped to the voltage limit.
+{summary}
 
     python THIS_SCRIPT.py [--step S] [--csv FILE] [--orbits N] [--output-step S] [--hold voltage|charge]
 
