@@ -3,7 +3,8 @@
 Modules: `params` (the validated ``[actuator]`` section), `elastance` (capacitance and mutual
 elastance of spheres, charges from voltages and back, the multi-sphere forces of Basilisk's
 ``msmForceTorque``), `lag` (the linear loop with the charging lag and its Routh-Hurwitz bound),
-`closedloop` (the nonlinear loop commanding voltages, with the current limit) and `plots` (figures).
+`closedloop` (the nonlinear loop commanding voltages, with the current limit), `analysis` (what ``check``
+reports) and `plots` (figures); `basilisk` meets Basilisk.
 """
 
 from ..core.lazy import lazy_exports
@@ -19,4 +20,12 @@ lazy_exports(__name__, globals(), {
     "msm_forces": "elastance",
     "two_sphere_voltages": "elastance",
     "two_sphere_charges": "elastance",
+    "pd_max_lag_nd": "lag",
+    "max_lag_nd": "lag",
+    "lag_routh_array": "lag",
+    "actuator_response": "closedloop",
+    "capture_search": "closedloop",
+    "current_limit_study": "closedloop",
+    "reference_voltages": "closedloop",
+    "actuator_check": "analysis",
 })

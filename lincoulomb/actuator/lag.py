@@ -37,7 +37,7 @@ import numpy as np
 __all__ = ["lag_symbol", "augmented_matrix", "lag_characteristic_polynomial", "lag_routh_array",
            "law_lag_routh_array", "pd_max_lag_nd", "max_lag_nd", "max_real_pole", "LAG_SEARCH_RANGE", "lag_sweep"]
 
-#: The τ̃ range `max_lag_nd` searches (a lag beyond 1e3/Ω, 2.2 years at LEO... is "tolerates any").
+#: The τ̃ range `max_lag_nd` searches: a law still stable at τ̃ = 1e3 (a lag of 160 orbits) "tolerates any".
 LAG_SEARCH_RANGE = (1e-8, 1e3)
 
 _TAU = None
