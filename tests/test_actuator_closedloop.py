@@ -161,3 +161,36 @@ def test_capture_grows_with_the_current_limit(design):
     # the design's manoeuvre converges exactly when the capture reaches its dL(0)
     for _, ok, c in study.rows:
         assert ok == (c.largest_dL_m is not None and c.largest_dL_m >= design.initial.dL)
+
+
+def test_multi_sphere_design_checks_at_the_reference(tmp_path):
+    # the nonlinear actuator loop is single-sphere only: check says so and judges the voltage at the reference
+    from lincoulomb.tether.check import check_design
+
+    base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
+    path = tmp_path / "multi.toml"
+    path.write_text(base.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\nmax_abs_voltage_kV = 30")
+                    + "\n[actuator]\nsphere_radii_m = [[0.5, 0.5], 1.0]\n"
+                      "sphere_offsets_m = [[[0, 1.5, 0], [0, -1.5, 0]], [[0, 0, 0]]]\n")
+    result = check_design(load_design(path))
+    assert result.actuator.nonlinear is None and "one sphere per craft" in result.actuator.nonlinear_skipped
+    row = {r.name: r for r in result.requirements}["max_abs_voltage_kV"]
+    assert row.passed and row.value == pytest.approx(max(abs(v) for v in result.actuator.reference_voltages_V) / 1e3)
+
+
+def test_report_section_of_the_actuator(design, monkeypatch):
+    # the section's table, equation and figures (the capture and current-limit studies and Basilisk left out)
+    from lincoulomb.report import tether as report
+    from lincoulomb.report.document import Equation, Figure, Table
+    from lincoulomb.tether.analysis import TetherAnalysis
+
+    analysis = TetherAnalysis(design)
+    analysis.__dict__["actuator_capture"] = None
+    analysis.__dict__["current_limit"] = None
+    monkeypatch.setattr(report, "_basilisk_hook", lambda design: ())
+    section = report._actuator(design, analysis)
+    tables = [b for b in section.blocks if isinstance(b, Table)]
+    assert ("largest tolerable charging time constant [s]", "4513.3 (τ̃* = 0.32909, closed form C2/C1)") \
+        in tables[0].rows
+    assert any(isinstance(b, Equation) for b in section.blocks)
+    assert {b.name for b in section.blocks if isinstance(b, Figure)} == {"lag.png", "voltages.png"}

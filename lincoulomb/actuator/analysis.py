@@ -81,6 +81,7 @@ class ActuatorCheck:
     charging_time_constant_s: float | None
     nonlinear: ActuatorResponse | None
     nonlinear_error: str | None
+    nonlinear_skipped: str | None = None     # why the loop was not simulated (multi-sphere craft, sampled control)
 
     @property
     def voltage_margin(self) -> float | None:
@@ -115,6 +116,7 @@ class ActuatorCheck:
             "lag_margin": _finite(self.lag_margin),
             "nonlinear": None if nl is None else nl.to_dict(),
             "nonlinear_error": self.nonlinear_error,
+            "nonlinear_not_simulated": self.nonlinear_skipped,
         }
 
 
@@ -126,15 +128,15 @@ def actuator_check(design: TetherDesign, nonlinear: bool = True) -> ActuatorChec
     from .closedloop import actuator_response, reference_voltages
 
     v = reference_voltages(design)
-    response, error = None, None
+    response, error, skipped = None, None, None
     if nonlinear:
         try:
             response = actuator_response(design)
         except SimulationError as exc:
             error = str(exc)
         except ParameterError as exc:         # not simulated: multi-sphere craft or sampled control
-            error = f"not simulated: {exc.message}"
+            skipped = exc.message
     return ActuatorCheck(reference_voltages_V=(float(v[0]), float(v[1])), max_abs_voltage_V=a.max_abs_voltage_V,
                          lag=lag_bound(design.law, design.formation.orbit_rate),
                          charging_time_constant_s=a.charging_time_constant_s, nonlinear=response,
-                         nonlinear_error=error)
+                         nonlinear_error=error, nonlinear_skipped=skipped)

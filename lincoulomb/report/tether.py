@@ -437,7 +437,9 @@ def _actuator(design, analysis):
                     f"{c['orbits']:g} orbits per run, converged: back to the libration residual band on the last "
                     "orbit).")
     elif a.nonlinear_error is not None:
-        section.add(f"Nonlinear loop with the actuator: {a.nonlinear_error}.")
+        section.add(f"Nonlinear loop with the actuator: failed: {a.nonlinear_error}.")
+    elif a.nonlinear_skipped is not None:
+        section.add(f"Nonlinear loop with the actuator: not simulated ({a.nonlinear_skipped}).")
     study = analysis.current_limit
     if study is not None:
         s = study.to_dict()

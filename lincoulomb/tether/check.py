@@ -205,7 +205,9 @@ def actuator_rows(a, sym=None):
                      f"{num(nl.response.settling_orbits('psi'), '.3f', none=none)}"))
         rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{nl.peak_current * 1e6:.4g}"))
     elif a.nonlinear_error is not None:
-        rows.append(("nonlinear loop with the actuator", a.nonlinear_error))
+        rows.append(("nonlinear loop with the actuator", f"failed: {a.nonlinear_error}"))
+    elif a.nonlinear_skipped is not None:
+        rows.append(("nonlinear loop with the actuator", f"not simulated: {a.nonlinear_skipped}"))
     return rows
 
 
@@ -215,10 +217,14 @@ def _actuator_requirements(design, a):
     if req.max_abs_voltage_kV is not None:
         peak = a.peak_commanded_voltage_V / 1e3
         where = "at the reference charges" + ("" if a.nonlinear is None else " and over the nonlinear run")
-        ok = peak <= req.max_abs_voltage_kV and a.nonlinear_error is None
+        ok = peak <= req.max_abs_voltage_kV and a.nonlinear_error is None      # a failed run fails the limit
+        note = ""
+        if a.nonlinear_error is not None:
+            note = f"; the nonlinear loop failed: {a.nonlinear_error}"
+        elif a.nonlinear_skipped is not None:
+            note = f"; the nonlinear loop is not simulated ({a.nonlinear_skipped}): judged at the reference only"
         rows.append(RequirementResult("max_abs_voltage_kV", peak, req.max_abs_voltage_kV, ok,
-                                      f"largest |V| the law asks for [kV], {where}"
-                                      + ("" if a.nonlinear_error is None else f"; {a.nonlinear_error}")))
+                                      f"largest |V| the law asks for [kV], {where}{note}"))
     if req.min_lag_margin is not None:
         margin = a.lag_margin
         rows.append(RequirementResult("min_lag_margin", _finite_or_none(margin), req.min_lag_margin,
