@@ -194,3 +194,15 @@ def test_report_section_of_the_actuator(design, monkeypatch):
         in tables[0].rows
     assert any(isinstance(b, Equation) for b in section.blocks)
     assert {b.name for b in section.blocks if isinstance(b, Figure)} == {"lag.png", "voltages.png"}
+
+
+def test_static_voltage_capture_separation_balances_the_gravity_gradient(design):
+    from lincoulomb.actuator.closedloop import voltage_capture_separation
+
+    f = design.formation
+    L = voltage_capture_separation(design)
+    # at L_max the equilibrium charges of Eq. 7 at L, q = sqrt(|Q_ref| (L/L_ref)^3), need exactly V_max
+    q = np.sqrt(abs(f.reference_charge_product) * (L / f.separation) ** 3)
+    assert K_C * q * (1 / 1.0 - 1 / L) == pytest.approx(30e3, rel=1e-10)
+    assert voltage_capture_separation(_with(design, max_abs_voltage_kV=None)) is None
+    assert voltage_capture_separation(_with(design, max_abs_voltage_kV=12.0)) is None    # below 12.444 kV

@@ -44,7 +44,8 @@ if TYPE_CHECKING:
     from ..tether.params import TetherDesign
 
 __all__ = ["TRACKING_TIME_S", "ActuatorResponse", "actuator_response", "actuator_responses", "capture_search",
-           "reference_voltages", "CaptureSearch", "CurrentLimitStudy", "current_limit_study"]
+           "reference_voltages", "CaptureSearch", "CurrentLimitStudy", "current_limit_study",
+           "voltage_capture_separation"]
 
 #: Time constant of the emitter's tracking when only a current limit is given [s].
 TRACKING_TIME_S = 1.0
@@ -295,10 +296,11 @@ class CaptureSearch:
     bracket: tuple | None
     limit_m: float
     orbits: float
+    static_dL_m: float | None = None     # L_max - L_ref of `voltage_capture_separation`
 
     def to_dict(self):
         return {"largest_captured_dL_m": self.largest_dL_m, "bracket_m": self.bracket, "searched_up_to_m": self.limit_m,
-                "orbits": self.orbits}
+                "orbits": self.orbits, "static_capture_dL_m": self.static_dL_m}
 
 
 def capture_search(design: TetherDesign, limit: float | None = None, iterations: int = 12,
@@ -319,11 +321,13 @@ def capture_search(design: TetherDesign, limit: float | None = None, iterations:
         return [not isinstance(r, Exception) and converges(dataclasses.replace(design, initial=i), r.response)
                 for i, r in zip(initials, results)]
 
+    l_max = voltage_capture_separation(design)
+    static = None if l_max is None else l_max - design.formation.separation
     first = ok([0.0, limit])
     if not first[0]:
-        return CaptureSearch(None, None, limit, CAPTURE_ORBITS)
+        return CaptureSearch(None, None, limit, CAPTURE_ORBITS, static)
     if first[1]:
-        return CaptureSearch(limit, None, limit, CAPTURE_ORBITS)
+        return CaptureSearch(limit, None, limit, CAPTURE_ORBITS, static)
     lo, hi = 0.0, limit
     for _ in range(iterations):
         probes = list(np.linspace(lo, hi, batch + 2)[1:-1])
@@ -338,7 +342,7 @@ def capture_search(design: TetherDesign, limit: float | None = None, iterations:
         lo, hi = new_lo, new_hi
         if hi - lo < 1e-4 * design.formation.separation:
             break
-    return CaptureSearch(lo, (lo, hi), limit, CAPTURE_ORBITS)
+    return CaptureSearch(lo, (lo, hi), limit, CAPTURE_ORBITS, static)
 
 
 #: Current limits of `current_limit_study`, as multiples of the peak |dq/dt| of the loop without a limit.
@@ -380,3 +384,33 @@ def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iteration
             ok = False
         rows.append((factor * peak, ok, capture_search(limited, iterations=iterations)))
     return CurrentLimitStudy(unlimited_peak_A=peak, rows=tuple(rows))
+
+
+def voltage_capture_separation(design: TetherDesign) -> float | None:
+    r"""Largest separation L_max [m] at which potentials bounded by V_max still hold the craft on the nadir.
+
+    The equal-magnitude charge the limit allows at separation L (single spheres, module docstring) is
+    :math:`q_{max}(L) = V_{max} / (k_c\,\max_i |1/R_i - 1/L|)`; the charge product the nadir needs grows as
+    :math:`|Q_{ref}| (L/L_{ref})^3` (Eq. 7), so L_max solves :math:`q_{max}(L)^2 = |Q_{ref}| (L/L_{ref})^3`
+    (SciPy ``brentq`` between L_ref and the first L where the balance fails).  None without a voltage limit
+    or when the limit cannot hold even L_ref.  The static counterpart of the capture search, as
+    `lincoulomb.tether.saturation.capture_separation` is for a charge bound.
+    """
+    from scipy.optimize import brentq
+
+    r1, r2, v_max, _, _ = _actuator_numbers(design)
+    if v_max is None:
+        return None
+    f = design.formation
+    k_c, q_ref, l_ref = f.coulomb_constant, abs(f.reference_charge_product), f.separation
+
+    def balance(length):
+        q_max = v_max / (k_c * max(abs(1.0 / r1 - 1.0 / length), abs(1.0 / r2 - 1.0 / length)))
+        return np.log(q_max**2) - np.log(q_ref * (length / l_ref) ** 3)
+
+    if balance(l_ref) <= 0:
+        return None
+    hi = 2.0 * l_ref
+    while balance(hi) > 0:
+        hi *= 2.0
+    return float(brentq(balance, l_ref, hi, xtol=1e-12 * l_ref, rtol=1e-14))

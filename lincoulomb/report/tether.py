@@ -435,7 +435,9 @@ def _actuator(design, analysis):
                     f"loop converges from δL(0) up to {num(c['largest_captured_dL_m'], '.4g', ' m')} "
                     f"(bracket {num(c['bracket_m'], '.5g')} m, searched up to {c['searched_up_to_m']:g} m, "
                     f"{c['orbits']:g} orbits per run, converged: back to the libration residual band on the last "
-                    "orbit).")
+                    "orbit). The static limit, where the largest potentials balance the gravity gradient "
+                    "(q_max(L)² = |Q_ref| (L/L_ref)³ with q_max(L) = V_max/(k_c (1/R − 1/L))), is "
+                    f"δL = {num(c['static_capture_dL_m'], '.4g', ' m')}: the swing of the capture overshoots it.")
     elif a.nonlinear_error is not None:
         section.add(f"Nonlinear loop with the actuator: failed: {a.nonlinear_error}.")
     elif a.nonlinear_skipped is not None:
