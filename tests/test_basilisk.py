@@ -260,11 +260,13 @@ def test_voltage_limit_clips_and_charges_follow_voltages(tmp_path):
                                                                "max_abs_voltage_kV = 10.0\n"
                                                                "charging_time_constant_s = 1.0\n"))
     module = load_scenario(scenario_script(load_tether_design(path)))
-    columns = module.run(60.0, 1200.0)
+    columns = module.run(20.0, 1200.0, 20.0)                   # a row every step, two between control instants
     v1, v2 = columns["V1_V"], columns["V2_V"]
     assert np.max(np.abs(v1)) == 10e3 and np.all(v1 == -v2)
-    length = columns["dL_m"][0] + 25.0
-    assert columns["q1_C"][0] == pytest.approx(10e3 / (K_C * (1.0 - 1.0 / length)), rel=1e-12)
+    # at every row, within the control periods too: the held voltage's charge at that row's separation
+    length = columns["dL_m"] + 25.0
+    np.testing.assert_allclose(columns["q1_C"], v1 / (K_C * (1.0 - 1.0 / length)), rtol=1e-10)
+    assert not np.all(columns["q1_C"][:3] == columns["q1_C"][0])          # they do drift with L
 
 
 def test_comparison_is_first_order_in_the_step():
@@ -279,7 +281,7 @@ def test_comparison_is_first_order_in_the_step():
     assert 0.8 < result.order < 1.2
     assert result.extrapolated_diff_dL_m < 0.1 * fine.max_abs_diff_dL_m
     # the held voltages let the charges drift within a control period, but only by parts per million
-    assert 0 < fine.max_charge_drift < 1e-5
+    assert 0 < fine.max_charge_drift < 30.0 * 1.2e-4 / 600.0        # d ln q/dL = -1/600 per m over 30 s
     assert coarse.max_charge_drift == 0.0          # one step per period: no row between control instants
     from lincoulomb.actuator.basilisk_plots import basilisk_comparison_figure
     from lincoulomb.core.figures import png_bytes
@@ -325,7 +327,8 @@ def test_comparison_on_the_shipped_voltage_design_over_three_orbits():
     assert result.extrapolated_diff_dL_m < 0.1 * errs[-1]
     assert result.drift_effect_dL_m < 0.1 * errs[-1]
     assert result.extrapolated_diff_dL_m < 1.5 * result.drift_effect_dL_m
-    assert all(0 < r.max_charge_drift < 1e-5 for r in result.runs)
+    # the drift within a 60 s period: d ln q / dL = -R / (L (L - R)) = -1/600 per m, |dL_dot| < 1.2e-4 m/s
+    assert all(0 < r.max_charge_drift < 60.0 * 1.2e-4 / 600.0 for r in result.runs)
     assert max(r.max_abs_voltage_V for r in result.runs) < 30e3       # the limit never bites on this manoeuvre
     # holding the charges instead (lincoulomb's sampled model) leaves only Basilisk's step: exactly first order
     held = basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), hold="charge")

@@ -216,7 +216,7 @@ class BasiliskRun:
     dL: np.ndarray                # Basilisk's δL [m]
     max_abs_diff_dL_m: float      # against lincoulomb at the same instants
     max_abs_voltage_V: float
-    max_charge_drift: float       # largest |q(t) / q(t_k) - 1| of craft 1 between control instants
+    max_charge_drift: float       # largest |q(t) / q(t_k) - 1| of craft 1 within a control period (every step)
 
 
 @dataclass(frozen=True)
@@ -293,16 +293,17 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
     runs = []
     t_ref = dl_ref = np.empty(0)
     for step in steps_s:
-        columns = module.run(float(step), orbits * numbers.orbit_period_s, period, hold)
-        t, dl = columns["t_s"], columns["dL_m"]
-        keep = t <= reference.t[-1]
-        t, dl = t[keep], dl[keep]
+        # a row every step, for the charge drift; δL is compared at the control instants
+        dense = module.run(float(step), orbits * numbers.orbit_period_s, float(step), hold)
+        index = np.floor(dense["t_s"] / period + 1e-9).astype(int)
+        instant = np.isclose(dense["t_s"], index * period, rtol=0.0, atol=1e-6) & (dense["t_s"] <= reference.t[-1])
+        t, dl = dense["t_s"][instant], dense["dL_m"][instant]
         if not t_ref.size:
             t_ref, dl_ref = t, spline(t)
         runs.append(BasiliskRun(step_s=float(step), t=t, dL=dl,
                                 max_abs_diff_dL_m=float(np.max(np.abs(dl - spline(t)))),
-                                max_abs_voltage_V=float(np.max(np.abs([columns["V1_V"], columns["V2_V"]]))),
-                                max_charge_drift=_charge_drift(module, float(step), period)))
+                                max_abs_voltage_V=float(np.max(np.abs([dense["V1_V"], dense["V2_V"]]))),
+                                max_charge_drift=_charge_drift(dense["q1_C"], index)))
     order = extrapolated = None
     if len(runs) > 1:
         errs = np.array([r.max_abs_diff_dL_m for r in runs])
@@ -325,14 +326,10 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
                               hold=hold, drift_effect_dL_m=drift)
 
 
-def _charge_drift(module, step, period, periods=20):
-    """Largest relative change of craft 1's charge within a control period, over the first ``periods``."""
-    columns = module.run(step, periods * period, step, "voltage")
-    q = columns["q1_C"]
-    t = columns["t_s"]
-    k = np.floor(t / period + 1e-9).astype(int)
-    start = np.array([q[np.argmax(k == j)] for j in k])
-    return float(np.max(np.abs(q / start - 1.0)))
+def _charge_drift(q, period_index):
+    """Largest |q(t)/q(t_k) - 1| over the rows, t_k the start of each row's control period."""
+    start = np.searchsorted(period_index, period_index, side="left")      # rows are in time order
+    return float(np.max(np.abs(q / q[start] - 1.0)))
 
 
 def actuator_section(radii, offsets=None, max_abs_voltage_kV=None, charging_time_constant_s=None,
