@@ -54,6 +54,11 @@ def render_text(result, stream=None, robust=()):
                      f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
     else:
         lines.append(f"  {d['margins_note']}")
+    if result.actuator is not None:
+        from ..tether.check import actuator_rows
+
+        lines.append("  actuator:")
+        lines += [f"    {name}: {value}" for name, value in actuator_rows(result.actuator, sym)]
     lines.append("  requirement                value        limit        result")
     rows = tuple(result.requirements) + tuple(robust)
     for r in rows:
