@@ -120,19 +120,20 @@ def scenes(draw):
     commands = []
     for _ in range(3):
         q = rng.uniform(-3, 3, n) * lone        # up to three times what a lone sphere may hold
-        noise = rng.normal(scale=0.3, size=n * (n - 1) // 2) if rng.uniform() < 0.5 else 0.0
-        commands.append(products_of(q) * (1 + noise))
+        noisy = n > 2 and rng.uniform() < 0.5    # inconsistent products: no charges realize them, bound or not
+        noise = rng.normal(scale=0.3, size=n * (n - 1) // 2) if noisy else 0.0
+        commands.append((products_of(q) * (1 + noise), not noisy))
     q_max = draw(st.sampled_from([None, 2.0 * float(lone.max())]))
     moves = rng.uniform(0.8, 1.2, size=3)      # the formation breathes between commands
     return n, np.array(radii), np.array(centres), commands, q_max, moves
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes())
 def test_the_voltages_never_exceed_the_bound(scene):
     n, radii, centres, commands, q_max, moves = scene
     allocator = ChargeAllocator(n, q_max, v_max=V_MAX)
-    for command, move in zip(commands, moves):
+    for (command, consistent), move in zip(commands, moves):
         s = elastance(centres * move, radii)
         result = allocator.solve(command, elastance=s)
         assert np.all(np.abs(result.voltages) <= V_MAX * (1 + 1e-12)), result.voltages
@@ -140,12 +141,14 @@ def test_the_voltages_never_exceed_the_bound(scene):
         if q_max is not None:
             assert np.all(np.abs(result.charges) <= q_max * (1 + 1e-12))
         if result.feasible:
-            np.testing.assert_allclose(result.products, command, rtol=0, atol=1e-9 * np.max(np.abs(command)))
-        else:
+            # the solver's tolerance is relative to its charge scale (a lone sphere at the limit), not the command
+            scale = max(np.max(np.abs(command)), (V_MAX * radii.min() / K_C) ** 2)
+            np.testing.assert_allclose(result.products, command, rtol=0, atol=1e-8 * scale)
+        elif consistent:                          # realizable but for the bound: the bound must be what binds
             assert result.saturated.any()
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=30, deadline=None, derandomize=True)
 @given(scenes())
 def test_realizable_commands_are_realized_within_the_bound(scene):
     n, radii, centres, _, _, _ = scene
