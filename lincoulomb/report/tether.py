@@ -475,7 +475,12 @@ def _basilisk_hook(design):
         from ..actuator.basilisk_plots import basilisk_comparison_figure
     except ImportError as exc:
         return (f"*Basilisk comparison: not available ({one_line(str(exc))}).*",)
-    comparison = basilisk_comparison(design)
+    from ..core.errors import ParameterError, SimulationError
+
+    try:
+        comparison = basilisk_comparison(design)
+    except (ParameterError, SimulationError) as exc:     # e.g. a Debye length: Basilisk's MSM has none
+        return (f"*Basilisk comparison: not shown ({one_line(str(exc))}).*",)
     return (Figure("basilisk.png", basilisk_comparison_figure(comparison, f"{design.name}: lincoulomb against "
                                                                           "Basilisk msmForceTorque"),
                    "δL from lincoulomb's nonlinear sampled loop and from the exported Basilisk scenario "
