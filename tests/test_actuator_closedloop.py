@@ -87,6 +87,7 @@ def test_check_reports_the_actuator(design):
     ("sphere_radii_m = [1.0, 1.0]\nsphere_offsets_m = [[[0, 0]], [[0, 0, 0]]]", "actuator.sphere_offsets_m"),
     ("sphere_radii_m = [1.0, 1.0]\nmax_abs_voltage_kV = 0", "actuator.max_abs_voltage_kV"),
     ("sphere_radii_m = [1.0, 1.0]\ncharging_time_constant_s = -1", "actuator.charging_time_constant_s"),
+    ("sphere_radii_m = [1.0, 1.0]\ncharging_time_constant_s = 1e-3", "actuator.charging_time_constant_s"),
     ("sphere_radii_m = [1.0, 1.0]\nmax_abs_current_uA = true", "actuator.max_abs_current_uA"),
     ("sphere_radii_m = [1.0, 1.0]\nvoltage = 3", "actuator.voltage"),
 ])
@@ -206,3 +207,32 @@ def test_static_voltage_capture_separation_balances_the_gravity_gradient(design)
     assert K_C * q * (1 / 1.0 - 1 / L) == pytest.approx(30e3, rel=1e-10)
     assert voltage_capture_separation(_with(design, max_abs_voltage_kV=None)) is None
     assert voltage_capture_separation(_with(design, max_abs_voltage_kV=12.0)) is None    # below 12.444 kV
+
+
+def test_a_fast_lag_reports_the_current_the_charges_need_not_the_integrators_noise():
+    """(t - q)/tau amplifies the integrator's error by 1/tau: the fastest allowed lag and a slow one report
+    the same peak current (the charges follow the law either way), as a finite difference of the charges does."""
+    import dataclasses
+
+    from lincoulomb.actuator.closedloop import actuator_response
+
+    design = load_design(ROOT / "designs" / "natarajan2006-voltage.toml")
+    peaks = []
+    for tau in (0.01, 1.0):
+        act = dataclasses.replace(design.actuator, charging_time_constant_s=tau, max_abs_current_uA=None)
+        r = actuator_response(dataclasses.replace(design, actuator=act), orbits=1.0)
+        peaks.append(r.peak_current)
+    fd = np.max(np.abs(np.gradient(r.response.q1, r.response.t)))
+    assert peaks[0] == pytest.approx(peaks[1], rel=1e-3) and peaks[1] == pytest.approx(fd, rel=2e-2)
+
+
+def test_export_refuses_craft_of_several_spheres(tmp_path, capfd):
+    from lincoulomb.cli import main
+
+    base = (ROOT / "designs" / "natarajan2006-voltage.toml").read_text()
+    path = tmp_path / "multi.toml"
+    path.write_text(base.replace("sphere_radii_m = [1.0, 1.0]", "sphere_radii_m = [[1.0, 0.5], 1.0]\n"
+                                 "sphere_offsets_m = [[[0.0, 0.0, 0.0], [0.0, 2.0, 0.0]], [[0.0, 0.0, 0.0]]]"))
+    assert main(["export", "basilisk", str(path), "--out", str(tmp_path / "s.py")]) == 2
+    err = capfd.readouterr().err
+    assert err.count("\n") == 1 and "actuator.sphere_radii_m" in err and not (tmp_path / "s.py").exists()

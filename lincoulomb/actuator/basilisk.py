@@ -79,6 +79,12 @@ def _actuator(design):
                                            "section with sphere_radii_m (and max_abs_voltage_kV)")
     if actuator.n_craft != 2:
         raise ParameterError("actuator.sphere_radii_m", f"a two-craft tether needs 2 craft, got {actuator.n_craft}")
+    if not actuator.single_spheres:
+        # the scenario holds each craft's attitude inertial, while lincoulomb's body frames turn with the orbit
+        # frame: offset spheres would rotate once per orbit relative to the design (a 30 % force change)
+        raise ParameterError("actuator.sphere_radii_m", "the Basilisk scenario supports one sphere per craft at its "
+                                                        "centre of mass (its attitude is held inertial); craft of "
+                                                        "several or offset spheres are not exported yet")
     return actuator
 
 

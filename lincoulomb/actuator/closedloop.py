@@ -49,6 +49,8 @@ __all__ = ["TRACKING_TIME_S", "ActuatorResponse", "actuator_response", "actuator
 
 #: Time constant of the emitter's tracking when only a current limit is given [s].
 TRACKING_TIME_S = 1.0
+#: Below this lag (Omega tau_c) the current is reported as the target charges' rate (see `_simulator`).
+FAST_LAG_ND = 1e-6
 #: Orbits each capture-search run lasts before convergence is judged on its last orbit.
 CAPTURE_ORBITS = 4.0
 
@@ -76,7 +78,7 @@ class ActuatorResponse:
     """Histories of the nonlinear loop with the actuator (SI units).
 
     ``response`` is the tether `lincoulomb.tether.response.Response` (δL, ψ, θ, realised charges);
-    ``voltages`` (2, n) the potentials the craft hold (clipped), ``commanded_voltages`` (2, n) those the
+    ``voltages`` (2, n) the potentials of the realised charges (within the limit up to the lag), ``commanded_voltages`` (2, n) those the
     law's charges would need, ``currents`` (2, n) dq/dt [A].
     """
 
@@ -184,7 +186,18 @@ def _simulator(formation, gain, q_eq, settings, tau_end, n_samples, actuator, co
     # current in A, voltages of the realised charges in V
     vr1 = k_c * scale * (qs[0] / r1 + qs[1] / length)
     vr2 = k_c * scale * (qs[1] / r2 + qs[0] / length)
-    post = ca.Function("actuator_post", [xa], [ca.vertcat(hill, qs, vr1, vr2, v1c, v2c, rate * w * scale)])
+    # The current (t - q)/tau_nd carries the integrator's error on q divided by tau_nd: for a lag far faster
+    # than the orbit it is noise (7x the true peak at tau_c = 1e-6 s). There the realised charges are the
+    # targets to O(tau_nd), so the current is the targets' own rate along the flow, limited as the emitter is.
+    # While the limit binds, the current is the limit itself, exactly.
+    reported = rate
+    if tau_nd < FAST_LAG_ND:
+        reported = ca.jtimes(ca.vertcat(t1, t2), model.x, ode_x)
+        if i_max is not None:
+            gap = ca.vertcat(t1 - qs[0], t2 - qs[1])
+            binding = ca.fabs(gap) >= i_nd * tau_nd
+            reported = ca.if_else(binding, ca.sign(gap) * i_nd, ca.fmin(ca.fmax(reported, -i_nd), i_nd))
+    post = ca.Function("actuator_post", [xa], [ca.vertcat(hill, qs, vr1, vr2, v1c, v2c, reported * w * scale)])
     targets = ca.Function("actuator_targets", [model.x], [ca.vertcat(t1, t2)])
     x0 = ca.MX.sym("x0", xa.numel())
     traj = ca.horzcat(x0, flow(x0=x0)["xf"])

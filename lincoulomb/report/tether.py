@@ -470,6 +470,9 @@ def _basilisk_hook(design):
 
     if importlib.util.find_spec("Basilisk") is None:
         return ("*Basilisk comparison: not shown (Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`).*",)
+    if not design.actuator.single_spheres:
+        return ("*Basilisk comparison: not shown (the exported scenario flies one sphere per craft at its centre; "
+                "this design's craft have several or offset spheres).*",)
     try:
         from ..actuator.basilisk import basilisk_comparison
         from ..actuator.basilisk_plots import basilisk_comparison_figure

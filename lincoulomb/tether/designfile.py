@@ -55,6 +55,9 @@ __all__ = ["KIND", "BOUNDS", "tether_from_dict"]
 
 #: Largest orbit radius of a design [m].
 MAX_ORBIT_RADIUS = 1e12
+#: Shortest charging time constant [s]: shorter lags are indistinguishable from none on orbital time scales
+#: and make the actuator loop too stiff for its integrator (omit the key for an instantaneous actuator).
+MIN_CHARGING_TIME_S = 0.01
 #: Largest output samples of a run (orbits x samples_per_orbit) and control steps of a run.
 MAX_SAMPLES = 1_000_000
 MAX_CONTROL_STEPS = 1_000_000
@@ -82,7 +85,7 @@ BOUNDS = {
     "actuator.sphere_radii_m": (1e-3, "half the closest approach of two craft's sphere centres"),
     "actuator.sphere_offsets_m": (-1e3, 1e3),
     "actuator.max_abs_voltage_kV": (1e-3, 1e4),
-    "actuator.charging_time_constant_s": (1e-6, 1e9),
+    "actuator.charging_time_constant_s": (0.01, 1e9),
     "actuator.max_abs_current_uA": (1e-6, 1e9),
     **UNCERTAINTY_BOUNDS,
 }
@@ -278,7 +281,7 @@ def _actuator(t, formation):
         actuator = ActuatorParams(
             sphere_radii_m=tuple(radii), sphere_offsets_m=offsets,
             max_abs_voltage_kV=t.number("max_abs_voltage_kV", minimum=1e-3, maximum=1e4),
-            charging_time_constant_s=t.number("charging_time_constant_s", minimum=1e-6, maximum=1e9),
+            charging_time_constant_s=t.number("charging_time_constant_s", minimum=MIN_CHARGING_TIME_S, maximum=1e9),
             max_abs_current_uA=t.number("max_abs_current_uA", minimum=1e-6, maximum=1e9),
         )
     # the spheres of the two craft must stay apart at the reference separation (craft 1 outward)
