@@ -20,9 +20,10 @@ The legal cases (``x$^$`` names must work, an HTML name is escaped, a missing al
 and the failing simulations (exit 1 with one reason line, no CasADi ``WARNING(...)``) have their own
 tests. A corpus case marked slow (a collision CVODES grinds on for 15 s) runs only with ``-m slow``.
 
-    python -m pytest -q test_hostile.py                 # about a minute on a fixed tool
+    python -m pytest -q test_hostile.py                 # each case with one command, in turn (about 40 s)
+    python -m pytest -q test_hostile.py -m "slow or not slow"   # every case with every command
     python -m pytest -q test_hostile.py -k overflow     # one class
-    python -m pytest -q test_hostile.py -m slow         # the slow case(s) only
+    python -m pytest -q test_hostile.py -m slow         # the rest of the matrix and the slow case(s)
 """
 
 import signal
@@ -50,9 +51,17 @@ SUBPROCESS_SMOKE = {
 }
 
 
-def _params(select):
-    return [pytest.param(case, cmd, id=f"{case.id}-{cmd}") for case in CASES for cmd in case.commands
-            if select(case)]
+def _params(select, rotate=False):
+    """(case, command) of every selected case with every command of its kind. With ``rotate``, the default
+    suite runs each case with one command, taken in turn over the case's commands so that every command
+    meets its share of the corpus; the rest of the matrix is marked slow (``-m slow`` runs it all)."""
+    out = []
+    for index, case in enumerate(c for c in CASES if select(c)):
+        chosen = case.commands[index % len(case.commands)] if case.commands else None
+        for cmd in case.commands:
+            marks = (pytest.mark.slow,) if rotate and cmd != chosen else ()
+            out.append(pytest.param(case, cmd, id=f"{case.id}-{cmd}", marks=marks))
+    return out
 
 
 class _Hang(BaseException):
@@ -125,13 +134,13 @@ def _run_case(case, cmd, tmp_path, how, capfd=None, monkeypatch=None, out_state=
 SEPARATE = {"legal-name", "missing-alternative", "exit1"}
 
 
-@pytest.mark.parametrize("case,cmd", _params(lambda c: not c.isolate and c.cls not in SEPARATE))
+@pytest.mark.parametrize("case,cmd", _params(lambda c: not c.isolate and c.cls not in SEPARATE, rotate=True))
 def test_bad_input_in_process(case, cmd, tmp_path, capfd, monkeypatch):
     """Exit 2, one stderr line naming the key, nothing written or removed."""
     _run_case(case, cmd, tmp_path, "inproc", capfd, monkeypatch)
 
 
-@pytest.mark.parametrize("case,cmd", _params(lambda c: c.isolate and c.cls not in SEPARATE))
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.isolate and c.cls not in SEPARATE, rotate=True))
 def test_bad_input_forked(case, cmd, tmp_path):
     """The same for inputs that hang or exhaust memory on a broken tool (fifo, /dev/zero, huge sizes)."""
     _run_case(case, cmd, tmp_path, "fork")

@@ -19,7 +19,8 @@ KINDS = {
 }
 
 
-@pytest.mark.parametrize("kind", sorted(KINDS))
+@pytest.mark.parametrize("kind", [pytest.param(k, marks=[pytest.mark.slow] if k == "trio" else [])   # trio: 25 s
+                                  for k in sorted(KINDS)])
 def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     command = KINDS[kind][0]

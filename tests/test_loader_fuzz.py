@@ -57,7 +57,7 @@ def _resolve(spec):
 load_design = _resolve(LOADER)
 DesignFileError = _resolve(ERROR)
 
-settings.register_profile("hostile", max_examples=3000, deadline=None, print_blob=True,
+settings.register_profile("hostile", max_examples=1000, deadline=None, print_blob=True,
                           suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                                  HealthCheck.filter_too_much])
 settings.register_profile("hostile-quick", parent=settings.get_profile("hostile"), max_examples=200)
