@@ -153,7 +153,7 @@ def test_bad_input_subprocess(case, cmd, tmp_path):
     _run_case(case, cmd, tmp_path, "subprocess")
 
 
-@pytest.mark.parametrize("case,cmd", _params(lambda c: c.cls == "legal-name"))
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.cls == "legal-name", rotate=True))
 def test_legal_names(case, cmd, tmp_path, capfd, monkeypatch):
     """``x$^$`` and friends must work (exit 0/1, figures written, the name literal); an HTML name is
     escaped in report.md as in report.html."""

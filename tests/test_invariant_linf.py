@@ -33,8 +33,9 @@ def test_paper_cases_search_agrees_with_eq29():
         assert abs(d.agreement) < 1e-9
 
 
-def test_random_masses_and_shapes_no_candidate_miss():
-    study = random_study(150, seed=11)
+@pytest.mark.parametrize("cases", [60, pytest.param(1000, marks=pytest.mark.slow)])
+def test_random_masses_and_shapes_no_candidate_miss(cases):
+    study = random_study(cases, seed=11)
     assert study["misses"] == []
     assert study["max_excess"] < 1e-9       # Eq. (29) never worse than the search
     assert study["max_shortfall"] < 1e-6    # and the search finds the same optimum
