@@ -150,6 +150,16 @@ def craft_elastance(craft_spheres, coulomb_constant=K_C):
     return np.linalg.inv(B.T @ np.linalg.solve(S, B))
 
 
+
+def _sphere_charges(craft_spheres, voltages, coulomb_constant):
+    """(centres, owner craft of each sphere, craft count, sphere charges) with each craft at its potential."""
+    centres, radii, owner = _craft_layout(craft_spheres)
+    n_craft = int(owner.max()) + 1
+    voltages = np.asarray(voltages, dtype=float)
+    if voltages.shape != (n_craft,):
+        raise ParameterError("voltages", f"must have one value per craft ({n_craft}), got shape {voltages.shape}")
+    return centres, owner, n_craft, charges_from_voltages(centres, radii, voltages[owner], coulomb_constant)
+
 def craft_charges_from_voltages(craft_spheres, voltages, coulomb_constant=K_C):
     """Charges of craft held at potentials ``voltages`` [V], each a conductor made of spheres.
 
@@ -167,12 +177,7 @@ def craft_charges_from_voltages(craft_spheres, voltages, coulomb_constant=K_C):
     per_sphere : list of ndarray
         Charge of each sphere of each craft [C].
     """
-    centres, radii, owner = _craft_layout(craft_spheres)
-    n_craft = int(owner.max()) + 1
-    voltages = np.asarray(voltages, dtype=float)
-    if voltages.shape != (n_craft,):
-        raise ParameterError("voltages", f"must have one value per craft ({n_craft}), got shape {voltages.shape}")
-    q = charges_from_voltages(centres, radii, voltages[owner], coulomb_constant)
+    centres, owner, n_craft, q = _sphere_charges(craft_spheres, voltages, coulomb_constant)
     per_sphere = [q[owner == k] for k in range(n_craft)]
     return np.array([s.sum() for s in per_sphere]), per_sphere
 
@@ -201,12 +206,7 @@ def msm_forces(craft_spheres, voltages, coulomb_constant=K_C, origins=None):
         Torque about each craft's ``origins`` point [N m], in the common frame (Basilisk reports it in
         the body frame: rotate by the craft's attitude to compare).
     """
-    centres, radii, owner = _craft_layout(craft_spheres)
-    n_craft = int(owner.max()) + 1
-    voltages = np.asarray(voltages, dtype=float)
-    if voltages.shape != (n_craft,):
-        raise ParameterError("voltages", f"must have one value per craft ({n_craft}), got shape {voltages.shape}")
-    q = charges_from_voltages(centres, radii, voltages[owner], coulomb_constant)
+    centres, owner, n_craft, q = _sphere_charges(craft_spheres, voltages, coulomb_constant)
     diff, dist = _distances(centres)
     other = owner[:, None] != owner[None, :]
     with np.errstate(divide="ignore", invalid="ignore"):
