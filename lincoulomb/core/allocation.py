@@ -282,7 +282,12 @@ class ChargeAllocator:
     def _start(self, target):
         return np.clip(self._equal_start(target), -1.0, 1.0)
 
-    def _iterate(self, q, target):
+    def _iterate(self, q, target, constraints=None, into_bounds=None, step_tol=1e-13):
+        """Damped Gauss-Newton steps from ``q``, each an OSQP QP with ``-1 <= C (q + step) <= 1``.
+
+        Without ``constraints`` C is the identity (the charge box) and every step is clipped to it;
+        with them (the voltage bound) ``into_bounds`` brings every step back inside.
+        """
         iterations = 0
         for iterations in range(1, self.max_iterations + 1):
             j = self._jacobian(q)
@@ -290,13 +295,14 @@ class ChargeAllocator:
             if np.max(np.abs(residual)) <= self.tol:
                 break
             hessian = 2.0 * (j.T @ j + self.epsilon * np.eye(self.n))
+            now = q if constraints is None else constraints @ q
             self._solver.update(Px=hessian[self._px_rows, self._px_cols], q=-2.0 * (j.T @ residual),
-                                l=-1.0 - q, u=1.0 - q)
+                                l=-1.0 - now, u=1.0 - now)
             step = self._solver.solve(raise_error=False).x
             if step is None or not np.all(np.isfinite(step)):
                 break
-            q = np.clip(q + step, -1.0, 1.0)
-            if np.max(np.abs(step)) < 1e-13:
+            q = np.clip(q + step, -1.0, 1.0) if into_bounds is None else into_bounds(q + step)
+            if np.max(np.abs(step)) < step_tol:
                 break
         return q, iterations
 
@@ -328,25 +334,6 @@ class ChargeAllocator:
         q = np.clip(q, -charge_bound, charge_bound)
         worst = np.max(np.abs(voltage_rows @ q))
         return q / worst if worst > 1.0 else q
-
-    def _iterate_voltage(self, q, target, voltage_rows, constraints, charge_bound):
-        iterations = 0
-        for iterations in range(1, self.max_iterations + 1):
-            j = self._jacobian(q)
-            residual = target - self._products(q)
-            if np.max(np.abs(residual)) <= self.tol:
-                break
-            hessian = 2.0 * (j.T @ j + self.epsilon * np.eye(self.n))
-            now = constraints @ q
-            self._solver.update(Px=hessian[self._px_rows, self._px_cols], q=-2.0 * (j.T @ residual),
-                                l=-1.0 - now, u=1.0 - now)
-            step = self._solver.solve(raise_error=False).x
-            if step is None or not np.all(np.isfinite(step)):
-                break
-            q = self._into_bounds(q + step, voltage_rows, charge_bound)
-            if np.max(np.abs(step)) < self._VOLTAGE_STEP_TOL:
-                break
-        return q, iterations
 
     def solve(self, products, elastance=None):
         """Charges for commanded products (M values in the order of `pairs_of`) [C^2].
@@ -394,7 +381,8 @@ class ChargeAllocator:
         target = products / scale**2
 
         def iterate(start):
-            return self._iterate_voltage(start, target, voltage_rows, constraints, charge_bound)
+            return self._iterate(start, target, constraints,
+                                 lambda x: self._into_bounds(x, voltage_rows, charge_bound), self._VOLTAGE_STEP_TOL)
 
         def equal_start():
             return self._into_bounds(self._equal_start(target), voltage_rows, charge_bound)
