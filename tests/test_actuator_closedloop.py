@@ -188,7 +188,7 @@ def test_report_section_of_the_actuator(design, monkeypatch):
     analysis = TetherAnalysis(design)
     analysis.__dict__["actuator_capture"] = None
     analysis.__dict__["current_limit"] = None
-    monkeypatch.setattr(report, "_basilisk_hook", lambda design: ())
+    monkeypatch.setattr(report, "_basilisk_hook", lambda design, analysis: ())
     section = report._actuator(design, analysis)
     tables = [b for b in section.blocks if isinstance(b, Table)]
     assert ("largest tolerable charging time constant [s]", "4513.3 (τ̃* = 0.32909, closed form C2/C1)") \

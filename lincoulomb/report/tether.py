@@ -456,34 +456,17 @@ def _actuator(design, analysis):
                                  "yes" if r["design_converges"] else "no",
                                  num(r["largest_captured_dL_m"], ".4g")) for r in s["rows"])))
         section.add("— : not even δL(0) = 0 converges (the design's ψ(0), θ(0) kept).")
-    section.add(*_basilisk_hook(design))
+    section.add(*_basilisk_hook(design, analysis))
     return section
 
 
-def _basilisk_hook(design):
-    """HOOK (issue 15, section 3): the Basilisk comparison figure of the actuator section.
+def _basilisk_hook(design, analysis):
+    """The Basilisk comparison figure of the actuator section (`TetherAnalysis.basilisk`), or why it is absent."""
+    comparison, absent = analysis.basilisk
+    if comparison is None:
+        return (f"*Basilisk comparison: not shown ({absent}).*",)
+    from ..actuator.basilisk_plots import basilisk_comparison_figure
 
-    `lincoulomb.actuator.basilisk` (optional extra ``lincoulomb[basilisk]``) provides the comparison; this
-    hook only calls it when Basilisk is installed and places its figure, else says why it is absent.
-    """
-    import importlib.util
-
-    if importlib.util.find_spec("Basilisk") is None:
-        return ("*Basilisk comparison: not shown (Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`).*",)
-    if not design.actuator.single_spheres:
-        return ("*Basilisk comparison: not shown (the exported scenario flies one sphere per craft at its centre; "
-                "this design's craft have several or offset spheres).*",)
-    try:
-        from ..actuator.basilisk import basilisk_comparison
-        from ..actuator.basilisk_plots import basilisk_comparison_figure
-    except ImportError as exc:
-        return (f"*Basilisk comparison: not available ({one_line(str(exc))}).*",)
-    from ..core.errors import ParameterError, SimulationError
-
-    try:
-        comparison = basilisk_comparison(design)
-    except (ParameterError, SimulationError) as exc:     # e.g. a Debye length: Basilisk's MSM has none
-        return (f"*Basilisk comparison: not shown ({one_line(str(exc))}).*",)
     return (Figure("basilisk.png", basilisk_comparison_figure(comparison, f"{design.name}: lincoulomb against "
                                                                           "Basilisk msmForceTorque"),
                    "δL from lincoulomb's nonlinear sampled loop and from the exported Basilisk scenario "

@@ -174,6 +174,29 @@ class TetherAnalysis(Verdict):
         return lag_sweep(self.design.law, w, self.check.actuator.lag.tau_nd, None if tau_c is None else tau_c * w)
 
     @cached_property
+    def basilisk(self):
+        """(`lincoulomb.actuator.basilisk.BasiliskComparison`, None) for a design with single-sphere craft in
+        ``[actuator]`` when Basilisk is installed, else (None, why not)."""
+        import importlib.util
+
+        from ..core.errors import ParameterError, SimulationError
+        from ..core.text import one_line
+
+        if self.design.actuator is None:
+            return None, "the design has no [actuator] section"
+        if importlib.util.find_spec("Basilisk") is None:
+            return None, "Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`"
+        if not self.design.actuator.single_spheres:
+            return None, ("the exported scenario flies one sphere per craft at its centre; this design's craft "
+                          "have several or offset spheres")
+        from ..actuator.basilisk import basilisk_comparison
+
+        try:
+            return basilisk_comparison(self.design), None
+        except (ParameterError, SimulationError) as exc:     # e.g. a Debye length: Basilisk's MSM has none
+            return None, one_line(str(exc))
+
+    @cached_property
     def comparison(self):
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
         from .compare import compare
