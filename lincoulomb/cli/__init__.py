@@ -16,6 +16,7 @@ import importlib
 import os
 import sys
 
+from ..core import interrupt
 from ..core.interrupt import Terminated
 from ..core.text import one_line
 
@@ -57,8 +58,6 @@ def build_parser():
 
 def main(argv=None):
     """Run the command line; returns the exit status."""
-    from ..core import interrupt
-
     interrupt.install()
     command = "lincoulomb"
     try:
@@ -85,10 +84,17 @@ def main(argv=None):
         interrupt.uninstall()
 
 
+def _fail(command, text, code):
+    """Print one line and return ``code``, unless a signal is pending: a library may have turned a Ctrl-C or a
+    SIGTERM into an error, and then the run was interrupted (`lincoulomb.core.interrupt.check` raises)."""
+    interrupt.check()
+    print(f"{command}: {text}", file=sys.stderr)
+    return code
+
+
 def _run(args, command):
     import warnings
 
-    from ..core import interrupt
     from ..core.errors import ParameterError, SimulationError
 
     # matplotlib's tick locator overflows on a diverging history (a legal result): not the user's business
@@ -96,31 +102,24 @@ def _run(args, command):
     try:
         return args.run(args)
     except ParameterError as exc:
-        interrupt.check()
-        print(f"{command}: error: {one_line(exc)}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return _fail(command, f"error: {one_line(exc)}", EXIT_BAD_INPUT)
     except SimulationError as exc:
-        interrupt.check()
-        print(f"{command}: simulation failed: {one_line(exc)}", file=sys.stderr)
-        return EXIT_FAILED
+        return _fail(command, f"simulation failed: {one_line(exc)}", EXIT_FAILED)
     except BrokenPipeError:  # the reader of our output went away (``| head``): nothing more to say
         with contextlib.suppress(OSError, ValueError):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return EXIT_BROKEN_PIPE
     except OSError as exc:  # an output path that cannot be written
-        interrupt.check()
         where = exc.filename or "output"
-        print(f"{command}: error: {one_line(where)}: {one_line(exc.strerror or exc)}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        return _fail(command, f"error: {one_line(where)}: {one_line(exc.strerror or exc)}", EXIT_BAD_INPUT)
     except (KeyboardInterrupt, Terminated):
         raise
     except Exception as exc:  # a bug: say so in one line, show the traceback on request
-        interrupt.check()          # a library that turned the signal into an error: the run was interrupted
         if os.environ.get("LINCOULOMB_DEBUG"):
+            interrupt.check()
             raise
-        print(f"{command}: internal error: {type(exc).__name__}: {one_line(exc)} "
-              "(set LINCOULOMB_DEBUG=1 for the traceback)", file=sys.stderr)
-        return EXIT_INTERNAL
+        return _fail(command, f"internal error: {type(exc).__name__}: {one_line(exc)} "
+                              "(set LINCOULOMB_DEBUG=1 for the traceback)", EXIT_INTERNAL)
 
 
 if __name__ == "__main__":
