@@ -100,13 +100,14 @@ def test_bad_actuator_keys_name_the_key(tmp_path, section, message_key):
     assert any(k == err.value.field for k in message_key.split("|")), err.value
 
 
-def test_actuator_requirements_need_the_section(tmp_path):
+@pytest.mark.parametrize("key", ["min_lag_margin = 2", "max_abs_voltage_kV = 30.0"])
+def test_actuator_requirements_need_the_section(tmp_path, key):
     base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
     path = tmp_path / "bad.toml"
-    path.write_text(base.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\nmin_lag_margin = 2"))
+    path.write_text(base.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\n" + key))
     with pytest.raises(DesignFileError) as err:
         load_design(path)
-    assert err.value.field == "requirements.min_lag_margin"
+    assert err.value.field == "requirements." + key.split(" ")[0]
 
 
 def test_multi_sphere_craft_load_and_report_voltages(tmp_path):
