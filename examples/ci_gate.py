@@ -10,7 +10,7 @@ must also have a phase margin of at least 20 degrees).
 import argparse
 import sys
 
-from lincoulomb.gate import gate_status, run_gate
+from lincoulomb.design import gate_status, run_gate
 from lincoulomb.report.junit import junit_xml
 
 MIN_PHASE_MARGIN_DEG = 20.0
@@ -25,9 +25,10 @@ def main():
     status = gate_status(entries)
     for entry in entries:
         extra = ""
-        if entry.kind == "tether" and entry.result is not None:
-            pm = entry.result.figures.margins.phase_margin_deg
-            if not (entry.result.routh.stable and pm >= MIN_PHASE_MARGIN_DEG):
+        if entry.kind == "tether" and entry.evaluation is not None:
+            check = entry.evaluation.analysis.tether.check        # Routh-Hurwitz, poles and margins
+            pm = check.figures.margins.phase_margin_deg
+            if not (check.routh.stable and pm >= MIN_PHASE_MARGIN_DEG):
                 status = max(status, 1)
                 extra = f"; project rule: phase margin {pm:.1f} deg < {MIN_PHASE_MARGIN_DEG:g}"
         print(f"{['PASSED', 'FAILED', 'ERROR'][entry.status]:<7} {entry.name or entry.path}{extra}")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import lincoulomb as lc
 from lincoulomb.core.fmt import num
-from lincoulomb.tether.compare import compare
+from lincoulomb.tether.analysis import compare
 
 CANDIDATES = [(12.0, 3.949), (12.0, 4.0), (15.0, 4.0), (20.0, 6.0), (10.0, 1.0)]   # your (C~1, C~2)
 DESIGN = Path(__file__).resolve().parents[1] / "designs" / "natarajan2006.toml"

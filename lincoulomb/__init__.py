@@ -10,8 +10,9 @@ The two-craft Coulomb tether of Natarajan & Schaub (2006):
 
 Importing the package loads nothing heavy: each name below loads its module
 (and python-control, CasADi, SymPy or OSQP) on first use. The capabilities are
-the subpackages `tether`, `invariant` and `barycenter`; `core` holds what they
-share, `lti` the generic linear-control tools, `designs` the design-file kinds,
+the subpackages `tether`, `actuator`, `robust`, `invariant`, `trio` and `barycenter`;
+`core` holds what they share, `lti` the generic linear-control tools, `design` the
+design layer (the registry of design kinds and the one evaluation of a design), and
 `report` and `cli` the shells.
 """
 
@@ -23,7 +24,7 @@ __all__ = [
     "PDLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign",
     "dimensional_model", "canonical_model", "nondimensionalize", "closed_loop",
     "pd_characteristic_polynomial", "routh_array", "stability_figures", "linear_response",
-    "check_design", "load_design", "load_tether_design",
+    "check_design", "load_design", "load_tether_design", "read_design", "evaluate", "Evaluation", "KINDS",
     "LincoulombError", "ParameterError", "DesignFileError", "SimulationError",
 ]
 
@@ -46,8 +47,12 @@ lazy_exports(__name__, globals(), {
     "stability_figures": "tether.stability",
     "linear_response": "tether.response",
     "check_design": "tether.check",
-    "load_design": "designs",
-    "load_tether_design": "designs",
+    "load_design": "design.registry",
+    "read_design": "design.registry",
+    "load_tether_design": "design.registry",
+    "KINDS": "design.registry",
+    "evaluate": "design.evaluation",
+    "Evaluation": "design.evaluation",
     "LincoulombError": "core.errors",
     "ParameterError": "core.errors",
     "DesignFileError": "core.errors",

@@ -10,7 +10,7 @@ import pytest
 from lincoulomb.actuator.closedloop import actuator_response, reference_voltages
 from lincoulomb.actuator.elastance import K_C, msm_forces
 from lincoulomb.core.errors import DesignFileError, SimulationError
-from lincoulomb.designs import load_design
+from lincoulomb.design import load_design
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = ROOT / "designs" / "natarajan2006-voltage.toml"
@@ -61,19 +61,19 @@ def test_voltage_limit_clips_and_current_limit_saturates(design):
 
 
 def test_check_reports_the_actuator(design):
-    from lincoulomb.tether.check import check_design
+    from lincoulomb import evaluate
 
-    result = check_design(design)
-    a = result.actuator
+    result = evaluate(design)
+    a = result.analysis.actuator.check
     assert a.lag.tau_s == pytest.approx(design.law.c2 / design.law.c1 / design.formation.orbit_rate, rel=1e-12)
     assert a.lag.eigen_below < 0 < a.lag.eigen_above
     assert a.lag_margin == pytest.approx(a.lag.tau_s / 1.0)
     names = [r.name for r in result.requirements]
     assert "max_abs_voltage_kV" in names and "min_lag_margin" in names
-    d = json.loads(json.dumps(result.to_dict()))
+    d = json.loads(json.dumps(result.to_dict(), default=float))
     assert d["actuator"]["voltage_margin"] == pytest.approx(1 - a.reference_voltages_V[0] / 30e3)
     # a lag beyond the bound fails min_lag_margin
-    slow = check_design(_with(design, charging_time_constant_s=5000.0))
+    slow = evaluate(_with(design, charging_time_constant_s=5000.0))
     assert not {r.name: r for r in slow.requirements}["min_lag_margin"].passed
 
 
@@ -167,30 +167,31 @@ def test_capture_grows_with_the_current_limit(design):
 
 def test_multi_sphere_design_checks_at_the_reference(tmp_path):
     # the nonlinear actuator loop is single-sphere only: check says so and judges the voltage at the reference
-    from lincoulomb.tether.check import check_design
+    from lincoulomb import evaluate
 
     base = (ROOT / "designs" / "natarajan2006.toml").read_text().split("[report]")[0]
     path = tmp_path / "multi.toml"
     path.write_text(base.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\nmax_abs_voltage_kV = 30")
                     + "\n[actuator]\nsphere_radii_m = [[0.5, 0.5], 1.0]\n"
                       "sphere_offsets_m = [[[0, 1.5, 0], [0, -1.5, 0]], [[0, 0, 0]]]\n")
-    result = check_design(load_design(path))
-    assert result.actuator.nonlinear is None and "one sphere per craft" in result.actuator.nonlinear_skipped
+    result = evaluate(load_design(path))
+    a = result.analysis.actuator.check
+    assert a.nonlinear is None and "one sphere per craft" in a.nonlinear_skipped
     row = {r.name: r for r in result.requirements}["max_abs_voltage_kV"]
-    assert row.passed and row.value == pytest.approx(max(abs(v) for v in result.actuator.reference_voltages_V) / 1e3)
+    assert row.passed and row.value == pytest.approx(max(abs(v) for v in a.reference_voltages_V) / 1e3)
 
 
 def test_report_section_of_the_actuator(design, monkeypatch):
     # the section's table, equation and figures (the capture and current-limit studies and Basilisk left out)
-    from lincoulomb.report import tether as report
-    from lincoulomb.report.document import Equation, Figure, Table
-    from lincoulomb.tether.analysis import TetherAnalysis
+    from lincoulomb.actuator import report
+    from lincoulomb.actuator.analysis import ActuatorAnalysis
+    from lincoulomb.core.document import Equation, Figure, Table
 
-    analysis = TetherAnalysis(design)
-    analysis.__dict__["actuator_capture"] = None
+    analysis = ActuatorAnalysis(design)
+    analysis.__dict__["capture"] = None
     analysis.__dict__["current_limit"] = None
     monkeypatch.setattr(report, "_basilisk_hook", lambda design, analysis: ())
-    section = report._actuator(design, analysis)
+    section = report.section(analysis)
     tables = [b for b in section.blocks if isinstance(b, Table)]
     assert ("largest tolerable charging time constant [s]", "4513.3 (τ̃* = 0.32909, closed form C2/C1)") \
         in tables[0].rows

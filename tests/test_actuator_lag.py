@@ -60,7 +60,7 @@ def test_closed_form_bound_agrees_with_eigenvalues(c1, c2):
 
 
 def test_lqr_bound_by_bisection_agrees_with_eigenvalues():
-    from lincoulomb.designs import load_design
+    from lincoulomb.design import load_design
 
     law = load_design("designs/natarajan2006-lqr.toml").law
     tau, _ = max_lag_nd(law.gain_nd)

@@ -1,4 +1,8 @@
-"""The house rules: one direction of flow, no import cycle, shells that only format, a light start."""
+"""The house rules: one direction of flow, no import cycle, shells that only format, a light start.
+
+The import graph is built from every import statement, wherever it stands (module level or inside a
+function; imports under ``if TYPE_CHECKING:`` are for type checkers only and do not count).
+"""
 
 import ast
 import subprocess
@@ -8,8 +12,21 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "lincoulomb"
-CAPABILITIES = ("tether", "invariant", "barycenter", "robust", "trio")
+#: The layers, lowest first: a package may import only packages of its own layer or below.
+LAYERS = (
+    ("core",),
+    ("lti",),
+    ("tether", "barycenter", "invariant"),
+    ("actuator", "robust", "trio"),
+    ("design",),
+    ("report",),
+    ("cli",),
+)
+CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter")
 SHELLS = ("report", "cli")
+#: Libraries worth a function-level import: loading them costs a noticeable time.
+HEAVY = ("numpy", "control", "matplotlib", "sympy", "osqp", "casadi", "scipy", "dask", "distributed", "Basilisk", "mypy",
+         "pandas", "tqdm")
 
 
 def _module(path):
@@ -17,14 +34,27 @@ def _module(path):
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
-def _imports(path, module_level_only):
-    """Modules imported by ``path`` (relative imports resolved), at module level or anywhere."""
+def _type_checking_nodes(tree):
+    skip = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            skip.update(id(n) for n in ast.walk(node))
+    return skip
+
+
+def _imports(path, module_level_only=False):
+    """(target module, line, at module level) of every lincoulomb import of ``path`` (relative imports resolved),
+    without those under ``TYPE_CHECKING``."""
     tree = ast.parse(path.read_text())
     name = _module(path)
     package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
-    nodes = tree.body if module_level_only else list(ast.walk(tree))
-    out = set()
-    for node in nodes:
+    skip = _type_checking_nodes(tree)
+    top = {id(n) for n in tree.body}
+    out = []
+    for node in ast.walk(tree):
+        if id(node) in skip or (module_level_only and id(node) not in top):
+            continue
+        targets = []
         if isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")[: len(package.split(".")) - node.level + 1]
@@ -32,11 +62,55 @@ def _imports(path, module_level_only):
             else:
                 target = node.module or ""
             if target.startswith("lincoulomb"):
-                out.add(target)
-                out.update(f"{target}.{a.name}" for a in node.names)
+                targets = [target] + [f"{target}.{a.name}" for a in node.names]
         elif isinstance(node, ast.Import):
-            out.update(a.name for a in node.names if a.name.startswith("lincoulomb"))
+            targets = [a.name for a in node.names if a.name.startswith("lincoulomb")]
+        out += [(t, node.lineno, id(node) in top) for t in targets]
     return out
+
+
+def _imported_names(path):
+    """(module of each imported name, line, at module level): what an import statement really loads."""
+    tree = ast.parse(path.read_text())
+    name = _module(path)
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    skip = _type_checking_nodes(tree)
+    top = {id(n) for n in tree.body}
+    out = []
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
+        if isinstance(node, ast.ImportFrom) and (node.level or (node.module or "").startswith("lincoulomb")):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+            else:
+                target = node.module
+            out += [(_resolve(f"{target}.{a.name}"), node.lineno, id(node) in top) for a in node.names]
+        elif isinstance(node, ast.Import):
+            out += [(_resolve(a.name), node.lineno, id(node) in top) for a in node.names
+                    if a.name.startswith("lincoulomb")]
+    return out
+
+
+#: Function-level imports with another reason than a heavy library.
+DEFERRED = {"lincoulomb.__main__": "the command line is imported inside the Ctrl-C handler of the entry point"}
+
+
+def _third_party(path):
+    """(library, line, at module level) of every import of a library that is not lincoulomb's."""
+    tree = ast.parse(path.read_text())
+    skip = _type_checking_nodes(tree)
+    top = {id(n) for n in tree.body}
+    out = []
+    for node in ast.walk(tree):
+        if id(node) in skip:
+            continue
+        if isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            out.append((node.module.split(".")[0], node.lineno, id(node) in top))
+        elif isinstance(node, ast.Import):
+            out += [(a.name.split(".")[0], node.lineno, id(node) in top) for a in node.names]
+    return [item for item in out if item[0] != "lincoulomb"]
 
 
 MODULES = {_module(p): p for p in PACKAGE.rglob("*.py")}
@@ -47,45 +121,122 @@ def _layer(module):
     return parts[1] if len(parts) > 1 else ""
 
 
-@pytest.mark.parametrize("layer", ["core", "lti"])
-def test_the_core_imports_no_capability_and_no_shell(layer):
+def _rank(package):
+    for k, layer in enumerate(LAYERS):
+        if package in layer:
+            return k
+    return None
+
+
+def _lazy_exports(module):
+    """Name -> module of a package that exports its names lazily (`lincoulomb.core.lazy.lazy_exports`)."""
+    path = MODULES.get(module)
+    if path is None or path.name != "__init__.py":
+        return {}
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "lazy_exports" and len(node.args) == 3:
+            return {name: f"{module}.{sub}" for name, sub in ast.literal_eval(node.args[2]).items()}
+    return {}
+
+
+def _resolve(target):
+    """The module a target names (``lincoulomb.core.fmt.num`` -> ``lincoulomb.core.fmt``; a lazily exported name
+    -> the module that defines it), or None."""
+    while target and target not in MODULES:
+        package, _, name = target.rpartition(".")
+        lazy = _lazy_exports(package).get(name)
+        target = lazy if lazy is not None else package
+    return target or None
+
+
+def test_every_package_has_a_layer():
+    packages = {_layer(m) for m in MODULES} - {"", "__main__"}
+    assert packages == {p for layer in LAYERS for p in layer}, "a package without a layer in LAYERS"
+
+
+def test_the_layers_flow_one_way_counting_function_level_imports():
     for module, path in MODULES.items():
-        if _layer(module) != layer:
+        here = _rank(_layer(module))
+        if here is None:
             continue
-        for target in _imports(path, module_level_only=False):
-            assert _layer(target) in ("core", "lti", "") or target == "lincoulomb", (module, target)
-            if layer == "core":
-                assert _layer(target) != "lti", (module, target)
+        for target, line, _ in _imports(path):
+            there = _rank(_layer(target))
+            if there is not None and _layer(target) != _layer(module):
+                assert there < here, f"{module}:{line} imports {target}, of a layer not below its own"
 
 
-def test_capabilities_import_no_shell():
-    for module, path in MODULES.items():
-        if _layer(module) in CAPABILITIES:
-            for target in _imports(path, module_level_only=False):
-                assert _layer(target) not in SHELLS, (module, target)
-
-
-def test_no_import_cycle_at_module_level():
-    graph = {m: sorted(t for t in _imports(p, True) if t in MODULES and t != m) for m, p in MODULES.items()}
-    state = {}
+def _cycles(graph):
+    state, found = {}, []
 
     def visit(node, trail):
         state[node] = "open"
-        for nxt in graph[node]:
-            assert state.get(nxt) != "open", "import cycle: " + " -> ".join(trail + [node, nxt])
-            if nxt not in state:
+        for nxt in graph.get(node, ()):
+            if state.get(nxt) == "open":
+                found.append(trail + [node, nxt])
+            elif nxt not in state:
                 visit(nxt, trail + [node])
         state[node] = "done"
 
-    for module in graph:
-        if module not in state:
-            visit(module, [])
+    for node in sorted(graph):
+        if node not in state:
+            visit(node, [])
+    return found
+
+
+def test_no_import_cycle_between_packages():
+    graph = {}
+    for module, path in MODULES.items():
+        for target, _, _ in _imports(path):
+            a, b = _layer(module), _layer(target)
+            if a and b and a != b:
+                graph.setdefault(a, set()).add(b)
+    assert not _cycles(graph), _cycles(graph)
+
+
+def test_no_import_cycle_between_modules():
+    graph = {}
+    for module, path in MODULES.items():
+        for target, _, _ in _imports(path):
+            resolved = _resolve(target)
+            if resolved is not None and resolved != module and not module.startswith(resolved + "."):
+                graph.setdefault(module, set()).add(resolved)
+    assert not _cycles(graph), _cycles(graph)
+
+
+def _heavy_at_load(module, seen=None):
+    """Whether importing ``module`` loads a heavy library (its module-level imports, followed)."""
+    seen = set() if seen is None else seen
+    if module in seen or module not in MODULES:
+        return False
+    seen.add(module)
+    path = MODULES[module]
+    if any(lib in HEAVY for lib, _, top in _third_party(path) if top):
+        return True
+    return any(_heavy_at_load(_resolve(t), seen) for t, _, top in _imports(path) if top and _resolve(t))
+
+
+def test_a_function_level_import_only_defers_a_heavy_library():
+    lazy = []
+    for module, path in MODULES.items():
+        if module in DEFERRED:
+            continue
+        for resolved, line, top in _imported_names(path):
+            if not top and resolved is not None and not _heavy_at_load(resolved):
+                lazy.append(f"{module}:{line} imports {resolved} in a function, though it loads nothing heavy")
+    assert not lazy, "\n".join(sorted(set(lazy)))
+
+
+def test_capabilities_import_no_shell_and_no_design_layer():
+    for module, path in MODULES.items():
+        if _layer(module) in CAPABILITIES:
+            for target, line, _ in _imports(path):
+                assert _layer(target) not in SHELLS + ("design",), (module, line, target)
 
 
 def test_shells_build_no_integrator_and_run_no_simulation():
     # the shells call the library's analyses; they never integrate, nor loop simulations themselves
     forbidden = ("integrator(", "nonlinear_response(", "simulate_formation(", "verify_design(", "import casadi",
-                 "integrate(", "linear_response(", "residual_study(")
+                 "integrate(", "linear_response(", "residual_study(", "Requirement(", "passed =")
     for module, path in MODULES.items():
         if _layer(module) in SHELLS:
             text = path.read_text()

@@ -6,7 +6,7 @@ import pytest
 
 from lincoulomb.barycenter.designfile import BarycenterDesign
 from lincoulomb.cli import main
-from lincoulomb.designs import load_design
+from lincoulomb.design import load_design
 from lincoulomb.core.errors import DesignFileError
 
 from conftest import DESIGNS

@@ -69,7 +69,7 @@ def test_requirements_all_kinds(capsys, write_design):
     d = json.loads(out)
     status = {r["name"]: r["passed"] for r in d["requirements"]}
     assert status == {"asymptotic_stability": True, "min_gain_margin_db": True, "min_phase_margin_deg": False,
-                      "min_decay_rate_nd": True, "max_settling_orbits": True}
+                      "min_decay_rate_nd": True, "max_settling_orbits": True, "nonlinear_simulation": True}
     assert code == 1
 
 

@@ -37,11 +37,12 @@ def test_check_over_a_folder_reports_each_design_and_the_worst_status(tmp_path, 
     assert lines[2].startswith("ERROR   ") and "formation.seperation_m: unknown key; did you mean 'separation_m'" in lines[2]
     assert "3 design(s): 1 passed, 1 failed, 1 bad input" in err
     root = ET.parse(junit).getroot()
-    assert root.tag == "testsuites" and (root.get("tests"), root.get("failures"), root.get("errors")) == ("3", "1", "1")
+    # each tether design: its stability and its nonlinear run (the unstable one drifts, yet runs its 3 orbits)
+    assert root.tag == "testsuites" and (root.get("tests"), root.get("failures"), root.get("errors")) == ("5", "1", "1")
     cases = root.findall("testsuite/testcase")
-    assert len(cases) == 3
-    assert [c.find("failure") is not None for c in cases] == [False, True, False]
-    assert [c.find("error") is not None for c in cases] == [False, False, True]
+    assert len(cases) == 5
+    assert [c.find("failure") is not None for c in cases] == [False, False, True, False, False]
+    assert [c.find("error") is not None for c in cases] == [False, False, False, False, True]
     for suite in root.findall("testsuite"):
         assert int(suite.get("tests")) == len(suite.findall("testcase"))
     code = main(["check", str(folder), "--json"])
@@ -87,22 +88,10 @@ def test_one_margin_convention_in_text_json_and_requirements(tmp_path, capsys, g
         assert "margins undefined: the closed loop is not asymptotically stable" in out
 
 
-def test_every_design_kind_has_a_check():
-    """The gate dispatches on the design kind: a kind without a check would crash `lincoulomb check`."""
-    import importlib
-
-    from lincoulomb.designs import KINDS
-    from lincoulomb.gate import CHECKS
-
-    assert set(CHECKS) == {k.name for k in KINDS}
-    for module, function in CHECKS.values():
-        assert callable(getattr(importlib.import_module(module, "lincoulomb"), function))
-
-
 def test_the_gate_judges_the_robustness_requirements_as_lincoulomb_robust_does(tmp_path, capsys):
     """A design that `lincoulomb robust` fails (min_success_rate) must not pass `check`; both give the same rows."""
     from lincoulomb.robust.analysis import RobustAnalysis
-    from lincoulomb.designs import load_tether_design
+    from lincoulomb import load_tether_design
 
     path = tmp_path / "robust.toml"
     path.write_text((DESIGNS / "natarajan2006-robust.toml").read_text().replace("samples = 1000", "samples = 60"))

@@ -5,42 +5,52 @@ import re
 import pytest
 
 from lincoulomb.cli import main
+from lincoulomb.design import KINDS as REGISTRY
 
-KINDS = {
-    "tether": ("check", "lincoulomb.tether.designfile",
+#: Where each kind's loader declares its keys (the template must mention every one).
+KEYS = {
+    "tether": ("lincoulomb.tether.designfile",
                ("TOP_KEYS", "FORMATION_KEYS", "CONTROL_KEYS", "SIMULATION_KEYS", "REQUIREMENT_KEYS"),
                ("lincoulomb.robust.designfile", "KEYS")),
-    "invariant": ("invariant", "lincoulomb.invariant.designfile", ("TOP_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
+    "invariant": ("lincoulomb.invariant.designfile", ("TOP_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
                   ("lincoulomb.invariant.designfile", "_HOLD_LIMITS")),
-    "trio": ("trio", "lincoulomb.trio.designfile", ("TOP_KEYS", "TRIO_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
+    "held": ("lincoulomb.invariant.designfile", ("TOP_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
+             ("lincoulomb.invariant.designfile", "_HOLD_LIMITS")),
+    "trio": ("lincoulomb.trio.designfile", ("TOP_KEYS", "TRIO_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
              ("lincoulomb.trio.designfile", "_LIMITS")),
-    "barycenter": ("barycenter", "lincoulomb.barycenter.designfile",
-                   ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS"), None),
+    "barycenter": ("lincoulomb.barycenter.designfile", ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS"),
+                   None),
 }
+#: Kinds whose template takes long to prove (the trio's 20-orbit proof: 25 s).
+SLOW = ("trio", "held")
 
 
-@pytest.mark.parametrize("kind", [pytest.param(k, marks=[pytest.mark.slow] if k == "trio" else [])   # trio: 25 s
-                                  for k in sorted(KINDS)])
+def test_every_kind_of_the_registry_has_its_keys_listed_here():
+    assert sorted(KEYS) == sorted(k.name for k in REGISTRY)
+
+
+@pytest.mark.parametrize("kind", [pytest.param(k, marks=[pytest.mark.slow] if k.name in SLOW else [], id=k.name)
+                                  for k in REGISTRY])
 def test_template_passes_its_command_as_written(kind, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    command = KINDS[kind][0]
-    assert main(["init", kind, f"my-{kind}"]) == 0
-    assert main([command, f"my-{kind}.toml"]) == 0
-    if command != "check" and kind != "trio":    # `lincoulomb trio` is the trio check itself (20 s): not twice
-        assert main(["check", f"my-{kind}.toml"]) == 0
+    name = kind.name
+    assert main(["init", name, f"my-{name}"]) == 0
+    assert main([kind.command, f"my-{name}.toml"]) == 0
+    if kind.command != "check" and name != "trio":    # `lincoulomb trio` is the trio check itself (20 s): not twice
+        assert main(["check", f"my-{name}.toml"]) == 0
 
 
-@pytest.mark.parametrize("kind", sorted(KINDS))
+@pytest.mark.parametrize("kind", [k.name for k in REGISTRY])
 def test_template_mentions_every_key_of_its_kind(kind):
     import importlib
 
-    _, module_name, tables, extra = KINDS[kind]
+    module_name, tables, extra = KEYS[kind]
     module = importlib.import_module(module_name)
     keys = {key for table in tables for key in getattr(module, table)}
     if extra is not None:
         more = getattr(importlib.import_module(extra[0]), extra[1])
         keys |= set(more.values() if isinstance(more, dict) else more)     # a mapping: field -> design-file key
-    text = module.TEMPLATE
+    text = next(k for k in REGISTRY if k.name == kind).template
     missing = [k for k in keys if not re.search(rf"(^|[#\s\[]){re.escape(k)}\b", text, re.M)]
     assert not missing
 

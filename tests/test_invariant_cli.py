@@ -21,7 +21,7 @@ def run(capsys, *argv):
 def test_circular_design_reproduces_table2(capsys):
     code, out, _ = run(capsys, "invariant", DESIGNS / "hogan2010-circular.toml", "--json")
     d = json.loads(out)
-    assert code == 0 and d["passed"] is True and d["kind"] == "circular"
+    assert code == 0 and d["passed"] is True and d["orbit"] == "circular"
     assert d["charges_uC"] == pytest.approx([13.794, -13.794, 2.249], abs=5e-4)
     assert d["gamma"] == pytest.approx(-1.093e-11, rel=5e-4)
     assert d["charge_products_nominal_C2"] == pytest.approx([-1.4654e-10, -6.7361e-11, -2.0090e-11], rel=5e-5)
@@ -37,7 +37,7 @@ def test_elliptic_design_reproduces_table4_and_writes_figures(capsys, tmp_path):
     out_dir = tmp_path / "out"
     code, out, _ = run(capsys, "invariant", DESIGNS / "hogan2010-elliptic.toml", "--json", "--out", out_dir)
     d = json.loads(out)
-    assert code == 0 and d["kind"] == "elliptic"
+    assert code == 0 and d["orbit"] == "elliptic"
     assert d["charges_uC"] == pytest.approx([11.777, -11.777, 1.920], abs=5e-4)
     assert d["gamma"] == pytest.approx(-7.969e-12, rel=1e-4)
     assert d["semi_major_axes_m"] == pytest.approx([30.0, 15.0, 37.5])
@@ -104,7 +104,7 @@ def test_bad_input_exits_2_naming_the_field(capsys, write_design, old, new, fiel
 
 def test_other_design_kind_is_bad_input(capsys):
     code, _, err = run(capsys, "invariant", DESIGNS / "natarajan2006.toml")
-    assert code == 2 and "not a three-craft invariant shape design" in err
+    assert code == 2 and "not a three-craft invariant shape" in err
 
 
 def test_simulation_failure_exits_1(capsys, monkeypatch):

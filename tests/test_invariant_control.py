@@ -6,7 +6,8 @@ import pytest
 
 from conftest import DESIGNS
 
-from lincoulomb.invariant import InvariantShape, load_invariant_design
+from lincoulomb.design import load_design
+from lincoulomb.invariant import InvariantShape
 from lincoulomb.invariant.control import (bryson_weights, closed_loop_multipliers, controllability,
                                           cyclic_periodic_lqr, frozen_lqr, lifted_periodic_lqr, lqr_design,
                                           periodic_controllability, reduced_model, sampled_model,
@@ -18,12 +19,12 @@ from lincoulomb.invariant.plant import ShapePlant
 
 @pytest.fixture(scope="module")
 def circular():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-circular.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-circular.toml", "invariant").shape)
 
 
 @pytest.fixture(scope="module")
 def elliptic():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-elliptic.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-elliptic.toml", "invariant").shape)
 
 
 def _mode(report, lam):

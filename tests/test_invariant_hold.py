@@ -7,8 +7,9 @@ import pytest
 
 from conftest import DESIGNS
 
+from lincoulomb.design import load_design
 from lincoulomb.core.errors import ParameterError
-from lincoulomb.invariant import InvariantShape, load_invariant_design
+from lincoulomb.invariant import InvariantShape
 from lincoulomb.invariant.allocate import ProductAllocator, closed_form_charges, products_of
 from lincoulomb.invariant.control import reduced_model, sampled_model, sampled_momentum_offset
 from lincoulomb.invariant.hold import (design_hold_law, hold_metrics, largest_captured, perturbed_state,
@@ -21,12 +22,12 @@ LIMIT = 1e-6          # of r12, over the last two of 20 periods (50 um for the p
 
 @pytest.fixture(scope="module")
 def circular():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-circular.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-circular.toml", "invariant").shape)
 
 
 @pytest.fixture(scope="module")
 def elliptic():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-elliptic.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-elliptic.toml", "invariant").shape)
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,8 @@ import pytest
 
 from conftest import DESIGNS
 
-from lincoulomb.invariant import (design_charges, floquet_multipliers, load_invariant_design,
+from lincoulomb.design import load_design
+from lincoulomb.invariant import (design_charges, floquet_multipliers,
                                   relative_equilibrium_eigenvalues)
 from lincoulomb.invariant.linearize import (circular_model, finite_difference_model, linear_monodromy, numpy_rhs,
                                             periodic_model)
@@ -17,12 +18,12 @@ from lincoulomb.invariant.simulate import _dynamics
 
 @pytest.fixture(scope="module")
 def circular():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-circular.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-circular.toml", "invariant").shape)
 
 
 @pytest.fixture(scope="module")
 def elliptic():
-    return ShapePlant(load_invariant_design(DESIGNS / "hogan2010-elliptic.toml").shape)
+    return ShapePlant(load_design(DESIGNS / "hogan2010-elliptic.toml", "invariant").shape)
 
 
 def test_plant_evaluates_the_verification_equations(circular, elliptic):

@@ -45,7 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import hostile_cases as hc  # noqa: E402
 
 #: Where the loader and its error class live ("module:attribute"): the fixed package may move them.
-LOADER = os.environ.get("HOSTILE_LOADER", "lincoulomb.designs:load_design")
+LOADER = os.environ.get("HOSTILE_LOADER", "lincoulomb.design:load_design")
 ERROR = os.environ.get("HOSTILE_ERROR", "lincoulomb.core.errors:DesignFileError")
 
 

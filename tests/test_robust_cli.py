@@ -89,14 +89,14 @@ def test_bad_flags_exit_2_naming_the_flag(capsys, flag, value):
 
 def test_report_section_shows_the_robustness_results():
     import lincoulomb as lc
-    from lincoulomb.report.document import Report
+    from lincoulomb.core.document import Report
     from lincoulomb.report.render import markdown
-    from lincoulomb.report.tether import _robustness
     from lincoulomb.robust.analysis import RobustAnalysis
+    from lincoulomb.robust.report import section
 
     design = lc.load_tether_design(ROBUST)
     analysis = RobustAnalysis(design, samples=12)
-    text = markdown(Report("r", [], [_robustness(design, analysis)], {}))
+    text = markdown(Report("r", [], [section(analysis)], {}))
     for needle in ("Wilson 95 % interval", "33.653 m", "77.858 m", "T* = 7776.8 s", "spectral_radius.png",
                    "mc_failures.png", "plasma_offset.png", "mc_histograms.png", "Spearman", "converges", "diverges"):
         assert needle in text, needle

@@ -1,26 +1,33 @@
-"""What ``check`` reports about a design's actuators, computed once: `ActuatorCheck`.
+"""Every analysis of a design's actuators, each computed once: `ActuatorAnalysis`, with `ActuatorCheck`.
 
 The voltages at the reference charges (`lincoulomb.actuator.closedloop.reference_voltages`), their margin
 to ``max_abs_voltage_kV``, the largest tolerable charging time constant (`lincoulomb.actuator.lag`: the
 closed form C̃2/(C̃1 Ω) for the PD law, the Routh bisection for other laws, both checked against the
 eigenvalues of the lag-augmented loop just below and above the bound) and the settling and peak voltage
 of the nonlinear closed loop with the actuator (`lincoulomb.actuator.closedloop.actuator_response`).
+`ActuatorAnalysis` adds, on first use, the studies a report shows (the lag sweep, the capture and
+current-limit searches, the comparison with Basilisk) and the verdicts on ``max_abs_voltage_kV`` and
+``min_lag_margin``.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
+from ..core.verdict import Requirement
+from ..core.fmt import UNICODE, num
+from ..core.text import one_line
 
 if TYPE_CHECKING:
     from ..tether.params import TetherDesign
     from .closedloop import ActuatorResponse
 
-__all__ = ["ActuatorCheck", "actuator_check", "lag_bound"]
+__all__ = ["ActuatorAnalysis", "ActuatorCheck", "actuator_check", "actuator_rows", "lag_bound"]
 
 
 @dataclass(frozen=True)
@@ -140,3 +147,151 @@ def actuator_check(design: TetherDesign, nonlinear: bool = True) -> ActuatorChec
                          lag=lag_bound(design.law, design.formation.orbit_rate),
                          charging_time_constant_s=a.charging_time_constant_s, nonlinear=response,
                          nonlinear_error=error, nonlinear_skipped=skipped)
+
+
+def actuator_rows(a, sym=None):
+    """(figure, value) rows of an `ActuatorCheck`: what ``check`` prints and the report tabulates.
+
+    ``sym``: the symbols of `lincoulomb.core.fmt.symbols` (Unicode by default).
+    """
+    sym = UNICODE if sym is None else sym
+    none = sym["none"]
+    tau = "tau~*" if sym is not UNICODE else "τ̃*"
+    ua = "uA" if sym["uC"] == "uC" else "μA"
+    v1, v2 = a.reference_voltages_V
+    rows = [("voltages at the reference charges [kV]", f"{v1 / 1e3:+.4f}, {v2 / 1e3:+.4f}")]
+    if a.max_abs_voltage_V is not None:
+        rows.append(("voltage limit [kV], margin", f"{a.max_abs_voltage_V / 1e3:g}, {a.voltage_margin:.1%} left"))
+    lag = a.lag
+    bound = f"{lag.tau_s:.5g}" if np.isfinite(lag.tau_s) else "none (any lag)"
+    rows.append(("largest tolerable charging time constant [s]", f"{bound} ({tau} = {lag.tau_nd:.5g}, {lag.method})"))
+    if a.charging_time_constant_s is not None:
+        rows.append(("charging time constant [s], lag margin",
+                     f"{a.charging_time_constant_s:g}, {num(a.lag_margin, '.4g', none='inf')}"))
+    nl = a.nonlinear
+    if nl is not None:
+        rows.append(("nonlinear loop with the actuator: peak |V| [kV] (commanded)",
+                     f"{nl.peak_voltage / 1e3:.4f} ({nl.peak_commanded_voltage / 1e3:.4f})"))
+        rows.append((f"nonlinear loop with the actuator: settling {sym['dL']}, {sym['psi']} [orbits]",
+                     f"{num(nl.response.settling_orbits('dL'), '.3f', none=none)}, "
+                     f"{num(nl.response.settling_orbits('psi'), '.3f', none=none)}"))
+        rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{nl.peak_current * 1e6:.4g}"))
+    elif a.nonlinear_error is not None:
+        rows.append(("nonlinear loop with the actuator", f"failed: {a.nonlinear_error}"))
+    elif a.nonlinear_skipped is not None:
+        rows.append(("nonlinear loop with the actuator", f"not simulated: {a.nonlinear_skipped}"))
+    return rows
+
+
+def actuator_requirements(design: TetherDesign, a: ActuatorCheck) -> tuple[Requirement, ...]:
+    """The verdicts on ``max_abs_voltage_kV`` and ``min_lag_margin`` (the rows a design sets)."""
+    req = design.requirements
+    rows = []
+    if req.max_abs_voltage_kV is not None:
+        peak = a.peak_commanded_voltage_V / 1e3
+        where = "at the reference charges" + ("" if a.nonlinear is None else " and over the nonlinear run")
+        ok = peak <= req.max_abs_voltage_kV and a.nonlinear_error is None      # a failed run fails the limit
+        note = ""
+        if a.nonlinear_error is not None:
+            note = f"; the nonlinear loop failed: {a.nonlinear_error}"
+        elif a.nonlinear_skipped is not None:
+            note = f"; the nonlinear loop is not simulated ({a.nonlinear_skipped}): judged at the reference only"
+        rows.append(Requirement("max_abs_voltage_kV", peak, req.max_abs_voltage_kV, ok,
+                                f"largest |V| the law asks for, {where}{note}", "kV", "actuator.check"))
+    if req.min_lag_margin is not None:
+        margin = a.lag_margin
+        rows.append(Requirement("min_lag_margin", _finite(margin), req.min_lag_margin,
+                                margin is not None and margin >= req.min_lag_margin,
+                                f"largest tolerable charging time constant {a.lag.tau_s:.5g} s over the "
+                                f"actual {a.charging_time_constant_s:g} s", "", "actuator.check"))
+    return tuple(rows)
+
+
+class ActuatorAnalysis:
+    """The actuator analyses of a design with ``[actuator]``, computed lazily and once.
+
+    Parameters
+    ----------
+    design : TetherDesign
+        With an ``actuator`` section.
+    """
+
+    def __init__(self, design: TetherDesign) -> None:
+        if design.actuator is None:
+            raise ParameterError("actuator", "the design has no [actuator] section")
+        self.design = design
+
+    def __repr__(self) -> str:
+        done = [n for n in ("check", "lag_sweep", "capture", "current_limit", "basilisk") if n in self.__dict__]
+        return f"<ActuatorAnalysis {self.design.name!r}, computed: {', '.join(done) or 'nothing yet'}>"
+
+    @cached_property
+    def check(self) -> ActuatorCheck:
+        """Voltages at the reference, the lag bound and the nonlinear loop with the actuator."""
+        return actuator_check(self.design)
+
+    @property
+    def requirements(self) -> tuple[Requirement, ...]:
+        """The verdicts on ``max_abs_voltage_kV`` and ``min_lag_margin`` the design sets."""
+        req = self.design.requirements
+        if req.max_abs_voltage_kV is None and req.min_lag_margin is None:
+            return ()
+        return actuator_requirements(self.design, self.check)
+
+    @cached_property
+    def lag_sweep(self) -> Any:
+        """(tau_c [s], max Re(pole) [Ω]) of the lag-augmented loop over a log grid around the bound
+        (`lincoulomb.actuator.lag.lag_sweep`)."""
+        from .lag import lag_sweep
+
+        act = self.design.actuator
+        assert act is not None
+        tau_c = act.charging_time_constant_s
+        w = self.design.formation.orbit_rate
+        return lag_sweep(self.design.law, w, self.check.lag.tau_nd, None if tau_c is None else tau_c * w)
+
+    @cached_property
+    def capture(self) -> Any:
+        """Largest initial δL the loop with the actuator still captures (`lincoulomb.actuator.closedloop.
+        CaptureSearch`), None when the actuator loop is not simulated."""
+        if self.check.nonlinear is None:
+            return None
+        from .closedloop import capture_search
+
+        return capture_search(self.design)
+
+    @cached_property
+    def current_limit(self) -> Any:
+        """The current-limit study (`lincoulomb.actuator.closedloop.CurrentLimitStudy`), None when the actuator
+        loop is not simulated."""
+        if self.capture is None:
+            return None
+        from .closedloop import current_limit_study
+
+        return current_limit_study(self.design)
+
+    @cached_property
+    def basilisk(self) -> tuple[Any, str | None]:
+        """(`lincoulomb.actuator.basilisk.BasiliskComparison`, None) for single-sphere craft when Basilisk is
+        installed, else (None, why not)."""
+        import importlib.util
+
+        if importlib.util.find_spec("Basilisk") is None:
+            return None, "Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`"
+        act = self.design.actuator
+        assert act is not None
+        if not act.single_spheres:
+            return None, ("the exported scenario flies one sphere per craft at its centre; this design's craft "
+                          "have several or offset spheres")
+        from .basilisk import basilisk_comparison
+
+        try:
+            return basilisk_comparison(self.design), None
+        except (ParameterError, SimulationError) as exc:     # e.g. a Debye length: Basilisk's MSM has none
+            return None, one_line(str(exc))
+
+    def metrics(self) -> dict[str, Any]:
+        """The actuator's part of ``metrics.json``."""
+        return {"check": self.check.to_dict(),
+                "capture": None if self.capture is None else self.capture.to_dict(),
+                "current_limit": None if self.current_limit is None else self.current_limit.to_dict()}

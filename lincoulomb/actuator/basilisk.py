@@ -29,6 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.version import __version__
+from .scenario_body import BODY
 
 __all__ = ["MARKER", "DEFAULT_CONTROL_PERIOD_S", "DEFAULT_STEP_S", "ScenarioNumbers", "scenario_numbers",
            "scenario_script", "load_scenario", "actuator_section", "BasiliskRun", "BasiliskComparison", "basilisk_comparison"]
@@ -135,9 +137,6 @@ def _vec(v):
 
 def scenario_script(design, source: str | None = None) -> str:
     """The Basilisk scenario script of ``design`` (Python source text); ``source`` names the design file."""
-    from ..core.version import __version__
-    from .scenario_body import BODY
-
     n = scenario_numbers(design)
     offsets = "(" + ", ".join("(" + ", ".join(_vec(o) for o in craft) + ",)" for craft in n.sphere_offsets_m) + ")"
     radii = "(" + ", ".join(_vec(r)[:-1] + ",)" for r in n.sphere_radii_m) + ")"

@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Requirement, Verdict
 
 from .momentum import oeb_scaling
 from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
@@ -62,13 +62,14 @@ def _checks(momentum, chief):
     checked = {k: v for k, v in exps.items() if k not in undefined}
     lo, hi = EXPONENT_RANGE
     return (
-        RequirementResult("momentum_changes_only_by_gravity_torque", ratio, MOMENTUM_TOLERANCE,
+        Requirement("momentum_changes_only_by_gravity_torque", ratio, MOMENTUM_TOLERANCE,
                           bool(ratio is None or ratio <= MOMENTUM_TOLERANCE),
-                          "no Coulomb impulse: the charges are zero" if ratio is None else ""),
-        RequirementResult("oeb_sum_second_order", [round(float(v), 6) for v in checked.values()],
+                          "no Coulomb impulse: the charges are zero" if ratio is None else "",
+                          analysis="momentum"),
+        Requirement("oeb_sum_second_order", [round(float(v), 6) for v in checked.values()],
                           list(EXPONENT_RANGE), bool(all(lo <= v <= hi for v in checked.values())),
                           "" if not undefined else "not checked (undefined for this chief): "
-                          + ", ".join(sorted(undefined))),
+                          + ", ".join(sorted(undefined)), analysis="momentum.scaling"),
     )
 
 
@@ -87,6 +88,19 @@ class BarycenterResult(Verdict):
         rows = [(r.element, f"{r.dR_dot:.5e}", f"{r.dR:.5e}", "—" if r.eps_dR_pct is None else f"{r.eps_dR_pct:+.3e}")
                 for r in self.table.rows]
         return [("Table 2: CB–OEB deviations", ("δ", "ΔṘ [m/s]", "ΔR [m]", "ε(ΔR) %"), rows)] + super().tables()
+
+    @property
+    def computed(self):
+        """The analyses computed (all of them, when the result is made)."""
+        return ("table2",) + (("momentum",) if self.momentum is not None else ())
+
+    def summary(self):
+        """The figures of ``lincoulomb check`` (those of the kind's own command with ``--json``)."""
+        return {k: v for k, v in self.to_dict().items() if k not in ("passed", "failures", "requirements", "checks")}
+
+    def metrics(self):
+        """Every figure of the report."""
+        return self.summary()
 
     def to_dict(self):
         d = self.design

@@ -1,6 +1,6 @@
 """Barycenter design files (``[chief]`` table): TOML dict in, `BarycenterDesign` out.
 
-`lincoulomb.designs.load_design` dispatches here when a design has a ``[chief]`` table::
+The design registry (`lincoulomb.design`) dispatches here when a design has a ``[chief]`` table::
 
     name = "schaub-kim-table1"
     [chief]                      # the OEB / chief orbit (Table 1)
@@ -36,10 +36,10 @@
 import math
 
 from ..core.constants import COULOMB_CONSTANT, MU_EARTH, R_EARTH
-from ..core.designfile import DesignKind, Table, context
+from ..core.designfile import Table, context
 from .params import SIZING_RULES, BarycenterDesign, ChargedFormation, DeviationStudy
 
-__all__ = ["KIND", "BarycenterDesign", "barycenter_from_dict"]
+__all__ = ["TEMPLATE", "BarycenterDesign", "barycenter_from_dict"]
 
 
 #: Largest deviation-study steps, integration samples, craft and scales.
@@ -151,11 +151,6 @@ def barycenter_from_dict(data, path=None):
     return BarycenterDesign(name=name, chief=chief, masses=tuple(masses), study=study, momentum=momentum, mu=mu)
 
 
-def _is_barycenter(data):
-    return "chief" in data
-
-
-KIND = DesignKind("barycenter", "orbit-element barycenter", _is_barycenter, barycenter_from_dict)
 
 
 #: The commented template `lincoulomb init barycenter NAME` writes; as written it is Schaub & Kim's

@@ -38,9 +38,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..core.constants import COULOMB_CONSTANT, J2_EARTH, MU_EARTH, R_EARTH
+from ..core.constants import J2_EARTH, MU_EARTH, R_EARTH
 from ..core.coulomb import debye_factor
-from ..core.errors import ParameterError
 from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from .deviation import element_barycenter_residual
 from .params import ChargedFormation

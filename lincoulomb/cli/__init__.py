@@ -19,6 +19,8 @@ import sys
 from ..core import interrupt
 from ..core.interrupt import Terminated
 from ..core.text import one_line
+from ..core.errors import ParameterError, SimulationError
+from ..core.version import __version__
 
 __all__ = ["main", "COMMANDS"]
 
@@ -40,8 +42,6 @@ class _Version(argparse.Action):
         super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
 
     def __call__(self, parser, namespace, values, option_string=None):
-        from ..core.version import __version__
-
         print(f"lincoulomb {__version__}")
         parser.exit()
 
@@ -94,8 +94,6 @@ def _fail(command, text, code):
 
 def _run(args, command):
     import warnings
-
-    from ..core.errors import ParameterError, SimulationError
 
     # matplotlib's tick locator overflows on a diverging history (a legal result): not the user's business
     warnings.filterwarnings("ignore", category=RuntimeWarning, module="matplotlib")

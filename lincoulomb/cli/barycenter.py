@@ -2,6 +2,9 @@
 if the design has a ``[momentum]`` section, angular momentum and the OEB sum of a charged formation."""
 
 from .common import add_output_options, output_directory
+from ..core.figures import png_bytes
+from ..core.fmt import num, symbols, verdict
+from ..core.output import dumps
 
 NAME = "barycenter"
 
@@ -21,8 +24,6 @@ def add_parser(sub):
 
 
 def render_text(design, result, momentum, checks):
-    from ..core.fmt import num, symbols, verdict
-
     none = symbols()["none"]
 
     def _g(x, spec=".5g"):
@@ -65,9 +66,7 @@ def render_text(design, result, momentum, checks):
 
 
 def run(args):
-    from ..core.figures import png_bytes
-    from ..core.output import dumps
-    from ..designs import load_design
+    from ..design import load_design
 
     design = load_design(args.design, "barycenter")
     with output_directory(args, NAME, [args.design]) as folder:

@@ -6,6 +6,12 @@ verdicts of a three-craft or barycenter design). Several, or a folder (every
 of them: 0 every requirement holds, 1 one fails (or a simulation does), 2 bad input.
 """
 
+from ..core.errors import ParameterError
+from ..core.fmt import num, symbols, verdict
+from ..core.output import dumps, write_owned_file
+from ..report.junit import junit_xml
+from .common import progress_bar
+
 NAME = "check"
 
 
@@ -23,16 +29,14 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
-def render_text(result, stream=None, robust=()):
-    """The terminal summary of a `CheckResult` (Unicode symbols where the stream can show them), with the
-    robustness verdicts ``robust`` (`lincoulomb.gate.robust_requirements`) after the check's."""
-    from ..core.fmt import num, symbols, verdict
-
+def render_text(evaluation, stream=None):
+    """The terminal summary of the `Evaluation` of a two-craft design (Unicode symbols where the stream can show
+    them)."""
     sym = symbols(stream)
     none = sym["none"]
-    d = result.to_dict()
+    d = evaluation.to_dict()
     q1, q2 = d["reference_charges_C"]
-    lines = [f"design {d['design']}: {result.design.law.describe(sym)}",
+    lines = [f"design {d['design']}: {evaluation.design.law.describe(sym)}",
              f"  Q_ref = {d['reference_charge_product_C2'] * 1e12:.6g} {sym['uC2']}, "
              f"q1 = {q1 * 1e6:.5g} {sym['uC']}, q2 = {q2 * 1e6:.5g} {sym['uC']}",
              "  characteristic polynomial (nd): " + " ".join(f"{c:+.6g}" for c in d["characteristic_polynomial_nd"]),
@@ -54,16 +58,18 @@ def render_text(result, stream=None, robust=()):
                      f"{num(d['phase_margin_deg'], none=none)}{sym['deg']}")
     else:
         lines.append(f"  {d['margins_note']}")
-    if result.actuator is not None:
-        from ..tether.check import actuator_rows
+    actuator = evaluation.analysis.actuator
+    if actuator is not None:
+        from ..actuator.analysis import actuator_rows
 
         lines.append("  actuator:")
-        lines += [f"    {name}: {value}" for name, value in actuator_rows(result.actuator, sym)]
-    lines.append("  requirement                value        limit        result")
-    rows = tuple(result.requirements) + tuple(robust)
-    for r in rows:
-        lines.append(f"    {r.name:<24} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} {verdict(r.passed)}")
-    failures = [r for r in rows if not r.passed]
+        lines += [f"    {name}: {value}" for name, value in actuator_rows(actuator.check, sym)]
+    width = max([24] + [len(r.name) for r in evaluation.requirements])
+    lines.append(f"  {'requirement':<{width + 2}} {'value':<12} {'limit':<12} result")
+    for r in evaluation.requirements:
+        lines.append(f"    {r.name:<{width}} {num(r.value, none=none):<12} {num(r.limit, none=none):<12} "
+                     f"{verdict(r.passed)}")
+    failures = evaluation.failures
     lines.append("FAILED: " + "; ".join(f"{r.name} ({r.detail or num(r.value, none=none)})" for r in failures)
                  if failures else "PASSED")
     return "\n".join(lines)
@@ -71,8 +77,6 @@ def render_text(result, stream=None, robust=()):
 
 def summary_line(entry, stream=None):
     """One line per design: status, name, kind and why it fails."""
-    from ..core.fmt import num, symbols
-
     none = symbols(stream)["none"]
     label = entry.name or entry.path
     if entry.error is not None:
@@ -90,15 +94,12 @@ def run(args):
     import sys
     from pathlib import Path
 
-    from ..core.errors import ParameterError
-    from ..core.output import dumps, write_owned_file
-    from ..gate import design_paths, gate_status, run_gate
+    from ..design.gate import design_paths, gate_status, run_gate
 
     paths = design_paths(args.designs)
     single = len(args.designs) == 1 and len(paths) == 1 and not Path(args.designs[0]).is_dir()
     if args.junit is not None and not args.junit.strip():
         raise ParameterError("--junit", "is empty; give a file name")
-    from .common import progress_bar
 
     bar = progress_bar(args, len(paths), NAME) if len(paths) > 1 else None
     entries = run_gate(paths, progress=None if bar is None else (lambda path: bar(Path(path).name)))
@@ -106,8 +107,6 @@ def run(args):
         bar.close()
     status = gate_status(entries)
     if args.junit is not None:
-        from ..report.junit import junit_xml
-
         write_owned_file(args.junit, junit_xml(entries).encode("utf-8"), b"<!-- written by lincoulomb check -->",
                          option="--junit")
     if single:
@@ -119,13 +118,9 @@ def run(args):
             print(f"lincoulomb {NAME}: simulation failed: {entry.failure}", file=sys.stderr)
             return status
         if args.json:
-            d = entry.result.to_dict()
-            if entry.robust:
-                d["requirements"] = [r.to_dict() for r in entry.requirements]
-                d["passed"] = entry.status == 0
-            print(dumps(d))
+            print(dumps(entry.evaluation.to_dict()))
         elif entry.kind == "tether":
-            print(render_text(entry.result, robust=entry.robust))
+            print(render_text(entry.evaluation))
         else:
             print(summary_line(entry))
         return status

@@ -1,6 +1,8 @@
 """Shared pieces of the command modules: output-directory options and claiming."""
 
 from pathlib import Path
+from ..core.output import OutputDirectory
+from ..core.progress import Progress
 
 __all__ = ["add_output_options", "add_quiet", "output_directory", "progress_bar"]
 
@@ -20,8 +22,6 @@ def output_directory(args, command, designs, default=None):
     """
     import contextlib
 
-    from ..core.output import OutputDirectory
-
     target = args.out if args.out is not None else default
     if target is None:
         return contextlib.nullcontext(None)
@@ -34,6 +34,4 @@ def add_quiet(parser):
 
 def progress_bar(args, total, desc):
     """A `lincoulomb.core.progress.Progress` of ``total`` steps, hidden under ``--quiet`` or off a terminal."""
-    from ..core.progress import Progress
-
     return Progress(total, enabled=False if getattr(args, "quiet", False) else None, desc=desc)

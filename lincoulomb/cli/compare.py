@@ -3,6 +3,9 @@
 from pathlib import Path
 
 from .common import add_output_options, add_quiet, output_directory, progress_bar
+from ..core.errors import DesignFileError
+from ..core.fmt import num, symbols, verdict
+from ..core.output import dumps, table_csv, table_markdown
 
 NAME = "compare"
 
@@ -35,8 +38,6 @@ TERMINAL = (("name", "candidate", "s"), ("min_decay_rate_nd", "decay", ".3f"), (
 
 def terminal_table(rows, width=28):
     """The comparison as fixed-width text: a few columns, long names shortened (about 100 characters)."""
-    from ..core.fmt import num, symbols, verdict
-
     sym = symbols()
     widths = [width, 6, 5, 6, 5, 6, 7, 6, 6, 4]
     head = list(h for _, h, _ in TERMINAL)
@@ -55,22 +56,20 @@ def terminal_table(rows, width=28):
 
 
 def run(args):
-    from ..core.output import dumps, table_csv, table_markdown
-    from ..designs import load_tether_design
+    from ..design import load_design
 
-    designs = [(path, load_tether_design(path)) for path in args.designs]
+    designs = [(path, load_design(path, "tether")) for path in args.designs]
     requirements = None
     judged = designs[0][1].name
     if args.requirements is not None:
-        from ..core.errors import DesignFileError
-
         try:
-            requirements = load_tether_design(args.requirements).requirements
+            requirements = load_design(args.requirements, "tether").requirements
         except DesignFileError as exc:
             raise DesignFileError("--requirements", str(exc)) from None
         judged = args.requirements
     with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
-        from ..tether.compare import COLUMNS, compare
+        from ..tether.analysis import compare
+        from ..tether.compare import COLUMNS
 
         bar = progress_bar(args, len(designs) + (0 if args.no_builtin else 6), NAME)
         rows = [row.to_dict() for row in compare(designs, builtin=not args.no_builtin, requirements=requirements,

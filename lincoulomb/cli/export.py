@@ -1,5 +1,7 @@
 """``lincoulomb export basilisk DESIGN.toml [--out scenario.py]``: the design's closed loop as a Basilisk scenario."""
 
+from ..core.output import write_owned_file
+
 NAME = "export"
 
 #: Export targets: the module that writes each.
@@ -25,10 +27,9 @@ def run(args):
     import sys
 
     from ..actuator.basilisk import MARKER, scenario_script
-    from ..core.output import write_owned_file
-    from ..designs import load_tether_design
+    from ..design import load_design
 
-    design = load_tether_design(args.design)
+    design = load_design(args.design, "tether")
     text = scenario_script(design, os.path.basename(args.design))
     if args.out is None:
         sys.stdout.write(text)

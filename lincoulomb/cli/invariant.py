@@ -3,6 +3,9 @@
 import sys
 
 from .common import add_output_options, output_directory
+from ..core.figures import png_bytes
+from ..core.fmt import vector, symbols
+from ..core.output import dumps
 
 NAME = "invariant"
 
@@ -22,17 +25,13 @@ def add_parser(sub):
 
 
 def _vec(values, spec=".5g"):
-    from ..core.fmt import vector
-
     return "[" + vector(values, spec) + "]"
 
 
 def render_text(result):
-    from ..core.fmt import symbols
-
     sym = symbols()
     d = result.to_dict()
-    lines = [f"design {d['design']}: {d['kind']} collinear shape, chi = {d['chi']:.6g}, "
+    lines = [f"design {d['design']}: {d['orbit']} collinear shape, chi = {d['chi']:.6g}, "
              f"masses {_vec(d['masses_kg'])} kg, period {d['period_s']:.6g} s (n = {d['mean_motion_rad_s']:.6g} rad/s)",
              f"  separations r12, r23: apoapsis {_vec(d['separations_m']['apoapsis'])} m, "
              f"periapsis {_vec(d['separations_m']['periapsis'])} m, e = {d['eccentricity']:.4g}",
@@ -117,8 +116,6 @@ def _control_lines(c, sym):
 
 def output_files(result):
     """result.json and the figures as {file name: bytes}, and the JSON data written."""
-    from ..core.figures import png_bytes
-    from ..core.output import dumps
     from ..invariant.plots import FIGURES, deviation_figure, gamma_figure, separation_figure, trajectory_figure
 
     design, shape = result.charges, result.design.shape
@@ -144,10 +141,9 @@ def output_files(result):
 
 
 def run(args):
-    from ..core.output import dumps
-    from ..designs import load_design
+    from ..design import load_design
 
-    design = load_design(args.design, "invariant")
+    design = load_design(args.design, ("invariant", "held"))
     with output_directory(args, NAME, [args.design]) as out:
         from ..invariant.analysis import analyze_invariant
 

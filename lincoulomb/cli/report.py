@@ -2,6 +2,9 @@
 
 import contextlib
 from pathlib import Path
+from ..core.errors import ParameterError
+from ..core.output import OutputDirectory
+from ..core.progress import Progress
 
 NAME = "report"
 
@@ -11,7 +14,8 @@ def add_parser(sub):
                        description="Run every analysis that applies to a design and write DIR/report.md (with "
                                    "its PNG figures), DIR/report.html (self-contained) and DIR/metrics.json; "
                                    "DIR defaults to reports/<design name>. The directory is replaced as a "
-                                   "whole. Exit 0 if the design passes, 1 if it fails, 2 on bad input.")
+                                   "whole. The verdict is the one `lincoulomb check` gives. Exit 0 if the design "
+                                   "passes, 1 if it fails, 2 on bad input.")
     p.add_argument("designs", nargs="+", help="design files (TOML); several write one report each")
     p.add_argument("--out", metavar="DIR", help="output directory (one design only; default reports/<design name>)")
     p.add_argument("--wait", action="store_true",
@@ -21,31 +25,32 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..core.errors import ParameterError
-    from ..core.output import OutputDirectory
-    from ..designs import load_design
+    from ..design import read_design
 
     if args.out is not None and len(args.designs) > 1:
         raise ParameterError("--out", "give one design with --out (several designs go to reports/<name>)")
-    designs = [(path, load_design(path)) for path in args.designs]
-    targets = [args.out if args.out is not None else Path("reports") / design.name for _, design in designs]
+    loaded = [read_design(path) for path in args.designs]
+    targets = [args.out if args.out is not None else Path("reports") / item.design.name for item in loaded]
     if len({Path(t).resolve() for t in targets}) < len(targets):
         raise ParameterError("designs", "two designs have the same name and would write the same report directory")
     failed = False
     with contextlib.ExitStack() as stack:
         folders = [stack.enter_context(OutputDirectory(target, NAME, [path], wait=args.wait))
-                   for target, (path, _) in zip(targets, designs)]       # every destination, before computing
+                   for target, path in zip(targets, args.designs)]       # every destination, before computing
+        from ..design import evaluate
         from ..report.build import make_report, report_files, steps
-        from ..core.progress import Progress
 
-        for folder, (path, design) in zip(folders, designs):
-            progress = Progress(steps(design), enabled=None if not args.quiet else False)
-            report = make_report(path, progress, design)
+        for folder, item in zip(folders, loaded):
+            evaluation = evaluate(item.design, item.file)
+            progress = Progress(steps(evaluation), enabled=None if not args.quiet else False)
+            for reason in getattr(evaluation.analysis, "warnings", ()):
+                progress.warn(reason)
+            report = make_report(evaluation, progress)
             progress.step("writing")
             folder.publish(report_files(report))
             progress.close()
-            verdict = "passed" if report.metrics["passed"] else "FAILED"
-            print(f"{report.metrics['design']}: {verdict}; wrote report.md, report.html, metrics.json and "
+            verdict = "passed" if evaluation.passed else "FAILED"
+            print(f"{evaluation.name}: {verdict}; wrote report.md, report.html, metrics.json and "
                   f"{len(report.figures())} figures to {folder.path}")
-            failed = failed or not report.metrics["passed"]
+            failed = failed or not evaluation.passed
     return 1 if failed else 0

@@ -1,6 +1,12 @@
 """``lincoulomb robust DESIGN.toml``: parametric, sampled-control and Monte Carlo robustness of a tether design."""
 
 from .common import add_output_options, output_directory
+from ..core.errors import ParameterError
+from ..core.figures import png_bytes
+from ..core.fmt import num, vector, verdict, symbols
+from ..core.output import dumps
+from ..core.progress import Progress
+from ..robust.analysis import RobustAnalysis
 
 NAME = "robust"
 
@@ -30,8 +36,6 @@ class _Bar:
         self.bar = None
 
     def __call__(self, done, total):
-        from ..core.progress import Progress
-
         if self.bar is None:
             self.bar = Progress(total)
         self.bar.step(f"Monte Carlo chunk {done}/{total}")
@@ -42,8 +46,6 @@ class _Bar:
 
 
 def _text(analysis, d, sym):
-    from ..core.fmt import num, vector, verdict
-
     design = analysis.design
     p = d["parametric"]
     lines = [f"design {design.name}: {design.law.describe()}",
@@ -100,11 +102,9 @@ def _text(analysis, d, sym):
 
 
 def run(args):
-    from ..core.errors import ParameterError
-    from ..core.output import dumps
-    from ..designs import load_tether_design
+    from ..design import load_design
 
-    design = load_tether_design(args.design)
+    design = load_design(args.design, "tether")
     if args.samples is not None and not 1 <= args.samples <= 10**7:
         raise ParameterError("--samples", f"must be from 1 to 10^7, got {args.samples}")
     if args.seed is not None and not 0 <= args.seed < 2**64:
@@ -112,8 +112,6 @@ def run(args):
     if args.scheduler is not None and not args.scheduler.strip():
         raise ParameterError("--scheduler", "is empty; give a scheduler address such as tcp://host:8786")
     with output_directory(args, NAME, [args.design]) as out:
-        from ..robust.analysis import RobustAnalysis
-
         bar = _Bar()
         analysis = RobustAnalysis(design, args.samples, args.seed, args.scheduler, progress=bar)
         try:
@@ -125,8 +123,6 @@ def run(args):
     if args.json:
         print(dumps(d))
     else:
-        from ..core.fmt import symbols
-
         print(_text(analysis, d, symbols()))
         if out is not None:
             print(f"wrote robust.json{', samples.csv' if d['montecarlo'] else ''} and the figures to {out.path}")
@@ -134,8 +130,6 @@ def run(args):
 
 
 def _files(analysis, d):
-    from ..core.figures import png_bytes
-    from ..core.output import dumps
     from ..robust.plots import failure_figure, histogram_figure, offset_figure, spectral_radius_figure
 
     name = analysis.design.name

@@ -4,6 +4,10 @@ import math
 from pathlib import Path
 
 from .common import add_output_options, add_quiet, output_directory, progress_bar
+from ..core.errors import ParameterError
+from ..core.figures import png_bytes
+from ..core.fmt import symbols
+from ..core.output import dumps
 
 NAME = "rootlocus"
 
@@ -24,16 +28,13 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..core.errors import ParameterError
-    from ..core.output import dumps
-    from ..designs import load_tether_design
+    from ..design import load_design
 
     for alpha in args.alpha or ():
         if not (math.isfinite(alpha) and abs(alpha) <= 1e3):
             raise ParameterError("--alpha", f"must be finite and at most 1000 in magnitude, got {alpha!r}")
-    design = load_tether_design(args.design)
+    design = load_design(args.design, "tether")
     with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
-        from ..core.figures import png_bytes
         from ..tether.plots import rootlocus_figure
         from ..tether.rootlocus import root_locus_study
 
@@ -48,7 +49,6 @@ def run(args):
     if args.json:
         print(dumps(result))
         return 0
-    from ..core.fmt import symbols
 
     sym = symbols()
     d, o = study.design, study.optimum

@@ -4,6 +4,10 @@ import math
 from pathlib import Path
 
 from .common import add_output_options, add_quiet, output_directory, progress_bar
+from ..core.errors import ParameterError
+from ..core.figures import png_bytes
+from ..core.fmt import num, symbols
+from ..core.output import dumps
 
 NAME = "simulate"
 
@@ -25,15 +29,12 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..core.errors import ParameterError
-    from ..core.output import dumps
-    from ..designs import load_tether_design
+    from ..design import load_design
 
-    design = load_tether_design(args.design)
+    design = load_design(args.design, "tether")
     if args.orbits is not None and not (math.isfinite(args.orbits) and 0 < args.orbits <= 1000):
         raise ParameterError("--orbits", f"must be positive, finite and at most 1000, got {args.orbits!r}")
     with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
-        from ..core.figures import png_bytes
         from ..tether.plots import response_figure, saturation_figure
         from ..tether.saturation import STUDY_STEPS, saturation_study
         from ..tether.validation import MODELS, validate
@@ -59,8 +60,6 @@ def run(args):
     if args.json:
         print(dumps(result.metrics))
     else:
-        from ..core.fmt import num, symbols
-
         sym = symbols()
         m = result.metrics
         print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out.path}")

@@ -3,6 +3,9 @@
 import sys
 
 from .common import add_output_options, output_directory
+from ..core.figures import png_bytes
+from ..core.fmt import num, symbols, vector
+from ..core.output import dumps
 
 NAME = "trio"
 
@@ -21,14 +24,10 @@ def add_parser(sub):
 
 
 def _poly(coeffs):
-    from ..core.fmt import num
-
     return "[" + ", ".join(num(float(c), ".6g") for c in coeffs) + "]"
 
 
 def render_text(result):
-    from ..core.fmt import symbols, vector
-
     sym = symbols()
     d = result.to_dict()
     e = d["equilibrium"]
@@ -74,7 +73,7 @@ def render_text(result):
                          f"{k['max_tilt_rad']:.3g} rad, out-of-plane bend {k['max_bend_out_of_plane_m']:.3g} m, peak |q| "
                          f"{k['max_abs_charge_uC']:.5g} {sym['uC']}, saturated {100 * k['saturated_fraction']:.3g} %")
         ol = c["open_loop"]
-        lines.append(f"    open loop from the in-plane case: "
+        lines.append("    open loop from the in-plane case: "
                      + (f"stopped after {ol['completed_orbits']:.3g} orbits ({ol['error']})" if ol["error"]
                         else "completed"))
         cap = c["capture"]
@@ -90,8 +89,6 @@ def render_text(result):
 
 def output_files(result):
     """result.json and the figures as {file name: bytes}, and the JSON data written."""
-    from ..core.figures import png_bytes
-    from ..core.output import dumps
     from ..trio.plots import FIGURES, hold_charge_figure, hold_error_figure
 
     files = {}
@@ -107,8 +104,7 @@ def output_files(result):
 
 
 def run(args):
-    from ..core.output import dumps
-    from ..designs import load_design
+    from ..design import load_design
 
     design = load_design(args.design, "trio")
     with output_directory(args, NAME, [args.design]) as out:

@@ -10,8 +10,9 @@ declares its tables and keys and reads them through a `Table`, which
 
 `read_design_file` reads only regular files of at most `MAX_FILE_BYTES`, so a
 named pipe, a device or a huge file is refused instead of hanging or exhausting
-memory. Which capability a file belongs to is decided by `lincoulomb.designs`,
-where each capability lists its `DesignKind`.
+memory. It returns the parsed table with the bytes it read (`DesignFile`), so that a
+report's SHA-256 is of the very bytes its numbers come from. Which kind of design a
+file holds is decided by the registry of the design layer (`lincoulomb.design`).
 """
 
 import contextlib
@@ -21,15 +22,14 @@ import os
 import re
 import stat
 import tomllib
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 from .errors import DesignFileError, ParameterError
 from .text import one_line, show
 
-__all__ = ["MAX_FILE_BYTES", "MAX_DEPTH", "MAX_NAME_LENGTH", "DesignKind", "Table", "read_design_file", "context"]
+__all__ = ["MAX_FILE_BYTES", "MAX_DEPTH", "MAX_NAME_LENGTH", "DesignFile", "Table", "read_design_file",
+           "parse_design_bytes", "context"]
 
 #: Largest design file read [bytes].
 MAX_FILE_BYTES = 1 << 20
@@ -39,28 +39,6 @@ MAX_DEPTH = 16
 MAX_NAME_LENGTH = 100
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+")
-
-
-@dataclass(frozen=True)
-class DesignKind:
-    """One kind of design file: how to recognise it and how to load it.
-
-    Attributes
-    ----------
-    name : str
-        ``"tether"``, ``"invariant"``, ...
-    noun : str
-        What a user calls it (``"two-craft tether"``).
-    detect : callable
-        Parsed TOML dict -> bool.
-    load : callable
-        (parsed dict, path) -> the capability's design object.
-    """
-
-    name: str
-    noun: str
-    detect: Callable[[dict], bool]
-    load: Callable[[dict, Path], Any]
 
 
 def _too_deep(value):
@@ -82,8 +60,32 @@ def _too_deep(value):
     return None
 
 
-def read_design_file(path):
-    """Parse a TOML design file into a dict; every failure is a `DesignFileError` naming the file.
+@dataclass(frozen=True)
+class DesignFile:
+    """A design file as read: its path, the bytes read and the parsed TOML.
+
+    Attributes
+    ----------
+    path : Path
+    raw : bytes
+        What was read, once: the SHA-256 of a report is of these bytes.
+    data : dict
+        The parsed TOML.
+    """
+
+    path: Path
+    raw: bytes
+    data: dict
+
+    @property
+    def sha256(self) -> str:
+        import hashlib
+
+        return hashlib.sha256(self.raw).hexdigest()
+
+
+def read_design_file(path) -> DesignFile:
+    """Read and parse a TOML design file; every failure is a `DesignFileError` naming the file.
 
     Only a regular file of at most `MAX_FILE_BYTES` is read (opened without
     blocking, so a named pipe cannot hang the run); UTF-8, with or without a
@@ -110,8 +112,15 @@ def read_design_file(path):
             raise DesignFileError(label, f"is larger than {MAX_FILE_BYTES // 1024} KiB; design files are small")
         with os.fdopen(os.dup(fd), "rb") as handle:
             data = handle.read(MAX_FILE_BYTES + 1)
+    except OSError as exc:
+        raise DesignFileError(label, f"cannot be read ({exc.strerror or exc})") from None
     finally:
         os.close(fd)
+    return DesignFile(Path(path), data, parse_design_bytes(data, label))
+
+
+def parse_design_bytes(data: bytes, label: str = "design") -> dict:
+    """The TOML table of a design file's bytes; a `DesignFileError` naming ``label`` when they are not one."""
     if len(data) > MAX_FILE_BYTES:
         raise DesignFileError(label, f"is larger than {MAX_FILE_BYTES // 1024} KiB; design files are small")
     try:

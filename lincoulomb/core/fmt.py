@@ -3,7 +3,7 @@
 * `num` formats a number (``None`` becomes an em dash, a boolean a verdict);
 * `vector` a sequence of numbers;
 * `verdict` a pass/fail;
-* `requirement_rows` the rows of a requirements table (name, value, limit, result, detail);
+* `requirement_rows` the rows of a requirements table (name, value, limit, unit, result, detail);
 * `symbols` the unit and variable names: Unicode (μC, Ω, C̃1, ψ, δL, °) where the output
   stream can encode them, ASCII otherwise (uC, Omega, C~1, psi, dL, deg).
 """
@@ -66,9 +66,9 @@ def vector(values, spec=".6g", sep=", ", none=NONE):
 
 
 def requirement_rows(requirements, spec=".4g", none=NONE):
-    """(name, value, limit, result, detail) text rows of `lincoulomb.core.verdict.RequirementResult` objects."""
-    return tuple((r.name, num(r.value, spec, none=none), num(r.limit, spec, none=none), verdict(r.passed), r.detail)
-                 for r in requirements)
+    """(name, value, limit, unit, result, detail) text rows of `lincoulomb.core.verdict.Requirement` objects."""
+    return tuple((r.name, num(r.value, spec, none=none), num(r.limit, spec, none=none), r.unit, verdict(r.passed),
+                  r.detail) for r in requirements)
 
 
 def markdown_table(headers, rows):

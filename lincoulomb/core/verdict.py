@@ -1,70 +1,93 @@
-"""The verdict on one requirement, shared by every capability's check."""
+"""The verdict on one requirement, shared by every capability's analysis and by the design layer."""
+
+from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+from .fmt import requirement_rows, markdown_table, html_table
 
-__all__ = ["RequirementResult", "Verdict"]
+__all__ = ["Requirement", "Verdict"]
 
 
 @dataclass(frozen=True)
-class RequirementResult:
-    """One requirement: its measured value, its limit and whether it holds."""
+class Requirement:
+    """One requirement: its measured value, its limit, its unit, whether it holds and where it came from.
+
+    Attributes
+    ----------
+    name : str
+        The ``[requirements]`` key (or the name of a built-in check, such as ``asymptotic_stability``).
+    value, limit : object
+        Measured value and limit (numbers, text, or None where no value exists).
+    passed : bool
+    detail : str
+        One line on what was measured or why it fails.
+    unit : str
+        Unit of ``value`` and ``limit`` ("" for a ratio or a verdict word).
+    analysis : str
+        The analysis the value comes from (an attribute of the design's analysis, ``"nonlinear"``,
+        ``"robust.sampling"``, ...).
+    """
 
     name: str
-    value: object
-    limit: object
+    value: Any
+    limit: Any
     passed: bool
     detail: str = ""
+    unit: str = ""
+    analysis: str = ""
 
-    def to_dict(self):
-        return {"name": self.name, "value": self.value, "limit": self.limit, "passed": self.passed,
-                "detail": self.detail}
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "passed", bool(self.passed))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "value": self.value, "limit": self.limit, "unit": self.unit,
+                "passed": self.passed, "detail": self.detail, "analysis": self.analysis}
 
 
 class Verdict:
-    """Mixin for results with a ``requirements`` tuple of `RequirementResult`.
+    """Mixin for results with a ``requirements`` tuple of `Requirement`.
 
     It gives them ``passed`` and ``failures``, a short ``repr`` and, in Jupyter, a
     display of their tables (`tables`: the requirements by default; results add
     their own, the same as the report's).
     """
 
+    if TYPE_CHECKING:
+        @property
+        def requirements(self) -> tuple[Requirement, ...]: ...
+
     @property
-    def passed(self):
+    def passed(self) -> bool:
         return all(r.passed for r in self.requirements)
 
     @property
-    def failures(self):
+    def failures(self) -> list[Requirement]:
         return [r for r in self.requirements if not r.passed]
 
     @property
-    def title(self):
+    def title(self) -> str:
         design = getattr(self, "design", None)
-        return getattr(design, "name", type(self).__name__)
+        return str(getattr(design, "name", type(self).__name__))
 
-    def tables(self):
+    def tables(self) -> list[tuple[str, tuple[str, ...], Any]]:
         """(caption, headers, rows) of what a notebook shows: the requirement verdicts."""
-        from .fmt import requirement_rows
-
-        return [("Requirements", ("requirement", "value", "limit", "result", "detail"),
+        return [("Requirements", ("requirement", "value", "limit", "unit", "result", "detail"),
                  requirement_rows(self.requirements))]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         held = sum(r.passed for r in self.requirements)
         return (f"<{type(self).__name__} {self.title!r}: {'PASSED' if self.passed else 'FAILED'}, "
                 f"{held}/{len(self.requirements)} requirements hold>")
 
-    def _repr_markdown_(self):
-        from .fmt import markdown_table
-
+    def _repr_markdown_(self) -> str:
         parts = [f"**{self.title}: {'PASSED' if self.passed else 'FAILED'}**"]
         for caption, headers, rows in self.tables():
             parts += [f"*{caption}*", markdown_table(headers, rows)]
         return "\n\n".join(parts)
 
-    def _repr_html_(self):
+    def _repr_html_(self) -> str:
         import html
-
-        from .fmt import html_table
 
         parts = [f"<p><strong>{html.escape(self.title)}: {'PASSED' if self.passed else 'FAILED'}</strong></p>"]
         for caption, headers, rows in self.tables():

@@ -14,10 +14,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Requirement, Verdict
 from .charges import charge_bound, design_charges
 from .shape import effective_mu
 from .simulate import initial_state, verify_design
+from ..core.fmt import vector
 
 if TYPE_CHECKING:
     from .charges import ChargeBound, ChargeDesign
@@ -43,8 +44,6 @@ class InvariantResult(Verdict):
 
     def tables(self):
         """The charge design and the verdicts, as in the report."""
-        from ..core.fmt import vector
-
         d = self.charges
         rows = [("charge products Q12, Q13, Q23 [C²]", vector(d.products, ".6e")), ("γ [C²]", f"{d.gamma:.6e}"),
                 ("charges q1, q2, q3 [μC]", vector(d.charges * 1e6)),
@@ -52,6 +51,21 @@ class InvariantResult(Verdict):
         if self.verification is not None:
             rows.append(("Floquet multiplier per period", f"{self.verification.stability.largest:.4g}"))
         return [("Charge design", ("quantity", "value"), rows)] + super().tables()
+
+    @property
+    def computed(self):
+        """The analyses computed (all of them, when the result is made)."""
+        return ("charges",) + (("bound",) if self.bound is not None else ()) + (
+            ("verification",) if self.verification is not None else ()) + (
+            ("control",) if self.control is not None else ())
+
+    def summary(self):
+        """The figures of ``lincoulomb check`` (those of ``lincoulomb invariant --json``)."""
+        return {k: v for k, v in self.to_dict().items() if k not in ("passed", "failures", "requirements")}
+
+    def metrics(self):
+        """Every figure of the report."""
+        return self.summary()
 
     def to_dict(self):
         shape, d = self.design.shape, self.charges
@@ -61,7 +75,7 @@ class InvariantResult(Verdict):
             "passed": self.passed,
             "failures": [r.detail for r in self.failures],
             "design": self.design.name,
-            "kind": "elliptic" if shape.elliptic else "circular",
+            "orbit": "elliptic" if shape.elliptic else "circular",
             "masses_kg": list(shape.masses),
             "chi": shape.chi,
             "separations_m": {"apoapsis": list(shape.separations), "periapsis": list(shape.periapsis)},
@@ -124,8 +138,8 @@ def analyze_invariant(design, simulate=True):
     bound = None
     if design.max_abs_charge is not None:
         bound = charge_bound(charges, design.max_abs_charge)
-        requirements.append(RequirementResult("max_abs_charge_uC", bound.required * 1e6, bound.bound * 1e6,
-                                        bound.satisfied, bound.message()))
+        requirements.append(Requirement("max_abs_charge_uC", bound.required * 1e6, bound.bound * 1e6,
+                                        bound.satisfied, bound.message(), "μC", "bound"))
     verification = None
     if simulate:
         settings = design.verification
@@ -142,7 +156,7 @@ def analyze_invariant(design, simulate=True):
             unit = "" if key == "max_ratio_error" else " m"
             detail = "" if ok else (f"{label} reaches {dev[key]:.3g}{unit} over the {settings.periods:g}-period "
                                     f"window, limit {limit:.3g}{unit}{note}")
-            requirements.append(RequirementResult(key, dev[key], limit, ok, detail))
+            requirements.append(Requirement(key, dev[key], limit, ok, detail, unit.strip(), "verification"))
     positions, velocities = initial_state(shape)
     mu_charges = effective_mu(shape.masses, shape.apoapsis_positions, charges.products, shape.coulomb_constant,
                               shape.debye_length if shape.shielding_compensated else None)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
-from ..core.verdict import RequirementResult
+from ..core.verdict import Requirement
 
 __all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "LAST_PERIODS"]
 
@@ -242,7 +242,7 @@ def analyze_control(design, charges, capture=None):
 
 
 def hold_requirements(design, control):
-    """The requirements of a held shape as `RequirementResult` objects (``[requirements]`` hold keys).
+    """The requirements of a held shape as `Requirement` objects (``[requirements]`` hold keys).
 
     Always: a law exists within the charge bound, the sampled closed loop is stable (largest |Floquet
     multiplier| below ``max_floquet_multiplier``, 1 by default), every case of the proof completes with
@@ -250,7 +250,7 @@ def hold_requirements(design, control):
     saturated fraction and the capture limit.
     """
     if control.law is None:
-        return [RequirementResult("hold_law", None, None, False, f"no hold law: {control.error}")]
+        return [Requirement("hold_law", None, None, False, f"no hold law: {control.error}", analysis="control")]
     limits = design.hold_limits
     ratio, separation, collinearity = limits.resolved(design.shape, design.control)
     law = control.law
@@ -258,35 +258,38 @@ def hold_requirements(design, control):
     bound = 1.0 if limits.max_floquet_multiplier is None else limits.max_floquet_multiplier
     mu = law.max_abs_multiplier
     ok = mu < bound if limits.max_floquet_multiplier is None else mu <= bound
-    out.append(RequirementResult("max_floquet_multiplier", mu, bound, ok, "" if ok else (
+    out.append(Requirement("max_floquet_multiplier", mu, bound, ok, "" if ok else (
         f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: largest |Floquet "
-        f"multiplier| {mu:.4g} per period, limit {bound:.4g}")))
+        f"multiplier| {mu:.4g} per period, limit {bound:.4g}"), analysis="control.law"))
     failed = [c for c in control.cases if not c.metrics["completed"]]
     worst = control.worst
     for key, name, limit, unit in (("max_ratio_error", "hold_max_ratio_error", ratio, ""),
                                    ("max_separation_error_m", "hold_max_separation_error_m", separation, " m"),
                                    ("max_collinearity_error_m", "hold_max_collinearity_error_m", collinearity, " m")):
         if failed:
-            out.append(RequirementResult(name, None, limit, False, f"the {failed[0].name} case did not complete: "
-                                                                  f"{failed[0].metrics['error']}"))
+            out.append(Requirement(name, None, limit, False, f"the {failed[0].name} case did not complete: "
+                                                             f"{failed[0].metrics['error']}", unit.strip(),
+                                   "control.cases"))
             continue
         value = worst[key]
         case = max(control.cases, key=lambda c: c.metrics[key])
         ok = value <= limit
-        out.append(RequirementResult(name, value, limit, ok, "" if ok else (
+        out.append(Requirement(name, value, limit, ok, "" if ok else (
             f"the held shape's {key[4:].replace('_m', '').replace('_', ' ')} reaches {value:.3g}{unit} over the last "
-            f"{LAST_PERIODS:g} of {control.hold_settings.periods:g} periods ({case.name} case), limit {limit:.3g}{unit}")))
+            f"{LAST_PERIODS:g} of {control.hold_settings.periods:g} periods ({case.name} case), limit {limit:.3g}{unit}"),
+            unit.strip(), "control.cases"))
     peak = worst["max_abs_charge_uC"]
     if peak is not None:
         ok = peak <= law.q_max * 1e6 * (1 + 1e-9)
-        out.append(RequirementResult("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
-                                     f"a charge reaches {peak:.6g} uC, above the bound {law.q_max * 1e6:.6g} uC"))
+        out.append(Requirement("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
+                               f"a charge reaches {peak:.6g} μC, above the bound {law.q_max * 1e6:.6g} μC", "μC",
+                               "control.cases"))
     if limits.max_saturated_fraction is not None:
         value = worst["saturated_fraction"]
         ok = value is not None and value <= limits.max_saturated_fraction
-        out.append(RequirementResult("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
-                                     "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
-                                                   f"limit {limits.max_saturated_fraction:.3g}"))
+        out.append(Requirement("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
+                               "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
+                                             f"limit {limits.max_saturated_fraction:.3g}", analysis="control.cases"))
     if limits.min_capture is not None:
         cap = control.capture
         value = None if cap is None else cap["largest_perturbation_m"]
@@ -294,5 +297,5 @@ def hold_requirements(design, control):
         detail = "" if ok else ("the capture search is off ([hold] capture = false)" if cap is None else
                                 f"the loop captures the in-plane case up to {value or 0:.4g} m of initial error, "
                                 f"below {limits.min_capture:.4g} m")
-        out.append(RequirementResult("min_capture_m", value, limits.min_capture, ok, detail))
+        out.append(Requirement("min_capture_m", value, limits.min_capture, ok, detail, "m", "control.capture"))
     return out

@@ -52,7 +52,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
-from ..core.errors import ParameterError
+from ..core.errors import ParameterError, SimulationError
 from .plant import COORDINATES, HZ, IN_PLANE, OUT_OF_PLANE, PHASE, SHAPE
 
 __all__ = ["Controllability", "controllability", "ReducedModel", "reduced_model", "bryson_weights", "LQRDesign",
@@ -196,8 +196,6 @@ def reduced_model(model):
     SimulationError
         If a dropped coupling is not negligible.
     """
-    from ..core.errors import SimulationError
-
     a_y, b_y = model.a_y, model.b_y
     scale = np.max(np.abs(a_y))
     res = {"phase_column": float(np.max(np.abs(a_y[:, PHASE])) / scale),

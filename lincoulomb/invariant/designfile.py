@@ -47,10 +47,10 @@ A held shape (`lincoulomb.invariant.hold`) adds::
 Every error is a `DesignFileError` naming the key; the bounds are the README's.
 """
 
-from ..core.designfile import DesignKind, Table, context
+from ..core.designfile import Table, context
 from .params import ControlSettings, HoldLimits, HoldSettings, InvariantDesign, InvariantShape, VerificationSettings
 
-__all__ = ["KIND", "invariant_from_dict", "load_invariant_design"]
+__all__ = ["TEMPLATE", "HELD_TEMPLATE", "invariant_from_dict"]
 
 #: Largest samples of a verification window (periods x samples_per_period).
 MAX_SAMPLES = 1_000_000
@@ -210,20 +210,6 @@ def _control(top, req, shape):
         return control, settings, HoldLimits(**limits)
 
 
-def load_invariant_design(path):
-    """Load an invariant-shape design file (TOML) into an `InvariantDesign`."""
-    from ..designs import load_design
-
-    return load_design(path, "invariant")
-
-
-def _is_invariant(data):
-    return "shape" in data
-
-
-KIND = DesignKind("invariant", "three-craft invariant shape", _is_invariant, invariant_from_dict)
-
-
 #: The commented template `lincoulomb init invariant NAME` writes; as written it is Hogan & Schaub's
 #: circular example (Tables 1-2) and passes `lincoulomb invariant`.
 TEMPLATE = '''# A three-craft collinear invariant shape for lincoulomb (written by `lincoulomb init invariant`).
@@ -282,3 +268,28 @@ samples_per_period = 400         # output samples per period
 # capture = false                # search the largest in-plane error the loop still captures (slow)
 # capture_periods = 5.0          # length of each capture run [periods]
 '''
+
+
+def _held_template(template):
+    """The invariant template with its ``[control]`` and ``[hold]`` tables switched on."""
+    lines = template.replace("lincoulomb init invariant", "lincoulomb init held").splitlines()
+    start = next(k for k, line in enumerate(lines) if line.startswith("# [control]"))
+    head = [line for line in lines[:start] if not line.startswith("# Hold the shape") and
+            not line.startswith("# for the nonlinear proof")]
+    body = []
+    for line in lines[start:]:
+        if line.startswith("# # "):
+            body.append(line[2:])
+        elif line == "#":
+            body.append("")
+        elif line.startswith("# "):
+            body.append(line[2:])
+        else:
+            body.append(line)
+    return "\n".join(head + ["# The shape is open-loop unstable: a discrete LQR on the charge products holds it."]
+                     + body) + "\n"
+
+
+#: The commented template `lincoulomb init held NAME` writes: Hogan & Schaub's circular shape held by the sampled
+#: discrete LQR, with the nonlinear proof (no capture search); it passes `lincoulomb invariant`.
+HELD_TEMPLATE = _held_template(TEMPLATE)

@@ -35,7 +35,7 @@ import casadi as ca
 import numpy as np
 
 from ..core.errors import SimulationError
-from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, quiet, solve
+from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from ..core.kepler import kepler_eccentric_anomaly
 
 __all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",

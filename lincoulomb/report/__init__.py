@@ -1,25 +1,16 @@
-"""Design reports: ``lincoulomb report`` turns a design file into report.md, report.html and metrics.json."""
+"""Design reports: ``lincoulomb report`` turns a design's evaluation into report.md, report.html and metrics.json.
+
+The report's data types (`Report`, `Section`, `Figure`, `Table`, `Equation`) are in
+`lincoulomb.core.document`.
+"""
 
 from ..core.lazy import lazy_exports
 
-__all__ = [
-    "make_report",
-    "write_report",
-    "software_versions",
-    "Report",
-    "Section",
-    "Figure",
-    "Table",
-    "Equation",
-]
+__all__ = ["make_report", "write_report", "report_files", "software_versions"]
 
 lazy_exports(__name__, globals(), {
     "make_report": "build",
     "write_report": "build",
+    "report_files": "build",
     "software_versions": "build",
-    "Report": "document",
-    "Section": "document",
-    "Figure": "document",
-    "Table": "document",
-    "Equation": "document",
 })

@@ -1,39 +1,29 @@
-"""Build a design report: analyses -> `Report` -> Markdown, HTML and metrics.json, written atomically."""
+"""Build a design report: evaluation -> `Report` -> Markdown, HTML and metrics.json, written atomically.
 
-import hashlib
+The verdict is the design's `lincoulomb.design.Evaluation`, the same one ``lincoulomb check``
+prints; the kind's report sections (`lincoulomb.core.kind.DesignKind.sections`) read the rest of
+the analyses from the evaluation's analysis, so nothing is computed twice and nothing here
+judges a requirement.
+"""
+
 import platform
 from importlib.metadata import PackageNotFoundError, version
-from pathlib import Path
 
-import importlib
-
+from ..core.document import Report, Section, Table
+from ..core.fmt import requirement_rows
 from ..core.output import OutputDirectory, dumps
-from ..designs import load_design
-from .document import Report
 from ..core.progress import Progress
 from .render import html_page, markdown
 
 __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",
-           "default_directory"]
+           "requirements_section"]
 
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
-#: The report module of each design kind (imported when a report of that kind is made).
-_MODULES = {"tether": "tether", "invariant": "invariant", "barycenter": "barycenter", "trio": "trio"}
 
-
-def _builder(design):
-    return importlib.import_module(f".{_MODULES[_kind(design)]}", __package__)
-
-
-def steps(design):
-    """Number of progress steps of the report of ``design`` (one per analysis, plus writing)."""
-    return _builder(design).STEPS + 1
-
-
-def _kind(design):
-    return {"TetherDesign": "tether", "InvariantDesign": "invariant", "BarycenterDesign": "barycenter",
-            "TrioDesign": "trio"}[type(design).__name__]
+def steps(evaluation):
+    """Number of progress steps of the report of an `Evaluation` (its sections, plus writing)."""
+    return evaluation.kind.steps(evaluation.design) + 1
 
 
 def software_versions():
@@ -47,27 +37,32 @@ def software_versions():
     return out
 
 
-def default_directory(design_name):
-    """``reports/<design name>`` in the current directory."""
-    return Path("reports") / design_name
+def requirements_section(evaluation):
+    """The requirements table of a report: the evaluation's verdicts, as ``lincoulomb check`` prints them."""
+    rows = requirement_rows(evaluation.requirements)
+    return Section("Requirements").add(
+        Table(("requirement", "value", "limit", "unit", "result", "detail"), rows),
+        f"**{'All requirements hold.' if evaluation.passed else 'The design fails.'}**")
 
 
-def make_report(path, progress=None, design=None):
-    """Run the analyses of a design file and return its `Report` (``design``: the file, already loaded)."""
-    path = Path(path)
-    design = load_design(path) if design is None else design
-    builder = _builder(design)
-    progress = progress or Progress(builder.STEPS + 1, enabled=False)
-    sections, metrics = builder.sections(design, progress)
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
+def make_report(evaluation, progress=None):
+    """The `Report` of an `Evaluation` (of a design read with `lincoulomb.design.read_design`)."""
+    progress = progress or Progress(steps(evaluation), enabled=False)
+    sections = evaluation.kind.sections(evaluation.analysis, progress) + [requirements_section(evaluation)]
+    file = evaluation.file
     versions = software_versions()
-    metrics = {"design": design.name, "design_file": path.name, "design_sha256": digest, "software": versions,
-               **metrics}
-    provenance = [f"design file `{path.name}`, SHA-256 `{digest}`",
-                  "software: " + ", ".join(f"{k} {v}" for k, v in versions.items()),
-                  f"regenerate with `lincoulomb report {path.as_posix()}`",
-                  f"verdict: **{'PASSED' if metrics['passed'] else 'FAILED'}**"]
-    return Report(title=f"Design report: {design.name}", provenance=provenance, sections=sections, metrics=metrics)
+    metrics = {"design": evaluation.name, "design_file": None if file is None else file.path.name,
+               "design_sha256": None if file is None else file.sha256, "software": versions,
+               "kind": evaluation.kind.name, "passed": evaluation.passed,
+               "requirements": [r.to_dict() for r in evaluation.requirements],
+               "analyses": list(evaluation.analyses), **evaluation.analysis.metrics()}
+    provenance = ([] if file is None else [f"design file `{file.path.name}`, SHA-256 `{file.sha256}`"])
+    provenance += ["software: " + ", ".join(f"{k} {v}" for k, v in versions.items())]
+    if file is not None:
+        provenance.append(f"regenerate with `lincoulomb report {file.path.as_posix()}`")
+    provenance.append(f"verdict: **{'PASSED' if evaluation.passed else 'FAILED'}**")
+    return Report(title=f"Design report: {evaluation.name}", provenance=provenance, sections=sections,
+                  metrics=metrics)
 
 
 def report_files(report):

@@ -12,7 +12,7 @@ import re
 from matplotlib import mathtext
 
 from ..core.fmt import markdown_table
-from .document import Equation, Figure, Table
+from ..core.document import Equation, Figure, Table
 
 __all__ = ["markdown", "html_page", "equation_png"]
 

@@ -10,7 +10,7 @@ Carlo study of its ``[uncertainty]`` (`lincoulomb.robust.montecarlo`) and the ve
 import math
 from functools import cached_property
 
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Requirement, Verdict
 
 __all__ = ["RobustAnalysis"]
 
@@ -33,6 +33,11 @@ class RobustAnalysis(Verdict):
     def __init__(self, design, samples=None, seed=None, scheduler=None, progress=None):
         self.design = design
         self.samples, self.seed, self.scheduler, self.progress = samples, seed, scheduler, progress
+
+    @property
+    def computed(self):
+        """The analyses computed so far."""
+        return tuple(n for n in ("parametric", "offset", "sampling", "montecarlo") if n in self.__dict__)
 
     @cached_property
     def parametric(self):
@@ -77,34 +82,36 @@ class RobustAnalysis(Verdict):
         """Verdicts: nominal stability (continuous, and sampled at the design's period), then the
         ``[requirements]`` ``min_debye_length_m``, ``min_control_period_s`` and ``min_success_rate`` set."""
         req = self.design.requirements
-        rows = [RequirementResult("asymptotic_stability", "stable" if self.stable else "unstable", "stable",
-                                  self.stable, "nominal continuous loop, Routh-Hurwitz")]
+        rows = [Requirement("asymptotic_stability", "stable" if self.stable else "unstable", "stable",
+                            self.stable, "nominal continuous loop, Routh-Hurwitz", analysis="robust.stable")]
         period = self.design.simulation.control_period
         if period is not None:
             bound = self.sampling.max_period if self.sampling is not None else 0.0
-            rows.append(RequirementResult("sampled_stability", period, bound, self.stable and period < bound,
-                                          "the design's control period [s] against the longest stable one "
-                                          "(zero-order hold, no delay)"))
+            rows.append(Requirement("sampled_stability", period, bound, self.stable and period < bound,
+                                    "the design's control period against the longest stable one "
+                                    "(zero-order hold, no delay)", "s", "robust.sampling"))
         if req.min_debye_length_m is not None:
             value, detail = self.min_debye_length()
-            rows.append(RequirementResult("min_debye_length_m", value, req.min_debye_length_m,
-                                          value <= req.min_debye_length_m, detail))
+            rows.append(Requirement("min_debye_length_m", value, req.min_debye_length_m,
+                                    value <= req.min_debye_length_m, detail, "m", "robust.parametric"))
         if req.min_control_period_s is not None:
             value = self.sampling.max_period if self.sampling is not None else 0.0
-            rows.append(RequirementResult("min_control_period_s", value, req.min_control_period_s,
-                                          value >= req.min_control_period_s,
-                                          "longest stable control period [s], zero-order hold, no delay"))
+            rows.append(Requirement("min_control_period_s", value, req.min_control_period_s,
+                                    value >= req.min_control_period_s,
+                                    "longest stable control period, zero-order hold, no delay", "s",
+                                    "robust.sampling"))
         if req.min_success_rate is not None:
             mc = self.montecarlo
             if mc is None:
-                rows.append(RequirementResult("min_success_rate", None, req.min_success_rate, False,
-                                              "no Monte Carlo: the design has no [uncertainty] section"))
+                rows.append(Requirement("min_success_rate", None, req.min_success_rate, False,
+                                        "no Monte Carlo: the design has no [uncertainty] section",
+                                        analysis="robust.montecarlo"))
             else:
                 low = mc.success_rate_ci95[0]
-                rows.append(RequirementResult("min_success_rate", low, req.min_success_rate,
-                                              low >= req.min_success_rate,
-                                              f"lower end of the Wilson 95 % interval; {mc.successes} of "
-                                              f"{mc.samples} samples succeed"))
+                rows.append(Requirement("min_success_rate", low, req.min_success_rate,
+                                        low >= req.min_success_rate,
+                                        f"lower end of the Wilson 95 % interval; {mc.successes} of "
+                                        f"{mc.samples} samples succeed", analysis="robust.montecarlo"))
         return tuple(rows)
 
     def min_debye_length(self):

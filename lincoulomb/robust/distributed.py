@@ -1,7 +1,8 @@
 """The Monte Carlo on a ``dask.distributed`` cluster: the same chunks, run by the cluster's workers.
 
-`run_distributed` connects a `distributed.Client` to a scheduler address, sends the `Study` once
-(``Client.scatter``) and one task per chunk (`lincoulomb.robust.montecarlo.run_chunk`), and
+`run_distributed` connects a `distributed.Client` to a scheduler address, sends the study once
+(``Client.scatter``) and one task per chunk (the chunk function it is given,
+`lincoulomb.robust.montecarlo.run_chunk`), and
 gathers the chunks as they finish. Each sample depends on (seed, index) only, so the result is
 bit-identical to the in-process run whatever the workers, their number or the order the chunks
 finish in.
@@ -36,14 +37,17 @@ def _client(address):
                                             f"{str(exc).splitlines()[0] if str(exc) else 'no answer'})") from None
 
 
-def run_distributed(address, study, ranges, progress=None):
-    """Run the chunks ``ranges`` ([start, stop) pairs) of ``study`` on the Dask scheduler at ``address``.
+def run_distributed(address, run_chunk, study, ranges, progress=None):
+    """Run ``run_chunk(study, range, 1)`` for the chunks ``ranges`` ([start, stop) pairs) on the Dask scheduler
+    at ``address``.
 
     Parameters
     ----------
     address : str or distributed.Client
         A scheduler address (``tcp://host:8786``, or a `LocalCluster`'s ``scheduler_address``), or a
         connected client (kept open).
+    run_chunk : callable
+        (study, indices, threads) -> the chunk's results (`lincoulomb.robust.montecarlo.run_chunk`).
     progress : callable, optional
         ``progress(done, total)`` as chunks complete.
 
@@ -53,8 +57,6 @@ def run_distributed(address, study, ranges, progress=None):
         The chunks of `lincoulomb.robust.montecarlo.run_chunk` (in completion order).
     """
     from distributed import as_completed
-
-    from .montecarlo import run_chunk
 
     own = isinstance(address, str)
     client = _client(address) if own else address

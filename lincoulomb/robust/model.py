@@ -32,6 +32,7 @@ import numpy as np
 
 from ..core.integrate import fixed_step
 from ..tether.nonlinear.equations import STATE_SIZE, differential_gravity, tether_model
+from ..core.codegen import compiled as compile_c
 
 __all__ = ["STEPS_PER_ORBIT", "MODEL_PARAMETERS", "OUTPUTS", "RunSpec", "step_function", "run_function", "outputs"]
 
@@ -104,8 +105,6 @@ def step_function(spec, compiled=False):
     With ``compiled`` the step is C code (`lincoulomb.core.codegen.compiled`): the same numbers, faster.
     """
     if compiled:
-        from ..core.codegen import compiled as compile_c
-
         return compile_c(step_function(spec, False))
     nominal = tether_model(spec.formation)
     x = nominal.x

@@ -40,6 +40,8 @@ from ..tether.response import time_grid
 from .model import STEPS_PER_ORBIT, RunSpec, outputs, run_function
 from .params import NOISE, SLOTS, Uncertainty
 from .stats import quantiles, rank_correlations, sample_rng, wilson_interval
+from ..core.output import table_csv
+from .distributed import run_distributed
 
 __all__ = ["QUANTILE_LEVELS", "OUTCOMES", "Study", "study", "draw", "run_chunk", "chunks", "SampleRun",
            "sample_run", "MonteCarloResult", "monte_carlo"]
@@ -453,8 +455,6 @@ class MonteCarloResult:
 
     def csv_text(self):
         """``samples.csv``: index, the uncertain parameters (SI units in the names), the outcome."""
-        from ..core.output import table_csv
-
         names = ("index",) + self.study.varied + OUTCOMES
         rows = [{k: (None if isinstance(v, float) and not math.isfinite(v) else
                      bool(v) if isinstance(v, (bool, np.bool_)) else v) for k, v in r.items()} for r in self.rows()]
@@ -511,9 +511,7 @@ def monte_carlo(design, samples=None, seed=None, scheduler=None, chunk_size=CHUN
     st = study(design, samples, seed)
     ranges = chunks(st.samples, chunk_size)
     if scheduler is not None:
-        from .distributed import run_distributed
-
-        parts = run_distributed(scheduler, st, ranges, progress)
+        parts = run_distributed(scheduler, run_chunk, st, ranges, progress)
     else:
         parts = []
         for k, (start, stop) in enumerate(ranges):

@@ -35,6 +35,7 @@ import numpy as np
 from ..core.integrate import quiet
 from ..tether.nonlinear.equilibrium import reference_equilibrium
 from .parametric import shielding, stiffness
+from .params import Uncertainty
 
 __all__ = ["law_charge", "equilibrium_residual", "first_order_offset", "equilibrium_offset", "offset_poles",
            "holding_limit", "OffsetResult", "offset_study"]
@@ -195,7 +196,6 @@ def _simulated_offset(design, debye_length, orbits=5.0):
     """Final dL [m] of the design's law from the nadir state in a plasma of ``debye_length``."""
     from ..tether.params import InitialState
     from .montecarlo import sample_run, study
-    from .params import Uncertainty
 
     trial = dataclasses.replace(design, initial=InitialState(),
                                 simulation=dataclasses.replace(design.simulation, orbits=orbits),

@@ -1,10 +1,11 @@
-"""Everything lincoulomb computes about one two-craft design, each piece computed at most once.
+"""Everything lincoulomb computes about one two-craft tether, each piece computed at most once.
 
 `TetherAnalysis` holds the design and, on first use, its check (Routh-Hurwitz,
-poles, margins, requirements), its linear and nonlinear responses and their
-comparison, the residual study, the root-locus study, the charge-bound study
-and the comparison with the alternatives and the built-in candidates. The
-report, the CLI and notebooks read its typed results; nothing is recomputed.
+poles, margins), its linear and nonlinear responses and their comparison, the
+residual study, the root-locus study and the charge-bound study, and the
+verdicts that read them (`requirements`). The design layer (`lincoulomb.design`)
+adds the actuator and robustness analyses of a two-craft design file; the
+report, the CLI and notebooks read these typed results, and nothing is recomputed.
 
 >>> import lincoulomb as lc
 >>> from lincoulomb.tether.analysis import TetherAnalysis
@@ -17,17 +18,58 @@ report, the CLI and notebooks read its typed results; nothing is recomputed.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
-from ..core.errors import SimulationError
-from ..core.verdict import RequirementResult, Verdict
+import numpy as np
+
+from ..core.errors import DesignFileError, SimulationError
+from ..core.verdict import Requirement, Verdict
+from .compare import ComparisonRow, candidates, compare_row, on_common_terms
+from ..core.fmt import num
 
 if TYPE_CHECKING:
+    from ..core.history import TimeHistory
+    from .check import CheckResult
+    from .params import Requirements
     from .params import TetherDesign
+    from .rootlocus import RootLocusStudy
+    from .saturation import SaturationStudy
+    from .stability import NyquistTest
+    from .validation import ResidualStudy, Validation
 
-__all__ = ["TetherAnalysis"]
+__all__ = ["TetherAnalysis", "ANALYSES", "load_alternatives", "compare"]
+
+#: The analyses of a `TetherAnalysis`, in the order a report computes them.
+ANALYSES = ("check", "linear", "nonlinear", "nyquist", "validation", "residual", "root_locus", "saturation",
+            "comparison")
+
+
+def load_alternatives(design: TetherDesign, load: Callable[[str, str], Any]) -> tuple[
+        tuple[tuple[str, TetherDesign], ...], tuple[str, ...]]:
+    """The ``[report] alternatives`` of a design, read by ``load(path, "tether")``: (loaded, missing).
+
+    ``loaded`` holds (file name, TetherDesign), one per file however it is written (``self.toml``
+    and ``./self.toml`` are one file); ``missing`` one line per alternative that cannot be loaded
+    (absent, unreadable, invalid, not a two-craft design), which a report states instead of failing:
+    a design copied elsewhere keeps working.
+    """
+    loaded, missing, seen = [], [], set()
+    for path in design.alternatives:
+        try:
+            key = Path(path).resolve()
+        except (OSError, RuntimeError):
+            key = Path(path)
+        if key in seen:
+            continue
+        seen.add(key)
+        try:
+            loaded.append((Path(path).name, load(path, "tether")))   # the name keeps metrics path-free
+        except DesignFileError as exc:
+            missing.append(f"{Path(path).name}: {exc.message}")
+    return tuple(loaded), tuple(missing)
 
 
 class TetherAnalysis(Verdict):
@@ -36,27 +78,50 @@ class TetherAnalysis(Verdict):
     Parameters
     ----------
     design : TetherDesign
-    alternatives : sequence of (name, TetherDesign)
-        Other designs to compare with (``[report] alternatives``, loaded by the caller).
+    alternatives : sequence of (name, TetherDesign), optional
+        Other designs to compare with.
     missing : sequence of str
         Alternatives that could not be loaded, with the reason (reported, not fatal).
+    load : callable, optional
+        ``load(path, kind)`` -> a design (`lincoulomb.design.load_design`): without ``alternatives``, the
+        design's ``[report] alternatives`` are read with it when the comparison needs them.
     """
 
-    def __init__(self, design: TetherDesign, alternatives: Sequence[tuple[str, TetherDesign]] = (),
-                 missing: Sequence[str] = ()) -> None:
+    def __init__(self, design: TetherDesign, alternatives: Sequence[tuple[str, TetherDesign]] | None = None,
+                 missing: Sequence[str] = (), load: Callable[[str, str], Any] | None = None) -> None:
         self.design = design
-        self.alternatives = tuple(alternatives)
-        self.missing = tuple(missing)
+        self._given = None if alternatives is None else (tuple(alternatives), tuple(missing))
+        self._load = load
 
-    def __repr__(self):
-        done = [name for name in ("check", "nyquist", "linear", "_nonlinear", "residual", "root_locus", "saturation",
-                                  "comparison") if name in self.__dict__]
-        return f"<TetherAnalysis {self.design.name!r}, computed: {', '.join(d.strip('_') for d in done) or 'nothing yet'}>"
+    @cached_property
+    def _alternatives(self) -> tuple[tuple[tuple[str, TetherDesign], ...], tuple[str, ...]]:
+        if self._given is not None:
+            return self._given
+        if self._load is None:
+            return (), ()
+        return load_alternatives(self.design, self._load)
 
-    def tables(self):
-        """The check's tables and, once computed, the comparison (a notebook never starts a long study)."""
-        from ..core.fmt import num
+    @property
+    def alternatives(self) -> tuple[tuple[str, TetherDesign], ...]:
+        """The designs the comparison adds: (file name, TetherDesign)."""
+        return self._alternatives[0]
 
+    @property
+    def missing(self) -> tuple[str, ...]:
+        """The alternatives that could not be loaded, one line each."""
+        return self._alternatives[1]
+
+    @property
+    def computed(self) -> tuple[str, ...]:
+        """The analyses computed so far."""
+        return tuple(name for name in ANALYSES if name in self.__dict__ or f"_{name}" in self.__dict__)
+
+    def __repr__(self) -> str:
+        return f"<TetherAnalysis {self.design.name!r}, computed: {', '.join(self.computed) or 'nothing yet'}>"
+
+    def tables(self) -> list[tuple[str, tuple[str, ...], Any]]:
+        """The check's tables, the verdicts and, once computed, the comparison (a notebook never starts a long
+        study)."""
         tables = self.check.tables()[:-1] + Verdict.tables(self)
         if "comparison" in self.__dict__:
             rows = [(r.name, num(r.min_decay_rate_nd, ".4f"), num(r.gain_margin_db, ".2f"),
@@ -67,15 +132,15 @@ class TetherAnalysis(Verdict):
         return tables
 
     @cached_property
-    def linear(self):
-        """The linear closed-loop response (`lincoulomb.tether.response.Response`)."""
+    def linear(self) -> TimeHistory:
+        """The linear closed-loop response (`lincoulomb.tether.response.linear_response`)."""
         from .response import linear_response
 
         return linear_response(self.design)
 
     @cached_property
-    def _nonlinear(self):
-        from .nonlinear import nonlinear_response
+    def _nonlinear(self) -> tuple[TimeHistory | None, str | None]:
+        from .nonlinear.simulate import nonlinear_response
 
         try:
             return nonlinear_response(self.design), None
@@ -83,38 +148,38 @@ class TetherAnalysis(Verdict):
             return None, str(exc)
 
     @property
-    def nonlinear(self):
+    def nonlinear(self) -> TimeHistory | None:
         """The nonlinear closed-loop response, or None when the simulation failed (see `nonlinear_error`)."""
         return self._nonlinear[0]
 
     @property
-    def nonlinear_error(self):
+    def nonlinear_error(self) -> str | None:
         """Why the nonlinear simulation failed (None when it ran)."""
         return self._nonlinear[1]
 
     @cached_property
-    def check(self):
-        """The `lincoulomb.tether.check.CheckResult`: Routh-Hurwitz, poles, margins, requirements."""
+    def check(self) -> CheckResult:
+        """The `lincoulomb.tether.check.CheckResult`: Routh-Hurwitz, poles, margins and their verdicts."""
         from .check import check_design
 
         return check_design(self.design, self.linear)
 
     @cached_property
-    def nyquist(self):
+    def nyquist(self) -> NyquistTest:
         """The Nyquist criterion on the loop broken at the charge input (`lincoulomb.tether.stability.NyquistTest`)."""
         from .stability import nyquist_test
 
         return nyquist_test(self.design.law)
 
     @cached_property
-    def validation(self):
+    def validation(self) -> Validation:
         """Linear against nonlinear (`lincoulomb.tether.validation.Validation`)."""
         from .validation import compare_models
 
         return compare_models(self.design, self.linear, self.nonlinear)
 
     @cached_property
-    def residual(self):
+    def residual(self) -> ResidualStudy | None:
         """The residual study (`lincoulomb.tether.validation.ResidualStudy`), None if a run failed."""
         from .validation import residual_study
 
@@ -126,15 +191,16 @@ class TetherAnalysis(Verdict):
             return None
 
     @cached_property
-    def root_locus(self):
+    def root_locus(self) -> RootLocusStudy:
         """The root-locus study of the gains (`lincoulomb.tether.rootlocus.RootLocusStudy`)."""
         from .rootlocus import root_locus_study
 
         return root_locus_study(self.design.law)
 
     @cached_property
-    def saturation(self):
-        """The charge-bound study (`lincoulomb.tether.saturation.SaturationStudy`), None without a bound."""
+    def saturation(self) -> SaturationStudy | None:
+        """The charge-bound study with its capture search (`lincoulomb.tether.saturation.SaturationStudy`), None
+        without a bound."""
         if self.design.max_abs_charge is None:
             return None
         from .saturation import saturation_study
@@ -142,76 +208,107 @@ class TetherAnalysis(Verdict):
         return saturation_study(self.design, linear=self.linear, nonlinear=self._nonlinear)
 
     @cached_property
-    def actuator_capture(self):
-        """Largest initial δL the loop with the ``[actuator]`` still captures (`lincoulomb.actuator.closedloop.
-        CaptureSearch`), None without the section or when the actuator loop is not simulated."""
-        if self.design.actuator is None or self.check.actuator is None or self.check.actuator.nonlinear is None:
-            return None
-        from ..actuator.closedloop import capture_search
-
-        return capture_search(self.design)
-
-    @cached_property
-    def current_limit(self):
-        """The current-limit study (`lincoulomb.actuator.closedloop.CurrentLimitStudy`), None without
-        ``[actuator]`` or when the actuator loop is not simulated."""
-        if self.actuator_capture is None:
-            return None
-        from ..actuator.closedloop import current_limit_study
-
-        return current_limit_study(self.design)
-
-    @cached_property
-    def lag_sweep(self):
-        """(tau_c [s], max Re(pole) [Ω]) of the lag-augmented loop over a log grid around the bound, None without
-        ``[actuator]`` (`lincoulomb.actuator.lag.lag_sweep`)."""
-        if self.design.actuator is None:
-            return None
-        from ..actuator.lag import lag_sweep
-
-        tau_c = self.design.actuator.charging_time_constant_s
-        w = self.design.formation.orbit_rate
-        return lag_sweep(self.design.law, w, self.check.actuator.lag.tau_nd, None if tau_c is None else tau_c * w)
-
-    @cached_property
-    def basilisk(self):
-        """(`lincoulomb.actuator.basilisk.BasiliskComparison`, None) for a design with single-sphere craft in
-        ``[actuator]`` when Basilisk is installed, else (None, why not)."""
-        import importlib.util
-
-        from ..core.errors import ParameterError, SimulationError
-        from ..core.text import one_line
-
-        if self.design.actuator is None:
-            return None, "the design has no [actuator] section"
-        if importlib.util.find_spec("Basilisk") is None:
-            return None, "Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`"
-        if not self.design.actuator.single_spheres:
-            return None, ("the exported scenario flies one sphere per craft at its centre; this design's craft "
-                          "have several or offset spheres")
-        from ..actuator.basilisk import basilisk_comparison
-
-        try:
-            return basilisk_comparison(self.design), None
-        except (ParameterError, SimulationError) as exc:     # e.g. a Debye length: Basilisk's MSM has none
-            return None, one_line(str(exc))
-
-    @cached_property
-    def comparison(self):
+    def comparison(self) -> list[ComparisonRow]:
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
-        from .compare import compare
-
         designs = [(self.design.name, self.design)] + list(self.alternatives)
         return compare(designs, analyses={self.design: self})
 
     @property
-    def requirements(self):
-        """The check's requirements, the nonlinear simulation, and convergence with bounded charges."""
+    def converges(self) -> bool | None:
+        """Whether the nonlinear run returns to the unsaturated steady state on its last orbit
+        (`lincoulomb.tether.saturation.converges`); None without a charge bound."""
+        if self.design.max_abs_charge is None:
+            return None
+        from .saturation import converges
+
+        return self.nonlinear is not None and converges(self.design, self.nonlinear)
+
+    @property
+    def requirements(self) -> tuple[Requirement, ...]:
+        """The check's verdicts, the nonlinear simulation and, with a charge bound, convergence with bounded
+        charges."""
         rows = self.check.requirements
-        if self.nonlinear is None:
-            rows += (RequirementResult("nonlinear_simulation", "failed", "runs", False, self.nonlinear_error),)
-        if self.saturation is not None:
-            ok = self.saturation.converged
-            rows += (RequirementResult("converges with bounded charges", "yes" if ok else "no", "yes", ok,
-                                       "nonlinear simulation"),)
+        nl_ok = self.nonlinear is not None
+        orbits = self.design.simulation.orbits
+        rows += (Requirement("nonlinear_simulation", "runs" if nl_ok else "failed", "runs", nl_ok,
+                             f"{orbits:g} orbits of the nonlinear model" if nl_ok else str(self.nonlinear_error),
+                             analysis="nonlinear"),)
+        if self.design.max_abs_charge is not None:
+            ok = bool(self.converges)
+            rows += (Requirement("bounded_charge_convergence", "yes" if ok else "no", "yes", ok,
+                                 ("the nonlinear loop with bounded charges is back to the unsaturated steady state "
+                                  "on its last orbit") if ok else
+                                 ("the nonlinear loop with bounded charges is not back to the unsaturated steady "
+                                  "state on its last orbit" + ("" if nl_ok else " (the simulation failed)")),
+                                 analysis="nonlinear"),)
         return rows
+
+    def summary(self) -> dict[str, Any]:
+        """The check's figures (the JSON of ``lincoulomb check``)."""
+        return self.check.to_dict()
+
+    def metrics(self) -> dict[str, Any]:
+        """Every figure of the tether's report."""
+        residual = self.residual
+        saturation = self.saturation
+        return {"check": self.check.to_dict(), "nyquist": self.nyquist.to_dict(),
+                "simulation": self.validation.metrics,
+                "residual_study": None if residual is None else residual.to_dict(),
+                "exact_reference": None if residual is None else residual.exact_reference,
+                "rootlocus": self.root_locus.to_dict(),
+                "comparison": [r.to_dict() for r in self.comparison],
+                "saturation": None if saturation is None else saturation.to_dict()}
+
+
+def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,
+            requirements: Requirements | None = None,
+            progress: Callable[[str], None] | None = None) -> list[ComparisonRow]:
+    """Compare the built-in candidates (on the first design) and every design given
+    (`lincoulomb.tether.compare`).
+
+    Parameters
+    ----------
+    designs : list of (source, TetherDesign)
+        Design files and their parameter objects; the first sets the built-ins.
+    builtin : bool
+        Include the built-in candidates.
+    analyses : dict, optional
+        TetherDesign -> TetherAnalysis already made (the report passes its own).
+    requirements : Requirements, optional
+        What every row is judged against; the first design's by default.
+    progress : callable, optional
+        Called with each candidate's name before its row is computed (at most
+        ``len(designs) + 6`` times).
+
+    Returns
+    -------
+    list of ComparisonRow
+        One row per candidate. The LQ cost uses the weights of the first built-in
+        LQR for every row.
+    """
+    progress = progress or (lambda label: None)
+    analyses = dict(analyses or {})
+
+    def analysis(design):
+        if design not in analyses:
+            analyses[design] = TetherAnalysis(design)
+        return analyses[design]
+
+    first = designs[0][1]
+    requirements = first.requirements if requirements is None else requirements
+    first = on_common_terms(first, first, requirements)
+    builtins = candidates(first)
+    weights_law = builtins[2][1].law
+    weights = (weights_law.q_diag, weights_law.r)
+    rows = []
+    for source, design in designs:
+        progress(design.name)
+        rows.append(compare_row(design.name, analysis(on_common_terms(design, first, requirements)), weights,
+                                source=str(source)))
+    if builtin:
+        given: list[tuple[float, ...]] = [tuple(np.round(d.law.gain_nd, 12).tolist()) for _, d in designs]
+        for name, design in builtins:
+            if tuple(np.round(design.law.gain_nd, 12).tolist()) not in given:   # a design file already has this law
+                progress(name)
+                rows.append(compare_row(name, analysis(design), weights))
+    return rows

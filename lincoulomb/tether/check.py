@@ -14,20 +14,20 @@ import numpy as np
 import sympy as sp
 
 from .laws.pd import PDLaw
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Requirement, Verdict
 from .linear import IN_PLANE, closed_loop_matrix
 from .nonlinear.equilibrium import reference_equilibrium
 from ..lti.routh import routh_array
 from .stability import stability_figures
 from ..lti.symbolic import characteristic_polynomial
 from .polynomial import pd_routh_array
+from ..core.fmt import num
 
 if TYPE_CHECKING:
     from ..lti.routh import RouthArray
     from .params import TetherDesign
     from .response import Response
     from .stability import StabilityFigures
-    from ..actuator.analysis import ActuatorCheck
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
 
@@ -50,13 +50,10 @@ class CheckResult(Verdict):
     routh: RouthArray
     symbolic_routh: RouthArray | None
     figures: StabilityFigures
-    requirements: tuple[RequirementResult, ...]
-    actuator: ActuatorCheck | None = None
+    requirements: tuple[Requirement, ...]
 
     def tables(self):
         """Poles, stability figures and requirement verdicts, as in the report."""
-        from ..core.fmt import num
-
         f, m = self.figures, self.figures.margins
         poles = [(f"{mode.pole.real:+.5f} {mode.pole.imag:+.5f}j", f"{mode.damping:.4f}",
                   f"{mode.natural_frequency:.4f}") for mode in f.modes]
@@ -68,11 +65,8 @@ class CheckResult(Verdict):
                    ("phase margin [°]", num(m.phase_margin_deg if self.routh.stable else None, ".1f")),
                    ("2 % settling δL, ψ [orbits]", f"{num(f.settling_orbits_dL, '.3f')}, "
                                                    f"{num(f.settling_orbits_psi, '.3f')}")]
-        out = [("Closed-loop poles [Ω]", ("pole", "damping", "ω_n"), poles),
-               ("Stability", ("figure", "value"), figures)]
-        if self.actuator is not None:
-            out.append(("Actuator", ("figure", "value"), actuator_rows(self.actuator)))
-        return out + super().tables()
+        return [("Closed-loop poles [Ω]", ("pole", "damping", "ω_n"), poles),
+                ("Stability", ("figure", "value"), figures)] + super().tables()
 
     def symbolic_conditions(self):
         """Readable Routh-Hurwitz conditions in the gain symbols (PD law), else on the numbers."""
@@ -99,7 +93,6 @@ class CheckResult(Verdict):
         law = d.law
         out = {
             "design": d.name,
-            "passed": self.passed,
             "law": law.name,
             "reference_charge_product_C2": formation.reference_charge_product,
             "reference_charges_C": [q1, q2],
@@ -139,10 +132,7 @@ class CheckResult(Verdict):
                  "frequency_rad_s": float(abs(p.imag)) * formation.orbit_rate,
                  "note": "out-of-plane theta libration, uncontrollable by charge (Eq. 41a), undamped at 2 Omega"}
                 for p in sorted(f.uncontrollable_nd, key=lambda p: p.imag)],
-            "requirements": [r.to_dict() for r in self.requirements],
         }
-        if self.actuator is not None:
-            out["actuator"] = self.actuator.to_dict()
         return out
 
 
@@ -175,65 +165,6 @@ def gain_margin_distance_db(margins):
     return float(min(down, up)), (-down if down <= up else up)
 
 
-def actuator_rows(a, sym=None):
-    """(figure, value) rows of an `ActuatorCheck`: what ``check`` prints and the report tabulates.
-
-    ``sym``: the symbols of `lincoulomb.core.fmt.symbols` (Unicode by default).
-    """
-    from ..core.fmt import UNICODE, num
-
-    sym = UNICODE if sym is None else sym
-    none = sym["none"]
-    tau = "tau~*" if sym is not UNICODE else "τ̃*"
-    ua = "uA" if sym["uC"] == "uC" else "μA"
-    v1, v2 = a.reference_voltages_V
-    rows = [("voltages at the reference charges [kV]", f"{v1 / 1e3:+.4f}, {v2 / 1e3:+.4f}")]
-    if a.max_abs_voltage_V is not None:
-        rows.append(("voltage limit [kV], margin", f"{a.max_abs_voltage_V / 1e3:g}, {a.voltage_margin:.1%} left"))
-    lag = a.lag
-    bound = f"{lag.tau_s:.5g}" if np.isfinite(lag.tau_s) else "none (any lag)"
-    rows.append(("largest tolerable charging time constant [s]", f"{bound} ({tau} = {lag.tau_nd:.5g}, {lag.method})"))
-    if a.charging_time_constant_s is not None:
-        rows.append(("charging time constant [s], lag margin",
-                     f"{a.charging_time_constant_s:g}, {num(a.lag_margin, '.4g', none='inf')}"))
-    nl = a.nonlinear
-    if nl is not None:
-        rows.append(("nonlinear loop with the actuator: peak |V| [kV] (commanded)",
-                     f"{nl.peak_voltage / 1e3:.4f} ({nl.peak_commanded_voltage / 1e3:.4f})"))
-        rows.append((f"nonlinear loop with the actuator: settling {sym['dL']}, {sym['psi']} [orbits]",
-                     f"{num(nl.response.settling_orbits('dL'), '.3f', none=none)}, "
-                     f"{num(nl.response.settling_orbits('psi'), '.3f', none=none)}"))
-        rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{nl.peak_current * 1e6:.4g}"))
-    elif a.nonlinear_error is not None:
-        rows.append(("nonlinear loop with the actuator", f"failed: {a.nonlinear_error}"))
-    elif a.nonlinear_skipped is not None:
-        rows.append(("nonlinear loop with the actuator", f"not simulated: {a.nonlinear_skipped}"))
-    return rows
-
-
-def _actuator_requirements(design, a):
-    req = design.requirements
-    rows = []
-    if req.max_abs_voltage_kV is not None:
-        peak = a.peak_commanded_voltage_V / 1e3
-        where = "at the reference charges" + ("" if a.nonlinear is None else " and over the nonlinear run")
-        ok = peak <= req.max_abs_voltage_kV and a.nonlinear_error is None      # a failed run fails the limit
-        note = ""
-        if a.nonlinear_error is not None:
-            note = f"; the nonlinear loop failed: {a.nonlinear_error}"
-        elif a.nonlinear_skipped is not None:
-            note = f"; the nonlinear loop is not simulated ({a.nonlinear_skipped}): judged at the reference only"
-        rows.append(RequirementResult("max_abs_voltage_kV", peak, req.max_abs_voltage_kV, ok,
-                                      f"largest |V| the law asks for [kV], {where}{note}"))
-    if req.min_lag_margin is not None:
-        margin = a.lag_margin
-        rows.append(RequirementResult("min_lag_margin", _finite_or_none(margin), req.min_lag_margin,
-                                      margin is not None and margin >= req.min_lag_margin,
-                                      f"largest tolerable charging time constant {a.lag.tau_s:.5g} s over the "
-                                      f"actual {a.charging_time_constant_s:g} s"))
-    return tuple(rows)
-
-
 def _requirements(design, routh, figures, violated):
     req = design.requirements
     m = figures.margins
@@ -241,42 +172,46 @@ def _requirements(design, routh, figures, violated):
     detail = "; ".join(routh.reasons)
     if violated:
         detail = "violates " + ", ".join(violated) + "; " + detail
-    rows.append(RequirementResult("asymptotic_stability", routh.verdict, "stable", routh.stable, detail))
+    rows.append(Requirement("asymptotic_stability", routh.verdict, "stable", routh.stable, detail,
+                            analysis="check.routh"))
     if req.min_gain_margin_db is not None:
         limit = req.min_gain_margin_db
         if not routh.stable:
-            rows.append(RequirementResult("min_gain_margin_db", None, limit, False, MARGINS_UNDEFINED))
+            rows.append(Requirement("min_gain_margin_db", None, limit, False, MARGINS_UNDEFINED, "dB", "check.margins"))
         else:
             distance, signed = gain_margin_distance_db(m)
             finite = np.isfinite(distance)
-            rows.append(RequirementResult(
+            rows.append(Requirement(
                 "min_gain_margin_db", float(signed) if finite else None, limit, bool(distance >= limit),
                 (f"|{signed:.4g} dB| to the nearest destabilizing loop gain must be at least {limit:g} dB "
-                 "(negative: a gain reduction)") if finite else "no change of the loop gain destabilizes"))
+                 "(negative: a gain reduction)") if finite else "no change of the loop gain destabilizes",
+                "dB", "check.margins"))
     if req.min_phase_margin_deg is not None:
         limit = req.min_phase_margin_deg
         pm = _finite_or_none(m.phase_margin_deg)
         if not routh.stable:
-            rows.append(RequirementResult("min_phase_margin_deg", None, limit, False, MARGINS_UNDEFINED))
+            rows.append(Requirement("min_phase_margin_deg", None, limit, False, MARGINS_UNDEFINED, "deg",
+                                    "check.margins"))
         else:
-            rows.append(RequirementResult("min_phase_margin_deg", pm, limit, pm is None or pm >= limit,
-                                          "" if pm is not None else "no gain crossover"))
+            rows.append(Requirement("min_phase_margin_deg", pm, limit, pm is None or pm >= limit,
+                                    "" if pm is not None else "no gain crossover", "deg", "check.margins"))
     if req.min_decay_rate_nd is not None:
         rate = figures.min_decay_rate_nd
-        rows.append(RequirementResult("min_decay_rate_nd", rate, req.min_decay_rate_nd,
-                                      rate >= req.min_decay_rate_nd))
+        rows.append(Requirement("min_decay_rate_nd", rate, req.min_decay_rate_nd, rate >= req.min_decay_rate_nd,
+                                "slowest decay rate of the closed-loop poles", "Ω", "check.poles"))
     if design.max_abs_charge is not None:
         q_eq = abs(reference_equilibrium(design.formation, design.simulation.reference_charge).charge_product) ** 0.5
-        rows.append(RequirementResult("charge_bound_holds_equilibrium", design.max_abs_charge * 1e6, q_eq * 1e6,
-                                      design.max_abs_charge >= q_eq,
-                                      "the bound [uC] must reach the equal-magnitude equilibrium charge [uC]"))
+        rows.append(Requirement("charge_bound_holds_equilibrium", design.max_abs_charge * 1e6, q_eq * 1e6,
+                                design.max_abs_charge >= q_eq,
+                                "the bound must reach the equal-magnitude equilibrium charge", "μC",
+                                "check.equilibrium"))
     if req.max_settling_orbits is not None:
         times = [figures.settling_orbits_dL, figures.settling_orbits_psi]
         value = None if None in times else max(times)
         ok = value is not None and value <= req.max_settling_orbits
-        rows.append(RequirementResult("max_settling_orbits", value, req.max_settling_orbits, ok,
-                                      "2 % settling of dL and psi, linear simulation"
-                                      + ("" if value is not None else "; not settled within the run")))
+        rows.append(Requirement("max_settling_orbits", value, req.max_settling_orbits, ok,
+                                "2 % settling of δL and ψ, linear simulation"
+                                + ("" if value is not None else "; not settled within the run"), "orbits", "linear"))
     return tuple(rows)
 
 
@@ -300,11 +235,4 @@ def check_design(design: TetherDesign, linear: Response | None = None) -> CheckR
     figures = stability_figures(design, linear)
     partial = CheckResult(design, polynomial, routh, symbolic, figures, ())
     violated = partial.violated_conditions()
-    requirements = _requirements(design, routh, figures, violated)
-    actuator = None
-    if design.actuator is not None:        # only then: the actuator modules load here
-        from ..actuator.analysis import actuator_check
-
-        actuator = actuator_check(design)
-        requirements += _actuator_requirements(design, actuator)
-    return CheckResult(design, polynomial, routh, symbolic, figures, requirements, actuator)
+    return CheckResult(design, polynomial, routh, symbolic, figures, _requirements(design, routh, figures, violated))

@@ -9,27 +9,28 @@ further design file is a candidate with its own formation, law and initial
 state. One comparison judges every row against one set of requirements (the
 first design's, or the ones given) and simulates every row over the first
 design's horizon, so the rows can be compared. Each row is read off a
-`lincoulomb.tether.analysis.TetherAnalysis`, so a design already analysed (the
-report's own) is not simulated again.
+`lincoulomb.tether.analysis.TetherAnalysis` (`lincoulomb.tether.analysis.compare`
+makes the table), so a design already analysed (the report's own) is not
+simulated again.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Verdict
 from .linear import state_scaling
+from ..core.fmt import num
 
 if TYPE_CHECKING:
-    from .params import Requirements, TetherDesign
+    pass
 
-__all__ = ["COLUMNS", "ComparisonRow", "candidates", "compare_row", "compare"]
+__all__ = ["COLUMNS", "ComparisonRow", "candidates", "compare_row", "on_common_terms"]
 
 #: Table columns: key, header, format.
 COLUMNS = (
@@ -123,8 +124,6 @@ class ComparisonRow(Verdict):
 
     def tables(self):
         """This row of the comparison table, as in compare.md."""
-        from ..core.fmt import num
-
         row = self.to_dict()
         return [("Comparison row", tuple(h for _, h, _ in COLUMNS),
                  [tuple(num(row.get(k), spec) if spec != "s" else num(row.get(k)) for k, _, spec in COLUMNS)])]
@@ -152,10 +151,7 @@ def compare_row(name, analysis, cost_weights, source="built-in"):
     fig = check.figures
     lin, nl = analysis.linear, analysis.nonlinear
     metrics = model_metrics(nl) if nl is not None else {}
-    requirements = check.requirements
-    if nl is None:
-        requirements += (RequirementResult("nonlinear_simulation", "failed", "runs", False,
-                                           analysis.nonlinear_error or ""),)
+    requirements = analysis.requirements
     return ComparisonRow(
         name=name, source=source, law=design.law.describe(),
         gain_nd=tuple(float(k) for k in np.ravel(design.law.gain_nd)),
@@ -176,64 +172,9 @@ def compare_row(name, analysis, cost_weights, source="built-in"):
         nonlinear_error=analysis.nonlinear_error, requirements=requirements)
 
 
-def _on_common_terms(design, reference, requirements):
+def on_common_terms(design, reference, requirements):
     """``design`` judged against ``requirements`` and simulated over ``reference``'s horizon."""
     settings = dataclasses.replace(design.simulation, orbits=reference.simulation.orbits,
                                    samples_per_orbit=reference.simulation.samples_per_orbit)
     changed = dataclasses.replace(design, requirements=requirements, simulation=settings)
     return design if changed == design else changed
-
-
-def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,
-            requirements: Requirements | None = None,
-            progress: Callable[[str], None] | None = None) -> list[ComparisonRow]:
-    """Compare the built-in candidates (on the first design) and every design given.
-
-    Parameters
-    ----------
-    designs : list of (source, TetherDesign)
-        Design files and their parameter objects; the first sets the built-ins.
-    builtin : bool
-        Include the built-in candidates.
-    analyses : dict, optional
-        TetherDesign -> TetherAnalysis already made (the report passes its own).
-    requirements : Requirements, optional
-        What every row is judged against; the first design's by default.
-    progress : callable, optional
-        Called with each candidate's name before its row is computed (at most
-        ``len(designs) + 6`` times).
-
-    Returns
-    -------
-    list of ComparisonRow
-        One row per candidate. The LQ cost uses the weights of the first built-in
-        LQR for every row.
-    """
-    from .analysis import TetherAnalysis
-
-    progress = progress or (lambda label: None)
-    analyses = dict(analyses or {})
-
-    def analysis(design):
-        if design not in analyses:
-            analyses[design] = TetherAnalysis(design)
-        return analyses[design]
-
-    first = designs[0][1]
-    requirements = first.requirements if requirements is None else requirements
-    first = _on_common_terms(first, first, requirements)
-    builtins = candidates(first)
-    weights_law = builtins[2][1].law
-    weights = (weights_law.q_diag, weights_law.r)
-    rows = []
-    for source, design in designs:
-        progress(design.name)
-        rows.append(compare_row(design.name, analysis(_on_common_terms(design, first, requirements)), weights,
-                                source=str(source)))
-    if builtin:
-        given: list[tuple[float, ...]] = [tuple(np.round(d.law.gain_nd, 12).tolist()) for _, d in designs]
-        for name, design in builtins:
-            if tuple(np.round(design.law.gain_nd, 12).tolist()) not in given:   # a design file already has this law
-                progress(name)
-                rows.append(compare_row(name, analysis(design), weights))
-    return rows

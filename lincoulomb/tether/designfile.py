@@ -1,4 +1,4 @@
-"""Two-craft tether design files (the default kind of `lincoulomb.designs`).
+"""The tether tables of two-craft design files (the default kind of the design registry, `lincoulomb.design`).
 
 ::
 
@@ -44,20 +44,16 @@ import math
 from pathlib import Path, PurePosixPath
 
 from ..core.constants import MU_EARTH, R_EARTH
-from ..core.designfile import DesignKind, Table, context
+from ..core.designfile import context
 from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
 from .laws.pd import PDLaw
 from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
-from ..robust.designfile import BOUNDS as UNCERTAINTY_BOUNDS, KEYS as UNCERTAINTY_KEYS, uncertainty_from_table
 
-__all__ = ["KIND", "BOUNDS", "tether_from_dict"]
+__all__ = ["BOUNDS", "TOP_KEYS", "MAX_CONTROL_STEPS", "TEMPLATE", "tether_from_table", "alternatives"]
 
 #: Largest orbit radius of a design [m].
 MAX_ORBIT_RADIUS = 1e12
-#: Shortest charging time constant [s]: shorter lags are indistinguishable from none on orbital time scales
-#: and make the actuator loop too stiff for its integrator (omit the key for an instantaneous actuator).
-MIN_CHARGING_TIME_S = 0.01
 #: Largest output samples of a run (orbits x samples_per_orbit) and control steps of a run.
 MAX_SAMPLES = 1_000_000
 MAX_CONTROL_STEPS = 1_000_000
@@ -82,16 +78,10 @@ BOUNDS = {
     "requirements.min_control_period_s": (0, 1e9),
     "requirements.max_abs_voltage_kV": (0, 1e6),
     "requirements.min_lag_margin": (0, 1e9),
-    "actuator.sphere_radii_m": (1e-3, "half the closest approach of two craft's sphere centres"),
-    "actuator.sphere_offsets_m": (-1e3, 1e3),
-    "actuator.max_abs_voltage_kV": (1e-3, 1e4),
-    "actuator.charging_time_constant_s": (0.01, 1e9),
-    "actuator.max_abs_current_uA": (1e-6, 1e9),
-    **UNCERTAINTY_BOUNDS,
 }
 
-TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "uncertainty",
-            "actuator")
+#: The tables of the tether itself (the two-craft design kind adds ``[uncertainty]`` and ``[actuator]``).
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
                   "debye_length_m")
 CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
@@ -100,10 +90,6 @@ SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s"
 REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
                     "min_success_rate", "min_debye_length_m", "min_control_period_s", "max_abs_voltage_kV",
                     "min_lag_margin")
-ACTUATOR_KEYS = ("sphere_radii_m", "sphere_offsets_m", "max_abs_voltage_kV", "charging_time_constant_s",
-                 "max_abs_current_uA")
-#: Most spheres one craft may have.
-MAX_SPHERES = 100
 
 _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
                      "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
@@ -242,61 +228,6 @@ def _requirements(t):
     )
 
 
-def _actuator(t, formation):
-    """The ``[actuator]`` section as `ActuatorParams` (None when absent)."""
-    if t is None:
-        return None
-    from ..actuator.params import ActuatorParams
-
-    raw = t.raw("sphere_radii_m", required=True)
-    if not isinstance(raw, list) or len(raw) != 2:
-        raise t.error("sphere_radii_m", f"must list the two craft's sphere radii (a number or a list of numbers "
-                                        f"per craft), got {show(raw)}")
-    radii = []
-    for craft in raw:
-        values = craft if isinstance(craft, list) else [craft]
-        if not 1 <= len(values) <= MAX_SPHERES:
-            raise t.error("sphere_radii_m", f"must give each craft 1 to {MAX_SPHERES} radii, got {show(craft)}")
-        radii.append(tuple(t._number("sphere_radii_m", v, minimum=1e-3, maximum=formation.separation)
-                           for v in values))
-    offsets = ()
-    if t.has("sphere_offsets_m"):
-        raw = t.raw("sphere_offsets_m")
-        if not isinstance(raw, list) or len(raw) != 2:
-            raise t.error("sphere_offsets_m", f"must list the two craft's sphere offsets, got {show(raw)}")
-        rows = []
-        for k, (craft, r) in enumerate(zip(raw, radii)):
-            if not isinstance(craft, list) or len(craft) != len(r):
-                raise t.error("sphere_offsets_m", f"craft {k + 1}: must give one [x, y, z] per sphere ({len(r)} "
-                                                  f"in sphere_radii_m), got {show(craft)}")
-            row = []
-            for vec in craft:
-                if not isinstance(vec, list) or len(vec) != 3:
-                    raise t.error("sphere_offsets_m", f"craft {k + 1}: each offset must be [x, y, z] in metres, "
-                                                      f"got {show(vec)}")
-                row.append(tuple(t._number("sphere_offsets_m", x, minimum=-1e3, maximum=1e3) for x in vec))
-            rows.append(tuple(row))
-        offsets = tuple(rows)
-    with context(t, {name: name for name in ACTUATOR_KEYS}):
-        actuator = ActuatorParams(
-            sphere_radii_m=tuple(radii), sphere_offsets_m=offsets,
-            max_abs_voltage_kV=t.number("max_abs_voltage_kV", minimum=1e-3, maximum=1e4),
-            charging_time_constant_s=t.number("charging_time_constant_s", minimum=MIN_CHARGING_TIME_S, maximum=1e9),
-            max_abs_current_uA=t.number("max_abs_current_uA", minimum=1e-6, maximum=1e9),
-        )
-    # the spheres of the two craft must stay apart at the reference separation (craft 1 outward)
-    from ..actuator.elastance import elastance_matrix
-    from ..core.errors import ParameterError
-
-    spheres = actuator.craft_spheres([[formation.separation, 0.0, 0.0], [0.0, 0.0, 0.0]])
-    try:
-        elastance_matrix([c for s in spheres for c in s[0]], [r for s in spheres for r in s[1]])
-    except ParameterError as exc:
-        key = "sphere_offsets_m" if t.has("sphere_offsets_m") else "sphere_radii_m"
-        raise t.error(key, f"at the reference separation {exc.message}") from None
-    return actuator
-
-
 def alternatives(t, path):
     """Design files named by ``[report] alternatives``: relative to the design file and inside its folder."""
     if t is None:
@@ -320,9 +251,9 @@ def alternatives(t, path):
     return tuple(out)
 
 
-def tether_from_dict(data, path):
-    """Validate a parsed two-craft design file into a `TetherDesign`."""
-    top = Table(data, "", TOP_KEYS)
+def tether_from_table(top, path):
+    """Validate the tether tables of a parsed two-craft design file (``top``, a `Table` of the whole file) into
+    a `TetherDesign` (without ``uncertainty`` and ``actuator``, which the two-craft design kind reads)."""
     name = top.design_name()
     formation = _formation(top.table("formation", FORMATION_KEYS, required=True))
     law = _law(top.table("control", CONTROL_KEYS, required=True), formation)
@@ -332,27 +263,9 @@ def tether_from_dict(data, path):
     bound = None
     if charge is not None:
         bound = charge.number("max_abs_uC", required=True, minimum=1e-6, maximum=1e6) * 1e-6
-    uncertainty = uncertainty_from_table(top.table("uncertainty", UNCERTAINTY_KEYS), formation, settings,
-                                         MAX_CONTROL_STEPS)
-    actuator = _actuator(top.table("actuator", ACTUATOR_KEYS), formation)
-    req_table = top.table("requirements", REQUIREMENT_KEYS)
-    if actuator is None and requirements.max_abs_voltage_kV is not None:
-        raise req_table.error("max_abs_voltage_kV", "needs an [actuator] section (the craft's spheres)")
-    if requirements.min_lag_margin is not None and (actuator is None or actuator.charging_time_constant_s is None):
-        raise req_table.error("min_lag_margin", "needs [actuator] charging_time_constant_s")
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
                         requirements=requirements, max_abs_charge=bound,
-                        alternatives=alternatives(top.table("report", ("alternatives",)), path),
-                        uncertainty=uncertainty, actuator=actuator)
-
-
-def _is_tether(data):
-    return True
-
-
-#: The two-craft tether kind: the default, so it is listed last in `lincoulomb.designs`.
-KIND = DesignKind("tether", "two-craft tether", _is_tether, tether_from_dict)
-
+                        alternatives=alternatives(top.table("report", ("alternatives",)), path))
 
 
 #: The commented template `lincoulomb init tether NAME` writes (``{name}`` is filled in); as written it is

@@ -1,19 +1,24 @@
 """Validated, immutable description of a two-craft tether design.
 
-A `TetherDesign` is what a design file becomes (`lincoulomb.designfile`) and
+A `TetherDesign` is what a two-craft design file becomes (`lincoulomb.design`) and
 what every analysis takes: the formation, the charge law, the initial
 condition, the simulation settings and the requirements.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 
-from ..actuator.params import ActuatorParams
 from ..core.errors import ParameterError
 from ..core.validate import finite
 from .formation import TwoCraftFormation
+
+if TYPE_CHECKING:
+    from ..actuator.params import ActuatorParams
+    from ..robust.params import Uncertainty
 
 __all__ = ["ChargeLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
 
@@ -205,7 +210,7 @@ class TetherDesign:
     requirements: Requirements = field(default_factory=Requirements)
     max_abs_charge: float | None = None
     alternatives: tuple = ()
-    uncertainty: object = None
+    uncertainty: Uncertainty | None = None
     actuator: ActuatorParams | None = None
 
     def __post_init__(self):

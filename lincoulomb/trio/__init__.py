@@ -18,7 +18,7 @@ from ..core.lazy import lazy_exports
 
 __all__ = ["TrioTether", "TrioControl", "TrioHold", "TrioLimits", "TrioDesign", "Equilibrium", "equilibrium",
            "hill_model", "stability", "mode_table", "lqr_law", "nonlinear_model", "initial_state", "simulate",
-           "TrioResult", "analyze_trio", "load_trio_design"]
+           "TrioResult", "analyze_trio"]
 
 lazy_exports(__name__, globals(), {
     "TrioTether": "params",
@@ -37,5 +37,4 @@ lazy_exports(__name__, globals(), {
     "simulate": "nonlinear",
     "TrioResult": "analysis",
     "analyze_trio": "analysis",
-    "load_trio_design": "designfile",
 })

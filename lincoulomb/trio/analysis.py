@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
-from ..core.verdict import RequirementResult, Verdict
+from ..core.verdict import Requirement, Verdict
 
 __all__ = ["TrioCase", "TrioResult", "analyze_trio", "LAST_ORBITS"]
 
@@ -81,6 +81,20 @@ class TrioResult(Verdict):
                 "max_bend_in_plane_m", "max_bend_out_of_plane_m", "max_abs_charge_uC", "saturated_fraction")
         ok = all(c.metrics["completed"] for c in self.cases)
         return {k: (max(c.metrics[k] for c in self.cases) if ok and self.cases else None) for k in keys}
+
+    @property
+    def computed(self):
+        """The analyses computed (all of them, when the result is made)."""
+        return ("equilibrium", "linear") + (("control",) if self.law is not None else ()) + (
+            ("capture",) if self.capture is not None else ())
+
+    def summary(self):
+        """The figures of ``lincoulomb check`` (those of the kind's own command with ``--json``)."""
+        return {k: v for k, v in self.to_dict().items() if k not in ("passed", "failures", "requirements", "checks")}
+
+    def metrics(self):
+        """Every figure of the report."""
+        return self.summary()
 
     def to_dict(self):
         t, d = self.design.tether, self.design
@@ -168,13 +182,15 @@ def analyze_trio(design, capture=None):
     requirements = []
     if design.max_abs_charge is not None:
         ok = eq.max_abs_charge <= design.max_abs_charge
-        requirements.append(RequirementResult(
+        requirements.append(Requirement(
             "max_abs_charge_uC", eq.max_abs_charge * 1e6, design.max_abs_charge * 1e6, ok,
-            "" if ok else f"the least largest equilibrium charge {eq.max_abs_charge * 1e6:.6g} uC exceeds the bound"))
+            "" if ok else f"the least largest equilibrium charge {eq.max_abs_charge * 1e6:.6g} μC exceeds the bound",
+            "μC", "equilibrium"))
     try:
         check_charge_bound(eq, q_max)
     except ParameterError as exc:
-        requirements.append(RequirementResult("hold_law", None, None, False, f"no hold law: {exc.message}"))
+        requirements.append(Requirement("hold_law", None, None, False, f"no hold law: {exc.message}",
+                                        analysis="control"))
         return TrioResult(design, eq, model, fd, open_in, open_out, modes, factors, q_max, None, exc.message, None, (),
                           None, None, tuple(requirements))
     weights = (np.diag(c.q_weights), np.diag(c.r_weights)) if c.q_weights is not None else \
@@ -225,40 +241,44 @@ def _hold_requirements(design, result, sep, pitch, bend):
     mu_limit = 1.0 if limits.max_floquet_multiplier is None else limits.max_floquet_multiplier
     mu = law.max_abs_multiplier
     ok = mu < mu_limit if limits.max_floquet_multiplier is None else mu <= mu_limit
-    out.append(RequirementResult("max_floquet_multiplier", mu, mu_limit, ok, "" if ok else
+    out.append(Requirement("max_floquet_multiplier", mu, mu_limit, ok, "" if ok else
                                  f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: "
-                                 f"largest |Floquet multiplier| {mu:.4g} per orbit, limit {mu_limit:.4g}"))
+                                 f"largest |Floquet multiplier| {mu:.4g} per orbit, limit {mu_limit:.4g}",
+                                 analysis="control.law"))
     verdict = result.closed_loop["routh_verdict"]
-    out.append(RequirementResult("closed_loop_routh", verdict, "stable", verdict == "stable", "" if verdict == "stable"
-                                 else f"the continuous LQR closed loop is {verdict} by Routh-Hurwitz"))
+    out.append(Requirement("closed_loop_routh", verdict, "stable", verdict == "stable", "" if verdict == "stable"
+                                 else f"the continuous LQR closed loop is {verdict} by Routh-Hurwitz",
+                                 analysis="control.closed_loop"))
     failed = [k for k in result.cases if not k.metrics["completed"]]
     worst = result.worst
     for key, name, limit, unit in (("max_separation_error_m", "hold_max_separation_error_m", sep, " m"),
                                    ("max_pitch_rad", "hold_max_pitch_rad", pitch, " rad"),
                                    ("max_bend_in_plane_m", "hold_max_bend_m", bend, " m")):
         if failed:
-            out.append(RequirementResult(name, None, limit, False, f"the {failed[0].name} case did not complete: "
-                                                                  f"{failed[0].metrics['error']}"))
+            out.append(Requirement(name, None, limit, False, f"the {failed[0].name} case did not complete: "
+                                                             f"{failed[0].metrics['error']}", unit.strip(),
+                                   "control.cases"))
             continue
         value = worst[key]
         case = max(result.cases, key=lambda k: k.metrics[key])
         ok = value <= limit
         what = {"max_separation_error_m": "separation error", "max_pitch_rad": "pitch psi",
                 "max_bend_in_plane_m": "in-plane bend"}[key]
-        out.append(RequirementResult(name, value, limit, ok, "" if ok else (
+        out.append(Requirement(name, value, limit, ok, "" if ok else (
             f"the held tether's {what} reaches {value:.3g}{unit} over the last {LAST_ORBITS:g} of "
-            f"{design.hold.orbits:g} orbits ({case.name} case), limit {limit:.3g}{unit}")))
+            f"{design.hold.orbits:g} orbits ({case.name} case), limit {limit:.3g}{unit}"), unit.strip(), "control.cases"))
     peak = worst["max_abs_charge_uC"]
     if peak is not None:
         ok = peak <= law.q_max * 1e6 * (1 + 1e-9)
-        out.append(RequirementResult("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
-                                     f"a charge reaches {peak:.6g} uC, above the bound {law.q_max * 1e6:.6g} uC"))
+        out.append(Requirement("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
+                               f"a charge reaches {peak:.6g} μC, above the bound {law.q_max * 1e6:.6g} μC", "μC",
+                               "control.cases"))
     if limits.max_saturated_fraction is not None:
         value = worst["saturated_fraction"]
         ok = value is not None and value <= limits.max_saturated_fraction
-        out.append(RequirementResult("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
-                                     "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
-                                                   f"limit {limits.max_saturated_fraction:.3g}"))
+        out.append(Requirement("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
+                               "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
+                                             f"limit {limits.max_saturated_fraction:.3g}", analysis="control.cases"))
     if limits.min_capture is not None:
         cap = result.capture
         value = None if cap is None else cap["largest_perturbation_m"]
@@ -266,5 +286,5 @@ def _hold_requirements(design, result, sep, pitch, bend):
         detail = "" if ok else ("the capture search is off ([hold] capture = false)" if cap is None else
                                 f"the loop captures the in-plane case up to {value or 0:.4g} m of initial "
                                 f"displacement, below {limits.min_capture:.4g} m")
-        out.append(RequirementResult("min_capture_m", value, limits.min_capture, ok, detail))
+        out.append(Requirement("min_capture_m", value, limits.min_capture, ok, detail, "m", "control.capture"))
     return out

@@ -36,11 +36,11 @@ Every error is a `DesignFileError` naming the key; the bounds are the README's.
 import math
 
 from ..core.constants import MU_EARTH, R_EARTH
-from ..core.designfile import DesignKind, Table, context
+from ..core.designfile import Table, context
 from ..core.text import show
 from .params import TrioControl, TrioDesign, TrioHold, TrioLimits, TrioTether
 
-__all__ = ["KIND", "TEMPLATE", "trio_from_dict", "load_trio_design"]
+__all__ = ["TEMPLATE", "trio_from_dict"]
 
 #: Largest orbit radius accepted [m].
 MAX_ORBIT_RADIUS = 1e12
@@ -170,18 +170,6 @@ def trio_from_dict(data, path=None):
         return TrioDesign(name, tether, bound, control, hold, limits)
 
 
-def load_trio_design(path):
-    """Load a three-craft tether design file (TOML) into a `TrioDesign`."""
-    from ..designs import load_design
-
-    return load_design(path, "trio")
-
-
-def _is_trio(data):
-    return "trio" in data
-
-
-KIND = DesignKind("trio", "three-craft Coulomb tether", _is_trio, trio_from_dict)
 
 
 #: The commented template `lincoulomb init trio NAME` writes; as written it is ``designs/trio-geo.toml``

@@ -22,6 +22,7 @@ from functools import cached_property
 import numpy as np
 
 from ..core.gravity import differential_gravity
+from ..core.errors import ParameterError
 
 __all__ = ["NonlinearTrio", "nonlinear_model", "initial_state", "perturbation_size", "TrioRun", "simulate",
            "metrics", "largest_captured", "STEP_TOLERANCES"]
@@ -96,7 +97,6 @@ def initial_state(tether, dr12=0.0, dr23=0.0, psi=0.0, bend_in=0.0, theta=0.0, b
     (craft 2 off the line 1-3 by bend r12 r23 / r13, centre of mass kept, the line neither rotated nor
     tilted) [rad]; ``dr12``, ``dr23`` [m]. The centre of mass starts on the circular chief orbit.
     """
-    from ..core.errors import ParameterError
     from ..invariant.hold import bend_offsets
     from ..invariant.shape import craft_positions
 

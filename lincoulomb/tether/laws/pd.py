@@ -16,6 +16,7 @@ import numpy as np
 
 from ...core.errors import ParameterError
 from ...core.validate import finite
+from ...core.fmt import UNICODE
 
 __all__ = ["PDLaw", "MAX_GAIN"]
 
@@ -87,8 +88,6 @@ class PDLaw:
 
     def describe(self, symbols=None):
         """Short human-readable description (``symbols``: `lincoulomb.core.fmt.UNICODE` by default, or ``ASCII``)."""
-        from ...core.fmt import UNICODE
-
         sym = UNICODE if symbols is None else symbols
         gains = f"{sym['C1']} = {self.c1:.6g}, {sym['C2']} = {self.c2:.6g}"
         if self.n is not None:

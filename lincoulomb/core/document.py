@@ -7,6 +7,7 @@ self-contained HTML. Paragraph text may use `code` spans and **bold**, nothing m
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from ..core.figures import png_bytes
 
 __all__ = ["Figure", "Table", "Equation", "Section", "Report"]
 
@@ -22,8 +23,6 @@ class Figure:
     @cached_property
     def png(self):
         """The PNG bytes, rendered once for every renderer."""
-        from ..core.figures import png_bytes
-
         return png_bytes(self.figure)
 
 

@@ -1,4 +1,4 @@
-"""The report of a two-craft tether design (Natarajan & Schaub 2006).
+"""The report sections of a two-craft tether (Natarajan & Schaub 2006).
 
 Every number comes from the design's `lincoulomb.tether.analysis.TetherAnalysis`;
 this module only arranges the results into sections and says what each figure
@@ -8,20 +8,20 @@ shows, with captions that follow the numbers.
 import numpy as np
 import sympy as sp
 
-from ..core.fmt import num, requirement_rows, verdict
+from ..core.document import Equation, Figure, Section, Table
+from ..core.fmt import num, verdict
 from ..lti.symbolic import to_sympy
-from ..tether.polynomial import pd_characteristic_polynomial
-from ..tether.laws.pd import PDLaw
-from ..tether.plots import (bode_nyquist_figure, pole_map_figure, region_points, residual_figure, response_figure,
-                            rootlocus_figure, saturation_figure, stability_region_figure)
-from ..core.text import one_line
-from .document import Equation, Figure, Section, Table
+from .laws.pd import PDLaw
+from .plots import (bode_nyquist_figure, pole_map_figure, region_points, residual_figure, response_figure,
+                    rootlocus_figure, saturation_figure, stability_region_figure)
+from .polynomial import pd_characteristic_polynomial
 
-__all__ = ["STEPS", "sections", "tether_sections"]
+__all__ = ["steps", "sections", "comparison_section"]
 
-#: Steps announced to the progress bar (the saturation step only with a charge bound, the robustness step only
-#: with an [uncertainty] section, the actuator step only with an [actuator] section).
-STEPS = 9
+
+def steps(design):
+    """Progress steps `sections` announces (the saturation step only with a charge bound)."""
+    return 6 + (design.max_abs_charge is not None)
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -389,93 +389,8 @@ def _saturation(design, study):
     return section
 
 
-def _actuator(design, analysis):
-    """The actuator section of a design with ``[actuator]``: voltages and charges, the lag margin."""
-    from ..actuator.plots import lag_figure, voltage_figure
-    from ..tether.check import actuator_rows
-
-    a = analysis.check.actuator
-    act = design.actuator
-    section = Section("Actuators: voltages, charging lag, current limit")
-    radii = ", ".join("/".join(f"{r:g}" for r in craft) for craft in act.sphere_radii_m)
-    section.add(f"Each craft holds a potential, not a charge: spheres of radii {radii} m, "
-                + (f"|V| ≤ {act.max_abs_voltage_kV:g} kV, " if act.max_abs_voltage_kV is not None else "")
-                + (f"charging time constant {act.charging_time_constant_s:g} s, "
-                   if act.charging_time_constant_s is not None else "")
-                + (f"emitter current ≤ {act.max_abs_current_uA:g} μA. " if act.max_abs_current_uA is not None
-                   else ". ")
-                + "The potentials follow from the charges through the elastance matrix, for two single spheres "
-                  "V_i = k_c (q_i/R_i + q_j/L): with the paper's q₁ = −q₂ = q (Eqs. 21–22) and equal radii "
-                  "V = ±k_c q (1/R − 1/L).")
-    section.add(Table(("figure", "value"), tuple(actuator_rows(a))))
-    section.add(Equation(r"\tilde\tau^* = \frac{\tilde C_2}{\tilde C_1}, \qquad "
-                         r"\tau_c^* = \frac{\tilde C_2}{\tilde C_1\,\Omega}"),
-                "The charging lag the PD law tolerates: the Routh–Hurwitz array of the lag-augmented "
-                "loop reduces to C̃1 > 9, τ̃ > 0 and C̃2 > C̃1 τ̃ (lincoulomb.actuator.lag); other "
-                "laws: bisection on the CasADi Routh conditions. At the bound the lag cancels the "
-                "law's damping and both coupled pairs reach the imaginary axis.")
-    if analysis.lag_sweep is not None:
-        section.add(Figure("lag.png", lag_figure(analysis.lag_sweep, a.lag.tau_s, a.charging_time_constant_s,
-                                                 f"{design.name}: lag margin"),
-                           "The largest real part of the poles of the loop with the charging lag, from the "
-                           "eigenvalues of the augmented model, against the time constant. Look where it crosses "
-                           "zero: at the Routh–Hurwitz bound (dashed), which the eigenvalues confirm; the "
-                           "design's time constant (dot) sits far to the left when the lag margin is large."))
-    if a.nonlinear is not None:
-        section.add(Figure("voltages.png", voltage_figure(a.nonlinear, f"{design.name}: nonlinear loop with the "
-                                                                       "actuator"),
-                           "The nonlinear closed loop commanding voltages: the held potentials against what the "
-                           "law's charges would need (a), the realised charges (b), the emitter currents (c) and "
-                           "the response (d). Look at the start of (a): the largest potential is asked for at "
-                           "the initial error, and (c) shows how little current the loop needs."))
-    capture = analysis.actuator_capture
-    if capture is not None:
-        c = capture.to_dict()
-        section.add(f"Capture search (nonlinear, with the voltage clip, the lag and the current limit): the "
-                    f"loop converges from δL(0) up to {num(c['largest_captured_dL_m'], '.4g', ' m')} "
-                    f"(bracket {num(c['bracket_m'], '.5g')} m, searched up to {c['searched_up_to_m']:g} m, "
-                    f"{c['orbits']:g} orbits per run, converged: back to the libration residual band on the last "
-                    "orbit). The static limit, where the largest potentials balance the gravity gradient "
-                    "(q_max(L)² = |Q_ref| (L/L_ref)³ with q_max(L) = V_max/(k_c (1/R − 1/L))), is "
-                    f"δL = {num(c['static_capture_dL_m'], '.4g', ' m')}: the swing of the capture overshoots it.")
-    elif a.nonlinear_error is not None:
-        section.add(f"Nonlinear loop with the actuator: failed: {a.nonlinear_error}.")
-    elif a.nonlinear_skipped is not None:
-        section.add(f"Nonlinear loop with the actuator: not simulated ({a.nonlinear_skipped}).")
-    study = analysis.current_limit
-    if study is not None:
-        s = study.to_dict()
-        section.add(f"The emitter current limit as a rate saturation |dq/dt| ≤ I_max: without a limit the loop's "
-                    f"largest |dq/dt| from the design's initial state is {s['unlimited_peak_current_uA']:.4g} μA; "
-                    "below it the limit saturates on the design's own manoeuvre, and larger initial errors need "
-                    "more current. The capture search at each limit (the voltage clip and the lag kept):")
-        section.add(Table(("I_max [μA]", "I_max / unlimited peak", "design's manoeuvre converges",
-                           "largest captured δL(0) [m]"),
-                          tuple((f"{r['max_abs_current_uA']:.4g}",
-                                 f"{r['max_abs_current_uA'] / s['unlimited_peak_current_uA']:.3g}",
-                                 "yes" if r["design_converges"] else "no",
-                                 num(r["largest_captured_dL_m"], ".4g")) for r in s["rows"])))
-        section.add("— : not even δL(0) = 0 converges (the design's ψ(0), θ(0) kept).")
-    section.add(*_basilisk_hook(design, analysis))
-    return section
-
-
-def _basilisk_hook(design, analysis):
-    """The Basilisk comparison figure of the actuator section (`TetherAnalysis.basilisk`), or why it is absent."""
-    comparison, absent = analysis.basilisk
-    if comparison is None:
-        return (f"*Basilisk comparison: not shown ({absent}).*",)
-    from ..actuator.basilisk_plots import basilisk_comparison_figure
-
-    return (Figure("basilisk.png", basilisk_comparison_figure(comparison, f"{design.name}: lincoulomb against "
-                                                                          "Basilisk msmForceTorque"),
-                   "δL from lincoulomb's nonlinear sampled loop and from the exported Basilisk scenario "
-                   "(msmForceTorque with the design's spheres) at several Basilisk steps, their difference, and "
-                   "its largest value against the step: Basilisk holds the force over each step, so the "
-                   "difference is first order in the step."),)
-
-
-def _comparison(design, rows, missing):
+def comparison_section(design, rows, missing):
+    """The comparison with the alternatives and the built-in candidates (`lincoulomb.tether.compare`)."""
     rows = [r.to_dict() for r in rows]
     headers = ("candidate", "slowest decay [Ω]", "min damping", "GM [dB]", "PM [°]", "settle δL lin", "settle ψ nl",
                "nl residual δL [m]", "peak |q| [μC]", "LQ cost", "requirements")
@@ -494,130 +409,20 @@ def _comparison(design, rows, missing):
         *(f"**Alternative not compared:** {reason}." for reason in missing))
 
 
-def _requirements(analysis, extra=()):
-    rows = requirement_rows(analysis.requirements + tuple(extra))
-    passed = analysis.passed and all(r.passed for r in extra)
-    return Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
-                                       f"**{'All requirements hold.' if passed else 'The design fails.'}**")
-
-
-def _robustness(design, robust):
-    """The robustness section of a design with an [uncertainty] section (`lincoulomb.robust`)."""
-    from ..robust.plots import failure_figure, histogram_figure, offset_figure, spectral_radius_figure
-
-    d = robust.to_dict()
-    p = d["parametric"]
-    section = Section("Robustness: plasma, actuator gain, sampled control, Monte Carlo")
-    section.add("A plasma of Debye length λ (r = L_ref/λ) and an actuator gain error k (the craft realise k·δQ) "
-                "change the δL equation of the linear model: x″ = 2ψ′ + s(r) x + 3k f(r) u with stiffness "
-                "s(r) = 9 + 3r²/(1 + r) and f(r) = (1 + r)e^(−r), derived about the shielded equilibrium Q_ref/f "
-                "(`lincoulomb.robust.parametric`). Linearizing the nonlinear model by finite differences gives the "
-                f"same matrices to {p['linearization_error']['finite-difference']['max_abs_dA']:.1e}. The "
-                "Routh–Hurwitz conditions in " + ", ".join(p["symbols"]) + " reduce to:",
-                Equation(r" \quad ".join(sp.latex(sp.sympify(c.replace(" > 0", ""))) + " > 0"
-                                         for c in p["reduced_conditions"])))
-    lam, why = robust.min_debye_length()
-    k = p["actuator_gain_interval"]
-    rows = [("smallest stable Debye length, Routh–Hurwitz (charge matched to the plasma)",
-             num(p["min_stable_debye_length_m"], ".5g", " m")),
-            ("smallest Debye length the law's own equilibrium charge holds", num(
-                None if d["plasma_offset"] is None else d["plasma_offset"]["min_holding_debye_length_m"], ".5g", " m")),
-            ("stable down to", f"{lam:.5g} m: {why}"),
-            ("stable actuator gains k", "none" if k is None else f"{num(k[0], '.5g')} < k < {num(k[1], '.5g', none='∞')}")]
-    if p["boundary_check"] is not None:
-        b = p["boundary_check"]
-        rows.append(("largest real pole of the nonlinear model's finite-difference linearization at 1.001 and "
-                     "0.999 λ_min", f"{b['max_real_pole_nd'][0]:+.3g} / {b['max_real_pole_nd'][1]:+.3g} Ω"))
-    section.add(Table(("quantity", "value"), tuple(rows)))
-    if robust.offset is not None:
-        o = d["plasma_offset"]
-        law = "vacuum" if o["law_debye_length_m"] is None else f"λ = {o['law_debye_length_m']:g} m"
-        checks = "; ".join(f"at {c['debye_length_m']:.4g} m the nonlinear simulation holds {c['simulated_m']:.5g} m "
-                           f"({c['difference_m']:+.1e} m from O1)" for c in o["nonlinear_checks"])
-        checks = checks[:1].upper() + checks[1:]
-        section.add(Figure("plasma_offset.png", offset_figure(robust.offset, f"{design.name}: law for {law}"),
-                           f"The separation offset the law (equilibrium charge for {law}) holds in a plasma, from the "
-                           f"nonlinear force balance (O1) and to first order (O2). Look at the short Debye lengths: "
-                           f"the offset grows fast and ends in a fold. {checks}."))
-    s = d["sampling"]
-    if s is not None:
-        section.add(Figure("spectral_radius.png", spectral_radius_figure(robust.sampling, f"{design.name}"),
-                           "Spectral radius of the zero-order-hold loop against the control period, without and "
-                           "with one sample of computational delay. Look where each curve crosses 1: "
-                           f"T* = {s['max_stable_control_period_s']:.5g} s ({s['max_stable_control_period_orbits']:.4f} "
-                           f"orbit) and {s['max_stable_control_period_delayed_s']:.5g} s "
-                           f"({s['max_stable_control_period_delayed_orbits']:.4f} orbit)."))
-        rows = tuple((str(c["delay_samples"]), f"{c['period_factor']:g} T*", f"{c['control_period_s']:.5g}",
-                      f"{c['predicted_growth_per_orbit']:.3g}", num(c["measured_growth_per_orbit"], ".3g"),
-                      num(c["final_orbit_max_abs_dL_m"], ".3g"), c["outcome"]) for c in s["nonlinear_checks"])
-        section.add("Nonlinear simulations either side of each bound (CVODES, from δL(0) = "
-                    f"{s['nonlinear_checks'][0]['initial_dL_m'] if s['nonlinear_checks'] else 0:g} m):",
-                    Table(("delay [samples]", "period", "period [s]", "predicted growth/orbit", "measured growth/orbit",
-                           "last-orbit max |δL| [m]", "outcome"), rows))
-    mc = robust.montecarlo
-    if mc is not None:
-        m = d["montecarlo"]
-        lo, hi = m["success_rate_ci95"]
-        c = m["success_criteria"]
-        section.add(f"Monte Carlo on the nonlinear model: {m['samples']} samples (seed {m['seed']}, {m['control']} "
-                    f"control, {m['integration']}). A sample succeeds when the craft neither collide nor diverge, "
-                    f"|δL| settles within {c['settling_band_dL_m']:g} m and |ψ| within {c['settling_band_psi_rad']:g} "
-                    f"rad" + ("" if c["max_settling_orbits"] is None else f" by {c['max_settling_orbits']:g} orbits")
-                    + ("" if c["max_abs_q_uC"] is None else f", and |q| stays within {c['max_abs_q_uC']:g} μC")
-                    + f". Success rate **{m['success_rate']:.4g}**, Wilson 95 % interval [{lo:.4g}, {hi:.4g}]; "
-                    "failures: " + (", ".join(f"{k} {v}" for k, v in m["failures"].items()) or "none") + ".")
-        rows = tuple((name, d_["distribution"], ", ".join(f"{k} {v:.6g}" for k, v in d_.items() if k != "distribution"))
-                     for name, d_ in m["distributions"].items())
-        noise = ", ".join(f"{k} {v:g}" for k, v in m["measurement_noise_std"].items() if v)
-        section.add(Table(("parameter", "distribution", "parameters"), rows
-                          + ((("measurement noise (std)", "normal, per control sample", noise),) if noise else ())))
-        q = m["quantiles"]
-        section.add(Table(("quantile", "settling [orbits]", "peak |q| [μC]", "final-orbit max |δL| [m]"),
-                          tuple((f"{level:.0%}", num(a, ".3g", none="not settled"), num(b, ".4g"), num(e, ".3g"))
-                                for level, a, b, e in zip(q["levels"], q["settling_orbits"], q["peak_abs_q_uC"],
-                                                          q["final_orbit_max_abs_dL_m"]))))
-        sens = m["sensitivity"]
-        rows = tuple((name, num(sens["failure"][name], "+.3f"), num(sens["settling_orbits"][name], "+.3f"),
-                      num(sens["final_orbit_max_abs_dL_m"][name], "+.3f")) for name in sens["failure"])
-        section.add("Which parameters drive failure: Spearman rank correlation of each uncertain parameter with "
-                    "failure, settling time and final-orbit |δL|:",
-                    Table(("parameter", "failure", "settling", "final |δL|"), rows))
-        if "derived" in sens:
-            section.add("The masses and the actuator act together: the law sizes the charge for the nominal reduced "
-                        "mass μ_r0, so the loop sees the effective gain k μ_r0/μ_r on the whole charge product. Its "
-                        f"rank correlation with {sens['ranked_by'].replace('_', ' ')} is "
-                        f"{num(sens['derived']['effective_gain'], '+.3f')}, and that of its distance from 1 "
-                        f"{num(sens['derived']['effective_gain_error'], '+.3f')}: any gain off 1 leaves a steady "
-                        "offset of the separation (the static balance (1 + x)³ = k μ_r0/μ_r (1 + K_x x), Eq. O1), and "
-                        "a gain too far below 1 leaves no equilibrium near nadir at all: the craft drift apart.")
-        rows = tuple((str(w["index"]), w["status"], num(w["settling_orbits"], ".3g", none="—"),
-                      num(w["final_orbit_max_abs_dL_m"], ".3g"),
-                      ", ".join(f"{k} {v:.5g}" for k, v in w["parameters"].items())) for w in m["worst"])
-        section.add("The worst samples (each reproducible alone from the seed and its index, "
-                    "`lincoulomb.robust.sample_run`):",
-                    Table(("sample", "outcome", "settling [orbits]", "final-orbit max |δL| [m]", "parameters"), rows))
-        section.add(Figure("mc_histograms.png", histogram_figure(mc, f"{design.name}: Monte Carlo"),
-                           "Settling time and peak charge of the samples, successes and failures stacked. Look at "
-                           "the failures' tail: the samples that settle late also need the most charge."),
-                    Figure("mc_failures.png", failure_figure(mc),
-                           "Samples over the two parameters most correlated with failure. Look where the failures "
-                           "(×) cluster: that corner of the uncertainty drives the success rate."))
-    return section
-
-
-def tether_sections(analysis, progress):
-    """Sections and metrics of a two-craft report, from its `TetherAnalysis`."""
+def sections(analysis, progress):
+    """The tether's sections of a two-craft report, from its `TetherAnalysis` (the comparison comes last, after
+    the sections the design layer adds: `comparison_section`)."""
     design = analysis.design
     progress.step("stability check")
     check = analysis.check
     progress.step("linear and nonlinear simulation")
-    result = analysis.validation
+    analysis.validation
     progress.step("residual study")
-    residual = analysis.residual
+    analysis.residual
     progress.step("root-locus study")
     study = analysis.root_locus
     progress.step("comparison with the alternatives")
-    rows = analysis.comparison
+    analysis.comparison
     if design.max_abs_charge is not None:
         progress.step("saturation study")
     saturation = analysis.saturation
@@ -627,50 +432,7 @@ def tether_sections(analysis, progress):
     poles = _poles(design, check).add(
         Figure("poles.png", pole_map_figure(analysis), _pole_caption(analysis)),
         Figure("loop.png", bode_nyquist_figure(analysis), _loop_caption(analysis)))
-    sections = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
+    out = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
     if saturation is not None:
-        sections.append(_saturation(design, saturation))
-    if design.actuator is not None:
-        progress.step("actuator study")
-        sections.append(_actuator(design, analysis))
-    robust = None
-    if design.uncertainty is not None:
-        from ..robust.analysis import RobustAnalysis
-
-        progress.step("robustness study")
-        robust = RobustAnalysis(design)
-        sections.append(_robustness(design, robust))
-    extra = () if robust is None else tuple(r for r in robust.requirements if r.name != "asymptotic_stability")
-    sections += [_comparison(design, rows, analysis.missing), _requirements(analysis, extra)]
-    metrics = {
-        "kind": "tether",
-        "passed": analysis.passed,
-        "check": check.to_dict(),
-        "nyquist": analysis.nyquist.to_dict(),
-        "simulation": result.metrics,
-        "residual_study": None if residual is None else residual.to_dict(),
-        "exact_reference": None if residual is None else residual.exact_reference,
-        "rootlocus": study.to_dict(),
-        "comparison": [r.to_dict() for r in rows],
-        "saturation": None if saturation is None else saturation.to_dict(),
-    }
-    if design.actuator is not None:
-        capture = analysis.actuator_capture
-        metrics["actuator_capture"] = None if capture is None else capture.to_dict()
-        study = analysis.current_limit
-        metrics["current_limit"] = None if study is None else study.to_dict()
-    if robust is not None:
-        metrics["passed"] = analysis.passed and all(r.passed for r in extra)
-        metrics["robust"] = robust.to_dict()
-    return sections, metrics
-
-
-def sections(design, progress):
-    """Sections and metrics of the report of a `TetherDesign` (its alternatives loaded, missing ones warned)."""
-    from ..designs import load_alternatives
-    from ..tether.analysis import TetherAnalysis
-
-    alternatives, missing = load_alternatives(design)
-    for reason in missing:
-        progress.warn(f"alternative not compared: {one_line(reason)}")
-    return tether_sections(TetherAnalysis(design, alternatives, missing), progress)
+        out.append(_saturation(design, saturation))
+    return out

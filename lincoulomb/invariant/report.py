@@ -1,25 +1,24 @@
-"""The report of a three-craft collinear invariant shape (Hogan & Schaub 2010)."""
+"""The report sections of a three-craft collinear invariant shape (Hogan & Schaub 2010), held or not.
 
-from ..invariant.analysis import analyze_invariant
-from ..invariant.plots import (deviation_figure, gamma_figure, hold_charge_figure, hold_error_figure, separation_figure,
-                               trajectory_figure)
-from ..core.fmt import requirement_rows, vector
-from .document import Figure, Section, Table
+Every number comes from the design's `lincoulomb.invariant.analysis.InvariantResult`.
+"""
 
-__all__ = ["STEPS", "sections", "invariant_sections"]
+from ..core.document import Figure, Section, Table
+from ..core.fmt import vector
+from .plots import (deviation_figure, gamma_figure, hold_charge_figure, hold_error_figure, separation_figure,
+                    trajectory_figure)
 
-STEPS = 3
+__all__ = ["sections"]
 
 
-def invariant_sections(design, progress):
-    """Sections and metrics of an invariant-shape report."""
-    progress.step("charge design and verification")
-    result = analyze_invariant(design)
+def sections(result, progress):
+    """The sections of an invariant-shape report, from its `InvariantResult`."""
+    design = result.design
     d = result.to_dict()
     progress.step("figures")
     shape = design.shape
-    sections = []
-    sections.append(Section("Shape and orbit").add(Table(("quantity", "value"), (
+    out = []
+    out.append(Section("Shape and orbit").add(Table(("quantity", "value"), (
         ("masses m1, m2, m3", f"{vector(d['masses_kg'])} kg"),
         ("shape ratio χ = r23/r12", f"{d['chi']:.6g}"),
         ("separations r12, r23 (apoapsis)", f"{vector(d['separations_m']['apoapsis'])} m"),
@@ -29,7 +28,7 @@ def invariant_sections(design, progress):
         ("Debye length", "none" if d["debye_length_m"] is None else f"{d['debye_length_m']:g} m"),
     ))))
     gc = d["gamma_check"]
-    sections.append(Section("Charge design").add(
+    out.append(Section("Charge design").add(
         Table(("quantity", "value"), (
             ("nominal products Q12, Q13, Q23 (Eq. 23)", f"{vector(d['charge_products_nominal_C2'], '.6e')} C²"),
             ("null vector (Eq. 24)", vector(d["null_vector"])),
@@ -45,13 +44,13 @@ def invariant_sections(design, progress):
                "(Figs. 6, 7, 9). Look at the marked minimum of the L∞ norm inside the admissible intervals: it is "
                "the γ the design uses.")))
     if d["charge_bound"] is not None:
-        sections[-1].add(f"Charge bound: {d['charge_bound']['message']}")
+        out[-1].add(f"Charge bound: {d['charge_bound']['message']}")
     v = result.verification
     if v is not None:
         vd = d["verification"]
         s = vd["stability"]
         ok = all(r["passed"] for r in d["requirements"] if r["name"].startswith("max_"))
-        sections.append(Section("Nonlinear verification").add(
+        out.append(Section("Nonlinear verification").add(
             f"CasADi CVODES integration of Eq. (4) over {vd['periods']:g} periods centred on the design state: "
             f"|r23/r12 − χ| ≤ {vd['max_ratio_error']:.3g}, collinearity error ≤ {vd['max_collinearity_error_m']:.3g} m, "
             f"separation error ≤ {vd['max_separation_error_m']:.3g} m, relative energy drift "
@@ -71,11 +70,8 @@ def invariant_sections(design, progress):
                    "Departures from the design against time with the growth the Floquet multiplier predicts. Look "
                    "at their slope: it is the open-loop instability, not an integration error.")))
     if result.control is not None:
-        sections.append(_control_section(design, result.control, d["control"]))
-    rows = requirement_rows(result.requirements)
-    sections.append(Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
-                                                f"**{'All requirements hold.' if result.passed else 'The design fails.'}**"))
-    return sections, {"kind": "invariant", **d}
+        out.append(_control_section(design, result.control, d["control"]))
+    return out
 
 
 def _cx(pair, spec=".4g"):
@@ -164,7 +160,7 @@ def _control_section(design, control, c):
                    + (" (the search limit)." if cap["limited_by_search"]
                       else f"; it fails at {cap['smallest_failed_m']:.4g} m."))
     section.add(
-        f"Open loop from the in-plane case the errors grow by the Floquet multiplier every period"
+        "Open loop from the in-plane case the errors grow by the Floquet multiplier every period"
         + (f" until {ol['error']}." if ol["error"] else ".") + " " + capture,
         Figure("hold_errors.png", hold_error_figure(control, design.name),
                "Separation error and craft 2's distance from the line 1-3 of every case, closed loop (solid) against "
@@ -178,6 +174,3 @@ def _control_section(design, control, c):
                   "the allocation saturates at the marked steps (OSQP realizes the nearest products).")))
     return section
 
-
-#: The builder `lincoulomb.report.build` calls.
-sections = invariant_sections

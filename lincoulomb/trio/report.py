@@ -1,13 +1,13 @@
-"""The report of a three-craft Coulomb tether at GEO."""
+"""The report sections of a three-craft Coulomb tether at GEO.
 
-from ..core.fmt import requirement_rows, vector
-from ..trio.analysis import analyze_trio
-from ..trio.plots import hold_charge_figure, hold_error_figure
-from .document import Figure, Section, Table
+Every number comes from the design's `lincoulomb.trio.analysis.TrioResult`.
+"""
 
-__all__ = ["STEPS", "sections", "trio_sections"]
+from ..core.document import Figure, Section, Table
+from ..core.fmt import vector
+from .plots import hold_charge_figure, hold_error_figure
 
-STEPS = 2
+__all__ = ["sections"]
 
 
 def _cx(pair, spec=".4g"):
@@ -36,21 +36,20 @@ def _perturbation(p):
     return ", ".join(f"{names[k][0]} {v * names[k][1]:.3g}{names[k][2]}" for k, v in p.items() if v)
 
 
-def trio_sections(design, progress):
-    """Sections and metrics of a three-craft tether report."""
-    progress.step("equilibrium, linear model, LQR and the nonlinear proof")
-    result = analyze_trio(design)
+def sections(result, progress):
+    """The sections of a three-craft tether report, from its `TrioResult`."""
+    design = result.design
     d = result.to_dict()
     progress.step("figures")
     e, lin, c = d["equilibrium"], d["linear"], d["control"]
-    sections = [Section("Tether and orbit").add(Table(("quantity", "value"), (
+    out = [Section("Tether and orbit").add(Table(("quantity", "value"), (
         ("masses m1, m2, m3 (craft 1 lowest)", f"{vector(d['masses_kg'])} kg"),
         ("separations r12, r23", f"{vector(d['separations_m'])} m"),
         ("radial positions from the centre of mass", f"{vector(d['positions_m'])} m"),
         ("orbit", f"Ω = {d['orbit_rate_rad_s']:.6g} rad/s, radius {d['orbit_radius_m'] / 1e3:.6g} km, period "
                   f"{d['orbit_period_s']:.6g} s"),
     )))]
-    sections.append(Section("Equilibrium charges").add(
+    out.append(Section("Equilibrium charges").add(
         "At rest in the Hill frame the Clohessy–Wiltshire equations leave −3Ω²xᵢ = aᵢ for every craft. Craft 1 "
         "and 3 give two independent linear equations in the three products (craft 2 follows from momentum), so "
         "the equilibria form a line Q̂ + γN with Hogan & Schaub's null vector N, along which the forces vanish: "
@@ -82,7 +81,7 @@ def trio_sections(design, progress):
         rows.append((_cx([abs(re), abs(im)]) if re >= 0 else _cx(m["eigenvalue"]), m["mode"],
                      "yes" if m["pbh_controllable"] else "no", f"{m['radial']:.2f} / {m['along_track']:.2f} / "
                                                               f"{m['out_of_plane']:.2f}", m["held_by"]))
-    sections.append(Section("Open-loop stability").add(
+    out.append(Section("Open-loop stability").add(
         f"Hill-frame linear model (CasADi Jacobians; central differences of an independent right-hand side agree "
         f"to {max(lin['finite_difference_check'].values()):.1e}), in units of r12 and 1/Ω. In plane "
         f"det(λI − A) = {_poly(fi['characteristic_polynomial'])}: {fi['routh_verdict']}, "
@@ -149,12 +148,5 @@ def trio_sections(design, progress):
                        "at the first orbit: " + ("the charges touch the bound and the allocation saturates at the "
                                                  "marked steps." if nl["cases"][-1]["saturated_fraction"] else
                                                  "the charges stay inside the bound.")))
-    sections.append(sec)
-    rows = requirement_rows(result.requirements)
-    sections.append(Section("Requirements").add(Table(("requirement", "value", "limit", "result", "detail"), rows),
-                                                f"**{'All requirements hold.' if result.passed else 'The design fails.'}**"))
-    return sections, {"kind": "trio", **d}
-
-
-#: The builder `lincoulomb.report.build` calls.
-sections = trio_sections
+    out.append(sec)
+    return out

@@ -1,26 +1,24 @@
-"""The report of an orbit-element barycenter study (Schaub & Kim 2004)."""
+"""The report sections of an orbit-element barycenter study (Schaub & Kim 2004).
 
-from ..barycenter.analysis import analyze_barycenter
-from ..core.fmt import num, requirement_rows
-from .document import Figure, Section, Table
+Every number comes from the design's `lincoulomb.barycenter.analysis.BarycenterResult`.
+"""
 
-__all__ = ["STEPS", "sections", "barycenter_sections"]
+from ..core.document import Figure, Section, Table
+from ..core.fmt import num
 
-STEPS = 2
+__all__ = ["sections"]
 
 NAMES = {"a": "a", "e": "e", "i": "i", "raan": "Ω", "argp": "ω", "M": "M"}
 
 
-def barycenter_sections(design, progress):
-    """Sections and metrics of a barycenter report."""
-    progress.step("Table 2 and momentum studies")
-    result = analyze_barycenter(design)
+def sections(result, progress):
+    """The sections of a barycenter report, from its `BarycenterResult`."""
     d = result.to_dict()
     progress.step("figures")
     figures = result.figures()
     c = d["chief"]
     conv = d["conventions"]
-    sections = [Section("Chief orbit and conventions").add(
+    out = [Section("Chief orbit and conventions").add(
         Table(("quantity", "value"), (
             ("chief (OEB) elements", f"a = {c['a_m'] / 1e3:.6g} km, e = {c['e']:.4g}, i = {c['i_deg']:.6g}°, "
                                      f"Ω = {c['raan_deg']:.6g}°, ω = {c['argp_deg']:.6g}°, M = {c['M_deg']:.6g}°"),
@@ -32,7 +30,7 @@ def barycenter_sections(design, progress):
                   num(r["eps_dR_dot_pct"], ".3e"), f"{r['paper_eps_dR_dot_pct']:.4g}", f"{r['dR_m']:.6g}",
                   f"{r['paper_dR_m']:.6g}", num(r["eps_dR_pct"], ".3e"), f"{r['paper_eps_dR_pct']:.4g}")
                  for r in d["rows"])
-    sections.append(Section("Table 2: CB–OEB deviations").add(
+    out.append(Section("Table 2: CB–OEB deviations").add(
         "Each element difference on its own, sized to the largest craft-to-barycenter separation; the exact "
         "deviation ΔX = X* − X̃ (Eq. 45) beside the paper, and the relative error ε of the second-order "
         "approximation with the Appendix constants (Eqs. 52–63).",
@@ -45,7 +43,7 @@ def barycenter_sections(design, progress):
     if d["momentum"] is not None:
         s = d["momentum"]["reference_run"]
         sc = d["momentum"]["scaling"]
-        sections.append(Section("Momentum and the OEB under charging").add(
+        out.append(Section("Momentum and the OEB under charging").add(
             f"Charged formation integrated with CasADi: |H0| = {s['H0_kg_m2_s']:.6e} kg m²/s; largest "
             f"|H − H0 − ∫τ_g| = {s['max_momentum_residual_kg_m2_s']:.3e} against a single craft's Coulomb angular "
             f"impulse of {s['max_craft_coulomb_impulse_kg_m2_s']:.3e}"
@@ -59,12 +57,6 @@ def barycenter_sections(design, progress):
                    "separation scale. Look at the exponent: "
                    + ("2, so the OEB sum vanishes to first order." if result.passed
                       else "it departs from 2 here, see the checks below."))))
-    rows = requirement_rows(result.requirements)
-    sections.append(Section("Requirements").add(Table(("check", "value", "limit", "result", "detail"), rows) if rows else
-                                                "No physics checks (the design has no [momentum] section).",
-                                                f"**{'All checks hold.' if result.passed else 'A check fails.'}**"))
-    return sections, {"kind": "barycenter", **d}
-
-
-#: The builder `lincoulomb.report.build` calls.
-sections = barycenter_sections
+    if d["momentum"] is None:
+        out.append(Section("Physics checks").add("No physics checks (the design has no [momentum] section)."))
+    return out
