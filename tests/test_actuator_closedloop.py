@@ -40,24 +40,45 @@ def test_fast_actuator_reproduces_the_charge_loop(design):
     fast = _with(design, charging_time_constant_s=1e-3, max_abs_voltage_kV=None, max_abs_current_uA=None)
     r = actuator_response(fast, orbits=1.0)
     n = nonlinear_response(design, orbits=1.0)
-    assert np.max(np.abs(r.response.dL - n.dL)) < 1e-6 * design.formation.separation
-    assert np.max(np.abs(r.response.q1 - n.q1)) < 1e-4 * abs(n.q1[0])
+    assert np.max(np.abs(r.dL - n.dL)) < 1e-6 * design.formation.separation
+    assert np.max(np.abs(r.q1 - n.q1)) < 1e-4 * abs(n.q1[0])
+    assert (r.units["q1"], r.units["V1"], r.units["I1"]) == ("μC", "kV", "μA")
     # the realised voltages are what the elastance gives for the realised charges (the MSM forces agree too)
     k = 37
-    L = design.formation.separation + r.response.dL[k]
+    L = design.formation.separation + r.dL[k]
     spheres = [(np.array([[L, 0, 0]]), np.array([1.0])), (np.array([[0.0, 0, 0]]), np.array([1.0]))]
-    forces, _ = msm_forces(spheres, r.voltages[:, k])
-    assert forces[0][0] == pytest.approx(K_C * r.response.q1[k] * r.response.q2[k] / L**2, rel=1e-9)
+    forces, _ = msm_forces(spheres, np.array([r.V1[k], r.V2[k]]) * 1e3)
+    assert forces[0][0] == pytest.approx(K_C * r.q1[k] * r.q2[k] * 1e-12 / L**2, rel=1e-9)
+
+
+def _figures(history, v_max=None, i_max=None):
+    from lincoulomb.actuator.closedloop import actuator_figures
+
+    return actuator_figures(history, v_max, i_max)
 
 
 def test_voltage_limit_clips_and_current_limit_saturates(design):
-    clipped = actuator_response(_with(design, max_abs_voltage_kV=12.6), orbits=1.5)
+    clipped = _figures(actuator_response(_with(design, max_abs_voltage_kV=12.6), orbits=1.5), v_max=12.6e3)
     # the realised charges lag the clipped targets by 1 s while L moves: within 1e-5 of the limit
-    assert clipped.peak_voltage <= 12.6e3 * (1 + 1e-5)
-    assert clipped.peak_commanded_voltage > 12.6e3 and clipped.voltage_saturated_fraction > 0
-    rate = actuator_response(_with(design, max_abs_current_uA=1.2e-5), orbits=1.5)
-    assert rate.peak_current <= 1.2e-11 * (1 + 1e-9)
-    assert rate.current_saturated_fraction > 0
+    assert clipped["peak_voltage_kV"] <= 12.6 * (1 + 1e-5)
+    assert clipped["peak_commanded_voltage_kV"] > 12.6 and clipped["voltage_saturated_fraction"] > 0
+    rate = _figures(actuator_response(_with(design, max_abs_current_uA=1.2e-5), orbits=1.5), i_max=1.2e-11)
+    assert rate["peak_current_uA"] <= 1.2e-5 * (1 + 1e-9)
+    assert rate["current_saturated_fraction"] > 0
+
+
+def test_sampled_control_holds_the_voltages_between_control_instants(design):
+    """With a control period the voltages the law sets are held (the sampled-data engine), and the loop tends to
+    the continuous one as the period shrinks (first order in the period)."""
+    continuous = actuator_response(design, orbits=1.0)
+    errors = []
+    for period in (240.0, 120.0, 60.0):
+        held = actuator_response(dataclasses.replace(design, simulation=dataclasses.replace(
+            design.simulation, control_period=period)), orbits=1.0)
+        assert held.hold and not continuous.hold
+        errors.append(np.max(np.abs(held.dL - continuous.dL)))
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[1] / errors[2] == pytest.approx(2.0, rel=0.25)
 
 
 def test_check_reports_the_actuator(design):
@@ -137,13 +158,13 @@ def test_current_limit_below_the_loops_peak_current_loses_the_manoeuvre(design):
     from lincoulomb.tether.saturation import converges
 
     free = _with(design, max_abs_current_uA=None)
-    peak = actuator_response(free, orbits=4.0).peak_current
+    peak = _figures(actuator_response(free, orbits=4.0))["peak_current_uA"] * 1e-6
     for factor, expected in ((0.7, False), (1.25, True)):
         limited = _with(design, max_abs_current_uA=factor * peak * 1e6)
         try:
             r = actuator_response(limited, orbits=4.0)
-            ok = converges(limited, r.response)
-            assert r.peak_current <= factor * peak * (1 + 1e-9)
+            ok = converges(limited, r)
+            assert _figures(r)["peak_current_uA"] * 1e-6 <= factor * peak * (1 + 1e-9)
         except SimulationError:   # the craft drift apart
             ok = False
         assert ok is expected
@@ -223,8 +244,8 @@ def test_a_fast_lag_reports_the_current_the_charges_need_not_the_integrators_noi
     for tau in (0.01, 1.0):
         act = dataclasses.replace(design.actuator, charging_time_constant_s=tau, max_abs_current_uA=None)
         r = actuator_response(dataclasses.replace(design, actuator=act), orbits=1.0)
-        peaks.append(r.peak_current)
-    fd = np.max(np.abs(np.gradient(r.response.q1, r.response.t)))
+        peaks.append(_figures(r)["peak_current_uA"])
+    fd = np.max(np.abs(np.gradient(r.q1, r.t)))
     assert peaks[0] == pytest.approx(peaks[1], rel=1e-3) and peaks[1] == pytest.approx(fd, rel=2e-2)
 
 

@@ -226,13 +226,13 @@ def test_exported_scenario_runs_and_writes_simulates_columns(tmp_path, capfd):
     sampled = dataclasses.replace(design, simulation=dataclasses.replace(design.simulation, control_period=60.0))
     reference = nonlinear_response(sampled, orbits=0.01)
     simulate_columns = reference.csv_text().splitlines()[0].split(",")
-    assert rows[0] == simulate_columns + ["V1_V", "V2_V"]
+    assert rows[0] == simulate_columns + ["V1_kV", "V2_kV"]
     data = np.array(rows[1:], dtype=float)
     first = dict(zip(rows[0], data[0]))
     assert first["dL_m"] == pytest.approx(design.initial.dL, abs=1e-7)       # 4.2e7 m positions: ~1e-8 m
     assert first["psi_rad"] == pytest.approx(design.initial.psi, abs=1e-9)
     assert first["theta_rad"] == pytest.approx(design.initial.theta, abs=1e-9)
-    q1, q2 = data[:, rows[0].index("q1_C")], data[:, rows[0].index("q2_C")]
+    q1, q2 = data[:, rows[0].index("q1_uC")], data[:, rows[0].index("q2_uC")]
     assert np.allclose(q1, -q2, rtol=1e-12, atol=0)
     # the first command: the script's own Hill coordinates and law against lincoulomb's CasADi ones
     assert q1[0] == pytest.approx(reference.q1[0], rel=1e-8)
@@ -261,12 +261,12 @@ def test_voltage_limit_clips_and_charges_follow_voltages(tmp_path):
                                                                "charging_time_constant_s = 1.0\n"))
     module = load_scenario(scenario_script(load_tether_design(path)))
     columns = module.run(20.0, 1200.0, 20.0)                   # a row every step, two between control instants
-    v1, v2 = columns["V1_V"], columns["V2_V"]
+    v1, v2 = columns["V1_kV"] * 1e3, columns["V2_kV"] * 1e3
     assert np.max(np.abs(v1)) == 10e3 and np.all(v1 == -v2)
     # at every row, within the control periods too: the held voltage's charge at that row's separation
     length = columns["dL_m"] + 25.0
-    np.testing.assert_allclose(columns["q1_C"], v1 / (K_C * (1.0 - 1.0 / length)), rtol=1e-10)
-    assert not np.all(columns["q1_C"][:3] == columns["q1_C"][0])          # they do drift with L
+    np.testing.assert_allclose(columns["q1_uC"] * 1e-6, v1 / (K_C * (1.0 - 1.0 / length)), rtol=1e-10)
+    assert not np.all(columns["q1_uC"][:3] == columns["q1_uC"][0])          # they do drift with L
 
 
 def test_comparison_is_first_order_in_the_step():

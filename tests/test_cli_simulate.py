@@ -8,7 +8,7 @@ from lincoulomb.cli import main
 from conftest import DESIGNS
 
 PAPER = DESIGNS / "natarajan2006.toml"
-COLUMNS = "t_s,t_orbits,dL_m,psi_rad,theta_rad,dL_dot_m_s,psi_dot_rad_s,theta_dot_rad_s,q1_C,q2_C"
+COLUMNS = "t_s,t_orbits,dL_m,psi_rad,theta_rad,dL_dot_m_s,psi_dot_rad_s,theta_dot_rad_s,q1_uC,q2_uC,Q_uC2"
 
 
 def test_simulate_writes_csv_metrics_and_plot(tmp_path, capsys):
@@ -20,7 +20,7 @@ def test_simulate_writes_csv_metrics_and_plot(tmp_path, capsys):
         text = (out / f"{name}.csv").read_text().splitlines()
         assert text[0] == COLUMNS
         data = np.loadtxt(out / f"{name}.csv", delimiter=",", skiprows=1)
-        assert data.shape == (401, 10)                 # 200 samples per orbit over 2 orbits
+        assert data.shape == (401, 11)                 # 200 samples per orbit over 2 orbits
         assert data[0, 2] == pytest.approx(0.5) and data[-1, 1] == pytest.approx(2.0)
         np.testing.assert_allclose(data[:, 8], -data[:, 9])
         assert set(metrics[name]) >= {"settling_orbits_dL", "settling_orbits_psi", "final_orbit_ptp_dL_m",

@@ -100,7 +100,7 @@ def test_open_loop_leaves_the_shape_within_a_period(circular_law):
     the separation error past metres within one period."""
     plant = circular_law.plant
     run = simulate_hold(circular_law, perturbed_state(plant, dr12=0.05, dr23=-0.03), 1.0, open_loop=True)[0]
-    s = np.linalg.norm(run.states[0:3], axis=0) * plant.length
+    s = np.linalg.norm(run.x[:, 0:3], axis=1) * plant.length
     assert np.max(np.abs(s - plant.length)) > 1.0
 
 
@@ -130,7 +130,7 @@ def test_out_of_plane_bending_undamped_without_and_damped_with_the_null_space_da
     assert m["max_collinearity_out_of_plane_m"] == pytest.approx(c0, rel=1e-3)
     assert m["max_separation_error_m"] < 1e-3 * c0                    # second-order coupling only
     run = simulate_hold(damped, perturbed_state(circular, bend_out=1e-3), 6.0)[0]
-    y = np.array(circular.coordinates(run.states))
+    y = np.array(circular.coordinates(run.x.T))
     b = np.abs(y[9] - y[8])
     amp = [b[k * damped.steps:(k + 1) * damped.steps].max() for k in range(6)]
     per_period = (amp[-1] / amp[0]) ** (1 / 5)

@@ -156,7 +156,7 @@ def test_exact_reference_with_debye_shielding_holds(paper_design):
     design = dataclasses.replace(paper_design, formation=f, initial=lc.InitialState())
     r = nonlinear_response(with_sim(design, reference_charge="exact", rel_tol=1e-12, abs_tol=1e-14), orbits=2)
     assert np.max(np.abs(r.dL)) < 1e-7           # 2e-9 of L_ref: integrator error (Adams, functional iteration)
-    assert r.charge_product[0] == pytest.approx(f.reference_charge_product / debye_factor(25.0, 150.0), rel=1e-9)
+    assert r.Q[0] * 1e-12 == pytest.approx(f.reference_charge_product / debye_factor(25.0, 150.0), rel=1e-9)
 
 
 def test_debye_factor_is_the_gradient_of_the_shielded_potential():
@@ -232,7 +232,7 @@ def test_sample_and_hold_converges_to_continuous_control(paper_design):
     slow = held
     # the held charge is piecewise constant: one value per 3000 s period
     n_periods = int(np.ceil(slow.t[-1] / 3000.0))
-    assert len(np.unique(slow.charge_product)) <= n_periods + 1
+    assert len(np.unique(slow.Q)) <= n_periods + 1
 
 
 def test_collision_is_a_simulation_error(paper_design):
@@ -277,7 +277,7 @@ def test_batch_runs_equal_single_runs_and_isolate_failures(paper_design):
                                                                                    (1.0, -0.2), (0.1, 0.05))]
     for initial, response in zip(initials, nonlinear_responses(paper_design, initials, orbits=1)):
         single = nonlinear_response(dataclasses.replace(paper_design, initial=initial), orbits=1)
-        for name in ("dL", "psi", "theta", "dL_dot", "charge_product"):
+        for name in ("dL", "psi", "theta", "dL_dot", "Q"):
             np.testing.assert_array_equal(getattr(response, name), getattr(single, name))
     unstable = dataclasses.replace(paper_design, law=lc.PDLaw(-200.0, -50.0))
     mixed = [dataclasses.replace(paper_design.initial, dL=-10.0, dL_dot=-5e-3), paper_design.initial,

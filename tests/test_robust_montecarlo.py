@@ -44,12 +44,13 @@ def test_zero_uncertainty_samples_equal_the_nominal_nonlinear_run(paper_design):
     assert result.success_rate == 1.0
     nominal = nonlinear_response(paper_design)
     for index in range(3):
-        run = M.sample_run(M.study(design), index)
+        run = M.sample_run(M.study(design), index).history
         # RK4 at 200 steps per orbit against CVODES at rel_tol 1e-10: about 1e-5 m
         np.testing.assert_allclose(run.dL, nominal.dL, atol=2e-5, rtol=0)
         np.testing.assert_allclose(run.psi, nominal.psi, atol=1e-6, rtol=0)
-        np.testing.assert_allclose(run.charge_product, nominal.charge_product, atol=1e-5 * abs(nominal.charge_product[0]))
-    peak = np.max(np.abs(nominal.q1)) * 1e6
+        np.testing.assert_allclose(run.Q, nominal.Q, atol=1e-5 * abs(nominal.Q[0]))
+        assert run.units["Q"] == nominal.units["Q"] == "μC²"
+    peak = np.max(np.abs(nominal.q1))
     assert result.data["peak_abs_q_uC"][0] == pytest.approx(peak, rel=1e-6)
 
 
@@ -57,7 +58,7 @@ def test_zero_uncertainty_sampled_samples_equal_the_nominal_sampled_run(sampled_
     design = _with(sampled_design, samples=2)
     assert M.monte_carlo(design).success_rate == 1.0
     nominal = nonlinear_response(sampled_design)
-    run = M.sample_run(M.study(design), 1)
+    run = M.sample_run(M.study(design), 1).history
     common = nominal.dL[::2][:run.dL.size]          # control instants every second output
     # CVODES restarted at every hold keeps an accuracy floor of ~1e-5 m (tether.nonlinear)
     np.testing.assert_allclose(run.dL[:common.size], common, atol=5e-5, rtol=0)

@@ -126,5 +126,5 @@ def test_delay_zero_is_the_plain_sampled_loop_and_delay_changes_it(paper_design)
                                                                          control_period=2000.0, orbits=1.0))
     plain, zero, one = nonlinear_response(d), nonlinear_response(d, delay=0), nonlinear_response(d, delay=1)
     np.testing.assert_array_equal(plain.dL, zero.dL)
-    assert one.charge_product[0] == pytest.approx(paper_design.formation.reference_charge_product, rel=1e-12)
+    assert one.Q[0] * 1e-12 == pytest.approx(paper_design.formation.reference_charge_product, rel=1e-12)
     assert np.abs(one.dL - plain.dL).max() > 1e-3

@@ -16,14 +16,14 @@ def saturated():
 
 
 def test_bound_is_applied_in_both_models(saturated):
-    bound = saturated.max_abs_charge
+    bound = saturated.max_abs_charge * 1e6          # [μC]
     for response in (lc.linear_response(saturated), nonlinear_response(saturated)):
         assert np.max(np.abs(response.q1)) <= bound * (1 + 1e-12)
-        assert np.max(np.abs(response.charge_product)) <= bound**2 * (1 + 1e-12)
-        commanded = response.commanded_charge_product
+        assert np.max(np.abs(response.Q)) <= bound**2 * (1 + 1e-12)
+        commanded = response.Q_cmd
         assert np.max(np.abs(commanded)) > bound**2           # the law asked for more
         clipped = np.clip(commanded, -bound**2, bound**2)
-        np.testing.assert_allclose(response.charge_product, clipped, rtol=1e-12)
+        np.testing.assert_allclose(response.Q, clipped, rtol=1e-12)
 
 
 def test_sampled_control_allocation_equals_the_osqp_allocator(saturated):
@@ -33,10 +33,11 @@ def test_sampled_control_allocation_equals_the_osqp_allocator(saturated):
     held = dataclasses.replace(saturated, simulation=dataclasses.replace(saturated.simulation, control_period=60.0))
     response = nonlinear_response(held, orbits=1.0)
     bound = saturated.max_abs_charge**2
-    assert np.any(np.isclose(response.charge_product, -bound, rtol=1e-12))
+    achieved, commanded = response.Q * 1e-12, response.Q_cmd * 1e-12          # [C²]
+    assert np.any(np.isclose(achieved, -bound, rtol=1e-12))
     allocator = ChargeAllocator(2, saturated.max_abs_charge)
-    qp = np.array([allocator.solve([c]).products[0] for c in response.commanded_charge_product])
-    np.testing.assert_allclose(qp, response.charge_product, rtol=1e-8, atol=1e-9 * bound)
+    qp = np.array([allocator.solve([c]).products[0] for c in commanded])
+    np.testing.assert_allclose(qp, achieved, rtol=1e-8, atol=1e-9 * bound)
 
 
 def test_unsaturated_bound_changes_nothing(paper_design):

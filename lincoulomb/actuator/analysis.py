@@ -25,7 +25,7 @@ from ..core.text import one_line
 
 if TYPE_CHECKING:
     from ..tether.params import TetherDesign
-    from .closedloop import ActuatorResponse
+    from ..core.history import TimeHistory
 
 __all__ = ["ActuatorAnalysis", "ActuatorCheck", "actuator_check", "actuator_rows", "lag_bound"]
 
@@ -86,9 +86,10 @@ class ActuatorCheck:
     max_abs_voltage_V: float | None
     lag: LagBound
     charging_time_constant_s: float | None
-    nonlinear: ActuatorResponse | None
+    nonlinear: TimeHistory | None
     nonlinear_error: str | None
-    nonlinear_skipped: str | None = None     # why the loop was not simulated (multi-sphere craft, sampled control)
+    nonlinear_skipped: str | None = None     # why the loop was not simulated (multi-sphere craft)
+    max_abs_current_A: float | None = None
 
     @property
     def voltage_margin(self) -> float | None:
@@ -109,8 +110,17 @@ class ActuatorCheck:
         """Largest |V| the law asks for: at the reference, and over the nonlinear run."""
         peak = max(abs(v) for v in self.reference_voltages_V)
         if self.nonlinear is not None:
-            peak = max(peak, self.nonlinear.peak_commanded_voltage)
+            peak = max(peak, self.figures["peak_commanded_voltage_kV"] * 1e3)
         return peak
+
+    @property
+    def figures(self) -> dict[str, Any]:
+        """Peaks and saturated fractions of the nonlinear loop (`lincoulomb.actuator.closedloop.actuator_figures`)."""
+        from .closedloop import actuator_figures
+
+        if self.nonlinear is None:
+            return {}
+        return actuator_figures(self.nonlinear, self.max_abs_voltage_V, self.max_abs_current_A)
 
     def to_dict(self):
         nl = self.nonlinear
@@ -121,7 +131,7 @@ class ActuatorCheck:
             "lag": self.lag.to_dict(),
             "charging_time_constant_s": self.charging_time_constant_s,
             "lag_margin": _finite(self.lag_margin),
-            "nonlinear": None if nl is None else nl.to_dict(),
+            "nonlinear": None if nl is None else self.figures,
             "nonlinear_error": self.nonlinear_error,
             "nonlinear_not_simulated": self.nonlinear_skipped,
         }
@@ -141,12 +151,12 @@ def actuator_check(design: TetherDesign, nonlinear: bool = True) -> ActuatorChec
             response = actuator_response(design)
         except SimulationError as exc:
             error = str(exc)
-        except ParameterError as exc:         # not simulated: multi-sphere craft or sampled control
+        except ParameterError as exc:         # not simulated: multi-sphere craft
             skipped = exc.message
     return ActuatorCheck(reference_voltages_V=(float(v[0]), float(v[1])), max_abs_voltage_V=a.max_abs_voltage_V,
                          lag=lag_bound(design.law, design.formation.orbit_rate),
                          charging_time_constant_s=a.charging_time_constant_s, nonlinear=response,
-                         nonlinear_error=error, nonlinear_skipped=skipped)
+                         nonlinear_error=error, nonlinear_skipped=skipped, max_abs_current_A=a.max_abs_current_A)
 
 
 def actuator_rows(a, sym=None):
@@ -170,12 +180,13 @@ def actuator_rows(a, sym=None):
                      f"{a.charging_time_constant_s:g}, {num(a.lag_margin, '.4g', none='inf')}"))
     nl = a.nonlinear
     if nl is not None:
+        f = a.figures
         rows.append(("nonlinear loop with the actuator: peak |V| [kV] (commanded)",
-                     f"{nl.peak_voltage / 1e3:.4f} ({nl.peak_commanded_voltage / 1e3:.4f})"))
+                     f"{f['peak_voltage_kV']:.4f} ({f['peak_commanded_voltage_kV']:.4f})"))
         rows.append((f"nonlinear loop with the actuator: settling {sym['dL']}, {sym['psi']} [orbits]",
-                     f"{num(nl.response.settling_orbits('dL'), '.3f', none=none)}, "
-                     f"{num(nl.response.settling_orbits('psi'), '.3f', none=none)}"))
-        rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{nl.peak_current * 1e6:.4g}"))
+                     f"{num(f['settling_orbits_dL'], '.3f', none=none)}, "
+                     f"{num(f['settling_orbits_psi'], '.3f', none=none)}"))
+        rows.append((f"nonlinear loop with the actuator: peak |dq/dt| [{ua}]", f"{f['peak_current_uA']:.4g}"))
     elif a.nonlinear_error is not None:
         rows.append(("nonlinear loop with the actuator", f"failed: {a.nonlinear_error}"))
     elif a.nonlinear_skipped is not None:

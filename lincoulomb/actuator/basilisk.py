@@ -160,8 +160,8 @@ def scenario_script(design, source: str | None = None) -> str:
 
     python THIS_SCRIPT.py [--step S] [--csv FILE] [--orbits N] [--output-step S] [--hold voltage|charge]
 
-writes the columns of `lincoulomb simulate` (t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C,
-q2_C) plus V1_V and V2_V.  q1_C and q2_C are the charges msmForceTorque solves for at each row: equal to
+writes the columns of `lincoulomb simulate` (t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_uC,
+q2_uC, Q_uC2) plus V1_kV and V2_kV.  q1_uC and q2_uC are the charges msmForceTorque solves for at each row: equal to
 the commanded ones at the control instants, drifting with the separation in between (the voltages are
 held, not the charges).  Needs Basilisk (pip install bsk) and NumPy only.
 """
@@ -307,8 +307,8 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
             t_ref, dl_ref = t, spline(t)
         runs.append(BasiliskRun(step_s=float(step), t=t, dL=dl,
                                 max_abs_diff_dL_m=float(np.max(np.abs(dl - spline(t)))),
-                                max_abs_voltage_V=float(np.max(np.abs([dense["V1_V"], dense["V2_V"]]))),
-                                max_charge_drift=_charge_drift(dense["q1_C"], index)))
+                                max_abs_voltage_V=float(np.max(np.abs([dense["V1_kV"], dense["V2_kV"]]))) * 1e3,
+                                max_charge_drift=_charge_drift(dense["q1_uC"], index)))
     order = extrapolated = None
     if len(runs) > 1:
         errs = np.array([r.max_abs_diff_dL_m for r in runs])

@@ -22,6 +22,11 @@ with the two craft charges as two more states.  At every instant:
    (a rate saturation).  With a current limit but no ``charging_time_constant_s`` the emitter tracks
    with `TRACKING_TIME_S`.
 
+With ``simulation.control_period_s`` the law is sampled on the sampled-data engine
+(`lincoulomb.core.sampled`): at each control instant the potentials the commanded charges need at the
+measured separation are set, clipped, and held until the next; between instants the target charges follow
+the held potentials as the separation changes (the exported Basilisk scenario holds voltages the same way).
+
 The force is the point-charge force of the realised charges, exact for single spheres (the multi-sphere
 method with one sphere per craft: `lincoulomb.actuator.elastance.msm_forces` gives the same).  Craft
 made of several spheres are not simulated here (`ParameterError`).  The charges start at the targets of
@@ -34,25 +39,31 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
+from ..core.history import TimeHistory
+from ..tether.laws.command import charge_command
+from .elastance import craft_elastance, two_sphere_charges, two_sphere_voltages
 
 if TYPE_CHECKING:
     from ..tether.params import TetherDesign
 
-__all__ = ["TRACKING_TIME_S", "ActuatorResponse", "actuator_response", "actuator_responses", "capture_search",
+__all__ = ["TRACKING_TIME_S", "actuator_response", "actuator_responses", "actuator_figures", "capture_search",
            "reference_voltages", "CaptureSearch", "CurrentLimitStudy", "current_limit_study",
            "voltage_capture_separation"]
 
 #: Time constant of the emitter's tracking when only a current limit is given [s].
 TRACKING_TIME_S = 1.0
-#: Below this lag (Omega tau_c) the current is reported as the target charges' rate (see `_simulator`).
+#: Below this lag (Omega tau_c) the current is reported as the target charges' rate (see `_loop`).
 FAST_LAG_ND = 1e-6
 #: Orbits each capture-search run lasts before convergence is judged on its last orbit.
 CAPTURE_ORBITS = 4.0
+#: The actuator's signals beside the tether's: name -> (unit, label).
+SIGNALS = {"V1": ("kV", "V₁"), "V2": ("kV", "V₂"), "V1_cmd": ("kV", "V₁ commanded"), "V2_cmd": ("kV", "V₂ commanded"),
+           "I1": ("μA", "dq₁/dt"), "I2": ("μA", "dq₂/dt")}
 
 
 def reference_voltages(design: TetherDesign):
@@ -67,64 +78,26 @@ def reference_voltages(design: TetherDesign):
         raise ParameterError("actuator", "the design has no [actuator] section")
     f = design.formation
     q = np.array(f.reference_charges)
-    from .elastance import craft_elastance
-
     s_c = craft_elastance(a.craft_spheres([[f.separation, 0.0, 0.0], [0.0, 0.0, 0.0]]), f.coulomb_constant)
     return s_c @ q
 
 
-@dataclass(frozen=True)
-class ActuatorResponse:
-    """Histories of the nonlinear loop with the actuator (SI units).
+def _peak(history: TimeHistory, *names: str) -> float:
+    return float(max(np.max(np.abs(history[n])) for n in names))
 
-    ``response`` is the tether `lincoulomb.tether.response.Response` (δL, ψ, θ, realised charges);
-    ``voltages`` (2, n) the potentials of the realised charges (within the limit up to the lag), ``commanded_voltages`` (2, n) those the
-    law's charges would need, ``currents`` (2, n) dq/dt [A].
-    """
 
-    response: object
-    voltages: np.ndarray
-    commanded_voltages: np.ndarray
-    currents: np.ndarray
-    max_abs_voltage: float | None
-    max_abs_current: float | None
-
-    @property
-    def peak_voltage(self) -> float:
-        return float(np.max(np.abs(self.voltages)))
-
-    @property
-    def peak_commanded_voltage(self) -> float:
-        return float(np.max(np.abs(self.commanded_voltages)))
-
-    @property
-    def peak_current(self) -> float:
-        return float(np.max(np.abs(self.currents)))
-
-    @property
-    def voltage_saturated_fraction(self) -> float:
-        if self.max_abs_voltage is None:
-            return 0.0
-        return float(np.mean(np.any(np.abs(self.commanded_voltages) > self.max_abs_voltage * (1 + 1e-12), axis=0)))
-
-    @property
-    def current_saturated_fraction(self) -> float:
-        if self.max_abs_current is None:
-            return 0.0
-        return float(np.mean(np.any(np.abs(self.currents) >= self.max_abs_current * (1 - 1e-9), axis=0)))
-
-    def settling_orbits(self):
-        """2 % settling of δL and ψ [orbits] (the larger; None if either has not settled)."""
-        times = [self.response.settling_orbits("dL"), self.response.settling_orbits("psi")]
-        return None if None in times else max(times)
-
-    def to_dict(self):
-        return {"peak_voltage_kV": self.peak_voltage / 1e3, "peak_commanded_voltage_kV": self.peak_commanded_voltage / 1e3,
-                "peak_current_uA": self.peak_current * 1e6,
-                "voltage_saturated_fraction": self.voltage_saturated_fraction,
-                "current_saturated_fraction": self.current_saturated_fraction,
-                "settling_orbits_dL": self.response.settling_orbits("dL"),
-                "settling_orbits_psi": self.response.settling_orbits("psi")}
+def actuator_figures(history: TimeHistory, max_abs_voltage_V: float | None,
+                     max_abs_current_A: float | None) -> dict[str, Any]:
+    """Peaks and saturated fractions of the loop with the actuator (its `TimeHistory`), SI and display units."""
+    v = np.abs(np.vstack([history.V1_cmd, history.V2_cmd])) * 1e3
+    i = np.abs(np.vstack([history.I1, history.I2])) * 1e-6
+    return {"peak_voltage_kV": _peak(history, "V1", "V2"), "peak_commanded_voltage_kV": _peak(history, "V1_cmd", "V2_cmd"),
+            "peak_current_uA": _peak(history, "I1", "I2"),
+            "voltage_saturated_fraction": 0.0 if max_abs_voltage_V is None else
+            float(np.mean(np.any(v > max_abs_voltage_V * (1 + 1e-12), axis=0))),
+            "current_saturated_fraction": 0.0 if max_abs_current_A is None else
+            float(np.mean(np.any(i >= max_abs_current_A * (1 - 1e-9), axis=0))),
+            "settling_orbits_dL": history.settling_orbits("dL"), "settling_orbits_psi": history.settling_orbits("psi")}
 
 
 def _actuator_numbers(design):
@@ -140,11 +113,20 @@ def _actuator_numbers(design):
     return (a.sphere_radii_m[0][0], a.sphere_radii_m[1][0], a.max_abs_voltage_V, float(tau_c), a.max_abs_current_A)
 
 
+def _clip(value, limit):
+    import casadi as ca
+
+    return value if limit is None else ca.fmin(ca.fmax(value, -limit), limit)
+
+
 @lru_cache(maxsize=16)
-def _simulator(formation, gain, q_eq, settings, tau_end, n_samples, actuator, collision_fraction):
+def _loop(formation, gain, q_eq, settings, tau_end, n_samples, actuator, collision_fraction):
+    """The loop's CasADi pieces: continuous control (the law inside the right-hand side) or, with a control
+    period, the plant under held voltages on the sampled-data engine (`lincoulomb.core.sampled`)."""
     import casadi as ca
 
     from ..core.integrate import integrator
+    from ..core.sampled import SampledLoop
     from ..tether.nonlinear.equations import tether_model
 
     r1, r2, v_max, tau_c, i_max = actuator
@@ -154,20 +136,15 @@ def _simulator(formation, gain, q_eq, settings, tau_end, n_samples, actuator, co
     k_c = formation.coulomb_constant
     qs = ca.SX.sym("q", 2)                                        # realised charges / scale
     hill = model.hill_expr
-    z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
-    q_cmd = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
+    q_cmd = charge_command(gain, q_eq, hill)
     s = ca.sqrt(ca.fabs(q_cmd))
-    q1c, q2c = s, ca.if_else(q_cmd < 0, -s, s)
+    q1c, q2c = s * scale, ca.if_else(q_cmd < 0, -s, s) * scale    # Eqs. 21-22 [C]
     length = hill[0] * formation.separation                       # current L [m]
-    v1c = k_c * scale * (q1c / r1 + q2c / length)
-    v2c = k_c * scale * (q2c / r2 + q1c / length)
-    if v_max is not None:
-        v1, v2 = ca.fmin(ca.fmax(v1c, -v_max), v_max), ca.fmin(ca.fmax(v2c, -v_max), v_max)
-    else:
-        v1, v2 = v1c, v2c
-    det = k_c * (1.0 / (r1 * r2) - 1.0 / length**2)
-    t1 = (v1 / r2 - v2 / length) / det / scale                    # target charges / scale
-    t2 = (v2 / r1 - v1 / length) / det / scale
+    v1c, v2c = two_sphere_voltages(q1c, q2c, r1, r2, length, k_c)
+    held = ca.SX.sym("held", 2)                                   # voltages held over a control period [V]
+    sampled = settings.control_period is not None
+    v1, v2 = (held[0], held[1]) if sampled else (_clip(v1c, v_max), _clip(v2c, v_max))
+    t1, t2 = (c / scale for c in two_sphere_charges(v1, v2, r1, r2, length, k_c))    # target charges / scale
     tau_nd = tau_c * w
     rate = ca.vertcat(t1 - qs[0], t2 - qs[1]) / tau_nd            # d(q/scale)/dtau
     if i_max is not None:
@@ -180,12 +157,8 @@ def _simulator(formation, gain, q_eq, settings, tau_end, n_samples, actuator, co
         ode = ca.if_else(alive, ode, ca.SX.zeros(ode.shape))
     xa = ca.vertcat(model.x, qs)
     tau = np.linspace(0.0, tau_end, n_samples)
-    # the lag is stiff (1/tau_nd ~ 1e4): BDF with Newton iterations
-    flow = integrator("tether_actuator", {"x": xa, "ode": ode}, tau[1:], method=settings.integrator,
-                      rel_tol=settings.rel_tol, abs_tol=settings.abs_tol, linear_multistep_method="bdf")
     # current in A, voltages of the realised charges in V
-    vr1 = k_c * scale * (qs[0] / r1 + qs[1] / length)
-    vr2 = k_c * scale * (qs[1] / r2 + qs[0] / length)
+    vr1, vr2 = two_sphere_voltages(qs[0] * scale, qs[1] * scale, r1, r2, length, k_c)
     # The current (t - q)/tau_nd carries the integrator's error on q divided by tau_nd: for a lag far faster
     # than the orbit it is noise (7x the true peak at tau_c = 1e-6 s). There the realised charges are the
     # targets to O(tau_nd), so the current is the targets' own rate along the flow, limited as the emitter is.
@@ -197,12 +170,22 @@ def _simulator(formation, gain, q_eq, settings, tau_end, n_samples, actuator, co
             gap = ca.vertcat(t1 - qs[0], t2 - qs[1])
             binding = ca.fabs(gap) >= i_nd * tau_nd
             reported = ca.if_else(binding, ca.sign(gap) * i_nd, ca.fmin(ca.fmax(reported, -i_nd), i_nd))
-    post = ca.Function("actuator_post", [xa], [ca.vertcat(hill, qs, vr1, vr2, v1c, v2c, reported * w * scale)])
-    targets = ca.Function("actuator_targets", [model.x], [ca.vertcat(t1, t2)])
+    commanded = ca.vertcat(v1c, v2c)
+    post = ca.Function("actuator_post", [xa, held], [ca.vertcat(hill, qs, vr1, vr2, commanded, reported * w * scale)])
+    # the lag is stiff (1/tau_nd ~ 1e4): BDF with Newton iterations
+    options = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol, "linear_multistep_method": "bdf",
+               "method": settings.integrator}
+    targets = ca.Function("actuator_targets", [model.x, held], [ca.vertcat(t1, t2)])
+    if sampled:
+        loop = SampledLoop("tether_actuator", xa, held, ode, **options)
+        command = ca.Function("actuator_command", [xa], [ca.vertcat(_clip(v1c, v_max), _clip(v2c, v_max))])
+        return {"loop": loop, "command": command, "post": post, "targets": targets, "tau": tau, "scale": scale}
+    flow = integrator("tether_actuator", {"x": xa, "ode": ode}, tau[1:], **options)
     x0 = ca.MX.sym("x0", xa.numel())
     traj = ca.horzcat(x0, flow(x0=x0)["xf"])
-    whole = ca.Function("actuator_whole", [x0], [traj, post.map(tau.size)(traj)])
-    return whole, targets, tau, scale
+    none = ca.DM.zeros(2, tau.size)
+    whole = ca.Function("actuator_whole", [x0], [traj, post.map(tau.size)(traj, none)])
+    return {"whole": whole, "post": post, "targets": targets, "tau": tau, "scale": scale}
 
 
 def _setup(design, orbits, collision_fraction):
@@ -210,28 +193,32 @@ def _setup(design, orbits, collision_fraction):
     from ..tether.response import time_grid
 
     formation, settings = design.formation, design.simulation
-    if settings.control_period is not None:
-        raise ParameterError("simulation.control_period_s", "the actuator loop evaluates the law continuously "
-                                                            "(sampled control with the actuator: not implemented)")
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
     t = time_grid(formation, settings, orbits)
     q_eq = equilibrium.charge_product / abs(formation.reference_charge_product)
     gain = tuple(float(k) for k in design.law.gain_nd)
-    sim = _simulator(formation, gain, float(q_eq), settings, float(t[-1] * formation.orbit_rate), t.size,
-                     _actuator_numbers(design), collision_fraction)
+    sim = _loop(formation, gain, float(q_eq), settings, float(t[-1] * formation.orbit_rate), t.size,
+                _actuator_numbers(design), collision_fraction)
     return sim, equilibrium, t
 
 
-def _x0(design, equilibrium, targets):
+def _x0s(design, equilibrium, sim, initials):
+    """Initial states: the tether's, and the charges at the targets of the first command."""
     from ..tether.nonlinear.kinematics import initial_state
 
-    x0 = initial_state(design.formation, design.initial, equilibrium)
-    return np.concatenate([x0, np.asarray(targets(x0)).ravel()])
+    out = []
+    for initial in initials:
+        x0 = initial_state(design.formation, initial, equilibrium)
+        volts = np.zeros(2)
+        if "command" in sim:
+            volts = np.asarray(sim["command"](np.concatenate([x0, np.zeros(2)]))).ravel()
+        out.append(np.concatenate([x0, np.asarray(sim["targets"](x0, volts)).ravel()]))
+    return np.array(out)
 
 
-def _response(design, t, states, post, collision_fraction):
+def _history(design, t, states, post, collision_fraction, hold):
     from ..core.integrate import check_collision, check_finite
-    from ..tether.response import Response
+    from ..tether.response import tether_history
 
     f = design.formation
     check_finite(states, t / f.orbit_period, " orbits")
@@ -240,65 +227,86 @@ def _response(design, t, states, post, collision_fraction):
     scale = np.sqrt(abs(f.reference_charge_product))
     q1, q2 = post[6] * scale, post[7] * scale
     w = f.orbit_rate
-    resp = Response(t=t, orbit_period=f.orbit_period, dL=length - f.separation, psi=post[1], theta=post[2],
-                    dL_dot=post[3] * f.separation * w, psi_dot=post[4] * w, theta_dot=post[5] * w,
-                    charge_product=q1 * q2, q1=q1, q2=q2)
-    a = design.actuator
-    return ActuatorResponse(response=resp, voltages=post[8:10].copy(), commanded_voltages=post[10:12].copy(),
-                            currents=post[12:14].copy(), max_abs_voltage=a.max_abs_voltage_V,
-                            max_abs_current=a.max_abs_current_A)
+    tether_states = {"dL": length - f.separation, "psi": post[1], "theta": post[2],
+                     "dL_dot": post[3] * f.separation * w, "psi_dot": post[4] * w, "theta_dot": post[5] * w}
+    extra = {name: (values, *SIGNALS[name]) for name, values in
+             zip(("V1", "V2", "V1_cmd", "V2_cmd"), post[8:12] / 1e3)}
+    extra.update({"I1": (post[12] * 1e6, *SIGNALS["I1"]), "I2": (post[13] * 1e6, *SIGNALS["I2"])})
+    history = tether_history(t, f.orbit_period, tether_states, q1 * q2, hold=hold, title="nonlinear with actuators",
+                             extra=extra)
+    # the realised charges need not have equal magnitudes (a lag, unequal spheres): q1, q2 as they are
+    signals = dict(history.signals, q1=q1 * 1e6, q2=q2 * 1e6)
+    return history.replace(signals=signals, input_names=history.input_names + tuple(SIGNALS))
 
 
-def _run(design, sim, equilibrium, t, collision_fraction):
-    from ..core.integrate import evaluate
+def _runs(design, initials, orbits, collision_fraction, threads=2):
+    """The histories (or SimulationErrors) of the loop from several initial states."""
+    from ..core.integrate import evaluate_batch
 
-    whole, targets, tau, _ = sim
-    x0 = _x0(design, equilibrium, targets)
-    out = evaluate(whole, x0, ((tau.size, x0.size), (tau.size, 14)))
-    if out is None:
-        raise SimulationError("the actuator loop's integration failed (CVODES gave up)")
-    states, post = out
-    return _response(design, t, np.asarray(states).T, np.asarray(post).T, collision_fraction)
+    sim, equilibrium, t = _setup(design, orbits, collision_fraction)
+    x0s = _x0s(design, equilibrium, sim, initials)
+    tau = sim["tau"]
+    out = []
+    if "loop" in sim:
+        w = design.formation.orbit_rate
+        control = np.arange(0.0, tau[-1] + 1e-12, design.simulation.control_period * w)
+
+        def controller(k, t_k, xs, runs):
+            return np.asarray(sim["command"].map(xs.shape[1])(xs))
+
+        runs = sim["loop"].run(x0s.T, control, controller, output_times=tau, time_unit=(1 / (2 * np.pi), " orbits"))
+        for run in runs:
+            if run.error is not None:
+                out.append(SimulationError(f"the actuator loop's integration failed: {run.error}"))
+                continue
+            post = np.asarray(sim["post"].map(tau.size)(run.states, run.inputs))
+            try:
+                out.append(_history(design, t, run.states, post, collision_fraction, True))
+            except SimulationError as exc:
+                out.append(exc)
+        return out
+    shapes = ((tau.size, x0s.shape[1]), (tau.size, 14))
+    for res in evaluate_batch(sim["whole"], x0s, shapes, threads):
+        if res is None:
+            out.append(SimulationError("the actuator loop's integration failed (CVODES gave up)"))
+            continue
+        try:
+            states, post = res
+            out.append(_history(design, t, np.asarray(states).T, np.asarray(post).T, collision_fraction, False))
+        except SimulationError as exc:
+            out.append(exc)
+    return out
 
 
 def actuator_response(design: TetherDesign, orbits: float | None = None,
-                      collision_fraction: float | None = None) -> ActuatorResponse:
+                      collision_fraction: float | None = None) -> TimeHistory:
     """Simulate the design's nonlinear closed loop with its ``[actuator]`` (module docstring).
+
+    Returns the tether's `TimeHistory` with the potentials ``V1``, ``V2`` [kV] the craft hold, ``V1_cmd``,
+    ``V2_cmd`` those the law's charges would need, and the currents ``I1``, ``I2`` = dq/dt [μA].
 
     Raises
     ------
     ParameterError
-        Without ``[actuator]``, for multi-sphere craft or sampled control (not implemented).
+        Without ``[actuator]``, or for multi-sphere craft (not implemented).
     SimulationError
         If the integration fails, a state becomes non-finite or the craft collide.
     """
     from ..core.integrate import COLLISION_FRACTION
 
     cf = COLLISION_FRACTION if collision_fraction is None else collision_fraction
-    sim, equilibrium, t = _setup(design, orbits, cf)
-    return _run(design, sim, equilibrium, t, cf)
+    outcome = _runs(design, [design.initial], orbits, cf, threads=1)[0]
+    if isinstance(outcome, SimulationError):
+        raise outcome
+    return outcome
 
 
 def actuator_responses(design, initials, orbits=None, threads=2):
-    """`actuator_response` from many initial states (CasADi map over the built loop); failures as errors."""
-    from ..core.integrate import COLLISION_FRACTION, evaluate_batch
+    """`actuator_response` from many initial states at once (CasADi map over the built loop); failures as
+    errors."""
+    from ..core.integrate import COLLISION_FRACTION
 
-    sim, equilibrium, t = _setup(design, orbits, COLLISION_FRACTION)
-    whole, targets, tau, _ = sim
-    out = []
-    trials = [dataclasses.replace(design, initial=i) for i in initials]
-    x0s = np.array([_x0(d, equilibrium, targets) for d in trials])
-    results = evaluate_batch(whole, x0s, ((tau.size, x0s.shape[1]), (tau.size, 14)), threads)
-    for d, res in zip(trials, results):
-        if res is None:
-            out.append(SimulationError("the actuator loop's integration failed"))
-            continue
-        try:
-            states, post = res
-            out.append(_response(d, t, np.asarray(states).T, np.asarray(post).T, COLLISION_FRACTION))
-        except SimulationError as exc:
-            out.append(exc)
-    return out
+    return _runs(design, list(initials), orbits, COLLISION_FRACTION, threads)
 
 
 @dataclass(frozen=True)
@@ -331,7 +339,7 @@ def capture_search(design: TetherDesign, limit: float | None = None, iterations:
     def ok(values):
         initials = [dataclasses.replace(design.initial, dL=v) for v in values]
         results = actuator_responses(design, initials, orbits=CAPTURE_ORBITS)
-        return [not isinstance(r, Exception) and converges(dataclasses.replace(design, initial=i), r.response)
+        return [not isinstance(r, Exception) and converges(dataclasses.replace(design, initial=i), r)
                 for i, r in zip(initials, results)]
 
     l_max = voltage_capture_separation(design)
@@ -387,12 +395,12 @@ def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iteration
     if act is None:
         raise ParameterError("actuator", "the design has no [actuator] section")
     free = dataclasses.replace(design, actuator=dataclasses.replace(act, max_abs_current_uA=None))
-    peak = actuator_response(free, orbits=CAPTURE_ORBITS).peak_current
+    peak = _peak(actuator_response(free, orbits=CAPTURE_ORBITS), "I1", "I2") * 1e-6
     rows = []
     for factor in factors:
         limited = dataclasses.replace(design, actuator=dataclasses.replace(act, max_abs_current_uA=factor * peak * 1e6))
         try:
-            ok = converges(limited, actuator_response(limited, orbits=CAPTURE_ORBITS).response)
+            ok = converges(limited, actuator_response(limited, orbits=CAPTURE_ORBITS))
         except SimulationError:
             ok = False
         rows.append((factor * peak, ok, capture_search(limited, iterations=iterations)))

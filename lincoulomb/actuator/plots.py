@@ -11,30 +11,32 @@ def _panel(ax, letter, text):
     ax.set_title(f"({letter}) {text}", loc="left", fontsize=9.5)
 
 
-def voltage_figure(response, title=""):
+def voltage_figure(response, max_abs_voltage_V=None, max_abs_current_A=None, title=""):
     """The nonlinear loop with the actuator: potentials (a), charges (b), emitter currents (c), δL and ψ (d).
 
-    ``response`` is an `lincoulomb.actuator.closedloop.ActuatorResponse`.  In (a) thick lines are the held
-    (clipped) potentials, thin dashed ones what the law's charges would need, dotted the limit.
+    ``response`` is the loop's `lincoulomb.core.history.TimeHistory` (`lincoulomb.actuator.closedloop.
+    actuator_response`).  In (a) thick lines are the held (clipped) potentials, thin dashed ones what the
+    law's charges would need, dotted the limit.
     """
     fig = new_figure(figsize=(7.5, 9.0))
     axes = fig.subplots(4, 1, sharex=True)
-    r = response.response
+    r = response
     t = r.t_orbits
-    for k, colour in ((0, "C0"), (1, "C3")):
-        axes[0].plot(t, response.voltages[k] / 1e3, color=colour, lw=2.0, label=f"V{k + 1} held")
-        axes[0].plot(t, response.commanded_voltages[k] / 1e3, "--", color=colour, lw=0.8, label=f"V{k + 1} commanded")
-        axes[2].plot(t, response.currents[k] * 1e6, color=colour, lw=1.2, label=f"dq{k + 1}/dt")
-    if response.max_abs_voltage is not None:
+    for k, colour in ((1, "C0"), (2, "C3")):
+        axes[0].plot(t, r[f"V{k}"], color=colour, lw=2.0, label=f"V{k} held")
+        axes[0].plot(t, r[f"V{k}_cmd"], "--", color=colour, lw=0.8, label=f"V{k} commanded")
+        axes[2].plot(t, r[f"I{k}"], color=colour, lw=1.2, label=f"dq{k}/dt")
+    if max_abs_voltage_V is not None:
         for sign in (1, -1):
-            axes[0].axhline(sign * response.max_abs_voltage / 1e3, color="k", ls=":", lw=0.9,
+            axes[0].axhline(sign * max_abs_voltage_V / 1e3, color="k", ls=":", lw=0.9,
                             label="±V_max" if sign > 0 else None)
-    if response.max_abs_current is not None and response.peak_current > 0.2 * response.max_abs_current:
+    peak_current = float(max(np.max(np.abs(r.I1)), np.max(np.abs(r.I2)))) * 1e-6
+    if max_abs_current_A is not None and peak_current > 0.2 * max_abs_current_A:
         for sign in (1, -1):
-            axes[2].axhline(sign * response.max_abs_current * 1e6, color="k", ls=":", lw=0.9,
+            axes[2].axhline(sign * max_abs_current_A * 1e6, color="k", ls=":", lw=0.9,
                             label="±I_max" if sign > 0 else None)
-    axes[1].plot(t, r.q1 * 1e6, color="C0", label="q1")
-    axes[1].plot(t, r.q2 * 1e6, color="C3", label="q2")
+    axes[1].plot(t, r.q1, color="C0", label="q1")
+    axes[1].plot(t, r.q2, color="C3", label="q2")
     axes[3].plot(t, r.dL, color="C2", label="δL [m]")
     axes[3].plot(t, r.psi, color="C1", label="ψ [rad]")
     texts = ("craft potentials [kV]: held (thick) and commanded (dashed)", "realised charges [μC]",

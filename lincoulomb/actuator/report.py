@@ -43,8 +43,8 @@ def section(analysis):
                            "zero: at the Routh–Hurwitz bound (dashed), which the eigenvalues confirm; the "
                            "design's time constant (dot) sits far to the left when the lag margin is large."))
     if a.nonlinear is not None:
-        out.add(Figure("voltages.png", voltage_figure(a.nonlinear, f"{design.name}: nonlinear loop with the "
-                                                                       "actuator"),
+        out.add(Figure("voltages.png", voltage_figure(a.nonlinear, a.max_abs_voltage_V, a.max_abs_current_A,
+                                                    f"{design.name}: nonlinear loop with the actuator"),
                            "The nonlinear closed loop commanding voltages: the held potentials against what the "
                            "law's charges would need (a), the realised charges (b), the emitter currents (c) and "
                            "the response (d). Look at the start of (a): the largest potential is asked for at "

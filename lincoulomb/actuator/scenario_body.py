@@ -11,8 +11,7 @@ BODY = r'''
 # ---------------------------------------------------------------------------------------------------
 
 COLUMNS = ["t_s", "t_orbits", "dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s",
-           "q1_C", "q2_C"] + (["Q_commanded_C2", "Q_achieved_C2"] if MAX_ABS_CHARGE_C is not None else []) + \
-          ["V1_V", "V2_V"]
+           "q1_uC", "q2_uC", "Q_uC2"] + (["Q_cmd_uC2"] if MAX_ABS_CHARGE_C is not None else []) + ["V1_kV", "V2_kV"]
 
 
 def mrp_to_dcm_nb(sigma):
@@ -229,14 +228,13 @@ def run(step_s=DEFAULT_STEP_S, duration_s=DURATION_S, output_step_s=None, hold="
                         for a, b, s1, s2, v in zip(r1, r2, sig1, sig2, volts)])
     columns = {"t_s": t, "t_orbits": t * ORBIT_RATE / (2.0 * math.pi), "dL_m": hill[:, 0] - L_REF,
                "psi_rad": hill[:, 1], "theta_rad": hill[:, 2], "dL_dot_m_s": hill[:, 3],
-               "psi_dot_rad_s": hill[:, 4], "theta_dot_rad_s": hill[:, 5], "q1_C": charges[:, 0],
-               "q2_C": charges[:, 1]}
+               "psi_dot_rad_s": hill[:, 4], "theta_dot_rad_s": hill[:, 5], "q1_uC": charges[:, 0] * 1e6,
+               "q2_uC": charges[:, 1] * 1e6, "Q_uC2": charges[:, 0] * charges[:, 1] * 1e12}
     if MAX_ABS_CHARGE_C is not None:
         held = np.array([c[1] for c in controller.commands])
         index = np.minimum((t / CONTROL_PERIOD_S + 1e-9).astype(int), len(held) - 1)
-        columns["Q_commanded_C2"] = held[index]
-        columns["Q_achieved_C2"] = charges[:, 0] * charges[:, 1]
-    columns["V1_V"], columns["V2_V"] = volts[:, 0], volts[:, 1]
+        columns["Q_cmd_uC2"] = held[index] * 1e12
+    columns["V1_kV"], columns["V2_kV"] = volts[:, 0] / 1e3, volts[:, 1] / 1e3
     return columns
 
 
@@ -271,7 +269,7 @@ def main(argv=None):
         parser.error(str(exc))
     write_csv(columns, args.csv)
     print(f"{DESIGN_NAME}: {len(columns['t_s'])} rows to {args.csv}; final dL {columns['dL_m'][-1]:.6g} m, "
-          f"max |V| {np.max(np.abs([columns['V1_V'], columns['V2_V']])):.6g} V")
+          f"max |V| {np.max(np.abs([columns['V1_kV'], columns['V2_kV']])):.6g} kV")
     return 0
 
 

@@ -17,7 +17,20 @@ uses the derived form throughout; the two differ at first order in r/lambda_d.
 
 import numpy as np
 
-__all__ = ["debye_factor"]
+__all__ = ["debye_factor", "shielding"]
+
+
+def shielding(ratio):
+    r"""Shielding factor :math:`(1 + \rho) e^{-\rho}` of the Coulomb force at :math:`\rho = r/\lambda_d`.
+
+    Works on floats, NumPy arrays and CasADi expressions (a symbolic ratio when the Debye length
+    is a parameter).
+    """
+    if type(ratio).__module__.startswith("casadi"):
+        import casadi as ca
+
+        return (1 + ratio) * ca.exp(-ratio)
+    return (1 + ratio) * np.exp(-ratio)
 
 
 def debye_factor(distance, debye_length=None):
@@ -36,9 +49,4 @@ def debye_factor(distance, debye_length=None):
         if symbolic or np.ndim(distance) == 0:
             return 1.0
         return np.ones_like(np.asarray(distance, dtype=float))
-    ratio = distance / debye_length
-    if symbolic:
-        import casadi as ca
-
-        return (1 + ratio) * ca.exp(-ratio)
-    return (1 + ratio) * np.exp(-ratio)
+    return shielding(distance / debye_length)

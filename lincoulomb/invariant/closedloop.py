@@ -135,16 +135,16 @@ class ControlResult:
                             "completed": all(c.metrics["completed"] for c in self.cases),
                             "cases": [c.to_dict() for c in self.cases]}
         ol = self.open_loop
-        out["open_loop"] = {"case": "in-plane", "completed_periods": float(ol.tau[-1] / (2 * math.pi)),
+        out["open_loop"] = {"case": "in-plane", "completed_periods": float(ol.t_orbits[-1]),
                             "error": ol.error, "max_separation_error_m": _max_separation_error(plant, ol)}
         out["capture"] = self.capture
         return out
 
 
 def _max_separation_error(plant, run):
-    s = np.linalg.norm(run.states[0:3], axis=0) * plant.length
-    u = np.linalg.norm(run.states[3:6], axis=0) * plant.length
-    d = plant.design_state(run.tau)
+    s = np.linalg.norm(run.x[:, 0:3], axis=1) * plant.length
+    u = np.linalg.norm(run.x[:, 3:6], axis=1) * plant.length
+    d = plant.design_state(run.t / plant.time)
     return float(max(np.max(np.abs(s - np.linalg.norm(d[0:3], axis=0) * plant.length)),
                      np.max(np.abs(u - np.linalg.norm(d[3:6], axis=0) * plant.length))))
 

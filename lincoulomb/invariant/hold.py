@@ -36,6 +36,7 @@ in one mapped call per control step.
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -45,7 +46,7 @@ from .plant import HZ, PHASE, SHAPE, pair_jacobian
 from .shape import craft_positions
 
 __all__ = ["HoldLaw", "design_hold_law", "check_charge_bound", "bending_parameters", "damper_amplitude",
-           "bend_offsets", "perturbed_state", "perturbation_size", "HoldRun", "simulate_hold", "hold_metrics",
+           "bend_offsets", "perturbed_state", "perturbation_size", "run_history", "simulate_hold", "hold_metrics",
            "largest_captured", "multisection", "ESCAPE_FACTOR", "STEP_TOLERANCES"]
 
 #: A run stops when a separation exceeds this many times its apoapsis value (the formation flew apart).
@@ -281,40 +282,55 @@ def perturbation_size(plant, dr12=0.0, dr23=0.0, bend_in=0.0, bend_out=0.0, dh=0
 
 
 # --- closed-loop simulation --------------------------------------------------------------------------
-@dataclass(frozen=True)
-class HoldRun:
-    """History of one closed-loop (or open-loop) run at the control instants.
+def held_inputs(records, name, count, width):
+    """A controller record as a held input over ``count`` samples: one row per applied step, the last repeated."""
+    rows = np.asarray(records.get(name, np.empty((0, width))), dtype=float).reshape(-1, width)[:count - 1]
+    if rows.shape[0] == 0:
+        return np.full((count, width), np.nan)
+    return np.vstack([rows, rows[-1:]])
 
-    Attributes
-    ----------
-    tau : ndarray (n + 1,)
-        Scaled time of the states.
-    states : ndarray (12, n + 1)
-        Scaled states in the plant's frame.
-    charges : ndarray (n, 3)
-        Charges held over each step [C].
-    commanded, realized : ndarray (n, 3)
-        Products asked by the law and realized by the allocation [C^2].
-    saturated : ndarray (n,) of bool
-        Steps where the allocation could not realize the command within the bound (OSQP used).
-    error : str or None
-        Why the run stopped early (integrator failure, collision, escape), None when it completed.
+
+def run_history(run, length, time, period, title, frame_states, scaled_name):
+    """The `TimeHistory` of a three-craft run of the sampled-data engine (`lincoulomb.core.sampled.SampledRun`).
+
+    States ``s`` and ``u`` [m] (the relative vectors r2 - r1, r3 - r2 in ``frame_states``' frame) and their rates
+    [m/s]; inputs the held charges ``q`` [μC], the products commanded ``Q_cmd`` and realized ``Q`` [μC²] and
+    ``saturated``; the scaled state itself as the output ``scaled_name`` (lengths in ``length`` m, time in
+    ``time`` s).
     """
+    from ..core.history import TimeHistory
 
-    tau: np.ndarray
-    states: np.ndarray
-    charges: np.ndarray
-    commanded: np.ndarray
-    realized: np.ndarray
-    saturated: np.ndarray
-    error: str | None = None
+    x = np.asarray(run.states, dtype=float)
+    count = x.shape[1]
+    signals = {"s": x[0:3].T * length, "u": x[3:6].T * length, "s_dot": x[6:9].T * length / time,
+               "u_dot": x[9:12].T * length / time}
+    rec = run.records
+    signals["q"] = held_inputs(rec, "charges", count, 3) * 1e6
+    if "commanded" in rec:
+        signals["Q_cmd"] = held_inputs(rec, "commanded", count, 3) * 1e12
+    signals["Q"] = held_inputs(rec, "realized", count, 3) * 1e12
+    signals["saturated"] = held_inputs(rec, "saturated", count, 1)[:, 0] > 0.5
+    signals[scaled_name] = x.T
+    units = {"s": "m", "u": "m", "s_dot": "m/s", "u_dot": "m/s", "q": "μC", "Q_cmd": "μC²", "Q": "μC²"}
+    labels = {"s": f"r₂ − r₁ ({frame_states})", "u": f"r₃ − r₂ ({frame_states})", "s_dot": "ṡ", "u_dot": "u̇",
+              "q": "q₁, q₂, q₃", "Q_cmd": "Q commanded", "Q": "Q realized", "saturated": "saturated",
+              scaled_name: f"scaled state (lengths in {length:g} m, time in {time:.6g} s)"}
+    inputs = tuple(n for n in ("q", "Q_cmd", "Q", "saturated") if n in signals)
+    return TimeHistory(np.asarray(run.t) * time, signals, units, state_names=("s", "u", "s_dot", "u_dot"), input_names=inputs,
+                       labels=labels, period=period, hold=True, error=run.error, title=title)
 
 
-def _step_function(plant, dt):
-    from ..core.integrate import integrator
+def steps_of(history):
+    """The control steps a run applied (its samples less one)."""
+    return history.t.size - 1
+
+
+@lru_cache(maxsize=16)
+def _hold_loop(plant):
+    from ..core.sampled import SampledLoop
 
     x, p, rhs = plant._sym
-    return integrator("hold_step", {"x": x, "p": p, "ode": rhs}, tf=dt, **STEP_TOLERANCES)
+    return SampledLoop("hold", x, p, rhs, **STEP_TOLERANCES)
 
 
 def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=None):
@@ -324,7 +340,8 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
     ----------
     law : HoldLaw
     x0 : array (12,) or (12, N)
-        Initial states (`perturbed_state`); N runs advance together, one batched CVODES call per step.
+        Initial states (`perturbed_state`); N runs advance together on the sampled-data engine
+        (`lincoulomb.core.sampled.SampledLoop`), one batched CVODES call per step.
     periods : float
     open_loop : bool
         Hold the design charges instead of the law (the unstable open loop, for comparison).
@@ -334,19 +351,18 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
 
     Returns
     -------
-    list of HoldRun
-        One per initial state; a run that fails (integrator, collision, escape) keeps its history so far
-        with ``error`` set, and never raises.
+    list of TimeHistory
+        One per initial state (`run_history`: ``s``, ``u`` in the plant's frame, the held charges ``q``, the
+        products, ``saturated``, the scaled state ``x``); a run that fails (integrator, collision, escape) keeps
+        its history so far with ``error`` set, and never raises.
     """
-    from ..core.integrate import COLLISION_FRACTION, batch_step
+    from ..core.integrate import COLLISION_FRACTION
 
     plant = law.plant
     fraction = COLLISION_FRACTION if collision_fraction is None else collision_fraction
-    x0 = np.asarray(x0, dtype=float)
-    xs = x0.reshape(12, -1).copy()
+    xs = np.asarray(x0, dtype=float).reshape(12, -1)
     count = xs.shape[1]
     total = int(round(periods * law.steps))
-    step = _step_function(plant, law.dt)
     allocators = [ProductAllocator(plant.null, law.q_max, law.use_null_space) for _ in range(count)]
     n_hat = plant.null / np.linalg.norm(plant.null)
     qs = plant.product_scale
@@ -354,72 +370,56 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
     omega_b, kappa = law.bending
     peri = np.asarray(plant.shape.periapsis) / plant.length
     apo = np.asarray(plant.shape.separations) / plant.length
-    states = np.full((count, 12, total + 1), np.nan)
-    states[:, :, 0] = xs.T
-    charges, commanded, realized = (np.zeros((count, total, 3)) for _ in range(3))
-    saturated = np.zeros((count, total), dtype=bool)
-    done = np.zeros(count, dtype=int)
-    errors = [None] * count
-    active = list(range(count))
-    for k in range(total):
-        if not active:
-            break
+
+    def controller(k, t, x, runs):
         phase = k % law.steps
-        ys = np.array(law.plant.coordinates(xs[:, active])).reshape(12, -1)
-        ps = np.zeros((3, len(active)))
-        for col, j in enumerate(active):
+        ys = np.array(plant.coordinates(x)).reshape(12, -1)
+        out = {name: np.zeros((len(runs), 3)) for name in ("charges", "commanded", "realized")}
+        out["saturated"] = np.zeros((len(runs), 1))
+        for col, j in enumerate(runs):
             y = ys[:, col]
             if open_loop:
-                p, extra = plant.p0, None
-            else:
-                lam = 1.0
-                if law.momentum_feedforward:
-                    ratio2 = (y[HZ] / plant.h0) ** 2
-                    lam = ratio2 if e == 0 else 1 + (ratio2 - 1) * (1 + e * math.cos(law.anomaly_mid_step[phase]))
-                p = lam * plant.p0 - law.gains[phase] @ (y[SHAPE] - law.reference[phase, SHAPE])
-                extra = None
-                if law.damper:
-                    b, bd = y[9] - y[8], y[11] - y[10]
-                    den = omega_b**2 * b * b + bd * bd
-                    gam = 0.0 if den == 0 else -law.damper * math.copysign(1.0, kappa) * 2 * omega_b * b * bd / den
-                    extra = gam * n_hat * qs
-            commanded[j, k] = p * qs
-            if open_loop:
-                charges[j, k], realized[j, k] = plant.charges, np.asarray(plant.products)
-            else:
-                a = allocators[j].solve(commanded[j, k], extra)
-                charges[j, k], realized[j, k], saturated[j, k] = a.charges, a.products, a.saturated
-            ps[:, col] = realized[j, k] / qs
-        new, failures = batch_step(step, xs[:, active], ps, "closed-loop step")
-        still = []
-        for col, j in enumerate(active):
-            x = new[:, col]
-            if failures is not None and failures[col] is not None:
-                errors[j] = f"step {k + 1}: {failures[col]}"
+                out["commanded"][col] = np.asarray(plant.p0) * qs
+                out["charges"][col], out["realized"][col] = plant.charges, np.asarray(plant.products)
                 continue
-            if not np.all(np.isfinite(x)):
-                errors[j] = f"a non-finite state appeared at step {k + 1}"
-                continue
-            xs[:, j] = x
-            states[j, :, k + 1] = x
-            done[j] = k + 1
-            seps = np.array([np.linalg.norm(x[0:3]), np.linalg.norm(x[3:6])])
+            lam = 1.0
+            if law.momentum_feedforward:
+                ratio2 = (y[HZ] / plant.h0) ** 2
+                lam = ratio2 if e == 0 else 1 + (ratio2 - 1) * (1 + e * math.cos(law.anomaly_mid_step[phase]))
+            p = lam * plant.p0 - law.gains[phase] @ (y[SHAPE] - law.reference[phase, SHAPE])
+            extra = None
+            if law.damper:
+                b, bd = y[9] - y[8], y[11] - y[10]
+                den = omega_b**2 * b * b + bd * bd
+                gam = 0.0 if den == 0 else -law.damper * math.copysign(1.0, kappa) * 2 * omega_b * b * bd / den
+                extra = gam * n_hat * qs
+            out["commanded"][col] = p * qs
+            a = allocators[j].solve(out["commanded"][col], extra)
+            out["charges"][col], out["realized"][col], out["saturated"][col] = a.charges, a.products, a.saturated
+        return out["realized"].T / qs, out
+
+    def events(t, x, runs):
+        found = []
+        when = t / (2 * math.pi)
+        for col in range(x.shape[1]):
+            seps = np.array([np.linalg.norm(x[0:3, col]), np.linalg.norm(x[3:6, col])])
+            r12, r23 = seps * plant.length
             if np.any(seps < fraction * peri):
-                errors[j] = (f"craft collide at {(k + 1) / law.steps:.3g} periods (r12 = {seps[0] * plant.length:.4g} m, "
-                             f"r23 = {seps[1] * plant.length:.4g} m)")
+                found.append(f"craft collide at {when:.3g} periods (r12 = {r12:.4g} m, r23 = {r23:.4g} m)")
             elif np.any(seps > ESCAPE_FACTOR * apo):
-                errors[j] = (f"the formation flies apart at {(k + 1) / law.steps:.3g} periods (r12 = "
-                             f"{seps[0] * plant.length:.4g} m, r23 = {seps[1] * plant.length:.4g} m)")
+                found.append(f"the formation flies apart at {when:.3g} periods (r12 = {r12:.4g} m, r23 = {r23:.4g} m)")
             else:
-                still.append(j)
-        active = still
-    tau = np.arange(total + 1) * law.dt
-    return [HoldRun(tau[:done[j] + 1], states[j, :, :done[j] + 1], charges[j, :done[j]], commanded[j, :done[j]],
-                    realized[j, :done[j]], saturated[j, :done[j]], errors[j]) for j in range(count)]
+                found.append(None)
+        return found
+
+    runs = _hold_loop(plant).run(xs, np.arange(total + 1) * law.dt, controller, events=events,
+                                 time_unit=(1 / (2 * math.pi), " periods"))
+    return [run_history(run, plant.length, plant.time, plant.shape.period, "held shape", "plant frame", "x")
+            for run in runs]
 
 
 def hold_metrics(law, run, last_periods=2.0):
-    """Errors of a `HoldRun` over its last ``last_periods`` periods, and the charge use over the whole run.
+    """Errors of a held-shape run (its `TimeHistory`) over its last ``last_periods`` periods, and the charge use over the whole run.
 
     Returns
     -------
@@ -432,7 +432,7 @@ def hold_metrics(law, run, last_periods=2.0):
     """
     plant = law.plant
     length = plant.length
-    xs, tau = run.states, run.tau
+    xs, tau = run.x.T, run.t / plant.time
     sel = tau >= tau[-1] - last_periods * 2 * math.pi - 1e-9
     s, u = xs[0:3].T * length, xs[3:6].T * length
     r12, r23 = np.linalg.norm(s, axis=1), np.linalg.norm(u, axis=1)
@@ -449,7 +449,9 @@ def hold_metrics(law, run, last_periods=2.0):
     if not plant.shape.elliptic and sel.sum() > 2:
         phase = np.unwrap(coords[PHASE, sel])
         spin = float(plant.spin + (phase[-1] - phase[0]) / (tau[sel][-1] - tau[sel][0]))
-    q = np.abs(run.charges)
+    applied = steps_of(run)
+    q = np.abs(run.q[:applied]) * 1e-6
+    saturated = run.saturated[:applied]
     return {
         "completed": run.error is None,
         "error": run.error,
@@ -460,7 +462,7 @@ def hold_metrics(law, run, last_periods=2.0):
         "max_collinearity_in_plane_m": float(np.max(inp[sel])),
         "max_collinearity_out_of_plane_m": float(np.max(np.abs(out[sel]))),
         "max_abs_charge_uC": float(q.max() * 1e6) if q.size else None,
-        "saturated_fraction": float(np.mean(run.saturated)) if run.saturated.size else 0.0,
+        "saturated_fraction": float(np.mean(saturated)) if saturated.size else 0.0,
         "spin_rate_ratio": spin,
         "hz_ratio": float(coords[HZ, -1] / plant.h0),
     }

@@ -164,8 +164,8 @@ def deviation_figure(shape, verification, title=""):
 def _run_errors(plant, run):
     """Separation error (largest of r12, r23) and craft 2's distance from the line 1-3 [m] at each state."""
     length = plant.length
-    s, u = run.states[0:3].T * length, run.states[3:6].T * length
-    design = plant.design_state(run.tau)
+    s, u = run.x[:, 0:3] * length, run.x[:, 3:6] * length
+    design = plant.design_state(run.t / plant.time)
     sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - np.linalg.norm(design[0:3], axis=0) * length),
                      np.abs(np.linalg.norm(u, axis=1) - np.linalg.norm(design[3:6], axis=0) * length))
     line = (s + u) / np.linalg.norm(s + u, axis=1)[:, None]
@@ -183,11 +183,11 @@ def hold_error_figure(control, title=""):
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
     for k, case in enumerate(control.cases):
         sep, col = _run_errors(plant, case.run)
-        t = case.run.tau / (2 * np.pi)
+        t = case.run.t_orbits
         ax1.semilogy(t, np.maximum(sep, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
         ax2.semilogy(t, np.maximum(col, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
     sep, col = _run_errors(plant, control.open_loop)
-    t = control.open_loop.tau / (2 * np.pi)
+    t = control.open_loop.t_orbits
     end = " (collision)" if control.open_loop.error and "collide" in control.open_loop.error else ""
     ax1.semilogy(t, np.maximum(sep, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
     ax2.semilogy(t, np.maximum(col, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
@@ -211,15 +211,17 @@ def hold_charge_figure(control, title=""):
     run, law = case.run, control.law
     fig = new_figure(figsize=(8.0, 4.6))
     ax = fig.subplots()
-    t = run.tau[:-1] / (2 * np.pi)
+    steps = run.t.size - 1
+    t = run.t_orbits[:steps]
+    saturated = run.saturated[:steps]
     for k in range(3):
-        ax.step(t, run.charges[:, k] * 1e6, where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
+        ax.step(t, run.q[:steps, k], where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
         ax.axhline(control.plant.charges[k] * 1e6, color=_COLOURS[k], ls=":", lw=0.8)
     for sign in (1, -1):
         ax.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
                    label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
-    if run.saturated.any():
-        ax.plot(t[run.saturated], np.full(int(run.saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
+    if saturated.any():
+        ax.plot(t[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
     ax.set_xlabel("time [periods]")
     ax.set_ylabel("charge [uC]")
     ax.set_title(f"charges, {case.name} case (dotted: design)" + (f" - {literal(title)}" if title else ""))

@@ -1,8 +1,9 @@
 r"""The nonlinear tether closed loop with uncertain parameters, as one CasADi Function per study.
 
-The model is Natarajan & Schaub's Eq. (48), written as in `lincoulomb.tether.nonlinear.equations`
-(centre of mass R and relative vector rho in canonical units, cancellation-free differential
-gravity), with the parameters a Monte Carlo sample varies as inputs:
+The model is Natarajan & Schaub's Eq. (48), the one two-craft model of
+`lincoulomb.tether.nonlinear.equations` built parametric (centre of mass R and relative vector rho
+in canonical units, cancellation-free differential gravity), with the parameters a Monte Carlo
+sample varies as inputs:
 
 * the mass fractions w1 = m1/M, w2 = m2/M: r1 = R + eps w2 rho, r2 = R - eps w1 rho;
 * the Coulomb scale c = mu_r0/mu_r: the law's charge, sized for the nominal masses, accelerates rho
@@ -31,7 +32,8 @@ import casadi as ca
 import numpy as np
 
 from ..core.integrate import fixed_step
-from ..tether.nonlinear.equations import STATE_SIZE, differential_gravity, tether_model
+from ..tether.laws.command import charge_command
+from ..tether.nonlinear.equations import STATE_SIZE, tether_model
 from ..core.codegen import compiled as compile_c
 
 __all__ = ["STEPS_PER_ORBIT", "MODEL_PARAMETERS", "OUTPUTS", "RunSpec", "step_function", "run_function", "outputs"]
@@ -72,30 +74,8 @@ class RunSpec:
     n_steps: int
 
 
-def _norm(v):
-    return ca.sqrt(ca.dot(v, v))
-
-
-def _ode(formation, x, q, w1, w2, coulomb_scale, debye_ratio):
-    eps = formation.separation / formation.orbit_radius
-    mu = formation.mu / (formation.orbit_rate**2 * formation.orbit_radius**3)
-    big_r, big_v, rho, rho_dot = x[0:3], x[3:6], x[6:9], x[9:12]
-    r1 = big_r + eps * w2 * rho
-    r2 = big_r - eps * w1 * rho
-    n1, n2 = _norm(r1), _norm(r2)
-    com_acc = -mu * (w1 * r1 / n1**3 + w2 * r2 / n2**3)
-    length = _norm(rho)
-    shield = (1 + debye_ratio * length) * ca.exp(-debye_ratio * length)
-    coulomb = 3.0 * coulomb_scale * q * shield * rho / length**3
-    return ca.vertcat(big_v, com_acc, rho_dot, differential_gravity(r1, r2, rho, mu) + coulomb)
-
-
 def _law(spec, hill, noise=None):
-    z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
-    if noise is not None:
-        z = tuple(zk + noise[i] for i, zk in enumerate(z))
-    # only the measured states the gains use enter (the PD law never builds psi)
-    return spec.q_eq - sum((k * zk for k, zk in zip(spec.gain, z) if k != 0.0), ca.SX(0))
+    return charge_command(spec.gain, spec.q_eq, hill, noise)
 
 
 @lru_cache(maxsize=16)
@@ -106,18 +86,23 @@ def step_function(spec, compiled=False):
     """
     if compiled:
         return compile_c(step_function(spec, False))
-    nominal = tether_model(spec.formation)
-    x = nominal.x
-    # the measurement: exact Hill coordinates of the nominal model's kinematics (they do not
-    # depend on the masses)
-    hill = nominal.hill_expr
+    # the one two-craft model (`lincoulomb.tether.nonlinear.equations`), its masses, Coulomb scale and plasma
+    # parameters; the measurement: exact Hill coordinates of the nominal masses' kinematics
+    model = tether_model(spec.formation, parametric=True)
+    x = model.x
+    hill = model.hill_expr
     p = ca.SX.sym("p", len(MODEL_PARAMETERS))
     w1, w2, c, ell, gain, bias, h = (p[i] for i in range(len(MODEL_PARAMETERS)))
+    physics = ca.vertcat(w1, w2, c, ell)
+
+    def ode(q):
+        return ca.substitute(ca.substitute(model.ode, model.p, physics), model.q, q)
+
     xa = ca.vertcat(x, p)
     if spec.sampled:
         q_held = ca.SX.sym("q_held")
         held = ca.vertcat(q_held, w1, w2, c, ell)
-        rk = fixed_step("held_rk4", x, held, _ode(spec.formation, x, q_held, w1, w2, c, ell), spec.substeps)
+        rk = fixed_step("held_rk4", x, held, ode(q_held), spec.substeps)
         noise = ca.SX.sym("noise", 4)
         q = gain * _law(spec, hill, noise) + bias
         step = ca.Function("held_step", [xa, noise], [ca.vertcat(rk(x, ca.vertcat(q, w1, w2, c, ell), h), p),
@@ -125,7 +110,7 @@ def step_function(spec, compiled=False):
     else:
         q = gain * _law(spec, hill) + bias
         params = ca.vertcat(w1, w2, c, ell, gain, bias)
-        rk = fixed_step("law_rk4", x, params, _ode(spec.formation, x, q, w1, w2, c, ell), spec.substeps)
+        rk = fixed_step("law_rk4", x, params, ode(q), spec.substeps)
         unused = ca.SX.sym("noise", 4)
         step = ca.Function("law_step", [xa, unused], [ca.vertcat(rk(x, params, h), p),
                                                       ca.vertcat(hill[0], hill[1], hill[2], q)])

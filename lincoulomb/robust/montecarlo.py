@@ -36,7 +36,9 @@ from ..core.integrate import COLLISION_FRACTION, batch
 from ..tether.nonlinear.equilibrium import NadirEquilibrium, reference_equilibrium
 from ..tether.nonlinear.kinematics import initial_state
 from ..tether.params import InitialState
-from ..tether.response import time_grid
+from ..core.history import TimeHistory
+from ..tether.formation import equal_magnitude_charges
+from ..tether.response import SIGNALS, time_grid
 from .model import STEPS_PER_ORBIT, RunSpec, outputs, run_function
 from .params import NOISE, SLOTS, Uncertainty
 from .stats import quantiles, rank_correlations, sample_rng, wilson_interval
@@ -314,16 +316,12 @@ def chunks(count, size=CHUNK_SIZE):
 
 @dataclass(frozen=True)
 class SampleRun:
-    """One sample alone: its parameters, histories and outcome (`sample_run`)."""
+    """One sample alone: its parameters, its outcome and its `TimeHistory` (`sample_run`)."""
 
     index: int
     values: dict
-    t_orbits: np.ndarray
-    dL: np.ndarray
-    psi: np.ndarray
-    theta: np.ndarray
-    charge_product: np.ndarray
     outcome: dict
+    history: TimeHistory
 
 
 def sample_run(st, index):
@@ -338,12 +336,16 @@ def sample_run(st, index):
     rows = _runs(st, [st.spec_for(values)], [(x0, nz)], 1)[0]
     t = _times(st, values)
     f = st.design.formation
+    product = rows["q"][:t.size] * st.q_scale
+    q1, q2 = equal_magnitude_charges(product)
+    signals = {"dL": (rows["l"][:t.size] - 1.0) * f.separation, "psi": rows["psi"][:t.size],
+               "theta": rows["theta"][:t.size], "q1": q1 * 1e6, "q2": q2 * 1e6, "Q": product * 1e12}
+    history = TimeHistory(t, signals, {name: SIGNALS[name][0] for name in signals}, state_names=("dL", "psi", "theta"),
+                          input_names=("q1", "q2", "Q"), labels={name: SIGNALS[name][1] for name in signals},
+                          period=f.orbit_period, hold=st.sampled, title=f"sample {index}")
     return SampleRun(index=index, values=dict(zip((n for n, _ in SLOTS), values.tolist())),
-                     t_orbits=t / f.orbit_period, dL=(rows["l"][:t.size] - 1.0) * f.separation,
-                     psi=rows["psi"][:t.size], theta=rows["theta"][:t.size],
-                     charge_product=rows["q"][:t.size] * st.q_scale,
                      outcome={name: (chunk[name][0].item() if hasattr(chunk[name][0], "item") else chunk[name][0])
-                              for name in OUTCOMES})
+                              for name in OUTCOMES}, history=history)
 
 
 def _merge(parts):

@@ -201,7 +201,7 @@ def _simulated_offset(design, debye_length, orbits=5.0):
                                 simulation=dataclasses.replace(design.simulation, orbits=orbits),
                                 uncertainty=Uncertainty(samples=1, debye_length=(debye_length, debye_length)))
     run = sample_run(study(trial), 0)
-    return float(run.dL[-1])
+    return float(run.history.dL[-1])
 
 
 @lru_cache(maxsize=8)

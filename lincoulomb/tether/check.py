@@ -26,7 +26,7 @@ from ..core.fmt import num
 if TYPE_CHECKING:
     from ..lti.routh import RouthArray
     from .params import TetherDesign
-    from .response import Response
+    from ..core.history import TimeHistory
     from .stability import StabilityFigures
 
 __all__ = ["CheckResult", "check_design", "closed_loop_polynomial"]
@@ -215,13 +215,13 @@ def _requirements(design, routh, figures, violated):
     return tuple(rows)
 
 
-def check_design(design: TetherDesign, linear: Response | None = None) -> CheckResult:
+def check_design(design: TetherDesign, linear: TimeHistory | None = None) -> CheckResult:
     """Run the stability check of a `lincoulomb.tether.TetherDesign`.
 
     Parameters
     ----------
     design : TetherDesign
-    linear : Response, optional
+    linear : TimeHistory, optional
         The design's linear response (`lincoulomb.tether.response.linear_response`), if already computed.
 
     Returns

@@ -87,7 +87,7 @@ def initial_in_plane(design):
 def _effort(response, q_ref):
     from scipy.integrate import trapezoid
 
-    return float(trapezoid(np.abs(response.charge_product - q_ref), response.t))
+    return float(trapezoid(np.abs(response.Q * 1e-12 - q_ref), response.t))
 
 
 @dataclass(frozen=True, repr=False)

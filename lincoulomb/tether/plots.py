@@ -54,7 +54,7 @@ def response_figure(responses, title=""):
     Parameters
     ----------
     responses : dict
-        Label -> `lincoulomb.tether.response.Response`; "linear" is drawn solid, others dashed.
+        Label -> `lincoulomb.core.history.TimeHistory`; "linear" is drawn solid, others dashed.
     title : str
         Shown above the panels (user text, drawn as written).
     """
@@ -62,7 +62,7 @@ def response_figure(responses, title=""):
     axes = fig.subplots(4, 1, sharex=True)
     rows = (("dL", 1.0, "δL [m]", "separation error δL"), ("psi", 1.0, "ψ [rad]", "in-plane angle ψ"),
             ("theta", 1.0, "θ [rad]", "out-of-plane angle θ (uncontrollable)"),
-            ("q1", 1e6, "q₁ [μC]", "control charge q₁ (q₂ = −q₁)"))
+            ("q1", 1.0, "q₁ [μC]", "control charge q₁ (q₂ = −q₁)"))
     colours = {"linear": LINEAR, "nonlinear": NONLINEAR}
     for k, (label, response) in enumerate(responses.items()):
         style = "-" if label == "linear" else "--"
@@ -239,9 +239,9 @@ def saturation_figure(study, title=""):
         style = "-" if label == "linear" else "--"
         axes[0].plot(response.t_orbits, response.dL, style, color=colour, label=label)
         axes[1].plot(response.t_orbits, response.psi, style, color=colour, label=label)
-        axes[2].plot(response.t_orbits, response.commanded_charge_product * 1e12, style, color=colour, lw=0.9,
+        axes[2].plot(response.t_orbits, response.Q_cmd, style, color=colour, lw=0.9,
                      label=f"{label}: commanded")
-        axes[2].plot(response.t_orbits, response.charge_product * 1e12, style, color=colour, lw=2.4, alpha=0.45,
+        axes[2].plot(response.t_orbits, response.Q, style, color=colour, lw=2.4, alpha=0.45,
                      label=f"{label}: achieved")
     axes[2].axhline(-bound, color=BOUND, lw=0.9, ls=":", label=f"−q_max² (q_max = {study.max_abs_charge * 1e6:.3g} μC)")
     for ax, letter, ylabel, text in zip(axes, "abc", ("δL [m]", "ψ [rad]", "Q = q₁q₂ [μC²]"),

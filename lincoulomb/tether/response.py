@@ -1,81 +1,70 @@
-"""Time responses of a tether design and the figures taken from them.
+"""Time histories of a tether design: the linear response, and the one history type every tether simulation returns.
 
-`Response` holds the histories that both the linear and (later) the nonlinear
-simulation produce, in SI units, so renderers and metrics treat them alike.
+`tether_history` makes the `lincoulomb.core.history.TimeHistory` of a tether run from its SI
+histories, so the linear model, the nonlinear model and the loop with actuators return the
+same signals: the states δL [m], ψ, θ [rad] and their rates, the inputs q1, q2 [μC] and the
+charge product Q [μC²] the charges make (with ``Q_cmd``, what the law asked for, when the
+charges are bounded).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..core.history import TimeHistory, settling_time
 from .formation import equal_magnitude_charges
 from .linear import IN_PLANE, canonical_model, closed_loop_matrix, state_scaling
 
 if TYPE_CHECKING:
     from .params import TetherDesign
 
-__all__ = ["Response", "linear_response", "settling_time", "time_grid"]
+__all__ = ["STATES", "SIGNALS", "tether_history", "linear_response", "settling_time", "time_grid"]
+
+#: The tether's signals: name -> (unit, label).
+SIGNALS = {"dL": ("m", "δL"), "psi": ("rad", "ψ"), "theta": ("rad", "θ"), "dL_dot": ("m/s", "δL̇"),
+           "psi_dot": ("rad/s", "ψ̇"), "theta_dot": ("rad/s", "θ̇"), "q1": ("μC", "q₁"), "q2": ("μC", "q₂"),
+           "Q": ("μC²", "Q = q₁q₂"), "Q_cmd": ("μC²", "Q commanded")}
+#: The state signals, in the order of `lincoulomb.tether.params.InitialState`.
+STATES = ("dL", "psi", "theta", "dL_dot", "psi_dot", "theta_dot")
 
 
-@dataclass(frozen=True)
-class Response:
-    """Histories of a tether simulation (SI units).
+def tether_history(t: np.ndarray, orbit_period: float, states: dict[str, np.ndarray], charge_product: np.ndarray,
+                   commanded: np.ndarray | None = None, hold: bool = False, title: str = "",
+                   extra: dict[str, tuple[np.ndarray, str, str]] | None = None) -> TimeHistory:
+    """The `TimeHistory` of a tether run.
 
-    Attributes
+    Parameters
     ----------
     t : ndarray
         Time [s].
     orbit_period : float
-        2 pi / Omega [s], to express time in orbits.
-    dL, psi, theta, dL_dot, psi_dot, theta_dot : ndarray
-        Separation error [m], yaw and pitch [rad] and their rates.
+        [s].
+    states : dict
+        `STATES` name -> SI history (m, rad, m/s, rad/s).
     charge_product : ndarray
-        Q = q1 q2 [C^2].
-    q1, q2 : ndarray
-        Craft charges [C].
-    commanded_charge_product : ndarray, optional
-        Q the law asked for [C^2] when the charges are bounded (``charge_product``
-        is then what the bounded charges achieved); None without a bound.
+        Q = q1 q2 the charges make [C²]; the charges follow with equal magnitudes (Eqs. 21-22).
+    commanded : ndarray, optional
+        The Q the law asked for [C²] when the charges are bounded.
+    hold : bool
+        The charges are held over each control period.
+    extra : dict, optional
+        More inputs or outputs: name -> (history, unit, label).
     """
-
-    t: np.ndarray
-    orbit_period: float
-    dL: np.ndarray
-    psi: np.ndarray
-    theta: np.ndarray
-    dL_dot: np.ndarray
-    psi_dot: np.ndarray
-    theta_dot: np.ndarray
-    charge_product: np.ndarray
-    q1: np.ndarray
-    q2: np.ndarray
-    commanded_charge_product: np.ndarray | None = None
-
-    @property
-    def t_orbits(self):
-        return self.t / self.orbit_period
-
-    def csv_text(self):
-        """The history as CSV: t_s, t_orbits, dL_m, psi_rad, theta_rad, the rates, q1_C, q2_C
-        (and Q_commanded_C2, Q_achieved_C2 when the charges are bounded)."""
-        columns = {"t_s": self.t, "t_orbits": self.t_orbits, "dL_m": self.dL, "psi_rad": self.psi,
-                   "theta_rad": self.theta, "dL_dot_m_s": self.dL_dot, "psi_dot_rad_s": self.psi_dot,
-                   "theta_dot_rad_s": self.theta_dot, "q1_C": self.q1, "q2_C": self.q2}
-        if self.commanded_charge_product is not None:
-            columns["Q_commanded_C2"] = self.commanded_charge_product
-            columns["Q_achieved_C2"] = self.charge_product
-        lines = [",".join(columns)]
-        data = np.column_stack(list(columns.values()))
-        lines += [",".join(map(repr, row.tolist())) for row in data]      # shortest round-trip decimals
-        return "\n".join(lines) + "\n"
-
-    def settling_orbits(self, name, fraction=0.02):
-        """2 % settling time of history ``name`` in orbits (None if it has not settled)."""
-        ts = settling_time(self.t, getattr(self, name), fraction)
-        return None if ts is None else ts / self.orbit_period
+    q1, q2 = equal_magnitude_charges(charge_product)
+    signals = {name: states[name] for name in STATES}
+    signals.update(q1=q1 * 1e6, q2=q2 * 1e6, Q=np.asarray(charge_product) * 1e12)
+    inputs = ["q1", "q2", "Q"]
+    if commanded is not None:
+        signals["Q_cmd"] = np.asarray(commanded) * 1e12
+        inputs.append("Q_cmd")
+    units = {name: unit for name, (unit, _) in SIGNALS.items()}
+    labels = {name: label for name, (_, label) in SIGNALS.items()}
+    for name, (value, unit, label) in (extra or {}).items():
+        signals[name], units[name], labels[name] = value, unit, label
+    return TimeHistory(t, signals, units, state_names=STATES, input_names=tuple(inputs), labels=labels, period=orbit_period,
+                       hold=hold, title=title)
 
 
 def time_grid(formation, settings, orbits=None):
@@ -85,27 +74,7 @@ def time_grid(formation, settings, orbits=None):
     return np.linspace(0.0, orbits * formation.orbit_period, count)
 
 
-def settling_time(t: np.ndarray, y: np.ndarray, fraction: float = 0.02) -> float | None:
-    """Time after which ``|y|`` stays within ``fraction`` of its peak ``max |y|``.
-
-    Returns None when the last sample is still outside the band (not settled
-    within the record) or the history is not finite (a diverging linear model
-    overflows), and 0 for an identically zero history.
-    """
-    y = np.abs(np.asarray(y, dtype=float))
-    if not np.all(np.isfinite(y)):
-        return None
-    peak = y.max()
-    if peak == 0.0:
-        return 0.0
-    outside = np.flatnonzero(y > fraction * peak)
-    last = outside[-1]
-    if last == y.size - 1:
-        return None
-    return float(t[last + 1])
-
-
-def linear_response(design: TetherDesign, orbits: float | None = None) -> Response:
+def linear_response(design: TetherDesign, orbits: float | None = None) -> TimeHistory:
     """Simulate the closed-loop linear model of a design from its initial state.
 
     The canonical closed loop (`lincoulomb.tether.linear.closed_loop`) is solved
@@ -130,10 +99,8 @@ def linear_response(design: TetherDesign, orbits: float | None = None) -> Respon
         commanded = q_ref + abs(q_ref) * u_cmd
     s = np.linalg.solve(t_scale, z)
     product = q_ref + abs(q_ref) * u
-    q1, q2 = equal_magnitude_charges(product)
-    return Response(t=t, orbit_period=formation.orbit_period, psi=s[0], psi_dot=s[1], dL=s[2],
-                    dL_dot=s[3], theta=s[4], theta_dot=s[5], charge_product=product, q1=q1, q2=q2,
-                    commanded_charge_product=commanded)
+    states = {"psi": s[0], "psi_dot": s[1], "dL": s[2], "dL_dot": s[3], "theta": s[4], "theta_dot": s[5]}
+    return tether_history(t, formation.orbit_period, states, product, commanded, title="linear")
 
 
 def _free_response(law, tau, z0):

@@ -27,7 +27,7 @@ from .nonlinear.simulate import nonlinear_response, nonlinear_responses
 from .response import linear_response
 
 if TYPE_CHECKING:
-    from .response import Response
+    from ..core.history import TimeHistory
 
 __all__ = ["capture_separation", "converges", "bisect_initial", "bisect_initials", "SaturationStudy", "saturation_study"]
 
@@ -119,8 +119,8 @@ class SaturationStudy:
     """Histories and limits of a design with bounded charges."""
 
     max_abs_charge: float
-    linear: Response
-    nonlinear: Response | None
+    linear: TimeHistory
+    nonlinear: TimeHistory | None
     nonlinear_error: str | None
     converged: bool
     saturated_fraction_linear: float
@@ -152,7 +152,7 @@ class SaturationStudy:
 
 
 def _saturated_fraction(response):
-    return float(np.mean(~np.isclose(response.commanded_charge_product, response.charge_product, rtol=1e-9, atol=0)))
+    return float(np.mean(~np.isclose(response.Q_cmd, response.Q, rtol=1e-9, atol=0)))
 
 
 #: Progress steps `saturation_study` announces (one per bisection round).
@@ -168,7 +168,7 @@ def saturation_study(design, orbits=None, linear=None, nonlinear=None, progress=
     (a bound below the equilibrium charge, or an unstable law).
 
     ``linear`` and ``nonlinear`` take the design's responses when the caller has
-    them already: a `Response`, and a (Response or None, error or None) pair.
+    them already: a `TimeHistory`, and a (TimeHistory or None, error or None) pair.
     ``progress`` (a callable taking a label) is called `STUDY_STEPS` times.
 
     Raises

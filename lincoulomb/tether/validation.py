@@ -23,7 +23,7 @@ from .stability import coupled_poles
 
 if TYPE_CHECKING:
     from .params import TetherDesign
-    from .response import Response
+    from ..core.history import TimeHistory
 
 __all__ = ["MODELS", "Validation", "validate", "compare_models", "model_metrics", "oscillation_frequency",
            "ResidualRun", "ResidualStudy", "residual_study"]
@@ -55,7 +55,7 @@ def model_metrics(response):
         "final_orbit_ptp_dL_m": float(np.ptp(response.dL[last])),
         "final_orbit_mean_dL_m": float(np.mean(response.dL[last])),
         "final_orbit_ptp_psi_rad": float(np.ptp(response.psi[last])),
-        "max_abs_q_C": float(np.max(np.maximum(np.abs(response.q1), np.abs(response.q2)))),
+        "max_abs_q_C": float(np.max(np.maximum(np.abs(response.q1), np.abs(response.q2)))) * 1e-6,
         "theta_frequency_rad_s": theta_rate,
     }
 
@@ -65,8 +65,8 @@ class Validation:
     """Linear and nonlinear responses of a design and the figures comparing them."""
 
     design: TetherDesign
-    linear: Response | None
-    nonlinear: Response | None
+    linear: TimeHistory | None
+    nonlinear: TimeHistory | None
     metrics: dict
 
 

@@ -138,7 +138,7 @@ class TrioResult(Verdict):
                 "nonlinear": {"orbits": d.hold.orbits, "periods": d.hold.orbits, "last_orbits": LAST_ORBITS,
                               **self.worst, "completed": all(k.metrics["completed"] for k in self.cases),
                               "cases": [k.to_dict() for k in self.cases]},
-                "open_loop": {"case": "in-plane", "completed_orbits": float(self.open_loop.tau[-1] / (2 * math.pi)),
+                "open_loop": {"case": "in-plane", "completed_orbits": float(self.open_loop.t_orbits[-1]),
                               "error": self.open_loop.error},
                 "capture": self.capture})
         out["control"] = ctl

@@ -15,6 +15,7 @@ initial states advance together, one batched CVODES call per step
 (`lincoulomb.core.integrate.batch_step`).
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
@@ -24,7 +25,7 @@ import numpy as np
 from ..core.gravity import differential_gravity
 from ..core.errors import ParameterError
 
-__all__ = ["NonlinearTrio", "nonlinear_model", "initial_state", "perturbation_size", "TrioRun", "simulate",
+__all__ = ["NonlinearTrio", "nonlinear_model", "initial_state", "perturbation_size", "simulate",
            "metrics", "largest_captured", "STEP_TOLERANCES"]
 
 #: CVODES tolerances of the closed-loop steps (state of order one in these units).
@@ -77,12 +78,13 @@ class NonlinearTrio:
         x, _, _, hill = self._sym
         return ca.Function("trio_hill", [x], [hill])
 
-    def step(self, dt):
-        """A CVODES integrator over one control step ``dt`` (1/Omega) with the products as parameters."""
-        from ..core.integrate import integrator
+    @cached_property
+    def loop(self):
+        """The plant under products held over each control step (`lincoulomb.core.sampled.SampledLoop`)."""
+        from ..core.sampled import SampledLoop
 
         x, p, ode, _ = self._sym
-        return integrator("trio_step", {"x": x, "p": p, "ode": ode}, tf=dt, **STEP_TOLERANCES)
+        return SampledLoop("trio", x, p, ode, **STEP_TOLERANCES)
 
 
 def nonlinear_model(tether, product_scale):
@@ -134,21 +136,6 @@ def perturbation_size(tether, dr12=0.0, dr23=0.0, psi=0.0, bend_in=0.0, theta=0.
     return float(np.max(np.linalg.norm(craft(x1) - craft(x0), axis=1)))
 
 
-@dataclass(frozen=True)
-class TrioRun:
-    """History of one closed-loop (or open-loop) run at the control instants.
-
-    ``hill`` (12, n + 1): Hill-frame relative state (`lincoulomb.trio.linear.STATES`); ``charges`` (n, 3) [C];
-    ``saturated`` (n,); ``error``: why the run stopped early, or None.
-    """
-
-    tau: np.ndarray
-    hill: np.ndarray
-    charges: np.ndarray
-    saturated: np.ndarray
-    error: str | None = None
-
-
 #: A run stops when a separation leaves [COLLISION_FRACTION, ESCAPE_FACTOR] times its equilibrium value.
 ESCAPE_FACTOR = 10.0
 
@@ -156,74 +143,70 @@ ESCAPE_FACTOR = 10.0
 def simulate(model, law, equilibrium, x0, orbits, open_loop=False, use_null_space=True):
     """Integrate the tether under the sampled law from nonlinear states ``x0`` (18 or 18 x N).
 
+    The runs advance together on the sampled-data engine (`lincoulomb.core.sampled.SampledLoop`).
+
     Returns
     -------
-    list of TrioRun
-        One per initial state; a failing run (integrator, collision, escape) keeps its history with ``error``.
+    list of TimeHistory
+        One per initial state (`lincoulomb.invariant.hold.run_history`: the Hill-frame ``s``, ``u`` and their
+        rates, the held charges ``q``, the products, ``saturated``, the scaled Hill-frame state ``hill``); a
+        failing run (integrator, collision, escape) keeps its history with ``error``.
     """
-    from ..core.integrate import COLLISION_FRACTION, batch_step
+    from ..core.integrate import COLLISION_FRACTION
     from ..invariant.allocate import ProductAllocator
+    from ..invariant.hold import run_history
     from .linear import IN_PLANE
 
     t = model.tether
-    xs = np.asarray(x0, dtype=float).reshape(18, -1).copy()
+    xs = np.asarray(x0, dtype=float).reshape(18, -1)
     count = xs.shape[1]
     total = int(round(orbits * law.steps))
-    step = model.step(law.dt)
     qs = model.product_scale
     p0 = np.asarray(equilibrium.products) / qs
     y0 = np.array([1.0, 0, 0, t.chi, 0, 0, 0, 0, 0, 0, 0, 0])
     idx = list(IN_PLANE)
     seps0 = np.array([1.0, t.chi])
     allocators = [ProductAllocator(equilibrium.null, law.q_max, use_null_space) for _ in range(count)]
-    hill = np.full((count, 12, total + 1), np.nan)
-    hill[:, :, 0] = np.array(model.hill(xs)).reshape(12, -1).T
-    charges = np.zeros((count, total, 3))
-    saturated = np.zeros((count, total), dtype=bool)
-    done = np.zeros(count, dtype=int)
-    errors = [None] * count
-    active = list(range(count))
-    for k in range(total):
-        if not active:
-            break
-        ps = np.zeros((3, len(active)))
-        for col, j in enumerate(active):
+
+    def controller(k, time, x, runs):
+        ys = np.array(model.hill(x)).reshape(12, -1)
+        out = {"charges": np.zeros((len(runs), 3)), "realized": np.zeros((len(runs), 3)),
+               "saturated": np.zeros((len(runs), 1))}
+        for col, j in enumerate(runs):
             if open_loop:
-                charges[j, k], ps[:, col] = equilibrium.charges, p0
+                out["charges"][col], out["realized"][col] = equilibrium.charges, p0 * qs
                 continue
-            z = (hill[j, :, k] - y0)[idx]
+            z = (ys[:, col] - y0)[idx]
             a = allocators[j].solve((p0 - law.gain @ z) * qs)
-            charges[j, k], saturated[j, k] = a.charges, a.saturated
-            ps[:, col] = a.products / qs
-        new, failures = batch_step(step, xs[:, active], ps, "three-craft tether step")
-        ys = np.array(model.hill(np.nan_to_num(new))).reshape(12, -1)
-        still = []
-        for col, j in enumerate(active):
-            if failures is not None and failures[col] is not None:
-                errors[j] = f"step {k + 1}: {failures[col]}"
-                continue
-            y = ys[:, col]
-            if not np.all(np.isfinite(new[:, col])) or not np.all(np.isfinite(y)):
-                errors[j] = f"a non-finite state appeared at step {k + 1}"
-                continue
-            xs[:, j] = new[:, col]
-            hill[j, :, k + 1] = y
-            done[j] = k + 1
-            seps = np.array([np.linalg.norm(y[0:3]), np.linalg.norm(y[3:6])]) / seps0
+            out["charges"][col], out["saturated"][col], out["realized"][col] = a.charges, a.saturated, a.products
+        return out["realized"].T / qs, out
+
+    def events(time, x, runs):
+        found = []
+        for col in range(x.shape[1]):
+            seps = np.array([np.linalg.norm(x[6:9, col]), np.linalg.norm(x[9:12, col])]) / seps0
             if np.any(seps < COLLISION_FRACTION):
-                errors[j] = f"craft collide at {(k + 1) / law.steps:.3g} orbits"
+                found.append(f"craft collide at {time / (2 * math.pi):.3g} orbits")
             elif np.any(seps > ESCAPE_FACTOR):
-                errors[j] = f"the tether flies apart at {(k + 1) / law.steps:.3g} orbits"
+                found.append(f"the tether flies apart at {time / (2 * math.pi):.3g} orbits")
             else:
-                still.append(j)
-        active = still
-    tau = np.arange(total + 1) * law.dt
-    return [TrioRun(tau[:done[j] + 1], hill[j, :, :done[j] + 1], charges[j, :done[j]], saturated[j, :done[j]],
-                    errors[j]) for j in range(count)]
+                found.append(None)
+        return found
+
+    runs = model.loop.run(xs, np.arange(total + 1) * law.dt, controller, events=events,
+                          time_unit=(1 / (2 * math.pi), " orbits"))
+    out = []
+    for run in runs:
+        hill = np.array(model.hill(run.states)).reshape(12, -1) if run.states.shape[1] else np.empty((12, 0))
+        if run.error is None and not np.all(np.isfinite(hill)):
+            run = dataclasses.replace(run, error="a non-finite state appeared")
+        out.append(run_history(dataclasses.replace(run, states=hill), t.length, 1.0 / t.orbit_rate, t.orbit_period,
+                               "held three-craft tether", "Hill frame", "hill"))
+    return out
 
 
 def metrics(tether, run, last_orbits=2.0):
-    """Errors over the last orbits of a `TrioRun`, and the charge use over the whole run.
+    """Errors over the last orbits of a run (its `TimeHistory`), and the charge use over the whole run.
 
     Returns
     -------
@@ -233,7 +216,7 @@ def metrics(tether, run, last_orbits=2.0):
         ``max_collinearity_error_m`` (craft 2's distance from the line 1-3), split into
         ``max_bend_in_plane_m`` and ``max_bend_out_of_plane_m``, ``max_abs_charge_uC``, ``saturated_fraction``.
     """
-    y, tau = run.hill, run.tau
+    y, tau = run.hill.T, run.t * tether.orbit_rate
     sel = tau >= tau[-1] - last_orbits * 2 * math.pi - 1e-9
     length = tether.length
     s, u = y[0:3].T * length, y[3:6].T * length
@@ -241,7 +224,9 @@ def metrics(tether, run, last_orbits=2.0):
     line = s + u
     ell = line / np.linalg.norm(line, axis=1)[:, None]
     off = s - np.sum(s * ell, axis=1)[:, None] * ell
-    q = np.abs(run.charges)
+    applied = run.t.size - 1
+    q = np.abs(run.q[:applied]) * 1e-6
+    saturated = run.saturated[:applied]
     return {"completed": run.error is None, "error": run.error, "orbits": float(tau[-1] / (2 * math.pi)),
             "max_separation_error_m": float(max(np.max(np.abs(r12[sel] - tether.separations[0])),
                                                 np.max(np.abs(r23[sel] - tether.separations[1])))),
@@ -252,7 +237,7 @@ def metrics(tether, run, last_orbits=2.0):
             "max_bend_in_plane_m": float(np.max(np.abs(off[sel, 1]))),
             "max_bend_out_of_plane_m": float(np.max(np.abs(off[sel, 2]))),
             "max_abs_charge_uC": float(q.max() * 1e6) if q.size else None,
-            "saturated_fraction": float(np.mean(run.saturated)) if run.saturated.size else 0.0}
+            "saturated_fraction": float(np.mean(saturated)) if saturated.size else 0.0}
 
 
 def largest_captured(model, law, equilibrium, perturbation, lo, hi, orbits=4.0, tol=0.05, limits=None, batch=3,

@@ -16,7 +16,7 @@ _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
 
 def _errors(tether, run):
     y = run.hill
-    s, u = y[0:3].T * tether.length, y[3:6].T * tether.length
+    s, u = y[:, 0:3] * tether.length, y[:, 3:6] * tether.length
     sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - tether.separations[0]),
                      np.abs(np.linalg.norm(u, axis=1) - tether.separations[1]))
     line = s + u
@@ -34,13 +34,13 @@ def hold_error_figure(result, title=""):
     axes = fig.subplots(5, 1, sharex=True)
     floor = 1e-16
     for k, case in enumerate(result.cases):
-        time = case.run.tau / (2 * np.pi)
+        time = case.run.t_orbits
         for ax, (label, err) in zip(axes, _errors(t, case.run).items()):
             ax.semilogy(time, np.maximum(err, floor), color=_COLOURS[k % 4], lw=1.0, label=f"closed loop, {case.name}")
             ax.set_ylabel(label, fontsize=8)
     ol = result.open_loop
     for ax, err in zip(axes, _errors(t, ol).values()):
-        ax.semilogy(ol.tau / (2 * np.pi), np.maximum(err, floor), "k--", lw=1.2, label="open loop, in-plane")
+        ax.semilogy(ol.t_orbits, np.maximum(err, floor), "k--", lw=1.2, label="open loop, in-plane")
         ax.set_ylim(floor, None)
         ax.grid(True, which="major", alpha=0.3)
     axes[-1].set_xlabel("time [orbits]")
@@ -56,16 +56,18 @@ def hold_charge_figure(result, title=""):
     run, law = case.run, result.law
     fig = new_figure(figsize=(8.0, 4.6))
     ax = fig.subplots()
-    time = run.tau[:-1] / (2 * np.pi)
+    steps = run.t.size - 1
+    time = run.t_orbits[:steps]
+    saturated = run.saturated[:steps]
     colours = ("tab:blue", "tab:orange", "tab:green")
     for k in range(3):
-        ax.step(time, run.charges[:, k] * 1e6, where="post", color=colours[k], lw=1.0, label=f"$q_{k + 1}$")
+        ax.step(time, run.q[:steps, k], where="post", color=colours[k], lw=1.0, label=f"$q_{k + 1}$")
         ax.axhline(result.equilibrium.charges[k] * 1e6, color=colours[k], ls=":", lw=0.8)
     for sign in (1, -1):
         ax.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
                    label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
-    if run.saturated.any():
-        ax.plot(time[run.saturated], np.full(int(run.saturated.sum()), law.q_max * 1e6), "rv", ms=3,
+    if saturated.any():
+        ax.plot(time[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3,
                 label="saturated")
     ax.set_xlabel("time [orbits]")
     ax.set_ylabel("charge [uC]")

@@ -34,13 +34,17 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from ...core.coulomb import debye_factor
+from ...core.coulomb import debye_factor, shielding
 from ...core.gravity import differential_gravity
 
-__all__ = ["TetherModel", "tether_model", "STATE_SIZE"]
+__all__ = ["TetherModel", "tether_model", "STATE_SIZE", "PARAMETERS"]
 
 #: R (3), R' (3), rho (3), rho' (3)
 STATE_SIZE = 12
+#: The model's parameters when it is built parametric (`tether_model`): the mass fractions m1/M and
+#: m2/M, the Coulomb scale mu_r0/mu_r (the law's charge is sized for the nominal reduced mass), and the
+#: Debye ratio L_ref/lambda of the plasma (0: vacuum).
+PARAMETERS = ("w1", "w2", "coulomb_scale", "debye_ratio")
 
 
 def _norm(v):
@@ -57,55 +61,81 @@ class TetherModel:
         State (12): R, R', rho, rho' (R in r_c, rho in L_ref, time in 1/Omega).
     q : casadi.SX
         Charge product relative to |Q_ref|: Q / |Q_ref| (Q_ref of Eq. 7).
+    p : casadi.SX
+        The `PARAMETERS` of a parametric model (empty otherwise).
     ode : casadi.SX
-        dx/dtau for a given q.
+        dx/dtau for given q (and p).
     gravity_ode : casadi.SX
-        dx/dtau with the Coulomb term removed (exact kinematic derivative of the
-        Hill-frame coordinates does not depend on q).
+        dx/dtau of the nominal formation with the Coulomb term removed (the exact kinematic
+        derivative of the Hill-frame coordinates does not depend on q).
     hill : casadi.Function
         x -> (L/L_ref, psi, theta, L'/L_ref, psi', theta'), the exact spherical
         coordinates of rho in the Hill frame of the actual centre of mass
-        (Natarajan & Schaub, Eq. 9 inverted, no small angles).
+        (Natarajan & Schaub, Eq. 9 inverted, no small angles), with the nominal masses' kinematics.
     """
 
     x: ca.SX
     q: ca.SX
+    p: ca.SX
     ode: ca.SX
     gravity_ode: ca.SX
     hill: ca.Function
     hill_expr: ca.SX
 
 
-def tether_model(formation, gravity=True):
+def _dynamics(x, q, mu, masses, offsets, coulomb_scale, shield_of):
+    """dx/dtau of Eq. (48) in canonical units.
+
+    ``masses`` (m1, m2, M) weight the craft's gravity in the centre of mass's (m1 r1 + m2 r2)/M;
+    ``offsets`` (o1, o2) place the craft at r1 = R + o2 rho, r2 = R - o1 rho (o_i = eps m_i/M);
+    ``shield_of(l)`` is the Debye factor at l = L/L_ref.
+    """
+    big_r, big_v, rho, rho_dot = x[0:3], x[3:6], x[6:9], x[9:12]
+    m1, m2, total = masses
+    r1 = big_r + offsets[1] * rho
+    r2 = big_r - offsets[0] * rho
+    n1, n2 = _norm(r1), _norm(r2)
+    com_acc = -mu * (m1 * r1 / n1**3 + m2 * r2 / n2**3)
+    if not (isinstance(total, float) and total == 1.0):
+        com_acc = com_acc / total
+    length = _norm(rho)
+    # r1 - r2 = eps rho in units of r_c; (g1 - g2) / eps is the acceleration of rho in L_ref Omega^2
+    grav_rel = differential_gravity(r1, r2, rho, mu)
+    coulomb = 3.0 * coulomb_scale * q * shield_of(length) * rho / length**3
+    return ca.vertcat(big_v, com_acc, rho_dot, grav_rel + coulomb), ca.vertcat(big_v, com_acc, rho_dot, grav_rel)
+
+
+def tether_model(formation, gravity=True, parametric=False):
     """Build the nonlinear tether model of a `lincoulomb.TwoCraftFormation`.
 
     Parameters
     ----------
     formation : TwoCraftFormation
-        Its ``debye_length`` (None: no shielding) sets the Debye factor.
+        Its ``debye_length`` (None: no shielding) sets the Debye factor of the nominal model.
     gravity : bool
         False switches gravity off (for the invariants of internal forces).
+    parametric : bool
+        Make the masses, the Coulomb scale and the plasma inputs (`PARAMETERS`, the symbol ``p``): the
+        robustness studies fly perturbed formations with this one model. The Hill coordinates keep the
+        nominal masses' kinematics (what the craft measure does not depend on the masses).
     """
     big_m = formation.total_mass
     eps = formation.separation / formation.orbit_radius
     mu = formation.mu / (formation.orbit_rate**2 * formation.orbit_radius**3) if gravity else 0.0
     x = ca.SX.sym("x", STATE_SIZE)
     q = ca.SX.sym("q")
-    big_r, big_v, rho, rho_dot = x[0:3], x[3:6], x[6:9], x[9:12]
-    r1 = big_r + eps * formation.m2 / big_m * rho
-    r2 = big_r - eps * formation.m1 / big_m * rho
-    n1, n2 = _norm(r1), _norm(r2)
-    com_acc = -mu * (formation.m1 * r1 / n1**3 + formation.m2 * r2 / n2**3) / big_m
-    length = _norm(rho)
-    # r1 - r2 = eps rho in units of r_c; (g1 - g2) / eps is the acceleration of rho in L_ref Omega^2
-    grav_rel = differential_gravity(r1, r2, rho, mu)
-    shield = debye_factor(length * formation.separation, formation.debye_length)
-    coulomb = 3.0 * q * shield * rho / length**3
-    ode = ca.vertcat(big_v, com_acc, rho_dot, grav_rel + coulomb)
-    gravity_ode = ca.vertcat(big_v, com_acc, rho_dot, grav_rel)
+    masses = (formation.m1, formation.m2, big_m)
+    offsets = (eps * formation.m1 / big_m, eps * formation.m2 / big_m)
+    ode, gravity_ode = _dynamics(x, q, mu, masses, offsets, 1.0,
+                                 lambda length: debye_factor(length * formation.separation, formation.debye_length))
+    p = ca.SX.sym("p", 0)
+    if parametric:
+        p = ca.SX.sym("p", len(PARAMETERS))
+        ode, _ = _dynamics(x, q, mu, (p[0], p[1], 1.0), (eps * p[0], eps * p[1]), p[2],
+                           lambda length: shielding(p[3] * length))
     hill_expr = _hill_coordinates(x, gravity_ode)
     hill = ca.Function("hill", [x], [hill_expr], ["x"], ["hill"])
-    return TetherModel(x=x, q=q, ode=ode, gravity_ode=gravity_ode, hill=hill, hill_expr=hill_expr)
+    return TetherModel(x=x, q=q, p=p, ode=ode, gravity_ode=gravity_ode, hill=hill, hill_expr=hill_expr)
 
 
 def _hill_coordinates(x, kinematic_ode):

@@ -22,15 +22,17 @@ import numpy as np
 from ...core.allocation import two_craft_charges
 from ...core.errors import ParameterError, SimulationError
 from ...core.integrate import (COLLISION_FRACTION, check_collision, check_finite, evaluate, evaluate_batch,
-                               integrator, quiet, solve)
-from ..formation import equal_magnitude_charges
-from ..response import Response, time_grid
+                               integrator, solve)
+from ...core.sampled import SampledLoop
+from ..laws.command import charge_command
+from ..response import tether_history, time_grid
 from ..stability import coupled_poles
 from .equations import tether_model
 from .equilibrium import reference_equilibrium
 from .kinematics import initial_state
 
 if TYPE_CHECKING:
+    from ...core.history import TimeHistory
     from ..params import InitialState, TetherDesign
 
 __all__ = ["Simulator", "integrate", "nonlinear_response", "nonlinear_responses"]
@@ -48,7 +50,8 @@ class Simulator:
     settings : SimulationSettings
         Integrator plugin and tolerances.
     control_steps : array, optional
-        Canonical times of the sample-and-hold instants; None for continuous control.
+        Canonical times of the sample-and-hold instants; None for continuous control. Sampled control
+        runs on the sampled-data engine (`lincoulomb.core.sampled.SampledLoop`).
     stiffness : float, optional
         Largest |closed-loop pole| in 1/Omega; a non-stiff loop is integrated with
         functional iteration (`lincoulomb.core.integrate.options`).
@@ -80,13 +83,13 @@ class Simulator:
         self.delay, self.initial_command = int(delay), initial_command
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
-        self.q_map = ca.Function("q_law_map", [model.x], [q_expr, q_applied]).map(self.tau.size)
         self.hill_map = model.hill.map(self.tau.size)
         tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol, "stiffness": stiffness}
         ode = model.ode
         if collision_fraction is not None:
             alive = ca.dot(model.x[6:9], model.x[6:9]) > collision_fraction**2
             ode = ca.if_else(alive, ode, ca.SX.zeros(ode.shape))
+        self.loop = None
         if control_steps is None:
             ode = ca.substitute(ode, model.q, q_applied)
             self.flow = integrator("nonlinear_tether", {"x": model.x, "ode": ode}, self.tau[1:],
@@ -98,17 +101,14 @@ class Simulator:
             post = ca.Function("tether_post", [model.x], [ca.vertcat(model.hill_expr, q_expr, q_applied)])
             self.whole = ca.Function("tether_whole", [x0], [traj, post.map(self.tau.size)(traj)],
                                      ["x0"], ["states", "post"])
-            self.events = None
         else:
-            # one integrator over s in [0, 1] with the duration h and the held q as parameters
-            h, q_held = ca.SX.sym("h"), ca.SX.sym("q_held")
-            ode = h * ca.substitute(ode, model.q, q_held)
-            self.flow = integrator("nonlinear_tether_held", {"x": model.x, "p": ca.vertcat(q_held, h), "ode": ode},
-                                   method=settings.integrator, **tolerances)
+            # the held charge and, carried along for the record, the latest command
+            held = ca.SX.sym("held", 2)
+            self.loop = SampledLoop("nonlinear_tether_held", model.x, held, ca.substitute(ode, model.q, held[0]),
+                                    method=settings.integrator, **tolerances)
             control_steps = np.asarray(control_steps, dtype=float)
-            self.events = np.union1d(self.tau, control_steps[control_steps <= self.tau[-1]])
-            self.is_control = np.isin(self.events, control_steps)
-            self.is_output = np.isin(self.events, self.tau)
+            self.control_steps = control_steps[control_steps <= self.tau[-1]]
+            self.q_many = {}
 
     def _shapes(self, x0):
         return (self.tau.size, np.size(x0)), (self.tau.size, 8)
@@ -123,12 +123,11 @@ class Simulator:
     def run_batch(self, x0s, threads=2):
         """`run` for many initial states (rows of ``x0s``) at once; a failing run gives its SimulationError.
 
-        Continuous control only (sampled control runs them one after the other).
         Each result equals the single run's.
         """
         x0s = np.atleast_2d(np.asarray(x0s, dtype=float))
-        if self.events is not None:
-            return [_outcome(self.run, x0) for x0 in x0s]
+        if self.loop is not None:
+            return [_outcome(self._finish, run) for run in self._sampled(x0s)]
         results = evaluate_batch(self.whole, x0s, self._shapes(x0s[0]), threads)
         return [_outcome(self._unpack, out, x0) for out, x0 in zip(results, x0s)]
 
@@ -138,34 +137,40 @@ class Simulator:
         q1, q2 = two_craft_charges(command / self.bound, 1.0)       # units where q_max = 1
         return float(q1 * q2) * self.bound
 
+    def _commands(self, xs):
+        count = xs.shape[1]
+        if count not in self.q_many:
+            self.q_many[count] = self.q_fun.map(count)
+        return np.asarray(self.q_many[count](xs)).ravel()
+
+    def _sampled(self, x0s):
+        """The sampled-control runs of the initial states (rows of ``x0s``) on the sampled-data engine."""
+        pending = [[self.initial_command] * self.delay for _ in range(len(x0s))]   # computed, not yet applied
+
+        def controller(k, t, xs, runs):
+            commands = self._commands(xs)
+            held = np.empty((2, len(runs)))
+            for col, j in enumerate(runs):
+                pending[j].append(float(commands[col]))
+                held[:, col] = self._held(pending[j].pop(0)), commands[col]
+            return held
+
+        return self.loop.run(x0s.T, self.control_steps, controller, output_times=self.tau,
+                             time_unit=(1 / (2 * np.pi), " orbits"))
+
+    def _finish(self, run):
+        if run.error is not None:
+            raise SimulationError(run.error)
+        states = check_finite(run.states, self.tau / (2 * np.pi), " orbits")
+        return states, self.hill(states), run.inputs[1].copy(), run.inputs[0].copy()
+
     def run(self, x0):
         """States (12, n) at the output times, their Hill coordinates (6, n), and the commanded and applied
         Q/|Q_ref| there."""
         x0 = np.asarray(x0, dtype=float)
-        t_orbits = self.tau / (2 * np.pi)
-        if self.events is None:
+        if self.loop is None:
             return self._unpack(evaluate(self.whole, x0, self._shapes(x0)), x0)
-        x = x0.copy()
-        command = float(self.q_fun(x))
-        pending = [self.initial_command] * self.delay + [command]    # computed, not yet applied
-        held = self._held(pending.pop(0))
-        states, commanded, applied = [x.copy()], [command], [held]
-        with quiet():
-            for k in range(1, self.events.size):
-                x = np.asarray(_step(self.flow, x, [held, self.events[k] - self.events[k - 1]])).ravel()
-                if not np.all(np.isfinite(x)):
-                    raise SimulationError(f"a non-finite state appeared at t = {self.events[k] / (2 * np.pi):.3f} "
-                                          "orbits")
-                if self.is_control[k]:
-                    command = float(self.q_fun(x))
-                    pending.append(command)
-                    held = self._held(pending.pop(0))
-                if self.is_output[k]:
-                    states.append(x.copy())
-                    commanded.append(command)
-                    applied.append(held)
-        states = check_finite(np.array(states).T, t_orbits, " orbits")
-        return states, self.hill(states), np.array(commanded), np.array(applied)
+        return self._finish(self._sampled(x0[None, :])[0])
 
     def hill(self, states):
         """Exact (L/L_ref, psi, theta and their tau-rates) of each output state."""
@@ -190,10 +195,7 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     control_steps = None
     if settings.control_period is not None:
         control_steps = np.arange(0.0, tau_end + 1e-12, settings.control_period * formation.orbit_rate)
-    hill = model.hill_expr
-    z = (hill[1], hill[4], hill[0] - 1.0, hill[3])
-    # only the measured states enter: the PD law never builds the psi expressions into the ODE
-    q_expr = q_eq - sum((k * zk for k, zk in zip(gain, z) if k != 0.0), ca.SX(0))
+    q_expr = charge_command(gain, q_eq, model.hill_expr)
     return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction, delay,
                      q_eq if delay else None)
 
@@ -203,13 +205,6 @@ def _outcome(fn, *args):
         return fn(*args)
     except SimulationError as exc:
         return exc
-
-
-def _step(flow, x0, p):
-    try:
-        return flow(x0=x0, p=p)["xf"]
-    except RuntimeError:
-        return solve(flow, x0=x0, p=p)["xf"]      # again, to raise the SimulationError with the reason
 
 
 def _simulator(design, orbits, gravity, collision_fraction, delay=0):
@@ -238,17 +233,16 @@ def _response(design, t, outcome, collision_fraction):
     check_collision(length, formation.separation, t / formation.orbit_period, " orbits", collision_fraction)
     w = formation.orbit_rate
     q_scale = abs(formation.reference_charge_product)
-    product = applied * q_scale
-    q1, q2 = equal_magnitude_charges(product)
-    return Response(t=t, orbit_period=formation.orbit_period, dL=length - formation.separation,
-                    psi=hill[1], theta=hill[2], dL_dot=hill[3] * formation.separation * w,
-                    psi_dot=hill[4] * w, theta_dot=hill[5] * w, charge_product=product, q1=q1, q2=q2,
-                    commanded_charge_product=None if design.max_abs_charge is None else commanded * q_scale)
+    states = {"dL": length - formation.separation, "psi": hill[1], "theta": hill[2],
+              "dL_dot": hill[3] * formation.separation * w, "psi_dot": hill[4] * w, "theta_dot": hill[5] * w}
+    return tether_history(t, formation.orbit_period, states, applied * q_scale,
+                          None if design.max_abs_charge is None else commanded * q_scale,
+                          hold=design.simulation.control_period is not None, title="nonlinear")
 
 
 def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravity: bool = True,
-                       collision_fraction: float = COLLISION_FRACTION, delay: int = 0) -> Response:
-    """Simulate a design with the nonlinear inertial model (Eq. 48) and return a `Response`.
+                       collision_fraction: float = COLLISION_FRACTION, delay: int = 0) -> TimeHistory:
+    """Simulate a design with the nonlinear inertial model (Eq. 48) and return its `lincoulomb.core.history.TimeHistory`.
 
     Parameters
     ----------
@@ -279,7 +273,7 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
 
 def nonlinear_responses(design: TetherDesign, initials: Sequence[InitialState], orbits: float | None = None,
                         gravity: bool = True, collision_fraction: float = COLLISION_FRACTION,
-                        threads: int = 2) -> list[Response | SimulationError]:
+                        threads: int = 2) -> list[TimeHistory | SimulationError]:
     """`nonlinear_response` of ``design`` from many initial states at once (the batch runner).
 
     Parameters
@@ -294,7 +288,7 @@ def nonlinear_responses(design: TetherDesign, initials: Sequence[InitialState], 
     Returns
     -------
     list
-        One `Response` per initial state, or the `SimulationError` of a run that
+        One `TimeHistory` per initial state, or the `SimulationError` of a run that
         failed. Every response equals the one `nonlinear_response` gives for that
         initial state (a test asserts it).
     """
