@@ -81,6 +81,21 @@ def test_sampled_control_holds_the_voltages_between_control_instants(design):
     assert errors[1] / errors[2] == pytest.approx(2.0, rel=0.25)
 
 
+def test_sampled_control_allocates_within_the_voltage_limit(design):
+    """Sampled, the flight computer allocates the command within the voltage limit (the voltage-bounded OSQP
+    allocator for unequal spheres, the closed form for equal ones): the held potentials never exceed it, and
+    at a limit that binds the potentials sit on it."""
+    for radii in (((1.0,), (1.0,)), ((1.0,), (1.3,))):
+        act = dataclasses.replace(design.actuator, sphere_radii_m=radii, max_abs_voltage_kV=12.8)
+        held = dataclasses.replace(design, actuator=act, simulation=dataclasses.replace(
+            design.simulation, control_period=120.0))
+        h = actuator_response(held, orbits=0.3)
+        peak = _figures(h, v_max=12.8e3)
+        # the held potentials stay within the limit up to the lag of the charges (1 s) behind them
+        assert peak["peak_voltage_kV"] <= 12.8 * (1 + 1e-3)
+        assert peak["peak_commanded_voltage_kV"] > 12.8 and peak["voltage_saturated_fraction"] > 0
+
+
 def test_check_reports_the_actuator(design):
     from lincoulomb import evaluate
 
@@ -178,9 +193,9 @@ def test_capture_grows_with_the_current_limit(design):
     captured = [c.largest_dL_m for _, _, c in study.rows]
     assert all(b >= a for a, b in zip(captured, captured[1:]))
     # well above the peak current the capture is the voltage-limited one of the design's own 10 uA
-    from lincoulomb.actuator.closedloop import capture_search
+    from lincoulomb.actuator.closedloop import capture_dL
 
-    assert captured[-1] == pytest.approx(capture_search(design, iterations=8).largest_dL_m, abs=1e-3)
+    assert captured[-1] == pytest.approx(capture_dL(design, iterations=8).largest_dL_m, abs=1e-3)
     # the design's manoeuvre converges exactly when the capture reaches its dL(0)
     for _, ok, c in study.rows:
         assert ok == (c.largest_dL_m is not None and c.largest_dL_m >= design.initial.dL)

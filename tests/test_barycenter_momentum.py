@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from lincoulomb.barycenter.elements import state_to_elements
 from lincoulomb.core.constants import J2_EARTH, R_EARTH
 from lincoulomb.barycenter.momentum import (ChargedFormation, initial_relative_states,
-                                            oeb_scaling, simulate_formation)
+                                            formation_summary, oeb_scaling, simulate_formation)
 from lincoulomb.core.constants import MU_EARTH
 from lincoulomb.core.errors import ParameterError
 
@@ -35,7 +35,7 @@ def test_initial_states_are_barycentric():
 
 
 def test_momentum_changes_only_by_the_gravity_torque(j2_run):
-    s = j2_run.summary()
+    s = formation_summary(j2_run)
     # J2 turns H by ~5e10 kg m^2/s in an orbit; one craft's Coulomb torque about the Earth moves
     # ~1e6 of it; the total changes by neither beyond the integrator's 1e-13 relative accuracy
     assert s["max_gravity_impulse_kg_m2_s"] > 1e10
@@ -47,7 +47,7 @@ def test_momentum_changes_only_by_the_gravity_torque(j2_run):
 
 def test_point_mass_gravity_exerts_no_torque():
     h = simulate_formation(TABLE1, formation(orbits=0.5, samples=51))
-    s = h.summary()
+    s = formation_summary(h)
     assert s["max_gravity_impulse_kg_m2_s"] < 1e-6 * s["max_craft_coulomb_impulse_kg_m2_s"]
     assert np.max(np.linalg.norm(h.H - h.H[0], axis=1)) < 1e-12 * s["H0_kg_m2_s"]
 
@@ -57,7 +57,7 @@ def test_charges_act_at_first_order(j2_run):
     moved = np.max(np.linalg.norm(j2_run.r - idle.r, axis=-1))
     assert moved > 5.0                                                       # metres, of ~30 m separations
     change = np.max(np.abs(j2_run.element_differences - idle.element_differences), axis=(0, 1))
-    s = j2_run.summary()["max_abs_oeb_sum"]
+    s = formation_summary(j2_run)["max_abs_oeb_sum"]
     # charging moves each craft's elements by first-order amounts, the mass-weighted sum far less
     assert np.all(change > 10 * s)
 

@@ -12,7 +12,7 @@ from lincoulomb.core.errors import ParameterError
 from lincoulomb.invariant import InvariantShape
 from lincoulomb.invariant.allocate import ProductAllocator, closed_form_charges, products_of
 from lincoulomb.invariant.control import reduced_model, sampled_model, sampled_momentum_offset
-from lincoulomb.invariant.hold import (design_hold_law, hold_metrics, largest_captured, perturbed_state,
+from lincoulomb.invariant.hold import (design_hold_law, hold_metrics, hold_capture, perturbed_state,
                                        simulate_hold)
 from lincoulomb.invariant.linearize import circular_model
 from lincoulomb.invariant.plant import ShapePlant
@@ -162,8 +162,8 @@ def test_capture_bisection_agrees_with_the_linear_momentum_offset(circular_law):
     """Without the feed-forward a mismatch dH holds the shape 0.8215 mm off per 1e-3 (linear prediction):
     the bisection over nonlinear runs for the largest dH held within 1 mm finds 1.217e-3."""
     law = circular_law
-    out = largest_captured(law, lambda a: perturbed_state(law.plant, dh=1e-3 * a), 0.2, 5.0, periods=2.0, tol=0.01,
-                           limits={"max_separation_error_m": 1e-3})
+    out = hold_capture(law, lambda a: perturbed_state(law.plant, dh=1e-3 * a), 0.2, 5.0, periods=2.0, tol=0.01,
+                       limits={"max_separation_error_m": 1e-3})
     z = sampled_momentum_offset(sampled_model(law.plant, law.steps), law.gains[0]) * 1e-3 * law.plant.h0
     predicted = 1e-3 / (np.max(np.abs(z[:2])) * law.plant.length)
     assert out["captured"] <= predicted * 1.01 and out["failed"] >= predicted * 0.99
@@ -176,7 +176,7 @@ def test_large_separation_errors_are_captured(circular_law):
     10 % charge margin); 5 m too short is held although the charges saturate for a fifth of the steps, 12 m too
     short is lost."""
     plant = circular_law.plant
-    longer = largest_captured(circular_law, lambda a: perturbed_state(plant, dr12=a), 0.1, 20.0, periods=5.0)
+    longer = hold_capture(circular_law, lambda a: perturbed_state(plant, dr12=a), 0.1, 20.0, periods=5.0)
     assert longer["captured"] == 20.0 and longer["failed"] is None
     held, lost = _metrics(circular_law, 5.0, {"dr12": -5.0}, {"dr12": -12.0})
     assert held["completed"] and held["max_separation_error_m"] < 0.05 and held["saturated_fraction"] > 0.1

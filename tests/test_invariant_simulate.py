@@ -83,8 +83,8 @@ def test_spinning_and_inertial_frames_agree():
     products = design_charges(CIRCULAR).products
     a = integrate(CIRCULAR, products, 7200.0, 40, frame="spinning")
     b = integrate(CIRCULAR, products, 7200.0, 40, frame="inertial")
-    assert np.max(np.abs(a.positions - b.positions)) < 1e-6
-    assert np.max(np.abs(a.velocities - b.velocities)) < 1e-9
+    assert np.max(np.abs(a.r - b.r)) < 1e-6
+    assert np.max(np.abs(a.v - b.v)) < 1e-9
 
 
 def test_kepler_design_separations():

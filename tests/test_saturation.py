@@ -86,9 +86,9 @@ def test_tighter_bound_fails_nonlinearly_while_linear_converges(paper_design):
 
 
 def test_bisections_in_lockstep_make_the_decisions_of_single_bisections(saturated):
-    from lincoulomb.tether.saturation import bisect_initial, bisect_initials
+    from lincoulomb.tether.saturation import capture_limits
 
     searches = [("dL", 25.0), ("psi", 1.2)]
-    together = bisect_initials(saturated, searches, iterations=6)
-    alone = [bisect_initial(saturated, field, limit, iterations=6) for field, limit in searches]
+    together = capture_limits(saturated, searches, rounds=6)
+    alone = [capture_limits(saturated, [search], rounds=6)[0] for search in searches]
     assert together == alone

@@ -24,7 +24,7 @@ lazy_exports(__name__, globals(), {
     "max_lag_nd": "lag",
     "lag_routh_array": "lag",
     "actuator_response": "closedloop",
-    "capture_search": "closedloop",
+    "capture_dL": "closedloop",
     "current_limit_study": "closedloop",
     "reference_voltages": "closedloop",
     "actuator_check": "analysis",

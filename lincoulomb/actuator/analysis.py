@@ -267,9 +267,9 @@ class ActuatorAnalysis:
         CaptureSearch`), None when the actuator loop is not simulated."""
         if self.check.nonlinear is None:
             return None
-        from .closedloop import capture_search
+        from .closedloop import capture_dL
 
-        return capture_search(self.design)
+        return capture_dL(self.design)
 
     @cached_property
     def current_limit(self) -> Any:

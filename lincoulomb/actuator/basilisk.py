@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.history import TimeHistory
 from ..core.version import __version__
 from .scenario_body import BODY
 
@@ -217,8 +218,7 @@ class BasiliskRun:
     """One Basilisk run of the scenario at one dynamics step."""
 
     step_s: float
-    t: np.ndarray                 # [s], every control period
-    dL: np.ndarray                # Basilisk's δL [m]
+    history: TimeHistory          # Basilisk's δL [m] at every control instant
     max_abs_diff_dL_m: float      # against lincoulomb at the same instants
     max_abs_voltage_V: float
     max_charge_drift: float       # largest |q(t) / q(t_k) - 1| of craft 1 within a control period (every step)
@@ -305,7 +305,9 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
         t, dl = dense["t_s"][instant], dense["dL_m"][instant]
         if not t_ref.size:
             t_ref, dl_ref = t, spline(t)
-        runs.append(BasiliskRun(step_s=float(step), t=t, dL=dl,
+        history = TimeHistory(t, {"dL": dl}, {"dL": "m"}, state_names=("dL",), labels={"dL": "δL"},
+                              period=numbers.orbit_period_s, title=f"Basilisk, step {step:g} s")
+        runs.append(BasiliskRun(step_s=float(step), history=history,
                                 max_abs_diff_dL_m=float(np.max(np.abs(dl - spline(t)))),
                                 max_abs_voltage_V=float(np.max(np.abs([dense["V1_kV"], dense["V2_kV"]]))) * 1e3,
                                 max_charge_drift=_charge_drift(dense["q1_uC"], index)))
@@ -316,15 +318,16 @@ def basilisk_comparison(design, steps_s=(20.0, 10.0, 5.0), orbits: float | None 
         order = float(np.polyfit(np.log(steps), np.log(errs), 1)[0])
         fine, coarse = sorted(runs, key=lambda r: r.step_s)[:2]
         ratio = coarse.step_s / fine.step_s
-        n = min(fine.t.size, coarse.t.size)
-        zero_step = (ratio * fine.dL[:n] - coarse.dL[:n]) / (ratio - 1.0)
-        extrapolated = float(np.max(np.abs(zero_step - spline(fine.t[:n]))))
+        f, c = fine.history, coarse.history
+        n = min(f.t.size, c.t.size)
+        zero_step = (ratio * f.dL[:n] - c.dL[:n]) / (ratio - 1.0)
+        extrapolated = float(np.max(np.abs(zero_step - spline(f.t[:n]))))
     drift = None
     if drift_effect:
         finest = min(runs, key=lambda r: r.step_s)
         other = module.run(finest.step_s, orbits * numbers.orbit_period_s, period,
-                           "charge" if hold == "voltage" else "voltage")["dL_m"][:finest.t.size]
-        drift = float(np.max(np.abs(other - finest.dL[:other.size])))
+                           "charge" if hold == "voltage" else "voltage")["dL_m"][:finest.history.t.size]
+        drift = float(np.max(np.abs(other - finest.history.dL[:other.size])))
     return BasiliskComparison(design=design.name, control_period_s=period, orbit_rate=numbers.orbit_rate,
                               orbits=orbits, t=t_ref, dL=dl_ref,
                               runs=tuple(runs), order=order, extrapolated_diff_dL_m=extrapolated,

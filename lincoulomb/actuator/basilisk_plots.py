@@ -16,9 +16,10 @@ def basilisk_comparison_figure(comparison, title=""):
     period = 2.0 * np.pi / comparison.orbit_rate
     ax_dl.plot(comparison.t / period, comparison.dL, "k-", lw=2.2, label="lincoulomb (CasADi, sampled)")
     for k, run in enumerate(comparison.runs):
-        ax_dl.plot(run.t / period, run.dL, "--", color=f"C{k}", lw=1.1, label=f"Basilisk, step {run.step_s:g} s")
-        n = min(run.t.size, comparison.t.size)
-        ax_diff.plot(run.t[:n] / period, (run.dL[:n] - comparison.dL[:n]) * 1e3, color=f"C{k}", lw=1.0,
+        h = run.history
+        ax_dl.plot(h.t / period, h.dL, "--", color=f"C{k}", lw=1.1, label=f"Basilisk, step {run.step_s:g} s")
+        n = min(h.t.size, comparison.t.size)
+        ax_diff.plot(h.t[:n] / period, (h.dL[:n] - comparison.dL[:n]) * 1e3, color=f"C{k}", lw=1.0,
                      label=f"step {run.step_s:g} s")
     ax_dl.set_xlabel("t [orbits]")
     ax_dl.set_ylabel("δL [m]")

@@ -23,9 +23,12 @@ with the two craft charges as two more states.  At every instant:
    with `TRACKING_TIME_S`.
 
 With ``simulation.control_period_s`` the law is sampled on the sampled-data engine
-(`lincoulomb.core.sampled`): at each control instant the potentials the commanded charges need at the
-measured separation are set, clipped, and held until the next; between instants the target charges follow
-the held potentials as the separation changes (the exported Basilisk scenario holds voltages the same way).
+(`lincoulomb.core.sampled`): at each control instant the flight computer allocates the commanded product
+within the voltage limit (the charges of least product error whose potentials stay within it:
+`lincoulomb.core.allocation`, in closed form for equal spheres, by the voltage-bounded OSQP allocator
+otherwise), sets those charges' potentials at the measured separation and holds them until the next
+instant; between instants the target charges follow the held potentials as the separation changes (the
+exported Basilisk scenario holds voltages the same way).
 
 The force is the point-charge force of the realised charges, exact for single spheres (the multi-sphere
 method with one sphere per craft: `lincoulomb.actuator.elastance.msm_forces` gives the same).  Craft
@@ -51,7 +54,7 @@ from .elastance import craft_elastance, two_sphere_charges, two_sphere_voltages
 if TYPE_CHECKING:
     from ..tether.params import TetherDesign
 
-__all__ = ["TRACKING_TIME_S", "actuator_response", "actuator_responses", "actuator_figures", "capture_search",
+__all__ = ["TRACKING_TIME_S", "actuator_response", "actuator_responses", "actuator_figures", "capture_dL",
            "reference_voltages", "CaptureSearch", "CurrentLimitStudy", "current_limit_study",
            "voltage_capture_separation"]
 
@@ -178,8 +181,9 @@ def _loop(formation, gain, q_eq, settings, tau_end, n_samples, actuator, collisi
     targets = ca.Function("actuator_targets", [model.x, held], [ca.vertcat(t1, t2)])
     if sampled:
         loop = SampledLoop("tether_actuator", xa, held, ode, **options)
-        command = ca.Function("actuator_command", [xa], [ca.vertcat(_clip(v1c, v_max), _clip(v2c, v_max))])
-        return {"loop": loop, "command": command, "post": post, "targets": targets, "tau": tau, "scale": scale}
+        law = ca.Function("actuator_law", [xa], [ca.vertcat(q_cmd * scale**2, length)])
+        return {"loop": loop, "law": law, "post": post, "targets": targets, "tau": tau, "scale": scale,
+                "spheres": (r1, r2, v_max, k_c)}
     flow = integrator("tether_actuator", {"x": xa, "ode": ode}, tau[1:], **options)
     x0 = ca.MX.sym("x0", xa.numel())
     traj = ca.horzcat(x0, flow(x0=x0)["xf"])
@@ -210,10 +214,31 @@ def _x0s(design, equilibrium, sim, initials):
     for initial in initials:
         x0 = initial_state(design.formation, initial, equilibrium)
         volts = np.zeros(2)
-        if "command" in sim:
-            volts = np.asarray(sim["command"](np.concatenate([x0, np.zeros(2)]))).ravel()
+        if "law" in sim:
+            product, length = np.asarray(sim["law"](np.concatenate([x0, np.zeros(2)]))).ravel()
+            volts = _held_voltages(sim["spheres"], product, length, None)
         out.append(np.concatenate([x0, np.asarray(sim["targets"](x0, volts)).ravel()]))
     return np.array(out)
+
+
+def _held_voltages(spheres, product, length, allocator):
+    """The potentials [V] a flight computer sets for the commanded product [C²] at the measured separation.
+
+    Within the voltage limit, the charges of least product error (`lincoulomb.core.allocation`): for equal
+    spheres in closed form (`two_craft_charges_voltage_bounded`, exact there), otherwise by the
+    voltage-bounded allocator; the potentials are then those charges' (V = S q), never beyond the limit.
+    """
+    from ..core.allocation import two_craft_charges, two_craft_charges_voltage_bounded
+
+    r1, r2, v_max, k_c = spheres
+    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
+    if v_max is None:
+        q = np.array(two_craft_charges(product), dtype=float)
+    elif r1 == r2 or allocator is None:
+        q = np.array(two_craft_charges_voltage_bounded(product, s, v_max), dtype=float)
+    else:
+        q = allocator.solve([product], elastance=s).charges
+    return s @ q
 
 
 def _history(design, t, states, post, collision_fraction, hold):
@@ -251,8 +276,17 @@ def _runs(design, initials, orbits, collision_fraction, threads=2):
         w = design.formation.orbit_rate
         control = np.arange(0.0, tau[-1] + 1e-12, design.simulation.control_period * w)
 
+        r1, r2, v_max, _ = sim["spheres"]
+        allocators = {}
+        if v_max is not None and r1 != r2:
+            from ..core.allocation import ChargeAllocator
+
+            allocators = {j: ChargeAllocator(2, None, v_max=v_max) for j in range(x0s.shape[0])}
+
         def controller(k, t_k, xs, runs):
-            return np.asarray(sim["command"].map(xs.shape[1])(xs))
+            laws = np.asarray(sim["law"].map(xs.shape[1])(xs)).reshape(2, -1)
+            return np.column_stack([_held_voltages(sim["spheres"], laws[0, col], laws[1, col], allocators.get(j))
+                                    for col, j in enumerate(runs)])
 
         runs = sim["loop"].run(x0s.T, control, controller, output_times=tau, time_unit=(1 / (2 * np.pi), " orbits"))
         for run in runs:
@@ -324,46 +358,31 @@ class CaptureSearch:
                 "orbits": self.orbits, "static_capture_dL_m": self.static_dL_m}
 
 
-def capture_search(design: TetherDesign, limit: float | None = None, iterations: int = 12,
-                   batch: int = 4) -> CaptureSearch:
-    """Largest initial δL that the actuator loop still captures: a multisection over nonlinear runs.
+def capture_dL(design: TetherDesign, limit: float | None = None, iterations: int = 12,
+               batch: int = 4) -> CaptureSearch:
+    """Largest initial δL that the actuator loop still captures.
 
-    Each round runs ``batch`` evenly spaced probes inside the current bracket at once (the CasADi map),
-    shrinking it by ``batch + 1``; convergence as `lincoulomb.tether.saturation.converges` (the last of
+    The capture search (`lincoulomb.core.capture.capture_search`): each round runs ``batch`` evenly spaced
+    probes inside the current bracket at once (the CasADi map), shrinking it by ``batch + 1``, until it is
+    narrower than 1e-4 L_ref; convergence as `lincoulomb.tether.saturation.converges` (the last of
     `CAPTURE_ORBITS` orbits within the libration residual band).
     """
+    from ..core.capture import capture_search
     from ..tether.saturation import converges
 
     limit = 2.0 * design.formation.separation if limit is None else float(limit)
 
-    def ok(values):
-        initials = [dataclasses.replace(design.initial, dL=v) for v in values]
+    def held(probes):
+        initials = [dataclasses.replace(design.initial, dL=v) for _, v in probes]
         results = actuator_responses(design, initials, orbits=CAPTURE_ORBITS)
         return [not isinstance(r, Exception) and converges(dataclasses.replace(design, initial=i), r)
                 for i, r in zip(initials, results)]
 
     l_max = voltage_capture_separation(design)
     static = None if l_max is None else l_max - design.formation.separation
-    first = ok([0.0, limit])
-    if not first[0]:
-        return CaptureSearch(None, None, limit, CAPTURE_ORBITS, static)
-    if first[1]:
-        return CaptureSearch(limit, None, limit, CAPTURE_ORBITS, static)
-    lo, hi = 0.0, limit
-    for _ in range(iterations):
-        probes = list(np.linspace(lo, hi, batch + 2)[1:-1])
-        verdicts = ok(probes)
-        new_lo, new_hi = lo, hi
-        for p, v in zip(probes, verdicts):
-            if v:
-                new_lo = p
-            else:
-                new_hi = p
-                break
-        lo, hi = new_lo, new_hi
-        if hi - lo < 1e-4 * design.formation.separation:
-            break
-    return CaptureSearch(lo, (lo, hi), limit, CAPTURE_ORBITS, static)
+    found = capture_search(held, [(0.0, limit)], batch=batch, rounds=iterations,
+                           abs_tol=1e-4 * design.formation.separation)[0]
+    return CaptureSearch(found.captured, found.bracket, limit, CAPTURE_ORBITS, static)
 
 
 #: Current limits of `current_limit_study`, as multiples of the peak |dq/dt| of the loop without a limit.
@@ -388,7 +407,7 @@ class CurrentLimitStudy:
 
 
 def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iterations: int = 10) -> CurrentLimitStudy:
-    """The capture search (`capture_search`) at current limits ``factors`` x the unlimited loop's peak current."""
+    """The capture search (`capture_dL`) at current limits ``factors`` x the unlimited loop's peak current."""
     from ..tether.saturation import converges
 
     act = design.actuator
@@ -403,7 +422,7 @@ def current_limit_study(design: TetherDesign, factors=CURRENT_FACTORS, iteration
             ok = converges(limited, actuator_response(limited, orbits=CAPTURE_ORBITS))
         except SimulationError:
             ok = False
-        rows.append((factor * peak, ok, capture_search(limited, iterations=iterations)))
+        rows.append((factor * peak, ok, capture_dL(limited, iterations=iterations)))
     return CurrentLimitStudy(unlimited_peak_A=peak, rows=tuple(rows))
 
 

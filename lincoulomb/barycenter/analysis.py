@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from ..core.verdict import Requirement, Verdict
 
-from .momentum import oeb_scaling
+from .momentum import formation_summary, oeb_scaling
 from .plots import fig1_deviations, fig2_rate_against_position, momentum_figure
 from .table2_study import table2
 
@@ -32,12 +32,12 @@ EXPONENT_RANGE = (1.8, 2.2)
 
 
 def _momentum_dict(scaling):
-    runs = {f"{h.scale:g}": h.summary() for h in scaling.histories}
-    base = min(scaling.histories, key=lambda h: abs(math.log(h.scale)))
-    summary = base.summary()
+    runs = {f"{s:g}": formation_summary(h) for s, h in zip(scaling.scales, scaling.histories)}
+    scale, base = scaling.reference()
+    summary = formation_summary(base)
     impulse = summary["max_craft_coulomb_impulse_kg_m2_s"]
     ratio = summary["max_momentum_residual_kg_m2_s"] / impulse if impulse > 0 else None   # None: no charges act
-    return {"reference_scale": base.scale, "reference_run": summary, "runs": runs,
+    return {"reference_scale": scale, "reference_run": summary, "runs": runs,
             "momentum_residual_over_craft_coulomb_impulse": ratio, "scaling": scaling.to_dict()}
 
 

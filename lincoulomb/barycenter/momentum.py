@@ -40,12 +40,13 @@ import numpy as np
 
 from ..core.constants import J2_EARTH, MU_EARTH, R_EARTH
 from ..core.coulomb import debye_factor
+from ..core.history import TimeHistory
 from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from .deviation import element_barycenter_residual
 from .params import ChargedFormation
 from .elements import ELEMENT_NAMES, check_elements, element_differences, elements_to_state, state_to_elements
 
-__all__ = ["ChargedFormation", "FormationHistory", "ScalingResult",
+__all__ = ["ChargedFormation", "SIGNALS", "formation_summary", "ScalingResult",
            "initial_relative_states", "charges_at", "simulate_formation", "oeb_scaling"]
 
 
@@ -164,82 +165,41 @@ def _build(formation, chief, scale, mu):
     return flow, grid / n, a, n, ell
 
 
-@dataclass(frozen=True)
-class FormationHistory:
-    """Output of `simulate_formation` at the output times ``t`` [s] (T of them, N craft).
+#: The signals of a charged formation's history: name -> (unit, label).
+SIGNALS = {"barycenter": ("m, m/s", "CB state (R_c, V_c)"), "r": ("m", "relative positions"),
+           "v": ("m/s", "relative velocities"), "charges": ("C", "charges"),
+           "H": ("kg m²/s", "total angular momentum (Eq. 31)"), "H_cb": ("kg m²/s", "angular momentum of the CB (Eq. 37)"),
+           "gravity_impulse": ("kg m²/s", "∫ gravity torque dt"), "coulomb_impulse": ("kg m²/s", "∫ Coulomb torque dt"),
+           "coulomb_craft_impulse": ("kg m²/s", "∫ each craft's Coulomb torque dt"),
+           "momentum_residual": ("kg m²/s", "H − H(0) − ∫ gravity torque dt"),
+           "cb_elements": ("m, rad", "osculating elements of the CB"),
+           "element_differences": ("m, rad", "craft elements − CB elements"), "oeb_sum": ("m, rad", "OEB sum S(t)")}
 
-    Attributes
-    ----------
-    barycenter : (T, 6)
-        CB state (R_c, V_c) [m, m/s].
-    r, v : (T, N, 3)
-        Relative positions and velocities [m, m/s].
-    charges : (T, N)
-        [C].
-    H, H_cb : (T, 3)
-        Total angular momentum (Eq. 31) and that of the CB, M R_c x V_c (Eq. 37) [kg m^2/s].
-    gravity_impulse, coulomb_impulse : (T, 3)
-        Time integrals of the gravity torque and of the total Coulomb torque [kg m^2/s].
-    coulomb_craft_impulse : (T, N, 3)
-        Time integral of each craft's Coulomb torque about the Earth's centre.
-    cb_elements : (T, 6)
-        Osculating elements of the CB.
-    element_differences : (T, N, 6)
-        Osculating elements of each craft minus those of the CB (angles wrapped).
-    oeb_sum : (T, 6)
-        S(t) = (1/M) sum m_i delta alpha_i (module docstring).
-    """
 
-    t: np.ndarray
-    masses: np.ndarray
-    barycenter: np.ndarray
-    r: np.ndarray
-    v: np.ndarray
-    charges: np.ndarray
-    H: np.ndarray
-    H_cb: np.ndarray
-    gravity_impulse: np.ndarray
-    coulomb_impulse: np.ndarray
-    coulomb_craft_impulse: np.ndarray
-    cb_elements: np.ndarray
-    element_differences: np.ndarray
-    oeb_sum: np.ndarray
-    scale: float = 1.0
-    period: float = float("nan")
+def formation_summary(history):
+    """Scalar measures of a charged formation's run (norms maximised over time)."""
 
-    @property
-    def t_orbits(self):
-        """Output times in orbits of the barycenter (2 pi / n)."""
-        return self.t / self.period
+    def peak(x):
+        return float(np.max(np.linalg.norm(x, axis=-1)))
 
-    @property
-    def momentum_residual(self):
-        """H(t) - H(0) - integral of the gravity torque [kg m^2/s]: zero if Coulomb forces are internal."""
-        return self.H - self.H[0] - self.gravity_impulse
-
-    def summary(self):
-        """Scalar measures of the run (norms maximised over time)."""
-
-        def peak(x):
-            return float(np.max(np.linalg.norm(x, axis=-1)))
-
-        d_first = self.element_differences - self.element_differences[0]
-        gaps = np.linalg.norm(self.r[:, :, None, :] - self.r[:, None, :, :], axis=-1)
-        iu = np.triu_indices(self.r.shape[1], 1)
-        return {
-            "H0_kg_m2_s": float(np.linalg.norm(self.H[0])),
-            "max_momentum_residual_kg_m2_s": peak(self.momentum_residual),
-            "max_gravity_impulse_kg_m2_s": peak(self.gravity_impulse),
-            "max_coulomb_impulse_kg_m2_s": peak(self.coulomb_impulse),
-            "max_craft_coulomb_impulse_kg_m2_s": float(np.max(np.linalg.norm(self.coulomb_craft_impulse, axis=-1))),
-            "max_H_minus_H_cb_kg_m2_s": peak(self.H - self.H_cb),
-            "max_abs_oeb_sum": np.max(np.abs(self.oeb_sum), axis=0),
-            "max_abs_element_difference": np.max(np.abs(self.element_differences), axis=(0, 1)),
-            "max_abs_element_difference_change": np.max(np.abs(d_first), axis=(0, 1)),
-            "min_separation_m": float(np.min(gaps[:, iu[0], iu[1]])),
-            "max_separation_m": float(np.max(gaps[:, iu[0], iu[1]])),
-            "max_abs_charge_C": float(np.max(np.abs(self.charges))),
-        }
+    h = history
+    d_first = h.element_differences - h.element_differences[0]
+    gaps = np.linalg.norm(h.r[:, :, None, :] - h.r[:, None, :, :], axis=-1)
+    iu = np.triu_indices(h.r.shape[1], 1)
+    return {
+        "H0_kg_m2_s": float(np.linalg.norm(h.H[0])),
+        "max_momentum_residual_kg_m2_s": peak(h.momentum_residual),
+        "max_gravity_impulse_kg_m2_s": peak(h.gravity_impulse),
+        "max_coulomb_impulse_kg_m2_s": peak(h.coulomb_impulse),
+        "max_craft_coulomb_impulse_kg_m2_s": float(np.max(np.linalg.norm(h.coulomb_craft_impulse, axis=-1))),
+        "max_H_minus_H_cb_kg_m2_s": peak(h.H - h.H_cb),
+        "max_abs_oeb_sum": np.max(np.abs(h.oeb_sum), axis=0),
+        "max_abs_element_difference": np.max(np.abs(h.element_differences), axis=(0, 1)),
+        "max_abs_element_difference_change": np.max(np.abs(d_first), axis=(0, 1)),
+        "min_separation_m": float(np.min(gaps[:, iu[0], iu[1]])),
+        "max_separation_m": float(np.max(gaps[:, iu[0], iu[1]])),
+        "max_abs_charge_C": float(np.max(np.abs(h.charges))),
+    }
 
 
 def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH, collision_fraction=COLLISION_FRACTION):
@@ -258,7 +218,14 @@ def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH, collision_fract
 
     Returns
     -------
-    FormationHistory
+    TimeHistory
+        At the output times [s] (T of them, N craft): the states ``barycenter`` (T, 6) (R_c, V_c),
+        ``r``, ``v`` (T, N, 3) relative to it, the input ``charges`` (T, N) [C], and the outputs ``H``,
+        ``H_cb`` (total angular momentum, Eq. 31, and that of the CB, M R_c x V_c, Eq. 37), the time
+        integrals ``gravity_impulse``, ``coulomb_impulse`` (T, 3) and ``coulomb_craft_impulse`` (T, N, 3)
+        of the torques, ``momentum_residual`` = H - H(0) - the gravity impulse (zero when the Coulomb
+        forces are internal), ``cb_elements`` (T, 6), ``element_differences`` (T, N, 6) (angles
+        wrapped) and ``oeb_sum`` (T, 6), S(t) = (1/M) sum m_i delta alpha_i (module docstring).
 
     Raises
     ------
@@ -292,11 +259,14 @@ def simulate_formation(chief, formation, scale=1.0, mu=MU_EARTH, collision_fract
     cb_el = state_to_elements(cb, mu)
     craft_el = state_to_elements(craft, mu)
     diffs = element_differences(craft_el, cb_el[:, None, :])
-    return FormationHistory(
-        t=t, masses=m, barycenter=cb, r=r, v=v, charges=charges_at(formation, t, scale), H=H, H_cb=H_cb,
-        gravity_impulse=qs[:, 0:3], coulomb_impulse=qs[:, 3:6], coulomb_craft_impulse=qs[:, 6:].reshape(len(t), N, 3),
-        cb_elements=cb_el, element_differences=diffs, oeb_sum=element_barycenter_residual(craft_el, m, cb_el),
-        scale=float(scale), period=2 * np.pi / n)
+    signals = {"barycenter": cb, "r": r, "v": v, "charges": charges_at(formation, t, scale), "H": H, "H_cb": H_cb,
+               "gravity_impulse": qs[:, 0:3], "coulomb_impulse": qs[:, 3:6],
+               "coulomb_craft_impulse": qs[:, 6:].reshape(len(t), N, 3), "momentum_residual": H - H[0] - qs[:, 0:3],
+               "cb_elements": cb_el, "element_differences": diffs,
+               "oeb_sum": element_barycenter_residual(craft_el, m, cb_el)}
+    return TimeHistory(t, signals, {k: u for k, (u, _) in SIGNALS.items()}, state_names=("barycenter", "r", "v"),
+                       input_names=("charges",), labels={k: label for k, (_, label) in SIGNALS.items()},
+                       period=2 * np.pi / n, title=f"charged formation, scale {scale:g}")
 
 
 @dataclass(frozen=True)
@@ -316,7 +286,12 @@ class ScalingResult:
     exponents: np.ndarray
     difference_exponents: np.ndarray
     momentum_exponent: float
-    histories: tuple = field(repr=False, default=())
+    histories: tuple = field(repr=False, default=())     # one TimeHistory per scale, in the order of scales
+
+    def reference(self):
+        """(scale, history) of the run nearest scale 1."""
+        k = int(np.argmin(np.abs(np.log(self.scales))))
+        return float(self.scales[k]), self.histories[k]
 
     def to_dict(self):
         def per_element(a):

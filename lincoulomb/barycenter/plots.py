@@ -65,7 +65,7 @@ def momentum_figure(scaling):
 
     fig = new_figure(figsize=(12.0, 4.6))
     ax1, ax2 = fig.subplots(1, 2)
-    h = min(scaling.histories, key=lambda run: abs(np.log(run.scale)))
+    scale, h = scaling.reference()
     t = h.t_orbits[1:]
     curves = (("|H(t) − H(0)|", np.linalg.norm(h.H - h.H[0], axis=-1), "-", "C0"),
               ("|∫τ_g dt| (gravity)", np.linalg.norm(h.gravity_impulse, axis=-1), "--", "C1"),
@@ -77,7 +77,7 @@ def momentum_figure(scaling):
         ax1.semilogy(t, np.maximum(y[1:], 1e-30), style, color=color, label=label, lw=1.3)
     ax1.set_xlabel("t [orbits]")
     ax1.set_ylabel("angular momentum [kg m²/s]")
-    ax1.set_title(f"(a) total angular momentum, scale {h.scale:g}", fontsize=10)
+    ax1.set_title(f"(a) total angular momentum, scale {scale:g}", fontsize=10)
     ax1.grid(True, alpha=0.3, which="both")
     ax1.legend(fontsize=7, loc="best")
     s = scaling.scales

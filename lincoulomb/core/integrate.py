@@ -15,8 +15,8 @@ Every capability integrates through here:
   (``casadi.simpleRK``) as one SX Function: no error control and no failure
   mode, and bit-identical results alone or in a map of any size (Monte Carlo
   studies, `lincoulomb.robust`).
-* `batch_step` advances several sampled-data runs by one step, reporting which
-  sample failed instead of raising.
+* sampled-data loops (a controller holding the input between control instants)
+  run on `lincoulomb.core.sampled`, built on `integrator` and `solve`.
 * `COLLISION_FRACTION` is the one collision threshold: craft closer than this
   fraction of the capability's reference separation have collided (each
   capability's simulate function lets the caller override it).
@@ -33,8 +33,7 @@ import numpy as np
 from .errors import ParameterError, SimulationError
 
 __all__ = ["COLLISION_FRACTION", "MAX_STEPS", "FUNCTIONAL_ITERATION_LIMIT", "options", "integrator",
-           "fixed_step", "quiet", "solve", "evaluate", "evaluate_batch", "batch", "batch_step", "check_finite",
-           "check_collision"]
+           "fixed_step", "quiet", "solve", "evaluate", "evaluate_batch", "batch", "check_finite", "check_collision"]
 
 #: Craft closer than this fraction of the reference separation have collided.
 COLLISION_FRACTION = 0.1
@@ -306,27 +305,6 @@ def _buffered(mapped, inputs):
     if buffer.ret():
         raise SimulationError(f"the CasADi {mapped.name()} evaluation failed")
     return {name: value.T for name, value in out.items()}
-
-
-def batch_step(function, x0, p, what=None):
-    """One call of an integrator ``function`` for every column of ``x0`` and ``p`` (`batch`), never raising.
-
-    Returns ``(xf, errors)``: the final states (same shape as ``x0``) and None when every sample
-    succeeded, else a list with the `SimulationError` message of each failed sample (None for the
-    others) and NaN in its column, found by rerunning the samples singly.
-    """
-    x0 = np.asarray(x0, dtype=float)
-    p = np.asarray(p, dtype=float)
-    try:
-        return np.asarray(batch(function, {"x0": x0, "p": p})["xf"]).reshape(x0.shape), None
-    except SimulationError:
-        out, errors = np.full(x0.shape, np.nan), [None] * x0.shape[1]
-        for j in range(x0.shape[1]):
-            try:
-                out[:, j] = np.asarray(solve(function, what=what, x0=x0[:, j], p=p[:, j])["xf"]).ravel()
-            except SimulationError as exc:
-                errors[j] = str(exc)
-        return out, errors
 
 
 def check_finite(states, t=None, unit="", what="state"):

@@ -19,7 +19,8 @@ import numpy as np
 from ..core.errors import ParameterError
 from ..core.verdict import Requirement
 
-__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "LAST_PERIODS"]
+__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "floquet_requirement",
+           "proof_requirements", "LAST_PERIODS"]
 
 #: The proof's errors are measured over the last periods of each run.
 LAST_PERIODS = 2.0
@@ -179,7 +180,7 @@ def analyze_control(design, charges, capture=None):
     """
     from .control import (bryson_weights, controllability, lqr_design, periodic_controllability, reduced_model,
                           sampled_model, sampled_momentum_offset, sampled_spectral_radius, uncontrollable_summary)
-    from .hold import design_hold_law, hold_metrics, largest_captured, perturbation_size, perturbed_state, \
+    from .hold import design_hold_law, hold_metrics, hold_capture, perturbation_size, perturbed_state, \
         simulate_hold
     from .linearize import circular_model
     from .plant import ShapePlant
@@ -227,7 +228,7 @@ def analyze_control(design, charges, capture=None):
         def scaled(a):
             return {k: a * v for k, v in case.items()}
 
-        search = largest_captured(law, lambda a: perturbed_state(plant, **scaled(a)), 1.0, hi,
+        search = hold_capture(law, lambda a: perturbed_state(plant, **scaled(a)), 1.0, hi,
                                   periods=h.capture_periods, limits=limits)
 
         def size(a):
@@ -239,6 +240,72 @@ def analyze_control(design, charges, capture=None):
                  "scale": search["captured"], "runs": len(search["runs"])}
     return ControlResult(s, h, plant, None, law, sm, uncontrollable, reachability, reduced, continuous, radius,
                          offset, held, open_loop, found)
+
+
+def floquet_requirement(mu, limit, per):
+    """The sampled closed loop's stability: largest |Floquet multiplier| ``mu`` below ``limit`` (1 when None)."""
+    bound = 1.0 if limit is None else limit
+    ok = mu < bound if limit is None else mu <= bound
+    return Requirement("max_floquet_multiplier", mu, bound, ok, "" if ok else (
+        f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: largest |Floquet "
+        f"multiplier| {mu:.4g} per {per}, limit {bound:.4g}"), analysis="control.law")
+
+
+def proof_requirements(cases, worst, specs, window, what, q_max, max_saturated_fraction, min_capture, capture):
+    """The verdicts of a nonlinear proof of a held formation (its cases run on the sampled-data engine).
+
+    Parameters
+    ----------
+    cases : sequence
+        The proof's cases (``name`` and ``metrics``).
+    worst : dict
+        Worst metric over the cases (None where a case did not complete).
+    specs : sequence of (metric key, requirement name, limit, unit, what it measures)
+    window : str
+        Over what the errors are measured ("the last 2 of 20 periods").
+    what : str
+        What is held ("held shape", "held tether").
+    q_max : float
+        The charge bound of the law [C].
+    max_saturated_fraction, min_capture : float or None
+        The optional limits on the saturated control steps and on the capture [m].
+    capture : dict or None
+        The capture search's result (``largest_perturbation_m``), None when it is off.
+    """
+    out = []
+    failed = [c for c in cases if not c.metrics["completed"]]
+    for key, name, limit, unit, label in specs:
+        if failed:
+            out.append(Requirement(name, None, limit, False, f"the {failed[0].name} case did not complete: "
+                                                             f"{failed[0].metrics['error']}", unit.strip(),
+                                   "control.cases"))
+            continue
+        value = worst[key]
+        case = max(cases, key=lambda c: c.metrics[key])
+        ok = value <= limit
+        out.append(Requirement(name, value, limit, ok, "" if ok else (
+            f"the {what}'s {label} reaches {value:.3g}{unit} over {window} ({case.name} case), limit "
+            f"{limit:.3g}{unit}"), unit.strip(), "control.cases"))
+    peak = worst["max_abs_charge_uC"]
+    if peak is not None:
+        ok = peak <= q_max * 1e6 * (1 + 1e-9)
+        out.append(Requirement("hold_max_abs_charge_uC", peak, q_max * 1e6, ok, "" if ok else
+                               f"a charge reaches {peak:.6g} μC, above the bound {q_max * 1e6:.6g} μC", "μC",
+                               "control.cases"))
+    if max_saturated_fraction is not None:
+        value = worst["saturated_fraction"]
+        ok = value is not None and value <= max_saturated_fraction
+        out.append(Requirement("hold_max_saturated_fraction", value, max_saturated_fraction, ok,
+                               "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
+                                             f"limit {max_saturated_fraction:.3g}", analysis="control.cases"))
+    if min_capture is not None:
+        value = None if capture is None else capture["largest_perturbation_m"]
+        ok = value is not None and value >= min_capture
+        detail = "" if ok else ("the capture search is off ([hold] capture = false)" if capture is None else
+                                f"the loop captures the in-plane case up to {value or 0:.4g} m of initial "
+                                f"displacement, below {min_capture:.4g} m")
+        out.append(Requirement("min_capture_m", value, min_capture, ok, detail, "m", "control.capture"))
+    return out
 
 
 def hold_requirements(design, control):
@@ -254,48 +321,10 @@ def hold_requirements(design, control):
     limits = design.hold_limits
     ratio, separation, collinearity = limits.resolved(design.shape, design.control)
     law = control.law
-    out = []
-    bound = 1.0 if limits.max_floquet_multiplier is None else limits.max_floquet_multiplier
-    mu = law.max_abs_multiplier
-    ok = mu < bound if limits.max_floquet_multiplier is None else mu <= bound
-    out.append(Requirement("max_floquet_multiplier", mu, bound, ok, "" if ok else (
-        f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: largest |Floquet "
-        f"multiplier| {mu:.4g} per period, limit {bound:.4g}"), analysis="control.law"))
-    failed = [c for c in control.cases if not c.metrics["completed"]]
-    worst = control.worst
-    for key, name, limit, unit in (("max_ratio_error", "hold_max_ratio_error", ratio, ""),
-                                   ("max_separation_error_m", "hold_max_separation_error_m", separation, " m"),
-                                   ("max_collinearity_error_m", "hold_max_collinearity_error_m", collinearity, " m")):
-        if failed:
-            out.append(Requirement(name, None, limit, False, f"the {failed[0].name} case did not complete: "
-                                                             f"{failed[0].metrics['error']}", unit.strip(),
-                                   "control.cases"))
-            continue
-        value = worst[key]
-        case = max(control.cases, key=lambda c: c.metrics[key])
-        ok = value <= limit
-        out.append(Requirement(name, value, limit, ok, "" if ok else (
-            f"the held shape's {key[4:].replace('_m', '').replace('_', ' ')} reaches {value:.3g}{unit} over the last "
-            f"{LAST_PERIODS:g} of {control.hold_settings.periods:g} periods ({case.name} case), limit {limit:.3g}{unit}"),
-            unit.strip(), "control.cases"))
-    peak = worst["max_abs_charge_uC"]
-    if peak is not None:
-        ok = peak <= law.q_max * 1e6 * (1 + 1e-9)
-        out.append(Requirement("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
-                               f"a charge reaches {peak:.6g} μC, above the bound {law.q_max * 1e6:.6g} μC", "μC",
-                               "control.cases"))
-    if limits.max_saturated_fraction is not None:
-        value = worst["saturated_fraction"]
-        ok = value is not None and value <= limits.max_saturated_fraction
-        out.append(Requirement("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
-                               "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
-                                             f"limit {limits.max_saturated_fraction:.3g}", analysis="control.cases"))
-    if limits.min_capture is not None:
-        cap = control.capture
-        value = None if cap is None else cap["largest_perturbation_m"]
-        ok = value is not None and value >= limits.min_capture
-        detail = "" if ok else ("the capture search is off ([hold] capture = false)" if cap is None else
-                                f"the loop captures the in-plane case up to {value or 0:.4g} m of initial error, "
-                                f"below {limits.min_capture:.4g} m")
-        out.append(Requirement("min_capture_m", value, limits.min_capture, ok, detail, "m", "control.capture"))
-    return out
+    specs = (("max_ratio_error", "hold_max_ratio_error", ratio, "", "ratio error"),
+             ("max_separation_error_m", "hold_max_separation_error_m", separation, " m", "separation error"),
+             ("max_collinearity_error_m", "hold_max_collinearity_error_m", collinearity, " m", "collinearity error"))
+    window = f"the last {LAST_PERIODS:g} of {control.hold_settings.periods:g} periods"
+    return [floquet_requirement(law.max_abs_multiplier, limits.max_floquet_multiplier, "period")] + \
+        proof_requirements(control.cases, control.worst, specs, window, "held shape", law.q_max,
+                           limits.max_saturated_fraction, limits.min_capture, control.capture)

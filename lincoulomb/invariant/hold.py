@@ -47,7 +47,7 @@ from .shape import craft_positions
 
 __all__ = ["HoldLaw", "design_hold_law", "check_charge_bound", "bending_parameters", "damper_amplitude",
            "bend_offsets", "perturbed_state", "perturbation_size", "run_history", "simulate_hold", "hold_metrics",
-           "largest_captured", "multisection", "ESCAPE_FACTOR", "STEP_TOLERANCES"]
+           "capture_runs", "hold_capture", "ESCAPE_FACTOR", "STEP_TOLERANCES"]
 
 #: A run stops when a separation exceeds this many times its apoapsis value (the formation flew apart).
 ESCAPE_FACTOR = 10.0
@@ -468,13 +468,14 @@ def hold_metrics(law, run, last_periods=2.0):
     }
 
 
-def largest_captured(law, perturbation, lo, hi, periods=5.0, tol=0.05, limits=None, batch=3, max_rounds=12):
-    """Largest scale a of ``perturbation(a)`` (an initial state) from which the law still holds the shape.
+def capture_runs(run_many, measure, limits, lo, hi, tol=0.05, batch=3, max_rounds=12):
+    """The capture search (`lincoulomb.core.capture.capture_search`) of a held formation.
 
-    A multisection through the batch runner (`multisection`): every round runs ``batch`` scales
-    between the largest held and the smallest failed one together, until they differ by less than
-    ``tol``. Held means: the run completes and over its last period the separation and collinearity
-    errors are within ``limits`` (default 1e-3 r12 each).
+    ``run_many(scales)`` runs the closed loop from the perturbations of those scales together and
+    returns their histories; ``measure(history)`` their metrics over the last period (or orbit). A
+    scale is held when its run completes with every metric named in ``limits`` within it. Every round
+    runs ``batch`` scales between the largest held and the smallest failed one, spaced geometrically
+    while they differ by more than a factor 4, until they differ by less than ``tol`` of the held one.
 
     Returns
     -------
@@ -482,47 +483,29 @@ def largest_captured(law, perturbation, lo, hi, periods=5.0, tol=0.05, limits=No
         ``captured`` (largest scale found to hold, None if not even ``lo``), ``failed`` (smallest found
         not to hold, None if ``hi`` holds), ``runs`` (list of (scale, held, metrics)).
     """
-    limit = 1e-3 * law.plant.length
-    limits = limits or {"max_separation_error_m": limit, "max_collinearity_error_m": limit}
+    from ..core.capture import capture_search
+
     runs = []
 
-    def held(scales):
-        out = simulate_hold(law, np.column_stack([perturbation(a) for a in scales]), periods)
+    def held(probes):
+        scales = [a for _, a in probes]
         flags = []
-        for a, run in zip(scales, out):
-            met = hold_metrics(law, run, last_periods=1.0)
+        for a, run in zip(scales, run_many(scales)):
+            met = measure(run)
             ok = met["completed"] and all(met[k] <= v for k, v in limits.items())
             runs.append((float(a), bool(ok), met))
             flags.append(ok)
         return flags
 
-    return {**multisection(held, lo, hi, tol, batch, max_rounds), "runs": runs}
+    found = capture_search(held, [(lo, hi)], batch=batch, rounds=max_rounds, rel_tol=tol, spacing="auto")[0]
+    return {"captured": found.captured, "failed": found.failed, "runs": runs}
 
 
-def multisection(held, lo, hi, tol=0.05, batch=3, max_rounds=12):
-    """Bracket the largest scale for which ``held`` holds, ``batch`` scales per round.
-
-    ``held`` takes a list of scales and returns one flag per scale (run together, e.g. through the batch
-    runner). Scales are spaced geometrically while the bracket spans more than a factor 4, linearly after;
-    the search stops when the bracket is narrower than ``tol`` of its lower end or after ``max_rounds``.
-
-    Returns
-    -------
-    dict
-        ``captured`` (largest scale found to hold; None if not even ``lo``) and ``failed`` (smallest found
-        not to hold; None if ``hi`` holds).
-    """
-    ok_lo, ok_hi = held([lo, hi])
-    if not ok_lo:
-        return {"captured": None, "failed": float(lo)}
-    if ok_hi:
-        return {"captured": float(hi), "failed": None}
-    good, bad = float(lo), float(hi)
-    for _ in range(max_rounds):
-        if bad - good <= tol * good:
-            break
-        scales = list((np.geomspace if bad / good > 4 else np.linspace)(good, bad, batch + 2)[1:-1])
-        flags = held(scales)
-        bad = min([bad] + [a for a, f in zip(scales, flags) if not f])
-        good = max([good] + [a for a, f in zip(scales, flags) if f and a < bad])
-    return {"captured": good, "failed": bad}
+def hold_capture(law, perturbation, lo, hi, periods=5.0, tol=0.05, limits=None, batch=3, max_rounds=12):
+    """Largest scale a of ``perturbation(a)`` (an initial state) from which the law still holds the shape
+    (`capture_runs` over ``periods``-period runs). Held means: the run completes and over its last period the
+    separation and collinearity errors are within ``limits`` (default 1e-3 r12 each)."""
+    limit = 1e-3 * law.plant.length
+    limits = limits or {"max_separation_error_m": limit, "max_collinearity_error_m": limit}
+    return capture_runs(lambda scales: simulate_hold(law, np.column_stack([perturbation(a) for a in scales]), periods),
+                        lambda run: hold_metrics(law, run, last_periods=1.0), limits, lo, hi, tol, batch, max_rounds)

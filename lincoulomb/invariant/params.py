@@ -26,7 +26,7 @@ import numpy as np
 from ..core.constants import COULOMB_CONSTANT
 from ..core.coulomb import debye_factor
 from ..core.errors import ParameterError
-from ..core.validate import check_positive
+from ..core.validate import check_positive, positive_tuple
 from .shape import craft_positions, mean_motion, semi_major_axis, shape_ratio, vis_viva_speed
 
 __all__ = ["InvariantShape", "VerificationSettings", "InvariantDesign", "ControlSettings", "HoldSettings", "HoldLimits",
@@ -35,15 +35,6 @@ __all__ = ["InvariantShape", "VerificationSettings", "InvariantDesign", "Control
 #: Relative tolerance on the equality of the apoapsis and periapsis shape ratios.
 CHI_RTOL = 1e-9
 
-
-def _positive_tuple(field, values, count):
-    try:
-        values = tuple(values)
-    except TypeError:
-        raise ParameterError(field, f"must be a sequence of {count} numbers, got {values!r}") from None
-    if len(values) != count:
-        raise ParameterError(field, f"must have {count} values, got {len(values)}")
-    return tuple(check_positive(field, v) for v in values)
 
 
 @dataclass(frozen=True)
@@ -88,14 +79,14 @@ class InvariantShape:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "masses", _positive_tuple("masses", self.masses, 3))
-        set_(self, "separations", _positive_tuple("separations", self.separations, 2))
+        set_(self, "masses", positive_tuple("masses", self.masses, 3))
+        set_(self, "separations", positive_tuple("separations", self.separations, 2))
         set_(self, "period", check_positive("period", self.period))
         set_(self, "coulomb_constant", check_positive("coulomb_constant", self.coulomb_constant))
         if self.debye_length is not None:
             set_(self, "debye_length", check_positive("debye_length", self.debye_length))
         if self.periapsis_separations is not None:
-            peri = _positive_tuple("periapsis_separations", self.periapsis_separations, 2)
+            peri = positive_tuple("periapsis_separations", self.periapsis_separations, 2)
             apo = self.separations
             for name, p, a in zip(("r12", "r23"), peri, apo):
                 if p > a:

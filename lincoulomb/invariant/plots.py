@@ -17,7 +17,7 @@ import numpy as np
 from ..core.figures import literal, new_figure
 from .linf import max_abs_charge
 from .shape import charge_magnitudes, products_on_line
-from .simulate import design_separations
+from .simulate import design_separations, separations
 
 __all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "hold_error_figure",
            "hold_charge_figure", "FIGURES"]
@@ -86,7 +86,7 @@ def gamma_figure(design, bound=None, title=""):
 def trajectory_figure(shape, trajectory, title="", lines=12):
     """Orbits of the three craft over one period of ``trajectory``, joined at ``lines`` instants."""
     sel = np.flatnonzero((trajectory.t >= 0) & (trajectory.t <= shape.period * (1 + 1e-9)))
-    pos = trajectory.positions[sel]
+    pos = trajectory.r[sel]
     fig = new_figure(figsize=(6.5, 6.5))
     ax = fig.subplots()
     for k in range(3):
@@ -108,7 +108,7 @@ def trajectory_figure(shape, trajectory, title="", lines=12):
 def separation_figure(shape, trajectory, title=""):
     """Simulated and designed separations r12 and r23 against time (in periods)."""
     t = trajectory.t / shape.period
-    seps = trajectory.separations
+    seps = separations(trajectory)
     design = design_separations(shape, trajectory.t)
     fig = new_figure(figsize=(7.5, 4.5))
     ax = fig.subplots()
@@ -124,7 +124,7 @@ def separation_figure(shape, trajectory, title=""):
 
 
 def _errors(shape, traj):
-    seps = traj.separations
+    seps = separations(traj)
     design = design_separations(shape, traj.t)
     return (np.abs(seps[:, 1] / seps[:, 0] - shape.chi), traj.collinearity / shape.separations[0],
             np.max(np.abs(seps - design), axis=1) / shape.separations[0])

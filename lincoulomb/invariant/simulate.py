@@ -34,11 +34,14 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from ..core.coulomb import shielding
 from ..core.errors import SimulationError
+from ..core.history import TimeHistory
 from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from ..core.kepler import kepler_eccentric_anomaly
 
-__all__ = ["Trajectory", "Verification", "StabilityFigures", "initial_state", "integrate", "design_separations",
+__all__ = ["trajectory", "separations", "Verification", "StabilityFigures", "initial_state", "integrate",
+           "design_separations",
            "floquet_multipliers", "relative_equilibrium_eigenvalues", "verify_design", "trajectory_deviations"]
 
 RTOL = 1e-13
@@ -50,35 +53,26 @@ _METHOD = {"linear_multistep_method": "bdf"}
 VERIFICATION_COLLISION_FRACTION = 1e-3
 
 
-@dataclass(frozen=True)
-class Trajectory:
-    """Sampled motion of the three craft (SI units, centre of mass at the origin).
+def trajectory(t, positions, velocities, period):
+    """The `TimeHistory` of the three craft's motion (SI, centre of mass at the origin).
 
-    Attributes
-    ----------
-    t : ndarray (n,)
-        Time [s] (negative for the backward half of a centred window).
-    positions, velocities : ndarray (n, 3, 3)
-        Craft index, then x, y, z [m, m/s].
+    States ``r`` (n, 3 craft, 3) [m] and ``v`` [m/s]; outputs the separations ``r12``, ``r23`` [m] and
+    ``collinearity``, craft 2's distance from the line through craft 1 and 3, |s x u| / |s + u| [m].
     """
+    positions, velocities = np.asarray(positions, dtype=float), np.asarray(velocities, dtype=float)
+    s = positions[:, 1] - positions[:, 0]
+    u = positions[:, 2] - positions[:, 1]
+    signals = {"r": positions, "v": velocities, "r12": np.linalg.norm(s, axis=1), "r23": np.linalg.norm(u, axis=1),
+               "collinearity": np.linalg.norm(np.cross(s, u), axis=1) / np.linalg.norm(s + u, axis=1)}
+    units = {"r": "m", "v": "m/s", "r12": "m", "r23": "m", "collinearity": "m"}
+    labels = {"r": "craft positions", "v": "craft velocities", "r12": "r₁₂", "r23": "r₂₃",
+              "collinearity": "craft 2 from the line 1-3"}
+    return TimeHistory(t, signals, units, state_names=("r", "v"), labels=labels, period=period, title="three craft")
 
-    t: np.ndarray
-    positions: np.ndarray
-    velocities: np.ndarray
 
-    @property
-    def separations(self):
-        """(r12, r23) at every sample [m], shape (n, 2)."""
-        s = self.positions[:, 1] - self.positions[:, 0]
-        u = self.positions[:, 2] - self.positions[:, 1]
-        return np.column_stack([np.linalg.norm(s, axis=1), np.linalg.norm(u, axis=1)])
-
-    @property
-    def collinearity(self):
-        """Distance of craft 2 from the line through craft 1 and 3 [m], |s x u| / |s + u|."""
-        s = self.positions[:, 1] - self.positions[:, 0]
-        u = self.positions[:, 2] - self.positions[:, 1]
-        return np.linalg.norm(np.cross(s, u), axis=1) / np.linalg.norm(s + u, axis=1)
+def separations(history):
+    """(r12, r23) of a `trajectory` at every sample [m], shape (n, 2)."""
+    return np.column_stack([history.r12, history.r23])
 
 
 def initial_state(shape):
@@ -123,7 +117,7 @@ def _dynamics(shape, products, spin=0.0):
         f = kappa[k] * d / r**3
         if shape.debye_length is not None:
             ratio = r * length / shape.debye_length
-            f = f * (1 + ratio) * ca.exp(-ratio)
+            f = f * shielding(ratio)
         return f
 
     f12, f13, f23 = pair(s, 0), pair(s + u, 1), pair(u, 2)
@@ -218,8 +212,8 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
     pos, vel = _inertial(shape, states, grid, spin)
     if reverse:
         t, vel = -t, -vel
-    traj = Trajectory(t, pos, vel)
-    check_collision(traj.separations / np.asarray(shape.periapsis), 1.0, t / shape.period, " periods",
+    traj = trajectory(t, pos, vel, shape.period)
+    check_collision(separations(traj) / np.asarray(shape.periapsis), 1.0, t / shape.period, " periods",
                     collision_fraction)
     return traj
 
@@ -241,19 +235,19 @@ def design_separations(shape, t):
 
 def _energy_momentum(shape, products, traj):
     m = np.asarray(shape.masses)
-    kinetic = 0.5 * np.einsum("i,nij,nij->n", m, traj.velocities, traj.velocities)
+    kinetic = 0.5 * np.einsum("i,nij,nij->n", m, traj.v, traj.v)
     potential = np.zeros_like(kinetic)
     for (i, j), q in zip(((0, 1), (0, 2), (1, 2)), products):
-        r = np.linalg.norm(traj.positions[:, j] - traj.positions[:, i], axis=1)
+        r = np.linalg.norm(traj.r[:, j] - traj.r[:, i], axis=1)
         shield = 1.0 if shape.debye_length is None else np.exp(-r / shape.debye_length)
         potential += shape.coulomb_constant * q * shield / r
-    momentum = np.einsum("i,nij->nj", m, np.cross(traj.positions, traj.velocities))
+    momentum = np.einsum("i,nij->nj", m, np.cross(traj.r, traj.v))
     return kinetic + potential, momentum, kinetic
 
 
 def trajectory_deviations(shape, products, traj):
     """Largest departures of a trajectory from the design, and the drift of its first integrals."""
-    seps = traj.separations
+    seps = separations(traj)
     design = design_separations(shape, traj.t)
     energy, momentum, kinetic = _energy_momentum(shape, products, traj)
     h0 = np.linalg.norm(momentum[0])
@@ -328,9 +322,9 @@ class Verification:
     """Results of `verify_design`: the centred window, the forward run, and the stability figures."""
 
     periods: float
-    window: Trajectory
+    window: TimeHistory
     deviations: dict
-    forward: Trajectory | None
+    forward: TimeHistory | None
     forward_deviations: list
     forward_error: str | None
     stability: StabilityFigures
@@ -374,9 +368,8 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
     close = {"collision_fraction": VERIFICATION_COLLISION_FRACTION}
     fwd = integrate(shape, products, half, count, **close)
     bwd = integrate(shape, products, half, count, reverse=True, **close)
-    window = Trajectory(np.concatenate([bwd.t[:0:-1], fwd.t]),
-                        np.concatenate([bwd.positions[:0:-1], fwd.positions]),
-                        np.concatenate([bwd.velocities[:0:-1], fwd.velocities]))
+    window = trajectory(np.concatenate([bwd.t[:0:-1], fwd.t]), np.concatenate([bwd.r[:0:-1], fwd.r]),
+                        np.concatenate([bwd.v[:0:-1], fwd.v]), shape.period)
     deviations = trajectory_deviations(shape, products, window)
     forward, per_period, error = None, [], None
     try:
@@ -388,7 +381,7 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
         index = np.minimum((forward.t / shape.period).astype(int), int(math.ceil(periods)) - 1)
         for k in range(int(math.ceil(periods))):
             sel = np.flatnonzero(index == k)
-            part = Trajectory(forward.t[sel], forward.positions[sel], forward.velocities[sel])
+            part = trajectory(forward.t[sel], forward.r[sel], forward.v[sel], shape.period)
             d = trajectory_deviations(shape, products, part)
             per_period.append({"period": k + 1, "max_ratio_error": d["max_ratio_error"],
                                "max_collinearity_error_m": d["max_collinearity_error_m"],

@@ -10,7 +10,7 @@ only up to the capture separation
 (Natarajan & Schaub Eq. 7 solved for L); beyond it the craft drift apart
 whatever the law does. `saturation_study` measures the largest initial dL (and
 psi) from which the saturated loop still converges, by bisection over nonlinear
-simulations, and compares it with this static limit.
+simulations (the capture search of `lincoulomb.core.capture`), and compares it with this static limit.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from .response import linear_response
 if TYPE_CHECKING:
     from ..core.history import TimeHistory
 
-__all__ = ["capture_separation", "converges", "bisect_initial", "bisect_initials", "SaturationStudy", "saturation_study"]
+__all__ = ["capture_separation", "converges", "capture_limits", "SaturationStudy", "saturation_study"]
 
 #: Orbits each bisection simulation runs before convergence is judged on its last orbit.
 BISECTION_ORBITS = 4.0
@@ -70,48 +70,24 @@ def _converge(design, probes):
     return [not isinstance(r, SimulationError) and converges(t, r) for t, r in zip(trials, responses)]
 
 
-def bisect_initials(design, searches, iterations=24, progress=None):
-    """`bisect_initial` for several (field, limit) searches at once, in lockstep through the batch runner.
+def capture_limits(design, searches, rounds=24, progress=None):
+    """How far each initial error may go and the loop still converge: (value, bracket) per (field, limit) search.
 
-    Each search makes exactly the decisions it would make alone; every round of
-    bisection runs the pending probes of all searches in one batch. ``progress``
-    (a callable taking a label) is called before each of the ``iterations + 1`` rounds.
+    The capture search (`lincoulomb.core.capture.capture_search`, bisection: every round halves each
+    bracket, all searches' probes run together through the batch runner) from 0 towards ``limit`` in the
+    field ``design.initial.<field>``. A result is (limit, None) when even ``limit`` converges, (None, None)
+    when not even 0 does, else (the last converging value, (it, the first failing value)).
+    ``progress`` (a callable taking a label) is called before each of the ``rounds + 1`` rounds.
     """
-    progress = progress or (lambda label: None)
+    from ..core.capture import capture_search
+
     searches = list(searches)
-    progress("bisection: the limits")
-    first = _converge(design, [(f, 0.0) for f, _ in searches] + [(f, limit) for f, limit in searches])
-    zero, full = first[:len(searches)], first[len(searches):]
-    results = [None] * len(searches)
-    brackets = {}
-    for k, (field, limit) in enumerate(searches):
-        if not zero[k]:
-            results[k] = (None, None)
-        elif full[k]:
-            results[k] = (limit, None)
-        else:
-            brackets[k] = [0.0, limit]
-    for round_ in range(iterations):
-        progress(f"bisection {round_ + 1}/{iterations}")
-        if not brackets:
-            continue
-        keys = sorted(brackets)
-        mids = [0.5 * (brackets[k][0] + brackets[k][1]) for k in keys]
-        for k, mid, ok in zip(keys, mids, _converge(design, [(searches[k][0], m) for k, m in zip(keys, mids)])):
-            brackets[k][0 if ok else 1] = mid
-    for k, (good, bad) in brackets.items():
-        results[k] = (good, (good, bad))
-    return results
 
+    def held(probes):
+        return _converge(design, [(searches[k][0], value) for k, value in probes])
 
-def bisect_initial(design, field, limit, iterations=24):
-    """Largest |value| of ``design.initial.<field>`` in the direction of ``limit`` that still converges.
-
-    Bisection between 0 and ``limit``; returns (value, bracket), the bracket
-    being (last converging, first failing) values, (limit, None) when even
-    ``limit`` converges, and (None, None) when not even 0 does.
-    """
-    return bisect_initials(design, [(field, limit)], iterations)[0]
+    found = capture_search(held, [(0.0, limit) for _, limit in searches], rounds=rounds, progress=progress)
+    return [(c.captured, c.bracket) for c in found]
 
 
 @dataclass(frozen=True)
@@ -188,9 +164,9 @@ def saturation_study(design, orbits=None, linear=None, nonlinear=None, progress=
         except SimulationError as exc:
             nl, error = None, str(exc)
     capture = capture_separation(formation, design.max_abs_charge) - formation.separation
-    (largest, largest_bracket), (smallest, smallest_bracket), (psi, psi_bracket) = bisect_initials(
+    (largest, largest_bracket), (smallest, smallest_bracket), (psi, psi_bracket) = capture_limits(
         design, [("dL", formation.separation), ("dL", -0.8 * formation.separation), ("psi", 1.2)],
-        iterations=STUDY_STEPS - 1, progress=progress)
+        rounds=STUDY_STEPS - 1, progress=progress)
     return SaturationStudy(
         max_abs_charge=design.max_abs_charge, linear=lin, nonlinear=nl, nonlinear_error=error,
         converged=nl is not None and converges(design, nl),

@@ -166,7 +166,7 @@ def analyze_trio(design, capture=None):
     from .charges import equilibrium
     from .linear import IN_PLANE, OUT_OF_PLANE, finite_difference_model, hill_model, mode_table, stability, \
         two_craft_factors
-    from .nonlinear import initial_state, largest_captured, metrics, nonlinear_model, perturbation_size, simulate
+    from .nonlinear import initial_state, trio_capture, metrics, nonlinear_model, perturbation_size, simulate
 
     t, c, h = design.tether, design.control, design.hold
     eq = equilibrium(t)
@@ -216,7 +216,7 @@ def analyze_trio(design, capture=None):
         def scaled(s):
             return {k: s * v for k, v in case.items()}
 
-        search = largest_captured(nl, law, eq, lambda s: initial_state(t, **scaled(s)), 1.0, hi, h.capture_orbits,
+        search = trio_capture(nl, law, eq, lambda s: initial_state(t, **scaled(s)), 1.0, hi, h.capture_orbits,
                                   limits={"max_separation_error_m": sep, "max_pitch_rad": pitch,
                                           "max_bend_in_plane_m": bend})
 
@@ -236,55 +236,17 @@ def analyze_trio(design, capture=None):
 
 
 def _hold_requirements(design, result, sep, pitch, bend):
+    from ..invariant.closedloop import floquet_requirement, proof_requirements
+
     limits, law = design.limits, result.law
-    out = []
-    mu_limit = 1.0 if limits.max_floquet_multiplier is None else limits.max_floquet_multiplier
-    mu = law.max_abs_multiplier
-    ok = mu < mu_limit if limits.max_floquet_multiplier is None else mu <= mu_limit
-    out.append(Requirement("max_floquet_multiplier", mu, mu_limit, ok, "" if ok else
-                                 f"the sampled closed loop {'is unstable' if mu >= 1 else 'decays too slowly'}: "
-                                 f"largest |Floquet multiplier| {mu:.4g} per orbit, limit {mu_limit:.4g}",
-                                 analysis="control.law"))
     verdict = result.closed_loop["routh_verdict"]
-    out.append(Requirement("closed_loop_routh", verdict, "stable", verdict == "stable", "" if verdict == "stable"
-                                 else f"the continuous LQR closed loop is {verdict} by Routh-Hurwitz",
-                                 analysis="control.closed_loop"))
-    failed = [k for k in result.cases if not k.metrics["completed"]]
-    worst = result.worst
-    for key, name, limit, unit in (("max_separation_error_m", "hold_max_separation_error_m", sep, " m"),
-                                   ("max_pitch_rad", "hold_max_pitch_rad", pitch, " rad"),
-                                   ("max_bend_in_plane_m", "hold_max_bend_m", bend, " m")):
-        if failed:
-            out.append(Requirement(name, None, limit, False, f"the {failed[0].name} case did not complete: "
-                                                             f"{failed[0].metrics['error']}", unit.strip(),
-                                   "control.cases"))
-            continue
-        value = worst[key]
-        case = max(result.cases, key=lambda k: k.metrics[key])
-        ok = value <= limit
-        what = {"max_separation_error_m": "separation error", "max_pitch_rad": "pitch psi",
-                "max_bend_in_plane_m": "in-plane bend"}[key]
-        out.append(Requirement(name, value, limit, ok, "" if ok else (
-            f"the held tether's {what} reaches {value:.3g}{unit} over the last {LAST_ORBITS:g} of "
-            f"{design.hold.orbits:g} orbits ({case.name} case), limit {limit:.3g}{unit}"), unit.strip(), "control.cases"))
-    peak = worst["max_abs_charge_uC"]
-    if peak is not None:
-        ok = peak <= law.q_max * 1e6 * (1 + 1e-9)
-        out.append(Requirement("hold_max_abs_charge_uC", peak, law.q_max * 1e6, ok, "" if ok else
-                               f"a charge reaches {peak:.6g} μC, above the bound {law.q_max * 1e6:.6g} μC", "μC",
-                               "control.cases"))
-    if limits.max_saturated_fraction is not None:
-        value = worst["saturated_fraction"]
-        ok = value is not None and value <= limits.max_saturated_fraction
-        out.append(Requirement("hold_max_saturated_fraction", value, limits.max_saturated_fraction, ok,
-                               "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
-                                             f"limit {limits.max_saturated_fraction:.3g}", analysis="control.cases"))
-    if limits.min_capture is not None:
-        cap = result.capture
-        value = None if cap is None else cap["largest_perturbation_m"]
-        ok = value is not None and value >= limits.min_capture
-        detail = "" if ok else ("the capture search is off ([hold] capture = false)" if cap is None else
-                                f"the loop captures the in-plane case up to {value or 0:.4g} m of initial "
-                                f"displacement, below {limits.min_capture:.4g} m")
-        out.append(Requirement("min_capture_m", value, limits.min_capture, ok, detail, "m", "control.capture"))
-    return out
+    out = [floquet_requirement(law.max_abs_multiplier, limits.max_floquet_multiplier, "orbit"),
+           Requirement("closed_loop_routh", verdict, "stable", verdict == "stable", "" if verdict == "stable"
+                       else f"the continuous LQR closed loop is {verdict} by Routh-Hurwitz",
+                       analysis="control.closed_loop")]
+    specs = (("max_separation_error_m", "hold_max_separation_error_m", sep, " m", "separation error"),
+             ("max_pitch_rad", "hold_max_pitch_rad", pitch, " rad", "pitch psi"),
+             ("max_bend_in_plane_m", "hold_max_bend_m", bend, " m", "in-plane bend"))
+    window = f"the last {LAST_ORBITS:g} of {design.hold.orbits:g} orbits"
+    return out + proof_requirements(result.cases, result.worst, specs, window, "held tether", law.q_max,
+                                    limits.max_saturated_fraction, limits.min_capture, result.capture)

@@ -11,8 +11,8 @@ centre of mass, with exact CasADi rates, commands the products
 :math:`p = p_0 - K_d(y_{in} - y^*_{in})` at every control step, and the allocation
 (`lincoulomb.invariant.allocate.ProductAllocator`: null-space shift, closed form,
 warm-started OSQP when saturated) gives the charges held over the step. Several
-initial states advance together, one batched CVODES call per step
-(`lincoulomb.core.integrate.batch_step`).
+initial states advance together on the sampled-data engine, one batched CVODES call
+per step (`lincoulomb.core.sampled.SampledLoop`).
 """
 
 import dataclasses
@@ -26,7 +26,7 @@ from ..core.gravity import differential_gravity
 from ..core.errors import ParameterError
 
 __all__ = ["NonlinearTrio", "nonlinear_model", "initial_state", "perturbation_size", "simulate",
-           "metrics", "largest_captured", "STEP_TOLERANCES"]
+           "metrics", "trio_capture", "STEP_TOLERANCES"]
 
 #: CVODES tolerances of the closed-loop steps (state of order one in these units).
 STEP_TOLERANCES = {"rel_tol": 1e-11, "abs_tol": 1e-13}
@@ -240,31 +240,24 @@ def metrics(tether, run, last_orbits=2.0):
             "saturated_fraction": float(np.mean(saturated)) if saturated.size else 0.0}
 
 
-def largest_captured(model, law, equilibrium, perturbation, lo, hi, orbits=4.0, tol=0.05, limits=None, batch=3,
-                     max_rounds=12):
-    """Largest scale a of ``perturbation(a)`` (a nonlinear state) the law still holds: a multisection through
-    the batch runner (as `lincoulomb.invariant.hold.largest_captured`). Held: the run completes and over its
-    last orbit every metric named in ``limits`` is within it.
+def trio_capture(model, law, equilibrium, perturbation, lo, hi, orbits=4.0, tol=0.05, limits=None, batch=3,
+                 max_rounds=12):
+    """Largest scale a of ``perturbation(a)`` (a nonlinear state) the law still holds: the capture search of
+    `lincoulomb.invariant.hold.capture_runs` over ``orbits``-orbit runs. Held: the run completes and over its last
+    orbit every metric named in ``limits`` is within it.
 
     Returns
     -------
     dict
         ``captured``, ``failed`` (None when ``hi`` holds) and ``runs`` (scale, held, metrics).
     """
-    from ..invariant.hold import multisection
+    from ..invariant.hold import capture_runs
 
     t = model.tether
     limits = limits or {"max_separation_error_m": 1e-3 * t.length, "max_pitch_rad": 1e-3}
-    runs = []
 
-    def held(scales):
-        out = simulate(model, law, equilibrium, np.column_stack([perturbation(a) for a in scales]), orbits)
-        flags = []
-        for a, run in zip(scales, out):
-            met = metrics(t, run, last_orbits=1.0)
-            ok = met["completed"] and all(met[k] <= v for k, v in limits.items())
-            runs.append((float(a), bool(ok), met))
-            flags.append(ok)
-        return flags
+    def run_many(scales):
+        return simulate(model, law, equilibrium, np.column_stack([perturbation(a) for a in scales]), orbits)
 
-    return {**multisection(held, lo, hi, tol, batch, max_rounds), "runs": runs}
+    return capture_runs(run_many, lambda run: metrics(t, run, last_orbits=1.0), limits, lo, hi, tol, batch,
+                        max_rounds)

@@ -11,22 +11,13 @@ from dataclasses import dataclass
 
 from ..core.constants import COULOMB_CONSTANT, MU_EARTH
 from ..core.errors import ParameterError
-from ..core.validate import check_positive
+from ..core.validate import check_positive, positive_tuple
 
 __all__ = ["TrioTether", "TrioControl", "TrioHold", "TrioLimits", "TrioDesign", "GEO_RATE"]
 
 #: Orbit rate of the geostationary orbit [rad/s] (Natarajan & Schaub 2006, Table 1).
 GEO_RATE = 7.2915e-5
 
-
-def _positive_tuple(field, values, count):
-    try:
-        values = tuple(values)
-    except TypeError:
-        raise ParameterError(field, f"must be a sequence of {count} numbers, got {values!r}") from None
-    if len(values) != count:
-        raise ParameterError(field, f"must have {count} values, got {len(values)}")
-    return tuple(check_positive(field, v) for v in values)
 
 
 @dataclass(frozen=True)
@@ -61,8 +52,8 @@ class TrioTether:
 
     def __post_init__(self):
         set_ = object.__setattr__
-        set_(self, "masses", _positive_tuple("masses", self.masses, 3))
-        set_(self, "separations", _positive_tuple("separations", self.separations, 2))
+        set_(self, "masses", positive_tuple("masses", self.masses, 3))
+        set_(self, "separations", positive_tuple("separations", self.separations, 2))
         for name in ("orbit_rate", "coulomb_constant", "mu"):
             set_(self, name, check_positive(name, getattr(self, name)))
         if sum(self.separations) > 0.01 * self.orbit_radius:
