@@ -16,7 +16,24 @@ design layer (the registry of design kinds and the one evaluation of a design), 
 `report` and `cli` the shells.
 """
 
+from typing import TYPE_CHECKING
+
 from .core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .core.errors import DesignFileError, LincoulombError, ParameterError, SimulationError
+    from .core.version import __version__
+    from .design.evaluation import Evaluation, evaluate
+    from .design.registry import KINDS, load_design, load_tether_design, read_design
+    from .lti.routh import routh_array
+    from .tether.check import check_design
+    from .tether.formation import TwoCraftFormation, equal_magnitude_charges, reference_charge_product
+    from .tether.laws.pd import PDLaw
+    from .tether.linear import canonical_model, closed_loop, dimensional_model, nondimensionalize
+    from .tether.params import InitialState, Requirements, SimulationSettings, TetherDesign
+    from .tether.polynomial import pd_characteristic_polynomial
+    from .tether.response import linear_response
+    from .tether.stability import stability_figures
 
 __all__ = [
     "__version__",
@@ -33,7 +50,7 @@ lazy_exports(__name__, globals(), {
     "TwoCraftFormation": "tether.formation",
     "reference_charge_product": "tether.formation",
     "equal_magnitude_charges": "tether.formation",
-    "PDLaw": "tether.laws",
+    "PDLaw": "tether.laws.pd",
     "InitialState": "tether.params",
     "SimulationSettings": "tether.params",
     "Requirements": "tether.params",

@@ -15,7 +15,18 @@
 0.07413
 """
 
+from typing import TYPE_CHECKING
+
 from ..core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .designfile import BarycenterDesign, barycenter_from_dict
+    from .deviation import (approximate_deviation, barycenter_deviation, cartesian_barycenter, deviation_constants,
+        element_barycenter_residual, orbit_element_barycenter, second_order_deviation, state_hessian)
+    from .elements import (ELEMENT_NAMES, element_differences, elements_to_state, kepler_eccentric_anomaly,
+        mean_anomaly, rotation_matrix, state_offset, state_to_elements, true_anomaly)
+    from .momentum import ChargedFormation, ScalingResult, formation_summary, oeb_scaling, simulate_formation
+    from .table2_study import DeviationStudy, PAPER_TABLE2, Table2Result, difference_for_separation, table2
 
 __all__ = [
     "ELEMENT_NAMES",

@@ -9,6 +9,7 @@
 """
 
 import sys
+from typing import Any
 
 __all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "UNICODE", "ASCII", "markdown_table",
            "html_table"]
@@ -38,7 +39,7 @@ def verdict(passed):
     return "pass" if passed else "FAIL"
 
 
-def num(value, spec=".4g", unit="", none=NONE):
+def num(value: Any, spec: str = ".4g", unit: str = "", none: str = NONE) -> str:
     """A number formatted with ``spec`` (and ``unit``); ``none`` for None, a verdict for a boolean.
 
     >>> num(0.87791, ".4f"), num(None), num(True), num(1.5, ".3g", " m")

@@ -4,12 +4,15 @@ This keeps ``import lincoulomb`` (and the start of every command) free of
 python-control, matplotlib, SymPy, OSQP and CasADi until they are needed.
 """
 
+from __future__ import annotations
+
 import importlib
+from typing import Any
 
 __all__ = ["lazy_exports"]
 
 
-def lazy_exports(package, namespace, exports):
+def lazy_exports(package: str, namespace: dict[str, Any], exports: dict[str, str]) -> None:
     """Install module-level ``__getattr__`` and ``__dir__`` for ``exports`` (name -> submodule).
 
     Parameters
@@ -23,7 +26,7 @@ def lazy_exports(package, namespace, exports):
         ``"tether.check"``).
     """
 
-    def __getattr__(name):
+    def __getattr__(name: str) -> Any:
         try:
             module = exports[name]
         except KeyError:
@@ -32,7 +35,7 @@ def lazy_exports(package, namespace, exports):
         namespace[name] = value
         return value
 
-    def __dir__():
+    def __dir__() -> list[str]:
         return sorted(set(namespace) | set(exports))
 
     namespace["__getattr__"] = __getattr__

@@ -25,7 +25,22 @@ batched nonlinear proof, the capture search) and `closedloop` (the feedback anal
 a design with ``[control]``).
 """
 
+from typing import TYPE_CHECKING
+
 from ..core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .analysis import InvariantResult, analyze_invariant
+    from .charges import ChargeBound, ChargeDesign, charge_bound, charge_design, design_charges
+    from .closedloop import ControlResult, analyze_control
+    from .designfile import invariant_from_dict
+    from .hold import design_hold_law, perturbed_state, simulate_hold
+    from .linf import bracketing_minimum, candidate_minimum, eq29_gammas, random_study
+    from .params import (ControlSettings, HoldLimits, HoldSettings, InvariantDesign, InvariantShape,
+        VerificationSettings)
+    from .plant import ShapePlant
+    from .simulate import (Verification, floquet_multipliers, integrate, relative_equilibrium_eigenvalues,
+        trajectory, verify_design)
 
 __all__ = [
     "InvariantShape",

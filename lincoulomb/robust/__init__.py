@@ -8,7 +8,16 @@ computational delay), `model` (the nonlinear closed loop with uncertain paramete
 ``lincoulomb robust`` reports, with the requirement verdicts) and `plots`.
 """
 
+from typing import TYPE_CHECKING
+
 from ..core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .analysis import RobustAnalysis
+    from .montecarlo import monte_carlo, sample_run, study
+    from .parametric import parametric_analysis
+    from .params import Uncertainty
+    from .stats import wilson_interval
 
 __all__ = [
     "RobustAnalysis",

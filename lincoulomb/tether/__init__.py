@@ -11,7 +11,21 @@ laws), `check` (the requirement verdicts), `analysis` (everything a report
 shows, computed once) and `plots` (figures).
 """
 
+from typing import TYPE_CHECKING
+
 from ..core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .check import check_design
+    from .formation import TwoCraftFormation, equal_magnitude_charges, reference_charge_product
+    from .laws.lqr import LQRLaw
+    from .laws.pd import PDLaw
+    from .linear import canonical_model, closed_loop, dimensional_model, nondimensionalize
+    from .nonlinear.simulate import nonlinear_response
+    from .params import InitialState, Requirements, SimulationSettings, TetherDesign
+    from .response import linear_response
+    from .stability import stability_figures
+    from .validation import validate
 
 __all__ = [
     "TwoCraftFormation", "reference_charge_product", "equal_magnitude_charges",

@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from typing import Any
+
 import numpy as np
 
 from ..core.allocation import two_craft_charges
@@ -51,7 +53,7 @@ def reference_charge_product(m1: float, m2: float, separation: float, orbit_rate
     return -3.0 * orbit_rate**2 * separation**3 / coulomb_constant * reduced_mass
 
 
-def equal_magnitude_charges(charge_product):
+def equal_magnitude_charges(charge_product: Any) -> tuple[Any, Any]:
     r"""Equal-magnitude charges :math:`q_1 = \sqrt{|Q|},\ q_2 = -q_1` [C] (Eqs. 21-22).
 
     The sign convention of the paper gives ``q1 > 0``; for a repulsive product
@@ -125,8 +127,9 @@ class TwoCraftFormation:
                                                "product or orbit radius is not a finite number")
 
     @classmethod
-    def from_orbit_radius(cls, m1, m2, separation, orbit_radius, coulomb_constant=COULOMB_CONSTANT,
-                          mu=MU_EARTH, debye_length=None):
+    def from_orbit_radius(cls, m1: float, m2: float, separation: float, orbit_radius: float,
+                          coulomb_constant: float = COULOMB_CONSTANT, mu: float = MU_EARTH,
+                          debye_length: float | None = None) -> TwoCraftFormation:
         """Build the formation from the orbit radius r_c [m] instead of the rate."""
         radius = check_positive("orbit_radius", orbit_radius)
         return cls(m1, m2, separation, orbit_rate_from_radius(radius, check_positive("mu", mu)),

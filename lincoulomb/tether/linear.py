@@ -20,7 +20,17 @@ the model loses every formation parameter:
 `dimensional_model`, and the test suite proves the two agree for any formation.
 """
 
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from control import StateSpace
+
+    from .formation import TwoCraftFormation
+    from .params import ChargeLaw
 
 __all__ = [
     "DIMENSIONAL_STATES",
@@ -61,7 +71,7 @@ def dimensional_matrices(formation):
     return a, bm
 
 
-def dimensional_model(formation):
+def dimensional_model(formation: TwoCraftFormation) -> StateSpace:
     """Open-loop linear model in SI units (time in s), Eqs. (17) and (41a-c).
 
     States psi [rad], psi_dot [rad/s], dL [m], dL_dot [m/s], theta [rad],
@@ -79,7 +89,7 @@ def dimensional_model(formation):
                  inputs=["dQ"], outputs=list(DIMENSIONAL_STATES), name="tether_dimensional")
 
 
-def canonical_matrices():
+def canonical_matrices() -> tuple[np.ndarray, np.ndarray]:
     """(A, B) of `canonical_model` as NumPy arrays (Eq. 43 with the charge input written out)."""
     a = np.zeros((6, 6))
     a[0, 1] = a[2, 3] = a[4, 5] = 1.0
@@ -91,7 +101,7 @@ def canonical_matrices():
     return a, bm
 
 
-def canonical_model():
+def canonical_model() -> StateSpace:
     """Open-loop linear model in the canonical nondimensional units of Eq. (42).
 
     States psi, psi', x = dL/L_ref, x', theta, theta' (primes: d/dtau, tau = Omega t);
@@ -105,13 +115,13 @@ def canonical_model():
                  inputs=["u"], outputs=list(CANONICAL_STATES), name="tether_canonical")
 
 
-def state_scaling(formation):
+def state_scaling(formation: TwoCraftFormation) -> np.ndarray:
     """Diagonal T with canonical state = T @ dimensional state (Eq. 42)."""
     w, length = formation.orbit_rate, formation.separation
     return np.diag([1.0, 1.0 / w, 1.0 / length, 1.0 / (length * w), 1.0, 1.0 / w])
 
 
-def nondimensionalize(sys, formation):
+def nondimensionalize(sys: StateSpace, formation: TwoCraftFormation) -> StateSpace:
     """Map a `dimensional_model` to canonical units.
 
     With z = T s (`state_scaling`), dQ = |Q_ref| u and d/dtau = (1/Omega) d/dt:
@@ -129,7 +139,7 @@ def nondimensionalize(sys, formation):
                  inputs=["u"], outputs=list(CANONICAL_STATES), name="tether_nondimensionalized")
 
 
-def closed_loop_matrix(law):
+def closed_loop_matrix(law: ChargeLaw) -> np.ndarray:
     """The canonical closed-loop matrix A - B K6 (6 x 6, NumPy), K6 the law's gain on the in-plane states."""
     a, bm = canonical_matrices()
     k6 = np.zeros((1, 6))
@@ -137,7 +147,7 @@ def closed_loop_matrix(law):
     return a - bm @ k6
 
 
-def closed_loop(law, formation=None):
+def closed_loop(law: ChargeLaw, formation: TwoCraftFormation | None = None) -> StateSpace:
     """Closed loop under a state-feedback charge law.
 
     Parameters

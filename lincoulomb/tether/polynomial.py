@@ -4,7 +4,10 @@ Derived in CasADi from the canonical model and the law, not typed in; its
 Routh array in (C1, C2) reduces to Eq. (45), C~1 > 9 and C~2 > 0.
 """
 
+from __future__ import annotations
+
 from functools import lru_cache
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -23,7 +26,7 @@ def pd_gain_symbols():
     return _GAINS
 
 
-def pd_characteristic_polynomial(c1=None, c2=None):
+def pd_characteristic_polynomial(c1: Any = None, c2: Any = None) -> list[Any]:
     """Characteristic polynomial of the coupled psi-dL closed loop under the PD law.
 
     Built from the canonical model (`lincoulomb.tether.linear.canonical_model`) and the
@@ -46,11 +49,11 @@ def pd_characteristic_polynomial(c1=None, c2=None):
         s1, s2 = pd_gain_symbols()
         c1 = s1 if c1 is None else c1
         c2 = s2 if c2 is None else c2
-    a, b = canonical_matrices()
-    a = ca.SX(a[IN_PLANE, IN_PLANE])
-    b = ca.SX(b[IN_PLANE, :])
+    a_np, b_np = canonical_matrices()
+    a = ca.SX(a_np[IN_PLANE, IN_PLANE])
+    b = ca.SX(b_np[IN_PLANE, :])
     k = ca.horzcat(0, 0, c1 / 3, c2 / 3)
-    return characteristic_polynomial(a - ca.mtimes(b, k))
+    return list(characteristic_polynomial(a - ca.mtimes(b, k)))
 
 
 @lru_cache(maxsize=1)

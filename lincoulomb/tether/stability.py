@@ -4,7 +4,10 @@ All figures are computed on the canonical model (time unit 1/Omega) and
 reported in those units ("_nd") and, for frequencies, in rad/s as well.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +15,10 @@ from ..lti.margins import frequency_response, loop_margins as polynomial_margins
 from ..lti.routh import routh_array
 from .linear import IN_PLANE, canonical_matrices, closed_loop_matrix, uncontrollable_modes
 from .response import linear_response
+
+if TYPE_CHECKING:
+    from ..core.history import TimeHistory
+    from .params import TetherDesign
 
 __all__ = ["Mode", "Margins", "StabilityFigures", "NyquistTest", "loop_matrices", "loop_transfer", "loop_margins",
            "nyquist_test", "coupled_poles", "modes", "stability_figures"]
@@ -239,7 +246,7 @@ def modes(poles):
     return tuple(out)
 
 
-def stability_figures(design, response=None):
+def stability_figures(design: TetherDesign, response: TimeHistory | None = None) -> StabilityFigures:
     """Compute the `StabilityFigures` of a design.
 
     The settling times come from a linear simulation of the design's initial

@@ -14,7 +14,17 @@ Routh-Hurwitz stability), `control` (the Bryson LQR, flown sampled), `nonlinear`
 [2.3546, -2.3546, 2.3546]
 """
 
+from typing import TYPE_CHECKING
+
 from ..core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .analysis import TrioResult, analyze_trio
+    from .charges import Equilibrium, equilibrium
+    from .control import lqr_law
+    from .linear import hill_model, mode_table, stability
+    from .nonlinear import initial_state, nonlinear_model, simulate
+    from .params import TrioControl, TrioDesign, TrioHold, TrioLimits, TrioTether
 
 __all__ = ["TrioTether", "TrioControl", "TrioHold", "TrioLimits", "TrioDesign", "Equilibrium", "equilibrium",
            "hill_model", "stability", "mode_table", "lqr_law", "nonlinear_model", "initial_state", "simulate",

@@ -9,14 +9,20 @@ dynamics are Eq. (19). With C1 = C~1 Omega^2 and C2 = C~2 Omega (Eq. 43) and
 |Q_ref| from Eq. (7), the law in canonical units reads 3u = -C~1 x - C~2 x'.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ...core.errors import ParameterError
 from ...core.validate import finite
 from ...core.fmt import UNICODE
+
+if TYPE_CHECKING:
+    from ..formation import TwoCraftFormation
 
 __all__ = ["PDLaw", "MAX_GAIN"]
 
@@ -60,7 +66,7 @@ class PDLaw:
             object.__setattr__(self, field, value)
 
     @classmethod
-    def from_n_alpha(cls, n, alpha):
+    def from_n_alpha(cls, n: float, alpha: float) -> PDLaw:
         r"""Gains C~1 = n, C~2 = alpha sqrt(n - 9) (Eqs. 46-47); requires n > 9."""
         n, alpha = float(n), float(alpha)
         if not math.isfinite(n) or n <= 9.0 or n > MAX_GAIN:
@@ -71,22 +77,22 @@ class PDLaw:
         return cls(n, alpha * math.sqrt(n - 9.0), n, alpha)
 
     @property
-    def gain_nd(self):
+    def gain_nd(self) -> np.ndarray:
         """K over (psi, psi', x, x') with u = -K z: (0, 0, C~1/3, C~2/3)."""
         return np.array([0.0, 0.0, self.c1 / 3.0, self.c2 / 3.0])
 
-    def dimensional_gains(self, formation):
+    def dimensional_gains(self, formation: TwoCraftFormation) -> tuple[float, float]:
         """(C1 [1/s^2], C2 [1/s]) of Eq. (18)."""
         w = formation.orbit_rate
         return self.c1 * w**2, self.c2 * w
 
-    def charge_product_deviation(self, formation, dL, dL_dot):
+    def charge_product_deviation(self, formation: TwoCraftFormation, dL: Any, dL_dot: Any) -> Any:
         """dQ [C^2] of Eq. (18) for separation error dL [m] and its rate [m/s]."""
         big_c1, big_c2 = self.dimensional_gains(formation)
         scale = formation.reduced_mass * formation.separation**2 / formation.coulomb_constant
         return scale * (-big_c1 * dL - big_c2 * dL_dot)
 
-    def describe(self, symbols=None):
+    def describe(self, symbols: dict[str, str] | None = None) -> str:
         """Short human-readable description (``symbols``: `lincoulomb.core.fmt.UNICODE` by default, or ``ASCII``)."""
         sym = UNICODE if symbols is None else symbols
         gains = f"{sym['C1']} = {self.c1:.6g}, {sym['C2']} = {self.c2:.6g}"

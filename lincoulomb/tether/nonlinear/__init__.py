@@ -1,6 +1,14 @@
 """Nonlinear two-craft model (Natarajan & Schaub 2006, Eq. 48), integrated with CasADi."""
 
+from typing import TYPE_CHECKING
+
 from ...core.lazy import lazy_exports
+
+if TYPE_CHECKING:     # the names as type checkers see them; at run time each loads on first use
+    from .equations import TetherModel, tether_model
+    from .equilibrium import NadirEquilibrium, exact_equilibrium, linearized_equilibrium, reference_equilibrium
+    from .kinematics import initial_state
+    from .simulate import Simulator, integrate, nonlinear_response, nonlinear_responses
 
 __all__ = [
     "TetherModel",
