@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from .errors import SimulationError
-from .integrate import integrator, solve
+from .integrate import fixed_step, integrator, solve
 
 __all__ = ["SampledLoop", "SampledRun", "Controller", "Events"]
 
@@ -79,20 +79,31 @@ class SampledLoop:
         dx/dt as an expression of ``x`` and ``u``.
     threads : int
         Worker threads of the map over runs.
+    rk4_steps : int, optional
+        Integrate each interval with this many steps of CasADi's fixed-step fourth-order Runge-Kutta
+        (`lincoulomb.core.integrate.fixed_step`) instead of CVODES: for smooth, non-stiff plants whose
+        control intervals are short against their time scales (the callers state the accuracy and a
+        test holds it against CVODES).
     integrator_options
         For `lincoulomb.core.integrate.integrator` (``rel_tol``, ``abs_tol``, ``stiffness``, ``method``,
         CasADi options).
     """
 
-    def __init__(self, name: str, x: Any, u: Any, ode: Any, threads: int = 2, **integrator_options: Any) -> None:
+    def __init__(self, name: str, x: Any, u: Any, ode: Any, threads: int = 2, rk4_steps: int | None = None,
+                 **integrator_options: Any) -> None:
         import casadi as ca
 
         h = ca.SX.sym("h")
         self.name = name
         self.n_x, self.n_u = int(x.numel()), int(u.numel())
         self.threads = max(1, int(threads))
-        self.step = integrator(f"{name}_step", {"x": x, "p": ca.vertcat(u, h), "ode": h * ode},
-                               **integrator_options)
+        if rk4_steps is not None:
+            rk = fixed_step(f"{name}_rk4", x, ca.vertcat(u, h), h * ode, int(rk4_steps))
+            x0, p = ca.SX.sym("x0", self.n_x), ca.SX.sym("p", self.n_u + 1)
+            self.step = ca.Function(f"{name}_step", [x0, p], [rk(x0, p, 1.0)], ["x0", "p"], ["xf"])
+        else:
+            self.step = integrator(f"{name}_step", {"x": x, "p": ca.vertcat(u, h), "ode": h * ode},
+                                   **integrator_options)
         self._maps: dict[int, Any] = {}
 
     def _mapped(self, count: int) -> Any:

@@ -54,20 +54,21 @@ class InvariantResult(Verdict):
 
     @property
     def computed(self):
-        """The analyses computed (all of them, when the result is made)."""
+        """The analyses computed so far."""
         return ("charges",) + (("bound",) if self.bound is not None else ()) + (
             ("verification",) if self.verification is not None else ()) + (
-            ("control",) if self.control is not None else ())
+            tuple(f"control.{n}" for n in self.control.computed) if self.control is not None else ())
 
     def summary(self):
-        """The figures of ``lincoulomb check`` (those of ``lincoulomb invariant --json``)."""
-        return {k: v for k, v in self.to_dict().items() if k not in ("passed", "failures", "requirements")}
+        """The figures of ``lincoulomb check``: those of ``lincoulomb invariant --json`` but the open loop and the
+        capture search, unless a verdict computed them."""
+        return {k: v for k, v in self.to_dict(lazy=False).items() if k not in ("passed", "failures", "requirements")}
 
     def metrics(self):
         """Every figure of the report."""
         return self.summary()
 
-    def to_dict(self):
+    def to_dict(self, lazy=True):
         shape, d = self.design.shape, self.charges
         radii = np.abs(shape.apoapsis_positions)
         eq29, search = d.eq29, d.bracketing
@@ -109,7 +110,7 @@ class InvariantResult(Verdict):
             "charge_bound": None if self.bound is None else self.bound.to_dict(),
             "initial_state": {"positions_m": self.initial_positions, "velocities_m_s": self.initial_velocities},
             "verification": None if self.verification is None else self.verification.to_dict(),
-            **({} if self.control is None else {"control": self.control.to_dict()}),
+            **({} if self.control is None else {"control": self.control.to_dict(lazy)}),
             "requirements": [r.to_dict() for r in self.requirements],
         }
 

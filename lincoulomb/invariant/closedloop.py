@@ -12,7 +12,10 @@ the in-plane case for comparison) and the capture limit along the in-plane case.
 """
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -54,7 +57,8 @@ class ControlResult:
     """Everything about the feedback of one design (see the module notes).
 
     ``law`` is None when no law can be designed (``error`` says why: a charge bound below the least
-    largest equilibrium charge); the other fields are then None too.
+    largest equilibrium charge); the other fields are then None too. The open loop and the capture
+    search run on first use (a verdict that does not read them never waits for them).
     """
 
     settings: object
@@ -70,8 +74,23 @@ class ControlResult:
     continuous_sampled_radius: float | None = None
     momentum_offset: np.ndarray | None = None
     cases: tuple = ()
-    open_loop: object = None
-    capture: dict | None = None
+    run_open_loop: Callable[[], Any] | None = field(default=None, repr=False, compare=False)
+    run_capture: Callable[[], dict | None] | None = field(default=None, repr=False, compare=False)
+
+    @cached_property
+    def open_loop(self) -> Any:
+        """The in-plane case with the design charges held (the unstable open loop), its `TimeHistory`."""
+        return None if self.run_open_loop is None else self.run_open_loop()
+
+    @cached_property
+    def capture(self) -> dict | None:
+        """The capture search along the in-plane case, None when it is off (``[hold] capture``)."""
+        return None if self.run_capture is None else self.run_capture()
+
+    @property
+    def computed(self) -> tuple[str, ...]:
+        """The analyses computed so far."""
+        return ("law", "cases") + tuple(n for n in ("open_loop", "capture") if n in self.__dict__)
 
     @property
     def worst(self):
@@ -85,7 +104,9 @@ class ControlResult:
                 else max(values)
         return out
 
-    def to_dict(self):
+    def to_dict(self, lazy=True):
+        """The ``control`` object of ``lincoulomb invariant --json``; ``lazy=False`` leaves out the open loop and
+        the capture search unless they were computed already."""
         plant, s = self.plant, self.settings
         shape = plant.shape
         out = {"law": "discrete LQR" if self.law is not None else None, "designed": self.law is not None,
@@ -135,10 +156,12 @@ class ControlResult:
         out["nonlinear"] = {"periods": self.hold_settings.periods, "last_periods": LAST_PERIODS, **self.worst,
                             "completed": all(c.metrics["completed"] for c in self.cases),
                             "cases": [c.to_dict() for c in self.cases]}
-        ol = self.open_loop
-        out["open_loop"] = {"case": "in-plane", "completed_periods": float(ol.t_orbits[-1]),
-                            "error": ol.error, "max_separation_error_m": _max_separation_error(plant, ol)}
-        out["capture"] = self.capture
+        if lazy or "open_loop" in self.__dict__:
+            ol = self.open_loop
+            out["open_loop"] = {"case": "in-plane", "completed_periods": float(ol.t_orbits[-1]),
+                                "error": ol.error, "max_separation_error_m": _max_separation_error(plant, ol)}
+        if lazy or "capture" in self.__dict__:
+            out["capture"] = self.capture
         return out
 
 
@@ -218,9 +241,13 @@ def analyze_control(design, charges, capture=None):
     runs = simulate_hold(law, np.column_stack([perturbed_state(plant, **kw) for kw in cases.values()]), h.periods)
     held = tuple(HoldCase(name, dict(kw), perturbation_size(plant, **kw), run, hold_metrics(law, run, LAST_PERIODS))
                  for (name, kw), run in zip(cases.items(), runs))
-    open_loop = simulate_hold(law, perturbed_state(plant, **cases["in-plane"]), h.periods, open_loop=True)[0]
-    found = None
-    if h.capture if capture is None else capture:
+
+    @lru_cache(maxsize=1)
+    def open_loop():
+        return simulate_hold(law, perturbed_state(plant, **cases["in-plane"]), h.periods, open_loop=True)[0]
+
+    @lru_cache(maxsize=1)
+    def search_capture():
         case = cases["in-plane"]
         hi = _capture_limit(plant, case)
         limits = {"max_separation_error_m": allowed, "max_collinearity_error_m": allowed}
@@ -234,12 +261,14 @@ def analyze_control(design, charges, capture=None):
         def size(a):
             return None if a is None else perturbation_size(plant, **scaled(a))
 
-        found = {"direction": "in-plane case", "periods": h.capture_periods, "criterion_m": allowed,
-                 "largest_perturbation_m": size(search["captured"]), "smallest_failed_m": size(search["failed"]),
-                 "search_limit_m": size(hi), "limited_by_search": search["failed"] is None,
-                 "scale": search["captured"], "runs": len(search["runs"])}
+        return {"direction": "in-plane case", "periods": h.capture_periods, "criterion_m": allowed,
+                "largest_perturbation_m": size(search["captured"]), "smallest_failed_m": size(search["failed"]),
+                "search_limit_m": size(hi), "limited_by_search": search["failed"] is None,
+                "scale": search["captured"], "runs": len(search["runs"])}
+
+    searched = h.capture if capture is None else capture
     return ControlResult(s, h, plant, None, law, sm, uncontrollable, reachability, reduced, continuous, radius,
-                         offset, held, open_loop, found)
+                         offset, held, open_loop, search_capture if searched else None)
 
 
 def floquet_requirement(mu, limit, per):
@@ -269,8 +298,9 @@ def proof_requirements(cases, worst, specs, window, what, q_max, max_saturated_f
         The charge bound of the law [C].
     max_saturated_fraction, min_capture : float or None
         The optional limits on the saturated control steps and on the capture [m].
-    capture : dict or None
-        The capture search's result (``largest_perturbation_m``), None when it is off.
+    capture : callable
+        () -> the capture search's result (``largest_perturbation_m``), None when it is off; called only when
+        ``min_capture`` is set (the search takes long).
     """
     out = []
     failed = [c for c in cases if not c.metrics["completed"]]
@@ -299,6 +329,7 @@ def proof_requirements(cases, worst, specs, window, what, q_max, max_saturated_f
                                "" if ok else f"the allocation saturates in {value:.3g} of the control steps, "
                                              f"limit {max_saturated_fraction:.3g}", analysis="control.cases"))
     if min_capture is not None:
+        capture = capture()
         value = None if capture is None else capture["largest_perturbation_m"]
         ok = value is not None and value >= min_capture
         detail = "" if ok else ("the capture search is off ([hold] capture = false)" if capture is None else
@@ -327,4 +358,4 @@ def hold_requirements(design, control):
     window = f"the last {LAST_PERIODS:g} of {control.hold_settings.periods:g} periods"
     return [floquet_requirement(law.max_abs_multiplier, limits.max_floquet_multiplier, "period")] + \
         proof_requirements(control.cases, control.worst, specs, window, "held shape", law.q_max,
-                           limits.max_saturated_fraction, limits.min_capture, control.capture)
+                           limits.max_saturated_fraction, limits.min_capture, lambda: control.capture)

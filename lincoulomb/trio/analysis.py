@@ -12,7 +12,10 @@ JSON of ``lincoulomb trio --json``.
 """
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -70,9 +73,19 @@ class TrioResult(Verdict):
     error: str | None
     closed_loop: dict | None
     cases: tuple
-    open_loop: object
-    capture: dict | None
-    requirements: tuple
+    run_open_loop: Callable[[], Any] | None = field(repr=False, compare=False)
+    run_capture: Callable[[], dict | None] | None = field(repr=False, compare=False)
+    requirements: tuple = ()
+
+    @cached_property
+    def open_loop(self) -> Any:
+        """The in-plane case with the equilibrium charges held (the open loop), its `TimeHistory`."""
+        return None if self.run_open_loop is None else self.run_open_loop()
+
+    @cached_property
+    def capture(self) -> dict | None:
+        """The capture search along the in-plane case, None when it is off (``[hold] capture``)."""
+        return None if self.run_capture is None else self.run_capture()
 
     @property
     def worst(self):
@@ -84,19 +97,21 @@ class TrioResult(Verdict):
 
     @property
     def computed(self):
-        """The analyses computed (all of them, when the result is made)."""
-        return ("equilibrium", "linear") + (("control",) if self.law is not None else ()) + (
-            ("capture",) if self.capture is not None else ())
+        """The analyses computed so far."""
+        return ("equilibrium", "linear") + (("control", "cases") if self.law is not None else ()) + tuple(
+            n for n in ("open_loop", "capture") if n in self.__dict__)
 
     def summary(self):
-        """The figures of ``lincoulomb check`` (those of the kind's own command with ``--json``)."""
-        return {k: v for k, v in self.to_dict().items() if k not in ("passed", "failures", "requirements", "checks")}
+        """The figures of ``lincoulomb check``: those of ``lincoulomb trio --json`` but the open loop and the capture
+        search, unless a verdict computed them."""
+        return {k: v for k, v in self.to_dict(lazy=False).items()
+                if k not in ("passed", "failures", "requirements", "checks")}
 
     def metrics(self):
         """Every figure of the report."""
         return self.summary()
 
-    def to_dict(self):
+    def to_dict(self, lazy=True):
         t, d = self.design.tether, self.design
         out = {"passed": self.passed, "failures": [r.detail for r in self.failures], "design": d.name,
                "kind": "trio", "masses_kg": list(t.masses), "separations_m": list(t.separations), "chi": t.chi,
@@ -138,9 +153,12 @@ class TrioResult(Verdict):
                 "nonlinear": {"orbits": d.hold.orbits, "periods": d.hold.orbits, "last_orbits": LAST_ORBITS,
                               **self.worst, "completed": all(k.metrics["completed"] for k in self.cases),
                               "cases": [k.to_dict() for k in self.cases]},
-                "open_loop": {"case": "in-plane", "completed_orbits": float(self.open_loop.t_orbits[-1]),
-                              "error": self.open_loop.error},
-                "capture": self.capture})
+                })
+            if lazy or "open_loop" in self.__dict__:
+                ctl["open_loop"] = {"case": "in-plane", "completed_orbits": float(self.open_loop.t_orbits[-1]),
+                                    "error": self.open_loop.error}
+            if lazy or "capture" in self.__dict__:
+                ctl["capture"] = self.capture
         out["control"] = ctl
         out["requirements"] = [r.to_dict() for r in self.requirements]
         return out
@@ -206,10 +224,14 @@ def analyze_trio(design, capture=None):
     runs = simulate(nl, law, eq, np.column_stack([initial_state(t, **kw) for kw in cases.values()]), h.orbits)
     held = tuple(TrioCase(name, dict(kw), perturbation_size(t, **kw), run, metrics(t, run, LAST_ORBITS))
                  for (name, kw), run in zip(cases.items(), runs))
-    open_loop = simulate(nl, law, eq, initial_state(t, **cases["in-plane"]), h.orbits, open_loop=True)[0]
+    @lru_cache(maxsize=1)
+    def open_loop():
+        return simulate(nl, law, eq, initial_state(t, **cases["in-plane"]), h.orbits, open_loop=True)[0]
+
     sep, pitch, bend = design.limits.resolved(t, c)
-    found = None
-    if h.capture if capture is None else capture:
+
+    @lru_cache(maxsize=1)
+    def search_capture():
         case = cases["in-plane"]
         hi = _capture_limit(t, case)
 
@@ -223,16 +245,17 @@ def analyze_trio(design, capture=None):
         def size(s):
             return None if s is None else perturbation_size(t, **scaled(s))
 
-        found = {"direction": "in-plane case", "orbits": h.capture_orbits,
-                 "criterion": {"max_separation_error_m": sep, "max_pitch_rad": pitch, "max_bend_in_plane_m": bend},
-                 "largest_perturbation_m": size(search["captured"]), "smallest_failed_m": size(search["failed"]),
-                 "search_limit_m": size(hi), "limited_by_search": search["failed"] is None,
-                 "scale": search["captured"], "runs": len(search["runs"])}
-    result = TrioResult(design, eq, model, fd, open_in, open_out, modes, factors, q_max, law, None, closed, held,
-                        open_loop, found, ())
-    requirements.extend(_hold_requirements(design, result, sep, pitch, bend))
-    return TrioResult(design, eq, model, fd, open_in, open_out, modes, factors, q_max, law, None, closed, held,
-                      open_loop, found, tuple(requirements))
+        return {"direction": "in-plane case", "orbits": h.capture_orbits,
+                "criterion": {"max_separation_error_m": sep, "max_pitch_rad": pitch, "max_bend_in_plane_m": bend},
+                "largest_perturbation_m": size(search["captured"]), "smallest_failed_m": size(search["failed"]),
+                "search_limit_m": size(hi), "limited_by_search": search["failed"] is None,
+                "scale": search["captured"], "runs": len(search["runs"])}
+
+    searched = h.capture if capture is None else capture
+    parts = (design, eq, model, fd, open_in, open_out, modes, factors, q_max, law, None, closed, held, open_loop,
+             search_capture if searched else None)
+    requirements.extend(_hold_requirements(design, TrioResult(*parts), sep, pitch, bend))
+    return TrioResult(*parts, tuple(requirements))
 
 
 def _hold_requirements(design, result, sep, pitch, bend):
@@ -249,4 +272,4 @@ def _hold_requirements(design, result, sep, pitch, bend):
              ("max_bend_in_plane_m", "hold_max_bend_m", bend, " m", "in-plane bend"))
     window = f"the last {LAST_ORBITS:g} of {design.hold.orbits:g} orbits"
     return out + proof_requirements(result.cases, result.worst, specs, window, "held tether", law.q_max,
-                                    limits.max_saturated_fraction, limits.min_capture, result.capture)
+                                    limits.max_saturated_fraction, limits.min_capture, lambda: result.capture)
