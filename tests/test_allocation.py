@@ -57,6 +57,53 @@ def test_infeasible_command_returns_best_bounded_charges_and_a_flag():
         assert error(trial) >= best * (1 - 1e-9)
 
 
+def test_every_qp_step_is_the_exact_active_set_solution_and_is_counted(monkeypatch):
+    """Each Gauss-Newton step is a box-bounded QP of three variables: OSQP with polishing must give its exact
+    solution (checked against every one of the 3^3 active sets), and the allocator counts the steps."""
+    import itertools
+
+    allocator = ChargeAllocator(3, Q_MAX)
+    solver = allocator._solver
+    steps = []
+    real_update, real_solve = solver.update, solver.solve
+    problem = {}
+
+    def update(**kw):
+        problem.update(kw)
+        return real_update(**kw)
+
+    def solve(**kw):
+        result = real_solve(**kw)
+        steps.append((dict(problem), result.x.copy()))
+        return result
+
+    monkeypatch.setattr(solver, "update", update)
+    monkeypatch.setattr(solver, "solve", solve)
+    rng = np.random.default_rng(7)
+    for _ in range(30):
+        q = rng.uniform(-2.0, 2.0, 3) * Q_MAX           # often beyond the bound: the box binds
+        result = allocator.solve(np.array([q[i] * q[j] for i, j in pairs_of(3)]))
+        assert result.converged
+    assert allocator.qp_solves == len(steps) > 30 and allocator.unconverged == 0
+    rows, cols = allocator._px_rows, allocator._px_cols
+    for p, x in steps:
+        hessian = np.zeros((3, 3))
+        hessian[rows, cols] = p["Px"]
+        hessian = hessian + np.triu(hessian, 1).T
+        best = None
+        for active in itertools.product((0, 1, 2), repeat=3):          # free, at the lower, at the upper bound
+            y = np.where(np.array(active) == 1, p["l"], np.where(np.array(active) == 2, p["u"], 0.0))
+            free = [i for i in range(3) if active[i] == 0]
+            if free:
+                fixed = [i for i in range(3) if active[i] != 0]
+                rhs = -p["q"][free] - hessian[np.ix_(free, fixed)] @ y[fixed]
+                y[free] = np.linalg.solve(hessian[np.ix_(free, free)], rhs)
+            if np.all(y >= p["l"] - 1e-12) and np.all(y <= p["u"] + 1e-12):
+                value = 0.5 * y @ hessian @ y + p["q"] @ y
+                best = (value, y) if best is None or value < best[0] else best
+        np.testing.assert_allclose(x, best[1], atol=1e-12)
+
+
 def test_bad_allocator_arguments():
     with pytest.raises(ValueError):
         ChargeAllocator(1, Q_MAX)

@@ -156,6 +156,9 @@ class AllocationResult:
         SQP iterations taken.
     voltages : ndarray (N,) or None
         V = S q [V] with a voltage bound, None without.
+    converged : bool
+        Every QP of the solve reached its solution (OSQP solved it and its polishing found the exact
+        active-set solution); a step that did not is still applied, and counted by the allocator.
     """
 
     charges: np.ndarray
@@ -164,6 +167,7 @@ class AllocationResult:
     saturated: np.ndarray
     iterations: int
     voltages: np.ndarray | None = None
+    converged: bool = True
 
 
 class ChargeAllocator:
@@ -187,11 +191,15 @@ class ChargeAllocator:
         `solve`. Without it the allocator bounds charges only, exactly as before.
     """
 
-    # With a voltage bound the optimum of a command the bound cannot realize usually sits on a face of the
-    # polytope, where the damped Gauss-Newton steps converge linearly and ADMM needs thousands of iterations to
-    # reach 1e-12: 1e-10 (in charge-scale units) on both keeps the charges within a few 1e-9 of the tighter
-    # settings' at a tenth of the time (about 1.5 ms a solve for three craft).
-    _VOLTAGE_EPS = 1e-10
+    # Each step's QP has N variables and box (or voltage-row) bounds. Where the damped Gauss-Newton step keeps
+    # the bounds it is the QP's solution. Otherwise OSQP's ADMM to 1e-6 (in charge-scale units) guesses the
+    # active set within a few tens of iterations, and its polishing then solves the reduced KKT system on that
+    # set exactly: the step equals the exact active-set solution to round-off (measured against all 3^N
+    # active sets on 600 steps of a held shape: 4e-16), at 0.1 ms a solve. ADMM alone to 1e-12 ran into its
+    # 20000-iteration limit on most steps. A QP whose polishing fails (the guessed set was wrong) is counted
+    # in `unconverged`, and its ADMM step applied.
+    _EPS = 1e-6
+    _MAX_ITER = 4000
     _VOLTAGE_STEP_TOL = 1e-10
 
     def __init__(self, n_craft, q_max, epsilon=1e-3, tol=1e-10, max_iterations=50, v_max=None):
@@ -216,6 +224,9 @@ class ChargeAllocator:
         self._cols = np.array([p[1] for p in self.pairs])
         self._previous = None
         self._unit = self.q_max                 # the charge scale _previous is expressed in [C]
+        #: QPs solved, and those that stopped short of their solution (not solved, or polishing failed).
+        self.qp_solves = 0
+        self.unconverged = 0
         import osqp
         import scipy.sparse as sparse
 
@@ -224,8 +235,8 @@ class ChargeAllocator:
         rows, cols = np.triu_indices(n_craft)
         order = np.lexsort((rows, cols))
         self._px_rows, self._px_cols = rows[order], cols[order]
-        settings = dict(verbose=False, warm_starting=True, polishing=False, eps_abs=1e-12, eps_rel=1e-12,
-                        max_iter=20000)
+        settings = dict(verbose=False, warm_starting=True, polishing=True, eps_abs=self._EPS, eps_rel=self._EPS,
+                        max_iter=self._MAX_ITER)
         if self.v_max is None:
             self._solver = osqp.OSQP()
             self._solver.setup(sparse.csc_matrix(np.triu(dense)), np.zeros(n_craft),
@@ -236,7 +247,6 @@ class ChargeAllocator:
         a = sparse.csc_matrix(pattern)
         self._ax_rows = a.indices.copy()
         self._ax_cols = np.repeat(np.arange(n_craft), np.diff(a.indptr))
-        settings.update(eps_abs=self._VOLTAGE_EPS, eps_rel=self._VOLTAGE_EPS)
         self._solver = osqp.OSQP()
         self._solver.setup(sparse.csc_matrix(np.triu(dense)), np.zeros(n_craft), a, -np.ones(pattern.shape[0]),
                            np.ones(pattern.shape[0]), **settings)
@@ -289,16 +299,27 @@ class ChargeAllocator:
         with them (the voltage bound) ``into_bounds`` brings every step back inside.
         """
         iterations = 0
+        self._short = 0
         for iterations in range(1, self.max_iterations + 1):
             j = self._jacobian(q)
             residual = target - self._products(q)
             if np.max(np.abs(residual)) <= self.tol:
                 break
             hessian = 2.0 * (j.T @ j + self.epsilon * np.eye(self.n))
+            gradient = -2.0 * (j.T @ residual)
             now = q if constraints is None else constraints @ q
-            self._solver.update(Px=hessian[self._px_rows, self._px_cols], q=-2.0 * (j.T @ residual),
-                                l=-1.0 - now, u=1.0 - now)
-            step = self._solver.solve(raise_error=False).x
+            # the damped Gauss-Newton step itself where it keeps the bounds (the QP's exact solution then);
+            # OSQP where a bound binds
+            step = np.linalg.solve(hessian, -gradient)
+            moved = now + (step if constraints is None else constraints @ step)
+            if not np.all(np.abs(moved) <= 1.0):
+                self._solver.update(Px=hessian[self._px_rows, self._px_cols], q=gradient, l=-1.0 - now, u=1.0 - now)
+                result = self._solver.solve(raise_error=False)
+                self.qp_solves += 1
+                if result.info.status != "solved" or result.info.status_polish != 1:
+                    self.unconverged += 1
+                    self._short += 1
+                step = result.x
             if step is None or not np.all(np.isfinite(step)):
                 break
             q = np.clip(q + step, -1.0, 1.0) if into_bounds is None else into_bounds(q + step)
@@ -356,6 +377,7 @@ class ChargeAllocator:
         elif start is None or np.any(np.sign(self._products(start)) * np.sign(target) <= 0):
             start = self._start(target)
         q, iterations = self._iterate(start.copy(), target)
+        short = self._short
 
         def error(x):
             return np.max(np.abs(self._products(x) - target))
@@ -365,12 +387,12 @@ class ChargeAllocator:
             q2, more = self._iterate(self._start(target), target)
             iterations += more
             if error(q2) < error(q):
-                q = q2
+                q, short = q2, self._short
         self._previous = q
         achieved = self._products(q)
         feasible = bool(error(q) <= 10 * self.tol)
         return AllocationResult(charges=q * self.q_max, products=achieved * self.q_max**2, feasible=feasible,
-                                saturated=np.abs(q) >= 1.0 - 1e-9, iterations=iterations)
+                                saturated=np.abs(q) >= 1.0 - 1e-9, iterations=iterations, converged=short == 0)
 
     def _solve_voltages(self, products, elastance):
         products = np.asarray(products, dtype=float).ravel()
@@ -399,16 +421,17 @@ class ChargeAllocator:
             # the previous charges, in this call's scale and within this geometry's bounds
             start, warm = self._into_bounds(self._previous * (self._unit / scale), voltage_rows, charge_bound), True
         q, iterations = iterate(start.copy())
+        short = self._short
         if error(q) > 10 * self.tol and warm:
             # the warm start led astray (a local minimum): try the equal-magnitude start, keep the better
             q2, more = iterate(equal_start())
             iterations += more
             if error(q2) < error(q):
-                q = q2
+                q, short = q2, self._short
         self._previous, self._unit = q, scale
         charges = q * scale
         voltages = s @ charges
         feasible = bool(error(q) <= 10 * self.tol)
         saturated = (np.abs(q) >= charge_bound * (1.0 - 1e-9)) | (np.abs(voltage_rows @ q) >= 1.0 - 1e-9)
         return AllocationResult(charges=charges, products=self._products(q) * scale**2, feasible=feasible,
-                                saturated=saturated, iterations=iterations, voltages=voltages)
+                                saturated=saturated, iterations=iterations, voltages=voltages, converged=short == 0)

@@ -54,13 +54,15 @@ def closed_form_charges(products):
 @dataclass(frozen=True)
 class Allocation:
     """Charges for one command: ``charges`` [C], realized ``products`` [C^2], ``saturated`` (the bound or the
-    signs bite: OSQP was used), ``method`` ("closed form" or "osqp") and the null-space shift ``gamma`` [C^2]."""
+    signs bite: OSQP was used), ``method`` ("closed form" or "osqp"), the null-space shift ``gamma`` [C^2] and whether every QP of
+    the OSQP solve reached its solution (``converged``)."""
 
     charges: np.ndarray
     products: np.ndarray
     saturated: bool
     method: str
     gamma: float
+    converged: bool = True
 
 
 class ProductAllocator:
@@ -109,4 +111,4 @@ class ProductAllocator:
             self._osqp.warm_start(q)           # a later saturated step starts from these charges
             return Allocation(q, products_of(q), False, "closed form", gamma)
         res = self._osqp.solve(target)
-        return Allocation(res.charges, res.products, True, "osqp", gamma)
+        return Allocation(res.charges, res.products, True, "osqp", gamma, res.converged)

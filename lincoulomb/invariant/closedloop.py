@@ -98,7 +98,7 @@ class ControlResult:
         out = {}
         for key in ("max_ratio_error", "max_separation_error_m", "max_collinearity_error_m",
                     "max_collinearity_in_plane_m", "max_collinearity_out_of_plane_m", "max_abs_charge_uC",
-                    "saturated_fraction"):
+                    "saturated_fraction", "unconverged_allocations"):
             values = [c.metrics[key] for c in self.cases]
             out[key] = None if any(v is None for v in values) or not all(c.metrics["completed"] for c in self.cases) \
                 else max(values)

@@ -310,12 +310,15 @@ def run_history(run, length, time, period, title, frame_states, scaled_name):
         signals["Q_cmd"] = held_inputs(rec, "commanded", count, 3) * 1e12
     signals["Q"] = held_inputs(rec, "realized", count, 3) * 1e12
     signals["saturated"] = held_inputs(rec, "saturated", count, 1)[:, 0] > 0.5
+    signals["converged"] = held_inputs(rec, "converged", count, 1)[:, 0] > 0.5 if "converged" in rec else \
+        np.ones(count, dtype=bool)
     signals[scaled_name] = x.T
     units = {"s": "m", "u": "m", "s_dot": "m/s", "u_dot": "m/s", "q": "μC", "Q_cmd": "μC²", "Q": "μC²"}
     labels = {"s": f"r₂ − r₁ ({frame_states})", "u": f"r₃ − r₂ ({frame_states})", "s_dot": "ṡ", "u_dot": "u̇",
               "q": "q₁, q₂, q₃", "Q_cmd": "Q commanded", "Q": "Q realized", "saturated": "saturated",
+              "converged": "allocation converged",
               scaled_name: f"scaled state (lengths in {length:g} m, time in {time:.6g} s)"}
-    inputs = tuple(n for n in ("q", "Q_cmd", "Q", "saturated") if n in signals)
+    inputs = tuple(n for n in ("q", "Q_cmd", "Q", "saturated", "converged") if n in signals)
     return TimeHistory(np.asarray(run.t) * time, signals, units, state_names=("s", "u", "s_dot", "u_dot"), input_names=inputs,
                        labels=labels, period=period, hold=True, error=run.error, title=title)
 
@@ -376,6 +379,7 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
         ys = np.array(plant.coordinates(x)).reshape(12, -1)
         out = {name: np.zeros((len(runs), 3)) for name in ("charges", "commanded", "realized")}
         out["saturated"] = np.zeros((len(runs), 1))
+        out["converged"] = np.ones((len(runs), 1))
         for col, j in enumerate(runs):
             y = ys[:, col]
             if open_loop:
@@ -396,6 +400,7 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
             out["commanded"][col] = p * qs
             a = allocators[j].solve(out["commanded"][col], extra)
             out["charges"][col], out["realized"][col], out["saturated"][col] = a.charges, a.products, a.saturated
+            out["converged"][col] = a.converged
         return out["realized"].T / qs, out
 
     def events(t, x, runs):
@@ -427,7 +432,8 @@ def hold_metrics(law, run, last_periods=2.0):
         ``completed``, ``error``, ``periods`` (simulated), ``max_ratio_error``, ``max_separation_error_m``
         (r12 and r23 against the design at the same time), ``max_collinearity_error_m`` (craft 2's distance
         from the line 1-3), split into ``max_collinearity_in_plane_m`` and ``max_collinearity_out_of_plane_m``
-        (along the angular momentum), ``max_abs_charge_uC``, ``saturated_fraction``, ``spin_rate_ratio``
+        (along the angular momentum), ``max_abs_charge_uC``, ``saturated_fraction``, ``unconverged_allocations``
+        (control steps whose allocation QP stopped short of its solution), ``spin_rate_ratio``
         (mean spin over the last periods / n, circular shapes), ``hz_ratio`` (H_z / H_0 at the end).
     """
     plant = law.plant
@@ -452,6 +458,7 @@ def hold_metrics(law, run, last_periods=2.0):
     applied = steps_of(run)
     q = np.abs(run.q[:applied]) * 1e-6
     saturated = run.saturated[:applied]
+    unconverged = int(np.sum(~run.converged[:applied]))
     return {
         "completed": run.error is None,
         "error": run.error,
@@ -463,6 +470,7 @@ def hold_metrics(law, run, last_periods=2.0):
         "max_collinearity_out_of_plane_m": float(np.max(np.abs(out[sel]))),
         "max_abs_charge_uC": float(q.max() * 1e6) if q.size else None,
         "saturated_fraction": float(np.mean(saturated)) if saturated.size else 0.0,
+        "unconverged_allocations": unconverged,
         "spin_rate_ratio": spin,
         "hz_ratio": float(coords[HZ, -1] / plant.h0),
     }

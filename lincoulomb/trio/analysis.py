@@ -91,7 +91,8 @@ class TrioResult(Verdict):
     def worst(self):
         """Worst value of each proof metric over the cases (None when a case did not complete)."""
         keys = ("max_separation_error_m", "max_ratio_error", "max_pitch_rad", "max_tilt_rad", "max_collinearity_error_m",
-                "max_bend_in_plane_m", "max_bend_out_of_plane_m", "max_abs_charge_uC", "saturated_fraction")
+                "max_bend_in_plane_m", "max_bend_out_of_plane_m", "max_abs_charge_uC", "saturated_fraction",
+                "unconverged_allocations")
         ok = all(c.metrics["completed"] for c in self.cases)
         return {k: (max(c.metrics[k] for c in self.cases) if ok and self.cases else None) for k in keys}
 

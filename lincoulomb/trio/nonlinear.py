@@ -171,7 +171,7 @@ def simulate(model, law, equilibrium, x0, orbits, open_loop=False, use_null_spac
     def controller(k, time, x, runs):
         ys = np.array(model.hill(x)).reshape(12, -1)
         out = {"charges": np.zeros((len(runs), 3)), "realized": np.zeros((len(runs), 3)),
-               "saturated": np.zeros((len(runs), 1))}
+               "saturated": np.zeros((len(runs), 1)), "converged": np.ones((len(runs), 1))}
         for col, j in enumerate(runs):
             if open_loop:
                 out["charges"][col], out["realized"][col] = equilibrium.charges, p0 * qs
@@ -179,6 +179,7 @@ def simulate(model, law, equilibrium, x0, orbits, open_loop=False, use_null_spac
             z = (ys[:, col] - y0)[idx]
             a = allocators[j].solve((p0 - law.gain @ z) * qs)
             out["charges"][col], out["saturated"][col], out["realized"][col] = a.charges, a.saturated, a.products
+            out["converged"][col] = a.converged
         return out["realized"].T / qs, out
 
     def events(time, x, runs):
@@ -227,7 +228,7 @@ def metrics(tether, run, last_orbits=2.0):
     applied = run.t.size - 1
     q = np.abs(run.q[:applied]) * 1e-6
     saturated = run.saturated[:applied]
-    return {"completed": run.error is None, "error": run.error, "orbits": float(tau[-1] / (2 * math.pi)),
+    return {"completed": run.error is None, "unconverged_allocations": int(np.sum(~run.converged[:applied])), "error": run.error, "orbits": float(tau[-1] / (2 * math.pi)),
             "max_separation_error_m": float(max(np.max(np.abs(r12[sel] - tether.separations[0])),
                                                 np.max(np.abs(r23[sel] - tether.separations[1])))),
             "max_ratio_error": float(np.max(np.abs(r23[sel] / r12[sel] - tether.chi))),
