@@ -5,9 +5,13 @@ import os
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import tempfile
 from pathlib import Path
 
 import pytest
+
+# the suite's compiled functions go to a cache of its own, never to the user's (lincoulomb.core.cache)
+os.environ.setdefault("LINCOULOMB_CACHE_DIR", tempfile.mkdtemp(prefix="lincoulomb-test-cache-"))
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"

@@ -26,7 +26,7 @@ __all__ = ["main", "COMMANDS"]
 
 #: Command modules, in the order ``--help`` lists them.
 COMMANDS = ("report", "check", "simulate", "rootlocus", "compare", "robust", "invariant", "barycenter", "trio",
-            "export", "init")
+            "export", "init", "cache")
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
 EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_BROKEN_PIPE = 130, 143, 141
@@ -50,6 +50,8 @@ def build_parser():
     """The argument parser of every command (imports only the light command modules)."""
     parser = _Parser(prog="lincoulomb", description="Control design for Coulomb spacecraft formations.")
     parser.add_argument("--version", action=_Version, help="print the version and exit")
+    parser.add_argument("--no-cache", action="store_true",
+                        help="neither read nor write the cache of compiled functions (LINCOULOMB_NO_CACHE=1)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f".{name}", __name__).add_parser(sub)
@@ -71,6 +73,8 @@ def main(argv=None):
             print(f"lincoulomb: error: no command given; choose one of {', '.join(COMMANDS)}", file=sys.stderr)
             return EXIT_BAD_INPUT
         command = f"lincoulomb {args.command}"
+        if args.no_cache:
+            os.environ["LINCOULOMB_NO_CACHE"] = "1"
         code = _run(args, command)
         interrupt.check()                  # a Ctrl-C or SIGTERM that a library swallowed still ends the run as one
         return code

@@ -7,8 +7,10 @@ without floating-point contraction (``-ffp-contract=off``), so it returns the sa
 for bit (a test checks it); it only runs faster. Without a compiler, or when compiling fails, the
 Function itself is returned.
 
-The C source and the library live in a private temporary directory of the process, removed at
-exit: nothing is written anywhere else, and nothing persists.
+The C source is generated in a private temporary directory of the process, removed at exit; the
+library is kept in the persistent cache of compiled functions (`lincoulomb.core.cache`), keyed by
+the generated C, the CasADi version, the compiler and its flags, so later processes load it instead
+of compiling again (with the cache off, it lives in the temporary directory and goes with it).
 """
 
 import atexit
@@ -18,6 +20,9 @@ import os
 import shutil
 import subprocess
 import tempfile
+from pathlib import Path
+
+from . import cache
 
 __all__ = ["FLAGS", "compiler", "compiled"]
 
@@ -44,10 +49,18 @@ def _directory():
     return _DIRECTORY
 
 
+def _compiler_version(cc):
+    try:
+        return subprocess.run([cc, "--version"], capture_output=True, text=True, timeout=30).stdout.splitlines()[0]
+    except (OSError, subprocess.SubprocessError, IndexError):
+        return cc
+
+
 def compiled(function):
     """``function`` compiled to C and loaded back as a `casadi.Function`; ``function`` itself without a compiler.
 
-    Compiled once per process and source (the library is keyed by a hash of the generated C).
+    Compiled once per process and source, and kept across processes in the cache of compiled functions
+    (`lincoulomb.core.cache`).
     """
     import casadi as ca
 
@@ -60,16 +73,30 @@ def compiled(function):
         generator.add(function)
         path = generator.generate(scratch + os.sep)
         with open(path, "rb") as handle:
-            digest = hashlib.sha256(handle.read()).hexdigest()[:20]
-        if digest in _LOADED:
-            return _LOADED[digest]
-        library = os.path.join(_directory(), f"{name}-{digest}.so")
+            source = handle.read()
+        entry = cache.key(hashlib.sha256(source).hexdigest(), ca.__version__, _compiler_version(cc), " ".join(FLAGS))
+        if entry in _LOADED:
+            return _LOADED[entry]
+        kept = cache.lookup(entry)
+        if kept is not None:
+            try:
+                loaded = ca.external(name, str(kept))
+            except RuntimeError:
+                cache.forget(entry)           # it does not load: rebuilt below, never trusted
+            else:
+                _LOADED[entry] = loaded
+                return loaded
+        library = os.path.join(_directory(), f"{name}-{entry}.so")
         try:
             subprocess.run([cc, *FLAGS, path, "-o", library], check=True, capture_output=True, timeout=300)
-            loaded = ca.external(name, library)
-        except (OSError, subprocess.SubprocessError, RuntimeError):
+        except (OSError, subprocess.SubprocessError):
             with contextlib.suppress(OSError):
                 os.remove(library)
             return function
-    _LOADED[digest] = loaded
+        kept = cache.store(entry, Path(library))
+        try:
+            loaded = ca.external(name, str(kept if kept is not None else library))
+        except RuntimeError:
+            return function
+    _LOADED[entry] = loaded
     return loaded
