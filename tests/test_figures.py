@@ -252,3 +252,18 @@ def test_invariant_gamma_figure_has_no_exponent_and_says_microcoulomb():
         assert (ax.xaxis.get_offset_text().get_text(), ax.yaxis.get_offset_text().get_text()) == ("", "")
         texts += [ax.get_xlabel(), ax.get_ylabel()] + [t.get_text() for t in ax.get_legend().get_texts()]
     assert not any("uC" in t for t in texts) and any("μC" in t for t in texts)
+
+
+def test_a_figure_displays_itself_as_the_png_of_the_reports():
+    """Jupyter shows an object through ``_repr_png_``: no pyplot, backend or magic is needed."""
+    import pickle
+
+    from lincoulomb.core.figures import new_figure, png_bytes
+
+    fig = new_figure(figsize=(3, 2))
+    fig.add_subplot().plot([0, 1], [1, 0])
+    png = fig._repr_png_()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png == png_bytes(fig)
+    assert fig.canvas.manager is None
+    again = pickle.loads(pickle.dumps(fig))
+    assert type(again) is type(fig) and again._repr_png_()[:8] == png[:8]

@@ -2,7 +2,7 @@
 
 Nothing here (or anywhere in lincoulomb) selects a matplotlib backend: a
 `Figure` made without pyplot renders to PNG through its own canvas, and in a
-notebook it displays itself.
+notebook it displays itself (`lincoulomb.core.mplfigure.Figure._repr_png_`).
 """
 
 import io
@@ -11,8 +11,8 @@ __all__ = ["new_figure", "png_bytes", "literal"]
 
 
 def new_figure(**kwargs):
-    """A `matplotlib.figure.Figure` not managed by pyplot (``kwargs`` as for `Figure`)."""
-    from matplotlib.figure import Figure
+    """A `matplotlib.figure.Figure` not managed by pyplot (``kwargs`` as for `Figure`) that displays in Jupyter."""
+    from .mplfigure import Figure
 
     return Figure(**kwargs)
 
