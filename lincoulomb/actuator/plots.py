@@ -1,4 +1,4 @@
-"""Figures of the actuator: voltages and charges of the nonlinear loop, the lag margin (matplotlib `Figure`s)."""
+"""Figures of the actuator: voltages and charges of the nonlinear loop, the lag margin (matplotlib `Figure` objects)."""
 
 import numpy as np
 
