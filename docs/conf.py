@@ -1,8 +1,8 @@
 """Sphinx configuration of lincoulomb's documentation (build: ``sphinx-build -W -b html docs docs/_build/html``).
 
-Everything is built offline: the API reference from the docstrings (autodoc, autosummary, napoleon for the
-numpydoc style), the CLI and design-file references from the package itself (``_ext/lincoulomb_docs.py``),
-and the example gallery from ``examples/*.ipynb``, executed while the pages are built (myst-nb).
+Everything is built offline: the API reference from the docstrings (autodoc, with napoleon for the numpydoc
+style), the CLI and design-file references from the package itself (``_ext/lincoulomb_docs.py``), and the
+example gallery from ``examples/*.ipynb``, executed while the pages are built (myst-nb).
 """
 
 import shutil

@@ -34,26 +34,25 @@ def _chromium():
 
 
 @pytest.fixture(scope="module")
-def browser():
+def contexts():
     sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install '.[test]')")
     executable = _chromium()
     if executable is None:
         pytest.skip("no Chromium on this machine (.ci/run installs Debian's chromium package with apt)")
     with sync_api.sync_playwright() as playwright:
-        # launch() starts the browser on a fresh temporary profile; each page gets a fresh context
-        instance = playwright.chromium.launch(executable_path=executable, headless=True, args=FLAGS)
-        yield instance
-        instance.close()
+        # launch() starts the browser on a fresh temporary profile; one context (window) per width
+        browser = playwright.chromium.launch(executable_path=executable, headless=True, args=FLAGS)
+        yield {width: browser.new_context(**options) for width, options in WIDTHS.items()}
+        browser.close()
 
 
 def test_there_are_shipped_reports():
     assert len(REPORTS) >= 10, REPORTS
 
 
-def _open_and_judge(browser, report, width, shot):
+def _open_and_judge(contexts, report, width, shot):
     """Open ``report`` at ``width`` and assert what a reader needs; a screenshot of the first screen to ``shot``."""
-    context = browser.new_context(**WIDTHS[width])
-    page = context.new_page()
+    page = contexts[width].new_page()
     errors, requests = [], []
     page.on("console", lambda message: errors.append(message.text) if message.type == "error" else None)
     page.on("pageerror", lambda error: errors.append(str(error)))
@@ -90,21 +89,21 @@ def _open_and_judge(browser, report, width, shot):
         page.screenshot(path=str(shot))
         assert shot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     finally:
-        context.close()
+        page.close()
 
 
 @pytest.mark.parametrize("width", sorted(WIDTHS))
 @pytest.mark.parametrize("report", REPORTS, ids=[p.parent.name for p in REPORTS])
-def test_shipped_report_in_a_browser(browser, report, width, tmp_path):
-    _open_and_judge(browser, report, width, tmp_path / f"{report.parent.name}-{width}.png")
+def test_shipped_report_in_a_browser(contexts, report, width, tmp_path):
+    _open_and_judge(contexts, report, width, tmp_path / f"{report.parent.name}-{width}.png")
 
 
 @pytest.mark.parametrize("width", sorted(WIDTHS))
-def test_a_page_wider_than_a_phone_fits_one(browser, width, tmp_path):
+def test_a_page_wider_than_a_phone_fits_one(contexts, width, tmp_path):
     """What html_page writes today, with a table of 14 columns, a long token, a long equation and a wide figure."""
     from test_report_page import wide_report
     from lincoulomb.report.render import html_page
 
     path = tmp_path / "report.html"
     path.write_text(html_page(wide_report()), encoding="utf-8")
-    _open_and_judge(browser, path, width, tmp_path / f"wide-{width}.png")
+    _open_and_judge(contexts, path, width, tmp_path / f"wide-{width}.png")

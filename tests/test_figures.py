@@ -258,12 +258,17 @@ def test_a_figure_displays_itself_as_the_png_of_the_reports():
     """Jupyter shows an object through ``_repr_png_``: no pyplot, backend or magic is needed."""
     import pickle
 
+    import matplotlib
+
     from lincoulomb.core.figures import new_figure, png_bytes
 
-    fig = new_figure(figsize=(3, 2))
-    fig.add_subplot().plot([0, 1], [1, 0])
-    png = fig._repr_png_()
-    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png == png_bytes(fig)
+    # matplotlib's default style: another library imported in this process (Basilisk) may have switched on
+    # figure.autolayout, under which two drawings of one figure differ
+    with matplotlib.style.context("default"):
+        fig = new_figure(figsize=(3, 2))
+        fig.add_subplot().plot([0, 1], [1, 0])
+        png = fig._repr_png_()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and png == png_bytes(fig)
     assert fig.canvas.manager is None
     again = pickle.loads(pickle.dumps(fig))
     assert type(again) is type(fig) and again._repr_png_()[:8] == png[:8]

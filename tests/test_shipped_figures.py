@@ -1,7 +1,7 @@
 """The shipped reports' figures are the ones lincoulomb draws today, byte for byte.
 
-A PNG depends on the matplotlib that drew it (renderer, fonts, layout): every shipped report records the
-versions that rendered it (``metrics.json``, ``software``). Where the installed matplotlib is the one that
+Each design is reported in a fresh process, as ``lincoulomb report DESIGN.toml`` runs. A PNG depends on the
+matplotlib that drew it (renderer, fonts, layout): every shipped report records the versions that rendered it (``metrics.json``, ``software``). Where the installed matplotlib is the one that
 drew the shipped figures, a fresh report of the same design must reproduce every figure file exactly;
 where it is another, the figures cannot match and the test says so and skips. The main dependencies cap
 matplotlib where the Basilisk extra does, so that `pip install .` and `pip install '.[test]'` draw the
@@ -11,11 +11,12 @@ same figures.
 import hashlib
 import importlib.util
 import json
+import subprocess
+import sys
 
 import pytest
 
 from conftest import DESIGNS, ROOT
-from lincoulomb.cli import main
 
 REPORTS = ROOT / "reports"
 FAST = ("natarajan2006", "hogan2010-circular", "schaub-kim-table1")
@@ -44,8 +45,11 @@ def test_shipped_figures_are_what_lincoulomb_draws(name, tmp_path):
     if "basilisk.png" in figures and importlib.util.find_spec("Basilisk") is None:
         pytest.skip(f"reports/{name} has the Basilisk comparison, and Basilisk is not installed")
     out = tmp_path / name
-    status = main(["report", str(DESIGNS / f"{name}.toml"), "--out", str(out), "--quiet"])
-    assert status == (0 if metrics["passed"] else 1)
+    # in a fresh process, as a user runs it: what another test imported (Basilisk changes matplotlib's
+    # rcParams on import) must not draw these figures
+    run = subprocess.run([sys.executable, "-m", "lincoulomb", "report", str(DESIGNS / f"{name}.toml"), "--out",
+                          str(out), "--quiet"], capture_output=True, text=True, timeout=1800)
+    assert run.returncode == (0 if metrics["passed"] else 1), run.stderr
     assert sorted(p.name for p in out.glob("*.png")) == figures
     differ = [f for f in figures if _sha(out / f) != _sha(shipped / f)]
     installed = {k: v for k, v in json.loads((out / "metrics.json").read_text())["software"].items()
