@@ -9,8 +9,9 @@ Directives:
     Every command of ``lincoulomb.cli.build_parser()``: its description, usage and arguments.
 ``lincoulomb-design-kinds``
     Every kind of ``lincoulomb.design.KINDS``: its commented template (every key, unit and default), the keys
-    its loader accepts per section (the loader's own key tuples), the documented ranges (its ``BOUNDS``), and
-    the messages of a few bad files, produced by the loader while the page is built.
+    its loader accepts per section (recorded from the loader while it reads the template), the documented
+    ranges (the loaders' ``BOUNDS``), and what ``lincoulomb check`` prints about a few bad files, run while
+    the page is built.
 ``lincoulomb-exports``
     The names a package exports, each linked to where it is defined, with the first line of its docstring.
 
@@ -143,29 +144,6 @@ class CliReference(SphinxDirective):
         return out
 
 
-# The loader's own key tuples, per kind: (section, module, attribute). The two-craft kind adds the sections of
-# the robustness study and the actuators; the held shape is the invariant kind's file with [control] and [hold].
-_KEYS = {
-    "tether": [("(top level)", "lincoulomb.tether.designfile", "TOP_KEYS"),
-               ("[formation]", "lincoulomb.tether.designfile", "FORMATION_KEYS"),
-               ("[control]", "lincoulomb.tether.designfile", "CONTROL_KEYS"),
-               ("[simulation]", "lincoulomb.tether.designfile", "SIMULATION_KEYS"),
-               ("[requirements]", "lincoulomb.tether.designfile", "REQUIREMENT_KEYS"),
-               ("[uncertainty]", "lincoulomb.robust.designfile", "KEYS"),
-               ("[actuator]", "lincoulomb.actuator.designfile", "KEYS")],
-    "invariant": [("(top level)", "lincoulomb.invariant.designfile", "TOP_KEYS"),
-                  ("[control]", "lincoulomb.invariant.designfile", "CONTROL_KEYS"),
-                  ("[hold]", "lincoulomb.invariant.designfile", "HOLD_KEYS")],
-    "trio": [("(top level)", "lincoulomb.trio.designfile", "TOP_KEYS"),
-             ("[trio]", "lincoulomb.trio.designfile", "TRIO_KEYS"),
-             ("[control]", "lincoulomb.trio.designfile", "CONTROL_KEYS"),
-             ("[hold]", "lincoulomb.trio.designfile", "HOLD_KEYS")],
-    "barycenter": [("(top level)", "lincoulomb.barycenter.designfile", "TOP_KEYS"),
-                   ("[chief]", "lincoulomb.barycenter.designfile", "CHIEF_KEYS"),
-                   ("[study]", "lincoulomb.barycenter.designfile", "STUDY_KEYS"),
-                   ("[momentum]", "lincoulomb.barycenter.designfile", "MOMENTUM_KEYS")],
-}
-_KEYS["held"] = _KEYS["invariant"]
 _BOUNDS = {"tether": ["lincoulomb.tether.designfile", "lincoulomb.robust.designfile", "lincoulomb.actuator.designfile"]}
 
 # Bad files, each a change to the kind's template: the page shows what the loader says about them.
@@ -178,6 +156,42 @@ _BAD = {
                                                                 "separations_m = [25.0]"))],
     "barycenter": [("a value out of range", lambda t: t.replace("e = 9.0e-4", "e = 1.5"))],
 }
+
+
+def _accepted_keys(kind):
+    """(section, required, keys) of every table the kind's loader reads, recorded while it loads the template.
+
+    The loader declares each table's keys as it reads it (`lincoulomb.core.designfile.Table`); a section the
+    file leaves out is still asked for, with its keys, so the template's load lists them all.
+    """
+    from lincoulomb.core.designfile import Table
+    from lincoulomb.design import load_design
+
+    seen = []
+    init, table = Table.__init__, Table.table
+
+    def recording_init(self, data, prefix="", keys=()):
+        if not prefix:
+            seen.append(("(top level)", True, tuple(keys)))
+        init(self, data, prefix, keys)
+
+    def recording_table(self, name, keys, required=False):
+        seen.append((f"[{self.key(name)}]", required, tuple(keys)))
+        return table(self, name, keys, required)
+
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "my-design.toml"
+        path.write_text(kind.template.format(name="my-design", file="my-design.toml"), encoding="utf-8")
+        Table.__init__, Table.table = recording_init, recording_table
+        try:
+            load_design(path, kind.name)
+        finally:
+            Table.__init__, Table.table = init, table
+    out = []
+    for entry in seen:
+        if entry not in out:
+            out.append(entry)
+    return out
 
 
 def _bad_file_messages(kind):
@@ -205,6 +219,15 @@ def _bad_file_messages(kind):
     return out
 
 
+def _bound(value):
+    """A range limit as the loader states it: a number (shortest exact form) or a phrase; blank for none."""
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.10g}"
+    return str(value)
+
+
 class DesignKinds(SphinxDirective):
     """One section per design kind: template, keys, ranges and error messages, all from the loaders."""
 
@@ -218,20 +241,18 @@ class DesignKinds(SphinxDirective):
                                   f" and `lincoulomb report`. The template, with every key, its unit and its default "
                                   f"(optional keys commented out at their defaults):")
             section += _literal(kind.template.format(name="my-design", file="my-design.toml").rstrip(), "toml")
-            keys = [(where, ", ".join(f"`{k}`" for k in getattr(importlib.import_module(module), attribute)))
-                    for where, module, attribute in _KEYS.get(kind.name, [])]
-            if keys:
-                section += _paragraph("The keys the loader accepts, per section (any other key is an error that "
-                                      "names it):")
-                section += _table(("section", "keys"), keys, widths=[1, 5])
+            keys = [(where, "required" if required else "optional", ", ".join(f"`{k}`" for k in names))
+                    for where, required, names in _accepted_keys(kind)]
+            section += _paragraph("The keys the loader accepts, per section, as it declares them while it reads "
+                                  "the template (any other key is an error that names it):")
+            section += _table(("section", "", "keys"), keys, widths=[2, 1, 6])
             bounds = {}
             for module in _BOUNDS.get(kind.name, []):
                 bounds.update(getattr(importlib.import_module(module), "BOUNDS"))
             if bounds:
                 section += _paragraph("The documented range of the numeric keys (inclusive):")
-                section += _table(("key", "from", "to"),
-                                  [(f"`{key}`", "" if lo is None else lo, "" if hi is None else hi)
-                                   for key, (lo, hi) in bounds.items()], widths=[3, 2, 2])
+                section += _table(("key", "from", "to"), [(f"`{key}`", _bound(lo), _bound(hi))
+                                                          for key, (lo, hi) in bounds.items()], widths=[3, 2, 2])
             messages = _bad_file_messages(kind)
             if messages:
                 section += _paragraph("What `lincoulomb check my-design.toml` prints about a bad file (each the "
