@@ -10,7 +10,6 @@ test is skipped, saying why, only where there is none.
 """
 
 import shutil
-from pathlib import Path
 
 import pytest
 

@@ -24,9 +24,10 @@ if tuple(int(p) for p in setuptools.__version__.split(".")[:2]) < (77, 0):
 # What the tests read besides the package: the whole of these folders, less what builds generate.
 FOLDERS = ("tests", "designs", "reports", "examples", "docs", "benchmarks")
 GENERATED = ("docs/_build/", "docs/reference/api/", "docs/gallery/.*ipynb")
-# A fast subset of the suite: Kepler's equation, the templates, the report page, the gate over the shipped
-# designs, and the hostile-input corpus (its size, and its cases run as a user runs them).
-SUBSET = ["tests/test_kepler.py", "tests/test_init.py", "tests/test_report_page.py", "tests/test_gate.py",
+# A fast subset of the suite: Kepler's equation, the templates, the report page, the shipped reports' verdicts
+# against the designs, and the hostile-input corpus (its size, and its cases run as a user runs them).
+SUBSET = ["tests/test_kepler.py", "tests/test_init.py", "tests/test_report_page.py",
+          "tests/test_design_layer.py::test_the_shipped_reports_hold_the_verdict_check_gives",
           "tests/test_hostile.py::test_corpus_size", "tests/test_hostile.py::test_bad_input_subprocess"]
 
 

@@ -19,7 +19,7 @@ import pytest
 from conftest import DESIGNS, ROOT
 
 REPORTS = ROOT / "reports"
-FAST = ("natarajan2006", "hogan2010-circular", "schaub-kim-table1")
+FAST = ("natarajan2006", "schaub-kim-table1")
 
 
 def _params():
