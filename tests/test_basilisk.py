@@ -7,6 +7,8 @@ use k_c = 8.99e9 N m^2/C^2 (Basilisk hard-codes it in msmForceTorque.cpp; lincou
 ``COULOMB_CONSTANT``).
 """
 
+import importlib.util
+
 import numpy as np
 import pytest
 
@@ -350,3 +352,18 @@ def test_any_design_name_gives_a_valid_script(name):
     assert f"design {name!r} ({name}.toml)." in namespace["__doc__"]
     compile(text, "scenario", "exec")
     assert f"DESIGN_NAME = {name!r}" in text
+
+
+@pytest.mark.skipif(importlib.util.find_spec("Basilisk") is None, reason="Basilisk is not installed")
+def test_loading_a_scenario_leaves_matplotlibs_settings_alone():
+    """Importing Basilisk sets matplotlib's global rcParams (autolayout, sizes): a report drawn after a comparison
+    must look as it does alone. A fresh interpreter, where Basilisk is not imported yet."""
+    probe = ("import matplotlib, sys; before = dict(matplotlib.rcParams); "
+             "from lincoulomb import load_tether_design; "
+             "from lincoulomb.actuator.basilisk import load_scenario, scenario_script; "
+             f"load_scenario(scenario_script(load_tether_design({str(VOLTAGE_DESIGN)!r}))); "
+             "assert 'Basilisk' in sys.modules; "
+             "print(sorted(k for k in before if before[k] != matplotlib.rcParams[k]))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"

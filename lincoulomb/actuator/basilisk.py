@@ -206,10 +206,25 @@ DEFAULT_STEP_S = {DEFAULT_STEP_S!r}
 
 
 def load_scenario(script: str, name: str = "lincoulomb_basilisk_scenario") -> types.ModuleType:
-    """The scenario script as a module (executed from its text; Basilisk is imported)."""
+    """The scenario script as a module (executed from its text; Basilisk is imported).
+
+    Importing Basilisk sets matplotlib's global settings (``figure.autolayout``, sizes, fonts): they are
+    restored, so that a report drawn after a Basilisk comparison looks as it does alone, and its `run`
+    restores them too.
+    """
+    import matplotlib
+
     module = types.ModuleType(name)
     module.__file__ = f"<{name}>"
-    exec(compile(script, module.__file__, "exec"), module.__dict__)
+    with matplotlib.rc_context():
+        exec(compile(script, module.__file__, "exec"), module.__dict__)
+    run = module.run
+
+    def restoring(*args, **kwargs):
+        with matplotlib.rc_context():
+            return run(*args, **kwargs)
+
+    module.run = restoring
     return module
 
 
