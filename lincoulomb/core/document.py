@@ -7,18 +7,24 @@ self-contained HTML. Paragraph text may use `code` spans and **bold**, nothing m
 
 from dataclasses import dataclass, field
 from functools import cached_property
-from ..core.figures import png_bytes
+from ..core.figures import figure_of, png_bytes
 
 __all__ = ["Figure", "Table", "Equation", "Section", "Report"]
 
 
 @dataclass(frozen=True)
 class Figure:
-    """A figure: file name, matplotlib `Figure`, and a caption that says what to look at."""
+    """A figure: file name, matplotlib `Figure`, and a caption that says what to look at.
+
+    ``figure`` may be given as a `lincoulomb.core.plot.Plot`; its matplotlib `Figure` is kept.
+    """
 
     name: str
     figure: object
     caption: str
+
+    def __post_init__(self):
+        object.__setattr__(self, "figure", figure_of(self.figure))
 
     @cached_property
     def png(self):

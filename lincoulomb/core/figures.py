@@ -7,7 +7,7 @@ notebook it displays itself.
 
 import io
 
-__all__ = ["new_figure", "png_bytes", "literal"]
+__all__ = ["new_figure", "figure_of", "png_bytes", "literal"]
 
 
 def new_figure(**kwargs):
@@ -17,8 +17,17 @@ def new_figure(**kwargs):
     return Figure(**kwargs)
 
 
+def figure_of(fig):
+    """The matplotlib `Figure` of ``fig``: a `Figure` itself, or the ``figure`` of a `lincoulomb.core.plot.Plot`."""
+    return getattr(fig, "figure", fig)          # a Figure's own ``figure`` is itself
+
+
 def png_bytes(fig, dpi=120):
-    """PNG bytes of a figure, reproducible (no software or date metadata)."""
+    """PNG bytes of a figure, reproducible (no software or date metadata).
+
+    ``fig`` is a matplotlib `Figure` or a `lincoulomb.core.plot.Plot` (its ``figure`` is drawn).
+    """
+    fig = figure_of(fig)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
     return buffer.getvalue()

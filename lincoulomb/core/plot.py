@@ -4,7 +4,11 @@ Every plot function of lincoulomb takes results (a `lincoulomb.core.history.Time
 study) and an optional ``ax``: it draws into the user's axes when given, or makes its own
 figure (a matplotlib `Figure` with constrained layout, not managed by pyplot) when not; it
 returns a `Plot` and computes nothing. A plot of several panels takes a sequence of axes
-of the right length for ``ax``.
+of the right length for ``ax``; given axes, a plot adds no figure title and leaves the
+figure's layout alone.
+
+A plot function is written as ``fig, axes = panels(ax, shape, figsize)``, ``since = mark(axes)``,
+the drawing, and ``return collect(fig, axes, names, since)``.
 """
 
 from __future__ import annotations
@@ -21,7 +25,7 @@ from .figures import literal, new_figure, png_bytes
 if TYPE_CHECKING:
     from .history import TimeHistory
 
-__all__ = ["Plot", "panels", "history_plot"]
+__all__ = ["Plot", "panels", "mark", "collect", "history_plot"]
 
 
 @dataclass
@@ -51,19 +55,69 @@ class Plot:
 
 
 def panels(ax: Any, shape: int | tuple[int, int], figsize: tuple[float, float] | None = None,
-           **subplots: Any) -> tuple[Any, np.ndarray]:
-    """(figure, axes array of ``shape``): the user's axes ``ax`` (one, or a sequence of the right length), or a
-    new constrained-layout figure with ``shape`` panels when ``ax`` is None."""
+           mosaic: Sequence[Sequence[str]] | None = None, **subplots: Any) -> tuple[Any, np.ndarray]:
+    """(figure, axes array of ``shape``) for a plot of ``shape`` panels.
+
+    Parameters
+    ----------
+    ax : matplotlib axes, sequence of axes, or None
+        The user's axes: one, or as many as the plot has panels (any sequence or array, read in
+        order). None makes a new constrained-layout figure (not managed by pyplot).
+    shape : int or (int, int)
+        The panels: a column of that many, or a grid.
+    figsize : (float, float), optional
+        Size of a new figure [in].
+    mosaic : list of lists of str, optional
+        A new figure's layout as for `matplotlib.figure.Figure.subplot_mosaic` (panels spanning
+        cells); its axes come in the sorted order of their names (``[["a", "c"], ["b", "c"]]``:
+        a, b, then c spanning both rows).
+    **subplots
+        Passed to ``subplots`` (or ``subplot_mosaic``) of a new figure (``sharex``, ``width_ratios``).
+
+    Raises
+    ------
+    ParameterError
+        If ``ax`` is not that many axes of one figure.
+    """
     count = shape if isinstance(shape, int) else shape[0] * shape[1]
+    layout = shape if isinstance(shape, tuple) else (count,)
     if ax is None:
         fig = new_figure(figsize=figsize, layout="constrained")
+        if mosaic is not None:
+            made = fig.subplot_mosaic(mosaic, **subplots)
+            names = sorted({name for row in mosaic for name in row})
+            return fig, np.array([made[name] for name in names], dtype=object).reshape(layout)
         grid = (shape, 1) if isinstance(shape, int) else shape
         axes = np.atleast_1d(fig.subplots(*grid, squeeze=False, **subplots))
-        return fig, axes.reshape(shape if isinstance(shape, tuple) else (count,))
+        return fig, axes.reshape(layout)
     axes = np.atleast_1d(np.asarray(ax if isinstance(ax, (Sequence, np.ndarray)) else [ax], dtype=object))
     if axes.size != count:
         raise ParameterError("ax", f"must be {count} axes for this plot, got {axes.size}")
-    return axes.flat[0].figure, axes.reshape(shape if isinstance(shape, tuple) else (count,))
+    if not all(hasattr(a, "plot") and hasattr(a, "figure") for a in axes.flat):
+        raise ParameterError("ax", "must be matplotlib axes")
+    fig = axes.flat[0].figure
+    if any(a.figure is not fig for a in axes.flat):
+        raise ParameterError("ax", "must be axes of one figure")
+    return fig, axes.reshape(layout)
+
+
+def mark(axes: np.ndarray) -> list[tuple[int, int]]:
+    """What each of ``axes`` holds already (lines, inset axes): `collect` counts what a plot adds after it."""
+    return [(len(a.lines), len(a.child_axes)) for a in axes.flat]
+
+
+def collect(fig: Any, axes: np.ndarray, names: Sequence[str], since: Sequence[tuple[int, int]] | None = None,
+            twins: dict[str, Sequence[Any]] | None = None) -> Plot:
+    """The `Plot` of ``axes``, its lines by panel name: those each panel gained since `mark` (all without
+    ``since``), those of the insets it gained, and all those of its ``twins`` (name -> axes made for it)."""
+    lines: dict[str, list[Any]] = {}
+    for k, (name, axis) in enumerate(zip(names, axes.flat)):
+        first, children = (0, 0) if since is None else since[k]
+        found = list(axis.lines[first:])
+        for child in list(axis.child_axes[children:]) + list((twins or {}).get(name, ())):
+            found += list(child.lines)
+        lines[name] = found
+    return Plot(fig, axes, lines)
 
 
 def history_plot(history: TimeHistory, names: Iterable[str] | None = None, ax: Any = None,
