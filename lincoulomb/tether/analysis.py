@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from .check import CheckResult
     from .params import Requirements
     from .params import TetherDesign
+    from .region import StabilityRegion
     from .rootlocus import RootLocusStudy
     from .saturation import SaturationStudy
     from .stability import NyquistTest
@@ -170,6 +171,22 @@ class TetherAnalysis(Verdict):
         from .stability import nyquist_test
 
         return nyquist_test(self.design.law)
+
+    @cached_property
+    def loop_response(self) -> Any:
+        """python-control's frequency response of the loop broken at the charge input, 0.01 to 100 Ω
+        (`lincoulomb.tether.stability.loop_frequency_response`), for a Bode plot."""
+        from .stability import loop_frequency_response
+
+        return loop_frequency_response(self.design.law)
+
+    @cached_property
+    def stability_region(self) -> StabilityRegion:
+        """The PD gain plane with the design, the optimum and the compared laws
+        (`lincoulomb.tether.region.stability_region`; runs the comparison if it has not run yet)."""
+        from .region import stability_region
+
+        return stability_region(self)
 
     @cached_property
     def validation(self) -> Validation:

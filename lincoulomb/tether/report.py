@@ -12,8 +12,8 @@ from ..core.document import Equation, Figure, Section, Table
 from ..core.fmt import num, verdict
 from ..lti.symbolic import to_sympy
 from .laws.pd import PDLaw
-from .plots import (bode_nyquist_figure, pole_map_figure, region_points, residual_figure, response_figure,
-                    rootlocus_figure, saturation_figure, stability_region_figure)
+from .plots import (bode_nyquist_figure, pole_map_figure, residual_figure, response_figure, rootlocus_figure,
+                    saturation_figure, stability_region_figure)
 from .polynomial import pd_characteristic_polynomial
 
 __all__ = ["steps", "sections", "comparison_section"]
@@ -272,7 +272,8 @@ def _residual_caption(study):
 
 
 def _region_caption(analysis):
-    design, optimum, pd_rows, others = region_points(analysis)
+    region = analysis.stability_region
+    design, optimum, pd_rows, others = region.design, region.optimum, region.pd_rows, region.others
     law = analysis.design.law
     rates = {row.name: row.min_decay_rate_nd for row in analysis.comparison}
     requirement = analysis.design.requirements.min_decay_rate_nd
@@ -428,10 +429,10 @@ def sections(analysis, progress):
     saturation = analysis.saturation
     progress.step("figures")
     stability = _stability(design, check).add(
-        Figure("stability_region.png", stability_region_figure(analysis), _region_caption(analysis)))
+        Figure("stability_region.png", stability_region_figure(analysis.stability_region), _region_caption(analysis)))
     poles = _poles(design, check).add(
         Figure("poles.png", pole_map_figure(analysis), _pole_caption(analysis)),
-        Figure("loop.png", bode_nyquist_figure(analysis), _loop_caption(analysis)))
+        Figure("loop.png", bode_nyquist_figure(analysis, analysis.loop_response), _loop_caption(analysis)))
     out = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
     if saturation is not None:
         out.append(_saturation(design, saturation))

@@ -25,8 +25,9 @@ roots of the quartic (`max_real_part_quartic`), checked against python-control
 pole computations in the tests and the benchmark.
 """
 
+import itertools
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import casadi as ca
 import control as ct
@@ -40,7 +41,7 @@ from .polynomial import pd_characteristic_polynomial, pd_gain_symbols
 __all__ = [
     "GainPoint", "gain_point", "pd_coefficients", "max_real_part_quartic", "decay_rate", "decay_rate_grid",
     "pd_poles", "loci_over_n", "loci_over_alpha", "mode_decay_rates", "optimal_pd_gains",
-    "RootLocusStudy", "root_locus_study",
+    "continuous_branches", "zoom_box", "DecayMap", "RootLocusStudy", "root_locus_study",
 ]
 
 
@@ -253,6 +254,73 @@ def optimal_pd_gains():
     return PDLaw(c1, c2, c1, c2 / float(np.sqrt(c1 - 9.0)))
 
 
+def continuous_branches(poles):
+    """Reorder each row of ``poles`` (steps, k) so that every column is one continuous branch.
+
+    Each step takes the permutation nearest to the previous step's poles, so the loci
+    can be drawn as lines (sorting by real part would swap branches where they cross).
+    """
+    poles = np.asarray(poles)
+    k = poles.shape[1]
+    perms = np.array(list(itertools.permutations(range(k))))
+    out = np.empty_like(poles)
+    out[0] = poles[0]
+    for i in range(1, poles.shape[0]):
+        candidates = poles[i][perms]
+        out[i] = candidates[np.argmin(np.abs(candidates - out[i - 1]).sum(axis=1))]
+    return out
+
+
+def zoom_box(points, xlim, ylim, fraction=0.06, factor_cap=40.0):
+    """A box (x0, x1, y0, y1) around the ``points`` that lie closer than ``fraction`` of the view
+    ``xlim`` x ``ylim`` to one another (their markers would overlap), or None when none do.
+
+    The zoom makes the closest pair a quarter of the view apart, at most ``factor_cap`` times;
+    None entries of ``points`` are skipped.
+    """
+    (x0, x1), (y0, y1) = xlim, ylim
+    pts = np.array([p for p in points if p is not None], dtype=float)
+    if len(pts) < 2:
+        return None
+    rel = (pts - [x0, y0]) / [x1 - x0, y1 - y0]
+    close = [i for i in range(len(pts)) if any(np.hypot(*(rel[i] - rel[j])) < fraction
+                                                    for j in range(len(pts)) if j != i)]
+    if not close:
+        return None
+    cluster = pts[close]
+    spread = np.ptp(cluster, axis=0)
+    with np.errstate(divide="ignore"):
+        zoom = np.min(np.where(spread > 0, [x1 - x0, y1 - y0] / (4.0 * spread), np.inf))
+    zoom = min(zoom, factor_cap)
+    centre = cluster.mean(axis=0)
+    half = 0.5 * np.array([x1 - x0, y1 - y0]) / zoom
+    return (float(centre[0] - half[0]), float(centre[0] + half[0]), float(centre[1] - half[1]),
+            float(centre[1] + half[1]))
+
+
+@dataclass(frozen=True)
+class DecayMap:
+    """The slowest decay rate over a box of a gain plane, on a grid (for contour plots).
+
+    Attributes
+    ----------
+    box : (float, float, float, float)
+        (x0, x1, y0, y1) of the view.
+    x, y : ndarray
+        The grid (2-D, as from `numpy.meshgrid`): (n, alpha) or (C~1, C~2).
+    rate : ndarray
+        Slowest decay rate -max Re(pole) [Omega] at each point (negative where unstable).
+    stable : ndarray of bool, optional
+        The Routh-Hurwitz verdict at each point, where computed.
+    """
+
+    box: tuple
+    x: np.ndarray
+    y: np.ndarray
+    rate: np.ndarray
+    stable: np.ndarray | None = None
+
+
 #: n values at which the study tabulates the slow and fast decay rates
 TREND_N = (10.0, 11.0, 12.0, 13.0, 14.0, 16.0, 20.0)
 
@@ -273,6 +341,34 @@ class RootLocusStudy:
     grid_n: np.ndarray
     grid_alpha: np.ndarray
     grid_rate: np.ndarray
+
+    @cached_property
+    def branches_n(self):
+        """`loci_n` with each branch a continuous column (`continuous_branches`), by alpha."""
+        return {alpha: continuous_branches(poles) for alpha, poles in self.loci_n.items()}
+
+    @cached_property
+    def branches_alpha(self):
+        """`loci_alpha` with each branch a continuous column (`continuous_branches`)."""
+        return continuous_branches(self.loci_alpha)
+
+    @cached_property
+    def mode_rates(self):
+        """Decay rates (len(n_values), 2) of the slow and the fast pole pair along `loci_n`, by alpha."""
+        return {alpha: np.stack([(-poles.real).min(axis=1), (-poles.real).max(axis=1)], axis=1)
+                for alpha, poles in self.loci_n.items()}
+
+    @cached_property
+    def zoom(self):
+        """The decay-rate map around the design and the optimum where their markers on the (n, alpha)
+        map would overlap (`zoom_box` on the map's extent; a 161 x 161 `DecayMap`), else None."""
+        points = [(self.design.n, self.design.alpha) if self.design.n is not None else None,
+                  (self.optimum.n, self.optimum.alpha)]
+        box = zoom_box(points, (self.grid_n[0], self.grid_n[-1]), (self.grid_alpha[0], self.grid_alpha[-1]))
+        if box is None:
+            return None
+        n, alpha = np.meshgrid(np.linspace(max(box[0], 9.0 + 1e-9), box[1], 161), np.linspace(box[2], box[3], 161))
+        return DecayMap(box=box, x=n, y=alpha, rate=decay_rate(n, alpha * np.sqrt(n - 9.0)))
 
     def grid_best(self):
         i = np.unravel_index(np.argmax(self.grid_rate), self.grid_rate.shape)

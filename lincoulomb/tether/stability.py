@@ -13,7 +13,8 @@ from ..lti.routh import routh_array
 from .linear import IN_PLANE, canonical_matrices, closed_loop_matrix, uncontrollable_modes
 from .response import linear_response
 
-__all__ = ["Mode", "Margins", "StabilityFigures", "NyquistTest", "loop_matrices", "loop_transfer", "loop_margins",
+__all__ = ["Mode", "Margins", "StabilityFigures", "NyquistTest", "loop_matrices", "loop_transfer",
+           "loop_frequency_response", "loop_margins",
            "nyquist_test", "coupled_poles", "modes", "stability_figures"]
 
 
@@ -104,6 +105,18 @@ def loop_transfer(law):
 
     a, b, k = loop_matrices(law)
     return ct.ss(a, b, k, 0, inputs=["u"], outputs=["u_fb"], name="loop")
+
+
+def loop_frequency_response(law, omega=None):
+    """python-control's frequency response of `loop_transfer` (a ``FrequencyResponseData``).
+
+    ``omega`` [Omega]: 4000 points from 0.01 to 100 by default (the Bode plot of
+    `lincoulomb.tether.plots.bode_nyquist_figure`).
+    """
+    import control as ct
+
+    omega = np.logspace(-2, 2, 4000) if omega is None else np.asarray(omega, dtype=float)
+    return ct.frequency_response(loop_transfer(law), omega)
 
 
 def loop_margins(law):

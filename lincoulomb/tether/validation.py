@@ -168,6 +168,16 @@ class ResidualStudy:
     runs: tuple
     exact_reference: dict
 
+    @property
+    def law_coefficient(self):
+        """k [m/rad²] of the second-order law ptp δL = k θ0², through the prediction at the largest θ0 > 0;
+        None without a prediction (an unstable loop)."""
+        predicted = [r for r in self.runs if r.predicted_ptp_dL is not None and r.theta > 0]
+        if not predicted:
+            return None
+        anchor = max(predicted, key=lambda r: r.theta)
+        return anchor.predicted_ptp_dL / anchor.theta**2
+
     def to_dict(self):
         return [run.to_dict() for run in self.runs]
 
