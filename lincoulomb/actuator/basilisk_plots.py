@@ -1,18 +1,40 @@
-"""Figure of `lincoulomb.actuator.basilisk.basilisk_comparison`: δL from both tools, and the difference
-against the Basilisk step."""
+"""Plot of `lincoulomb.actuator.basilisk.basilisk_comparison`: δL from both tools, and the difference
+against the Basilisk step (a `lincoulomb.core.plot.Plot`; it computes nothing)."""
+
+from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
-from ..core.figures import literal, new_figure
+from ..core.figures import literal
+from ..core.plot import Plot, collect, mark, panels
 
 __all__ = ["basilisk_comparison_figure"]
 
 
-def basilisk_comparison_figure(comparison, title=""):
+def basilisk_comparison_figure(comparison: Any, title: str = "", *, ax: Any = None) -> Plot:
     """Three panels: δL of lincoulomb and of Basilisk at each step; δL_Basilisk - δL_lincoulomb over
-    time; max |δL_Basilisk - δL_lincoulomb| against the step (log-log) with a first-order line."""
-    fig = new_figure(figsize=(13.0, 4.0))
-    ax_dl, ax_diff, ax_step = fig.subplots(1, 3)
+    time; max |δL_Basilisk - δL_lincoulomb| against the step (log-log) with a first-order line.
+
+    Parameters
+    ----------
+    comparison : BasiliskComparison
+        `lincoulomb.actuator.basilisk.basilisk_comparison`'s result.
+    title : str
+        Shown above the panels of a figure of its own (the design and the tools by default).
+    ax : sequence of 3 axes, optional
+        The panels, left to right; a new figure (one row) by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``dL``, ``difference``, ``step``.
+    """
+    fig, axes = panels(ax, (1, 3), figsize=(13.0, 4.0))
+    axes = axes.reshape(-1)
+    since = mark(axes)
+    ax_dl, ax_diff, ax_step = axes
     period = 2.0 * np.pi / comparison.orbit_rate
     ax_dl.plot(comparison.t / period, comparison.dL, "k-", lw=2.2, label="lincoulomb (CasADi, sampled)")
     for k, run in enumerate(comparison.runs):
@@ -41,9 +63,9 @@ def basilisk_comparison_figure(comparison, title=""):
     ax_step.set_title(f"against the step{order}", fontsize=10)
     ax_step.grid(True, which="both", alpha=0.3)
     ax_step.legend(fontsize=8)
-    for ax in (ax_dl, ax_diff):
-        ax.grid(True, alpha=0.3)
-    fig.suptitle(literal(title) if title else f"{literal(comparison.design)}: lincoulomb against Basilisk "
-                                              "(msmForceTorque)")
-    fig.tight_layout()
-    return fig
+    for axis in (ax_dl, ax_diff):
+        axis.grid(True, alpha=0.3)
+    if ax is None:
+        fig.suptitle(literal(title) if title else f"{literal(comparison.design)}: lincoulomb against Basilisk "
+                                                  "(msmForceTorque)")
+    return collect(fig, axes, ["dL", "difference", "step"], since)

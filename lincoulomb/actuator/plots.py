@@ -1,8 +1,17 @@
-"""Figures of the actuator: voltages and charges of the nonlinear loop, the lag margin (matplotlib `Figure`s)."""
+"""Plots of the actuator: voltages and charges of the nonlinear loop, the lag margin.
+
+Each takes results and an optional ``ax``, and returns a `lincoulomb.core.plot.Plot`
+(`lincoulomb.core.plot`); they compute nothing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
-from ..core.figures import literal, new_figure
+from ..core.figures import literal
+from ..core.plot import Plot, collect, mark, panels
 
 __all__ = ["voltage_figure", "lag_figure"]
 
@@ -11,15 +20,32 @@ def _panel(ax, letter, text):
     ax.set_title(f"({letter}) {text}", loc="left", fontsize=9.5)
 
 
-def voltage_figure(response, max_abs_voltage_V=None, max_abs_current_A=None, title=""):
+def voltage_figure(response: Any, max_abs_voltage_V: float | None = None, max_abs_current_A: float | None = None,
+                   title: str = "", *, ax: Any = None) -> Plot:
     """The nonlinear loop with the actuator: potentials (a), charges (b), emitter currents (c), δL and ψ (d).
 
     ``response`` is the loop's `lincoulomb.core.history.TimeHistory` (`lincoulomb.actuator.closedloop.
     actuator_response`).  In (a) thick lines are the held (clipped) potentials, thin dashed ones what the
-    law's charges would need, dotted the limit.
+    law's charges would need, dotted the limit [V]; the current limit [A] is drawn in (c) when the
+    currents come within a fifth of it.
+
+    Parameters
+    ----------
+    response : TimeHistory
+    max_abs_voltage_V, max_abs_current_A : float, optional
+        The limits to draw.
+    title : str
+        Shown above the panels of a figure of its own.
+    ax : sequence of 4 axes, optional
+        The panels (a) to (d); a new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``V``, ``q``, ``I``, ``motion``.
     """
-    fig = new_figure(figsize=(7.5, 9.0))
-    axes = fig.subplots(4, 1, sharex=True)
+    fig, axes = panels(ax, 4, figsize=(7.5, 9.0), sharex=True)
+    since = mark(axes)
     r = response
     t = r.t_orbits
     for k, colour in ((1, "C0"), (2, "C3")):
@@ -41,25 +67,41 @@ def voltage_figure(response, max_abs_voltage_V=None, max_abs_current_A=None, tit
     axes[3].plot(t, r.psi, color="C1", label="ψ [rad]")
     texts = ("craft potentials [kV]: held (thick) and commanded (dashed)", "realised charges [μC]",
              "emitter currents dq/dt [μA]", "δL [m] and ψ [rad]")
-    for ax, letter, text in zip(axes, "abcd", texts):
-        _panel(ax, letter, text)
-        ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7.5, loc="upper right", ncol=2)
+    for axis, letter, text in zip(axes, "abcd", texts):
+        _panel(axis, letter, text)
+        axis.grid(True, alpha=0.3)
+        axis.legend(fontsize=7.5, loc="upper right", ncol=2)
     axes[-1].set_xlabel("time [orbits]")
-    if title:
+    if title and ax is None:
         fig.suptitle(literal(title))
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["V", "q", "I", "motion"], since)
 
 
-def lag_figure(sweep, bound_s, actual_s=None, title=""):
+def lag_figure(sweep: Any, bound_s: float | None, actual_s: float | None = None, title: str = "", *,
+               ax: Any = None) -> Plot:
     """Largest real part of the lag-augmented loop's poles against the charging time constant (log axis).
 
-    ``sweep`` = (τ_c [s], max Re(pole) [Ω]) (`lincoulomb.actuator.lag.lag_sweep`); the vertical line is the
-    Routh-Hurwitz bound τ_c*, the marker the design's τ_c.
+    Parameters
+    ----------
+    sweep : (ndarray, ndarray)
+        (τ_c [s], max Re(pole) [Ω]), `lincoulomb.actuator.lag.lag_sweep`.
+    bound_s : float or None
+        The Routh-Hurwitz bound τ_c* [s], a vertical line (none when None or infinite).
+    actual_s : float, optional
+        The design's τ_c [s], a marker on the curve.
+    title : str
+        The axes title.
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``lag``.
     """
-    fig = new_figure(figsize=(7.0, 3.8))
-    ax = fig.subplots()
+    fig, axes = panels(ax, 1, figsize=(7.0, 3.8))
+    since = mark(axes)
+    ax = axes[0]
     taus, real = sweep
     ax.semilogx(taus, real, color="C0", lw=1.6, label="max Re(pole), eigenvalues")
     ax.axhline(0.0, color="k", lw=0.8)
@@ -76,5 +118,4 @@ def lag_figure(sweep, bound_s, actual_s=None, title=""):
     ax.legend(fontsize=8)
     if title:
         ax.set_title(literal(title), fontsize=10)
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["lag"], since)

@@ -1,18 +1,41 @@
-"""Figures of the robustness studies, as matplotlib `Figure` objects (object-oriented API)."""
+"""Plots of the robustness studies (object-oriented matplotlib, each returning a `lincoulomb.core.plot.Plot`).
+
+Each takes a study's result and an optional ``ax``; they compute nothing.
+"""
+
+from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
-from ..core.figures import literal, new_figure
+from ..core.figures import literal
+from ..core.plot import Plot, collect, mark, panels
 
 __all__ = ["spectral_radius_figure", "offset_figure", "histogram_figure", "failure_figure"]
 
 
-def spectral_radius_figure(sampling, title=""):
-    """Spectral radius of the sampled loop against the control period, without and with one sample of delay."""
-    fig = new_figure(figsize=(7.5, 4.5))
-    ax = fig.subplots()
+def spectral_radius_figure(sampling: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Spectral radius of the sampled loop against the control period, without and with one sample of delay.
+
+    Parameters
+    ----------
+    sampling : SamplingResult
+        The sampled-control study (its ``curve``, bounds and periods).
+    title : str
+        The axes title ("Zero-order-hold charge control" by default).
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``rho``.
+    """
+    fig, axes = panels(ax, 1, figsize=(7.5, 4.5))
+    since = mark(axes)
+    ax = axes[0]
     curve = sampling.curve
     bounds = ((curve["rho"], sampling.max_period, "-", "no delay"),
               (curve["rho_delayed"], sampling.max_period_delayed, "--", "one sample of delay"))
@@ -35,14 +58,29 @@ def spectral_radius_figure(sampling, title=""):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     ax.set_title(literal(title) if title else "Zero-order-hold charge control")
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["rho"], since)
 
 
-def offset_figure(offset, title=""):
-    """The separation offset the design's law holds against the Debye length (Eq. O1 and first order)."""
-    fig = new_figure(figsize=(7.0, 4.2))
-    ax = fig.subplots()
+def offset_figure(offset: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """The separation offset the design's law holds against the Debye length (Eq. O1 and first order).
+
+    Parameters
+    ----------
+    offset : OffsetResult
+        The plasma-offset study (its ``curve``, ``rows``, ``checks``, holding Debye length).
+    title : str
+        The axes title ("Separation held by the law in a plasma" by default).
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``offset``.
+    """
+    fig, axes = panels(ax, 1, figsize=(7.0, 4.2))
+    since = mark(axes)
+    ax = axes[0]
     curve = offset.curve
     ax.plot(curve["debye_length_m"], curve["offset_m"], "-", label="force balance, Eq. (O1)")
     ax.plot(curve["debye_length_m"], curve["first_order_m"], "--", label="first order, Eq. (O2)")
@@ -61,45 +99,73 @@ def offset_figure(offset, title=""):
     ax.grid(True, alpha=0.3, which="both")
     ax.legend(fontsize=8)
     ax.set_title(literal(title) if title else "Separation held by the law in a plasma")
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["offset"], since)
 
 
-def histogram_figure(mc, title=""):
-    """Histograms of the settling time and of the peak |q| of the Monte Carlo samples (successes and failures)."""
-    fig = new_figure(figsize=(10.0, 4.0))
-    axes = fig.subplots(1, 2)
+def histogram_figure(mc: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Histograms of the settling time and of the peak |q| of the Monte Carlo samples (successes and failures).
+
+    Parameters
+    ----------
+    mc : MonteCarloResult
+    title : str
+        Shown above the panels of a figure of its own.
+    ax : sequence of 2 axes, optional
+        The settling-time and the peak-charge panels; a new figure (one row) by default.
+
+    Returns
+    -------
+    Plot
+        Panels ``settling``, ``peak`` (histograms draw patches, not lines: their lists are empty).
+    """
+    fig, axes = panels(ax, (1, 2), figsize=(10.0, 4.0))
+    axes = axes.reshape(-1)
+    since = mark(axes)
     ok = mc.data["success"].astype(bool)
     settle = mc.data["settling_orbits"].astype(float)
     peak = mc.data["peak_abs_q_uC"].astype(float)
-    for ax, values, label, log in ((axes[0], settle, "settling time [orbits]", False),
-                                   (axes[1], peak, "peak |q| [μC] (log scale)", True)):
+    for axis, values, label, log in ((axes[0], settle, "settling time [orbits]", False),
+                                     (axes[1], peak, "peak |q| [μC] (log scale)", True)):
         finite = np.isfinite(values) & (values > 0 if log else True)
         data = [values[finite & ok], values[finite & ~ok]]
         if finite.any():
             lo, hi = np.min(values[finite]), np.max(values[finite])
             hi = hi if hi > lo else lo * 1.01 + 1e-3
             bins = np.geomspace(lo, hi, 31) if log else np.linspace(lo, hi, 31)
-            ax.hist(data, bins=bins, stacked=True, color=["C0", "C3"], label=["success", "failure"])
+            axis.hist(data, bins=bins, stacked=True, color=["C0", "C3"], label=["success", "failure"])
             if log:
-                ax.set_xscale("log")
-        ax.set_xlabel(label)
-        ax.set_ylabel("samples")
-        ax.grid(True, alpha=0.3)
+                axis.set_xscale("log")
+        axis.set_xlabel(label)
+        axis.set_ylabel("samples")
+        axis.grid(True, alpha=0.3)
     unsettled = int(np.count_nonzero(~np.isfinite(settle)))
     axes[0].set_title(f"settling ({unsettled} of {mc.samples} not settled, not shown)", fontsize=10)
     axes[1].set_title("peak charge needed", fontsize=10)
     axes[0].legend(fontsize=8)
-    if title:
+    if title and ax is None:
         fig.suptitle(literal(title))
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["settling", "peak"], since)
 
 
-def failure_figure(mc, title=""):
-    """Samples over the two most influential parameters (`MonteCarloResult.sensitivity`), failures marked."""
-    fig = new_figure(figsize=(6.5, 5.0))
-    ax = fig.subplots()
+def failure_figure(mc: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Samples over the two most influential parameters (`MonteCarloResult.sensitivity`), failures marked.
+
+    Parameters
+    ----------
+    mc : MonteCarloResult
+    title : str
+        The axes title (the parameters' ranking by default).
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``samples``.
+    """
+    fig, axes = panels(ax, 1, figsize=(6.5, 5.0))
+    since = mark(axes)
+    ax = axes[0]
     names = mc.sensitivity["most_influential"]
     ok = mc.data["success"].astype(bool)
     if len(names) == 2:
@@ -119,5 +185,4 @@ def failure_figure(mc, title=""):
     ax.grid(True, alpha=0.3)
     ax.set_title(literal(title) if title else f"Failures against the two most influential parameters "
                  f"(Spearman ρ of {mc.sensitivity['ranked_by']})", fontsize=10)
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["samples"], since)
