@@ -8,6 +8,7 @@ of Eqs. (11) and (27). `charge_bound` checks a largest-charge limit against it.
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -15,9 +16,11 @@ from ..core.constants import COULOMB_CONSTANT
 from ..core.errors import ParameterError
 from ..core.validate import check_positive
 from . import linf
-from .shape import charges_from_products, nominal_products, null_vector, products_on_line, system_matrix
+from .shape import (charge_magnitudes, charges_from_products, nominal_products, null_vector, products_on_line,
+                    system_matrix)
 
-__all__ = ["ChargeDesign", "ChargeBound", "charge_design", "design_charges", "charge_bound", "AGREEMENT_RTOL"]
+__all__ = ["ChargeDesign", "ChargeBound", "GammaSweep", "charge_design", "design_charges", "charge_bound",
+           "gamma_sweep", "AGREEMENT_RTOL"]
 
 #: Relative difference in the largest charge below which the two gamma searches agree.
 AGREEMENT_RTOL = 1e-6
@@ -82,6 +85,50 @@ class ChargeDesign:
     def products_at(self, gamma):
         """Charge products on the solution line at ``gamma`` (Eq. 25) [C^2]."""
         return products_on_line(self.nominal, self.null, gamma)
+
+    @cached_property
+    def gamma_sweep(self):
+        """The reality cubic and the charges along the solution line (`gamma_sweep`), for a plot."""
+        return gamma_sweep(self)
+
+
+@dataclass(frozen=True)
+class GammaSweep:
+    """The reality cubic and the charge magnitudes along the solution line, over a range of gamma.
+
+    Attributes
+    ----------
+    gamma : ndarray (n,)
+        [C^2], over the roots of the products, the chosen gamma and 0, padded by 35 %.
+    cubic : ndarray (n,)
+        Q12 Q13 Q23 [C^6]: the charges are real where it is positive (Eq. 26).
+    real : ndarray of bool (n,)
+        Where the cubic is positive.
+    magnitudes : ndarray (3, n)
+        |q1|, |q2|, |q3| [C] (Eq. 27), nan where the charges are imaginary.
+    linf : ndarray (n,)
+        Their L-infinity norm [C], nan where imaginary.
+    """
+
+    gamma: np.ndarray
+    cubic: np.ndarray
+    real: np.ndarray
+    magnitudes: np.ndarray
+    linf: np.ndarray
+
+
+def gamma_sweep(design, samples=4001):
+    """The `GammaSweep` of a `ChargeDesign` at ``samples`` values of gamma."""
+    roots = -design.nominal / design.null
+    points = np.concatenate([roots, [design.gamma, 0.0]])
+    lo, hi = points.min(), points.max()
+    pad = 0.35 * (hi - lo if hi > lo else abs(hi) or 1e-12)
+    g = np.linspace(lo - pad, hi + pad, samples)
+    q = products_on_line(design.nominal, design.null, g)
+    cubic = q[0] * q[1] * q[2]
+    real = cubic > 0
+    return GammaSweep(gamma=g, cubic=cubic, real=real, magnitudes=np.where(real, charge_magnitudes(q), np.nan),
+                      linf=np.where(real, linf.max_abs_charge(design.nominal, design.null, g), np.nan))
 
 
 def _charges(products, degenerate):

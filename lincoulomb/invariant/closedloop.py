@@ -13,13 +13,14 @@ the in-plane case for comparison) and the capture limit along the in-plane case.
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from ..core.errors import ParameterError
 from ..core.verdict import Requirement
 
-__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "floquet_requirement",
+__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_errors", "hold_requirements", "floquet_requirement",
            "proof_requirements", "LAST_PERIODS"]
 
 #: The proof's errors are measured over the last periods of each run.
@@ -85,6 +86,17 @@ class ControlResult:
                 else max(values)
         return out
 
+    @cached_property
+    def case_errors(self):
+        """(separation error, craft 2's distance from the line 1-3) [m] at every sample of each case's run
+        (`hold_errors`), in the order of ``cases``."""
+        return tuple(hold_errors(self.plant, case.run) for case in self.cases)
+
+    @cached_property
+    def open_loop_errors(self):
+        """`hold_errors` of the open-loop run."""
+        return hold_errors(self.plant, self.open_loop)
+
     def to_dict(self):
         plant, s = self.plant, self.settings
         shape = plant.shape
@@ -140,6 +152,19 @@ class ControlResult:
                             "error": ol.error, "max_separation_error_m": _max_separation_error(plant, ol)}
         out["capture"] = self.capture
         return out
+
+
+def hold_errors(plant, run):
+    """Separation error (the larger of r12's and r23's from the design at the same time) and craft 2's
+    distance from the line 1-3 [m], at each sample of a held-shape run (its `TimeHistory`)."""
+    length = plant.length
+    s, u = run.x[:, 0:3] * length, run.x[:, 3:6] * length
+    design = plant.design_state(run.t / plant.time)
+    sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - np.linalg.norm(design[0:3], axis=0) * length),
+                     np.abs(np.linalg.norm(u, axis=1) - np.linalg.norm(design[3:6], axis=0) * length))
+    line = (s + u) / np.linalg.norm(s + u, axis=1)[:, None]
+    off = s - np.sum(s * line, axis=1)[:, None] * line
+    return sep, np.linalg.norm(off, axis=1)
 
 
 def _max_separation_error(plant, run):

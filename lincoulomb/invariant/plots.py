@@ -1,4 +1,4 @@
-"""Figures of an invariant-shape design, as matplotlib `Figure` objects (object-oriented API).
+"""Plots of an invariant-shape design (object-oriented matplotlib, each returning a `lincoulomb.core.plot.Plot`).
 
 * `gamma_figure`: the reality cubic Q12 Q13 Q23 and the charge magnitudes with
   their L-infinity norm against gamma (Hogan & Schaub 2010, Figs. 5-7 and 9).
@@ -10,14 +10,22 @@
 * `hold_error_figure`: a held shape's separation and collinearity errors over the
   proof's periods, every closed-loop case against the open loop.
 * `hold_charge_figure`: the charges of the held shape against their bound.
+
+Each takes results and an optional ``ax`` and computes nothing: the curves over gamma are the
+`ChargeDesign.gamma_sweep`, the design's separations are outputs of the verification's
+trajectories (`lincoulomb.invariant.simulate.trajectory`), the held shape's errors the
+`ControlResult.case_errors`.
 """
+
+from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
-from ..core.figures import literal, new_figure
-from .linf import max_abs_charge
-from .shape import charge_magnitudes, products_on_line
-from .simulate import design_separations, separations
+from ..core.errors import ParameterError
+from ..core.figures import literal
+from ..core.plot import Plot, collect, mark, panels
 
 __all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "hold_error_figure",
            "hold_charge_figure", "FIGURES"]
@@ -25,32 +33,44 @@ __all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_
 _COLOURS = ("tab:blue", "tab:orange", "tab:green")
 
 
-def _gamma_range(design):
-    roots = -design.nominal / design.null
-    points = np.concatenate([roots, [design.gamma, 0.0]])
-    lo, hi = points.min(), points.max()
-    pad = 0.35 * (hi - lo if hi > lo else abs(hi) or 1e-12)
-    return lo - pad, hi + pad
+def _plain(*axes):
+    for ax in axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            axis.get_major_formatter().set_useOffset(False)
 
 
-def gamma_figure(design, bound=None, title=""):
-    """Reality cubic (a) and charge magnitudes (b) against gamma (``design``: a `ChargeDesign`; ``bound`` in C).
+def gamma_figure(design: Any, bound: float | None = None, title: str = "", *, ax: Any = None) -> Plot:
+    """Reality cubic (a) and charge magnitudes (b) against gamma.
 
     gamma and the cubic are drawn in μC² (the cubic as its signed cube root, whose
     sign is the reality condition), so no axis needs an exponent.
+
+    Parameters
+    ----------
+    design : ChargeDesign
+        `lincoulomb.invariant.charges.ChargeDesign`; its ``gamma_sweep`` is drawn.
+    bound : float, optional
+        A charge bound [C], a dashed line in (b).
+    title : str
+        Added to the title of (a).
+    ax : sequence of 2 axes, optional
+        The panels (a) and (b); a new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``cubic``, ``charges``.
     """
-    lo, hi = _gamma_range(design)
-    g = np.linspace(lo, hi, 4001)
-    q = products_on_line(design.nominal, design.null, g)
-    cubic = q[0] * q[1] * q[2]
-    ok = cubic > 0
-    mags = np.where(ok, charge_magnitudes(q), np.nan) * 1e6
-    linf = np.where(ok, max_abs_charge(design.nominal, design.null, g), np.nan) * 1e6
+    sweep = design.gamma_sweep
+    ok = sweep.real
+    mags, linf = sweep.magnitudes * 1e6, sweep.linf * 1e6
+    lo, hi = sweep.gamma[0], sweep.gamma[-1]
     scale = design.max_abs_charge * 1e6
-    x = g * 1e12
-    fig = new_figure(figsize=(7.5, 7.0))
-    ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(x, np.cbrt(cubic) * 1e12, color="k")
+    x = sweep.gamma * 1e12
+    fig, axes = panels(ax, 2, figsize=(7.5, 7.0), sharex=True)
+    since = mark(axes)
+    ax1, ax2 = axes
+    ax1.plot(x, np.cbrt(sweep.cubic) * 1e12, color="k")
     ax1.axhline(0.0, color="0.5", lw=0.8)
     ax1.fill_between(x, 0, 1, where=~ok, transform=ax1.get_xaxis_transform(), color="0.85", hatch="//",
                      edgecolor="0.6", lw=0, label="imaginary charges")
@@ -76,158 +96,230 @@ def gamma_figure(design, bound=None, title=""):
     ax2.set_ylabel("charge magnitude [μC]")
     ax2.set_title(r"(b) charges and $L_\infty$ norm, Eqs. (25), (27)", loc="left", fontsize=10)
     ax2.legend(loc="upper right", fontsize=8)
-    for ax in (ax1, ax2):
-        for axis in (ax.xaxis, ax.yaxis):
-            axis.get_major_formatter().set_useOffset(False)
-    fig.tight_layout()
-    return fig
+    _plain(ax1, ax2)
+    return collect(fig, axes, ["cubic", "charges"], since)
 
 
-def trajectory_figure(shape, trajectory, title="", lines=12):
-    """Orbits of the three craft over one period of ``trajectory``, joined at ``lines`` instants."""
+def trajectory_figure(shape: Any, trajectory: Any, title: str = "", lines: int = 12, *, ax: Any = None) -> Plot:
+    """Orbits of the three craft over one period of ``trajectory``, joined at ``lines`` instants.
+
+    Parameters
+    ----------
+    shape : InvariantShape
+    trajectory : TimeHistory
+        The three craft's motion (`lincoulomb.invariant.simulate.trajectory`).
+    title : str
+        Added to the axes title.
+    lines : int
+        How many instants the line joining the craft is drawn at.
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``orbits``.
+    """
     sel = np.flatnonzero((trajectory.t >= 0) & (trajectory.t <= shape.period * (1 + 1e-9)))
     pos = trajectory.r[sel]
-    fig = new_figure(figsize=(6.5, 6.5))
-    ax = fig.subplots()
+    fig, axes = panels(ax, 1, figsize=(6.5, 6.5))
+    since = mark(axes)
+    axis = axes[0]
     for k in range(3):
-        ax.plot(pos[:, k, 0], pos[:, k, 1], color=_COLOURS[k], label=f"craft {k + 1} ({shape.masses[k]:g} kg)")
+        axis.plot(pos[:, k, 0], pos[:, k, 1], color=_COLOURS[k], label=f"craft {k + 1} ({shape.masses[k]:g} kg)")
     for i in np.linspace(0, sel.size - 1, lines, endpoint=False).astype(int):
-        ax.plot(pos[i, :, 0], pos[i, :, 1], "k-", lw=1.0)
-        ax.plot(pos[i, :, 0], pos[i, :, 1], "k.", ms=4)
-    ax.plot([0], [0], "k+", ms=10, label="centre of mass")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
+        axis.plot(pos[i, :, 0], pos[i, :, 1], "k-", lw=1.0)
+        axis.plot(pos[i, :, 0], pos[i, :, 1], "k.", ms=4)
+    axis.plot([0], [0], "k+", ms=10, label="centre of mass")
+    axis.set_aspect("equal")
+    axis.set_xlabel("x [m]")
+    axis.set_ylabel("y [m]")
     kind = "elliptic" if shape.elliptic else "circular"
-    ax.set_title(f"{kind} invariant shape, one period" + (f" - {literal(title)}" if title else ""))
-    ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    return fig
+    axis.set_title(f"{kind} invariant shape, one period" + (f" - {literal(title)}" if title else ""))
+    axis.legend(loc="upper right", fontsize=8)
+    return collect(fig, axes, ["orbits"], since)
 
 
-def separation_figure(shape, trajectory, title=""):
-    """Simulated and designed separations r12 and r23 against time (in periods)."""
+def _designed(trajectory):
+    if "r12_design" not in trajectory:
+        raise ParameterError("trajectory", "has no design separations: made without the shape "
+                                           "(lincoulomb.invariant.simulate.trajectory(..., shape))")
+    return trajectory
+
+
+def separation_figure(shape: Any, trajectory: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Simulated and designed separations r12 and r23 against time (in periods).
+
+    Parameters
+    ----------
+    shape : InvariantShape
+    trajectory : TimeHistory
+        A verification trajectory, with the design's separations (``r12_design``, ``r23_design``).
+    title : str
+        Added to the axes title.
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``separations``.
+    """
+    _designed(trajectory)
     t = trajectory.t / shape.period
-    seps = separations(trajectory)
-    design = design_separations(shape, trajectory.t)
-    fig = new_figure(figsize=(7.5, 4.5))
-    ax = fig.subplots()
+    fig, axes = panels(ax, 1, figsize=(7.5, 4.5))
+    since = mark(axes)
+    axis = axes[0]
     for k, name in enumerate(("r12", "r23")):
-        ax.plot(t, seps[:, k], color=_COLOURS[k], label=f"{name} simulated")
-        ax.plot(t, design[:, k], "k--", lw=0.8, label=f"{name} design" if k == 0 else None)
-    ax.set_xlabel("time [periods]")
-    ax.set_ylabel("separation [m]")
-    ax.set_title("separations, centred verification window" + (f" - {literal(title)}" if title else ""))
-    ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    return fig
+        axis.plot(t, trajectory[name], color=_COLOURS[k], label=f"{name} simulated")
+        axis.plot(t, trajectory[f"{name}_design"], "k--", lw=0.8, label=f"{name} design" if k == 0 else None)
+    axis.set_xlabel("time [periods]")
+    axis.set_ylabel("separation [m]")
+    axis.set_title("separations, centred verification window" + (f" - {literal(title)}" if title else ""))
+    axis.legend(loc="best", fontsize=8)
+    return collect(fig, axes, ["separations"], since)
 
 
-def _errors(shape, traj):
-    seps = separations(traj)
-    design = design_separations(shape, traj.t)
-    return (np.abs(seps[:, 1] / seps[:, 0] - shape.chi), traj.collinearity / shape.separations[0],
-            np.max(np.abs(seps - design), axis=1) / shape.separations[0])
+def _departures(shape, traj):
+    """|r23/r12 - chi|, collinearity / r12 and the separation error / r12 of a trajectory (its signals)."""
+    _designed(traj)
+    apo = shape.separations[0]
+    error = np.maximum(np.abs(traj.r12 - traj.r12_design), np.abs(traj.r23 - traj.r23_design))
+    return np.abs(traj.r23 / traj.r12 - shape.chi), traj.collinearity / apo, error / apo
 
 
-def deviation_figure(shape, verification, title=""):
-    """Departures from the design (log scale) against time, with the Floquet growth line."""
-    fig = new_figure(figsize=(7.5, 4.8))
-    ax = fig.subplots()
+def deviation_figure(shape: Any, verification: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Departures from the design (log scale) against time, with the Floquet growth line.
+
+    Parameters
+    ----------
+    shape : InvariantShape
+    verification : Verification
+        `lincoulomb.invariant.simulate.verify_design`'s result: the centred window, the forward run
+        (with the design's separations) and the Floquet multipliers.
+    title : str
+        Added to the axes title.
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``departures``.
+    """
+    fig, axes = panels(ax, 1, figsize=(7.5, 4.8))
+    since = mark(axes)
+    axis = axes[0]
     names = ("|r23/r12 - chi|", "collinearity / r12", "separation error / r12")
     floor = 1e-17
     for traj, style, label in ((verification.window, "-", "centred window"),
                                (verification.forward, ":", "forward run")):
         if traj is None:
             continue
-        for k, err in enumerate(_errors(shape, traj)):
-            ax.semilogy(traj.t / shape.period, np.maximum(err, floor), style, color=_COLOURS[k],
-                        label=f"{names[k]}, {label}")
+        for k, err in enumerate(_departures(shape, traj)):
+            axis.semilogy(traj.t / shape.period, np.maximum(err, floor), style, color=_COLOURS[k],
+                          label=f"{names[k]}, {label}")
     mult = verification.stability.largest
     if verification.forward is not None and mult > 1:
         t = np.linspace(0, verification.periods, 50)
-        ref = _errors(shape, verification.forward)[0]
+        ref = _departures(shape, verification.forward)[0]
         anchor = np.flatnonzero(verification.forward.t >= 0.5 * shape.period)
         if anchor.size and ref[anchor[0]] > 0:
             t0 = verification.forward.t[anchor[0]] / shape.period
-            ax.semilogy(t, ref[anchor[0]] * mult ** (t - t0), "k--", lw=0.8,
-                        label=f"Floquet growth x{mult:.3g} per period")
-    ax.set_ylim(floor, 10.0)
-    ax.set_xlabel("time [periods]")
-    ax.set_ylabel("relative departure")
-    ax.set_title("departures from the design" + (f" - {literal(title)}" if title else ""))
-    ax.legend(loc="lower right", fontsize=7)
-    fig.tight_layout()
-    return fig
+            axis.semilogy(t, ref[anchor[0]] * mult ** (t - t0), "k--", lw=0.8,
+                          label=f"Floquet growth x{mult:.3g} per period")
+    axis.set_ylim(floor, 10.0)
+    axis.set_xlabel("time [periods]")
+    axis.set_ylabel("relative departure")
+    axis.set_title("departures from the design" + (f" - {literal(title)}" if title else ""))
+    axis.legend(loc="lower right", fontsize=7)
+    return collect(fig, axes, ["departures"], since)
 
 
-def _run_errors(plant, run):
-    """Separation error (largest of r12, r23) and craft 2's distance from the line 1-3 [m] at each state."""
-    length = plant.length
-    s, u = run.x[:, 0:3] * length, run.x[:, 3:6] * length
-    design = plant.design_state(run.t / plant.time)
-    sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - np.linalg.norm(design[0:3], axis=0) * length),
-                     np.abs(np.linalg.norm(u, axis=1) - np.linalg.norm(design[3:6], axis=0) * length))
-    line = (s + u) / np.linalg.norm(s + u, axis=1)[:, None]
-    off = s - np.sum(s * line, axis=1)[:, None] * line
-    return sep, np.linalg.norm(off, axis=1)
+def hold_error_figure(control: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Separation and collinearity errors of every case of the nonlinear proof, closed loop against open loop.
 
+    Parameters
+    ----------
+    control : ControlResult
+        `lincoulomb.invariant.closedloop.ControlResult` with a law; its ``case_errors`` and
+        ``open_loop_errors`` are drawn.
+    title : str
+        Added to the title of the upper panel.
+    ax : sequence of 2 axes, optional
+        The separation-error and the collinearity panels; a new figure by default.
 
-def hold_error_figure(control, title=""):
-    """Separation and collinearity errors of every case of the nonlinear proof, closed loop against open loop
-    (``control``: a `lincoulomb.invariant.closedloop.ControlResult` with a law)."""
+    Returns
+    -------
+    Plot
+        Lines by panel: ``separation``, ``collinearity``.
+    """
     plant = control.plant
-    fig = new_figure(figsize=(8.0, 6.4))
-    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    fig, axes = panels(ax, 2, figsize=(8.0, 6.4), sharex=True)
+    since = mark(axes)
+    ax1, ax2 = axes
     floor = 1e-16
     colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
-    for k, case in enumerate(control.cases):
-        sep, col = _run_errors(plant, case.run)
+    for k, (case, (sep, col)) in enumerate(zip(control.cases, control.case_errors)):
         t = case.run.t_orbits
         ax1.semilogy(t, np.maximum(sep, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
         ax2.semilogy(t, np.maximum(col, floor), color=colours[k % 4], lw=1.0, label=f"closed loop, {case.name}")
-    sep, col = _run_errors(plant, control.open_loop)
+    sep, col = control.open_loop_errors
     t = control.open_loop.t_orbits
     end = " (collision)" if control.open_loop.error and "collide" in control.open_loop.error else ""
     ax1.semilogy(t, np.maximum(sep, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
     ax2.semilogy(t, np.maximum(col, floor), "k--", lw=1.2, label=f"open loop, in-plane{end}")
     allowed = control.settings.allowed_error(plant.shape)
-    for ax in (ax1, ax2):
-        ax.axhline(allowed, color="red", ls=":", lw=1.0, label=f"allowed {allowed:g} m")
-        ax.set_ylim(floor, 10 * plant.length)
-        ax.grid(True, which="major", alpha=0.3)
+    for axis in (ax1, ax2):
+        axis.axhline(allowed, color="red", ls=":", lw=1.0, label=f"allowed {allowed:g} m")
+        axis.set_ylim(floor, 10 * plant.length)
+        axis.grid(True, which="major", alpha=0.3)
     ax1.set_ylabel("separation error [m]")
     ax2.set_ylabel("distance of craft 2\nfrom the line 1-3 [m]")
     ax2.set_xlabel("time [periods]")
     ax1.set_title("held shape: errors over the proof" + (f" - {literal(title)}" if title else ""))
     ax1.legend(loc="upper right", fontsize=7)
-    fig.tight_layout()
-    return fig
+    return collect(fig, axes, ["separation", "collinearity"], since)
 
 
-def hold_charge_figure(control, title=""):
-    """Charges of the combined (or in-plane) case of the proof against the charge bound, saturated steps marked."""
+def hold_charge_figure(control: Any, title: str = "", *, ax: Any = None) -> Plot:
+    """Charges of the combined (or in-plane) case of the proof against the charge bound, saturated steps marked.
+
+    Parameters
+    ----------
+    control : ControlResult
+        `lincoulomb.invariant.closedloop.ControlResult` with a law; its last case is drawn.
+    title : str
+        Added to the axes title.
+    ax : axes, optional
+        A new figure by default.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``charges``.
+    """
     case = control.cases[-1]
     run, law = case.run, control.law
-    fig = new_figure(figsize=(8.0, 4.6))
-    ax = fig.subplots()
+    fig, axes = panels(ax, 1, figsize=(8.0, 4.6))
+    since = mark(axes)
+    axis = axes[0]
     steps = run.t.size - 1
     t = run.t_orbits[:steps]
     saturated = run.saturated[:steps]
     for k in range(3):
-        ax.step(t, run.q[:steps, k], where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
-        ax.axhline(control.plant.charges[k] * 1e6, color=_COLOURS[k], ls=":", lw=0.8)
+        axis.step(t, run.q[:steps, k], where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
+        axis.axhline(control.plant.charges[k] * 1e6, color=_COLOURS[k], ls=":", lw=0.8)
     for sign in (1, -1):
-        ax.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
-                   label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
+        axis.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
+                     label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
     if saturated.any():
-        ax.plot(t[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
-    ax.set_xlabel("time [periods]")
-    ax.set_ylabel("charge [uC]")
-    ax.set_title(f"charges, {case.name} case (dotted: design)" + (f" - {literal(title)}" if title else ""))
-    ax.legend(loc="center right", fontsize=8)
-    fig.tight_layout()
-    return fig
+        axis.plot(t[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
+    axis.set_xlabel("time [periods]")
+    axis.set_ylabel("charge [uC]")
+    axis.set_title(f"charges, {case.name} case (dotted: design)" + (f" - {literal(title)}" if title else ""))
+    axis.legend(loc="center right", fontsize=8)
+    return collect(fig, axes, ["charges"], since)
 
 
 #: File name -> what it shows, as written by ``lincoulomb invariant --out``.

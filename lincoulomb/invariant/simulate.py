@@ -53,11 +53,13 @@ _METHOD = {"linear_multistep_method": "bdf"}
 VERIFICATION_COLLISION_FRACTION = 1e-3
 
 
-def trajectory(t, positions, velocities, period):
+def trajectory(t, positions, velocities, period, shape=None):
     """The `TimeHistory` of the three craft's motion (SI, centre of mass at the origin).
 
     States ``r`` (n, 3 craft, 3) [m] and ``v`` [m/s]; outputs the separations ``r12``, ``r23`` [m] and
-    ``collinearity``, craft 2's distance from the line through craft 1 and 3, |s x u| / |s + u| [m].
+    ``collinearity``, craft 2's distance from the line through craft 1 and 3, |s x u| / |s + u| [m];
+    with the design's ``shape``, also its separations at the same times, ``r12_design`` and
+    ``r23_design`` [m] (`design_separations`, time from periapsis).
     """
     positions, velocities = np.asarray(positions, dtype=float), np.asarray(velocities, dtype=float)
     s = positions[:, 1] - positions[:, 0]
@@ -67,6 +69,11 @@ def trajectory(t, positions, velocities, period):
     units = {"r": "m", "v": "m/s", "r12": "m", "r23": "m", "collinearity": "m"}
     labels = {"r": "craft positions", "v": "craft velocities", "r12": "r₁₂", "r23": "r₂₃",
               "collinearity": "craft 2 from the line 1-3"}
+    if shape is not None:
+        design = design_separations(shape, t)
+        signals.update(r12_design=design[:, 0], r23_design=design[:, 1])
+        units.update(r12_design="m", r23_design="m")
+        labels.update(r12_design="r₁₂ of the design", r23_design="r₂₃ of the design")
     return TimeHistory(t, signals, units, state_names=("r", "v"), labels=labels, period=period, title="three craft")
 
 
@@ -212,7 +219,7 @@ def integrate(shape, products, duration, samples, reverse=False, rtol=RTOL, atol
     pos, vel = _inertial(shape, states, grid, spin)
     if reverse:
         t, vel = -t, -vel
-    traj = trajectory(t, pos, vel, shape.period)
+    traj = trajectory(t, pos, vel, shape.period, shape)
     check_collision(separations(traj) / np.asarray(shape.periapsis), 1.0, t / shape.period, " periods",
                     collision_fraction)
     return traj
@@ -369,7 +376,7 @@ def verify_design(shape, products, periods=3.0, samples_per_period=400):
     fwd = integrate(shape, products, half, count, **close)
     bwd = integrate(shape, products, half, count, reverse=True, **close)
     window = trajectory(np.concatenate([bwd.t[:0:-1], fwd.t]), np.concatenate([bwd.r[:0:-1], fwd.r]),
-                        np.concatenate([bwd.v[:0:-1], fwd.v]), shape.period)
+                        np.concatenate([bwd.v[:0:-1], fwd.v]), shape.period, shape)
     deviations = trajectory_deviations(shape, products, window)
     forward, per_period, error = None, [], None
     try:
