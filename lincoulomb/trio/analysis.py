@@ -13,6 +13,7 @@ JSON of ``lincoulomb trio --json``.
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -81,6 +82,20 @@ class TrioResult(Verdict):
                 "max_bend_in_plane_m", "max_bend_out_of_plane_m", "max_abs_charge_uC", "saturated_fraction")
         ok = all(c.metrics["completed"] for c in self.cases)
         return {k: (max(c.metrics[k] for c in self.cases) if ok and self.cases else None) for k in keys}
+
+    @cached_property
+    def case_errors(self):
+        """`lincoulomb.trio.nonlinear.hold_errors` of each case's run, in the order of ``cases``."""
+        from .nonlinear import hold_errors
+
+        return tuple(hold_errors(self.design.tether, case.run) for case in self.cases)
+
+    @cached_property
+    def open_loop_errors(self):
+        """`lincoulomb.trio.nonlinear.hold_errors` of the open-loop run."""
+        from .nonlinear import hold_errors
+
+        return hold_errors(self.design.tether, self.open_loop)
 
     @property
     def computed(self):

@@ -26,7 +26,7 @@ from ..core.gravity import differential_gravity
 from ..core.errors import ParameterError
 
 __all__ = ["NonlinearTrio", "nonlinear_model", "initial_state", "perturbation_size", "simulate",
-           "metrics", "trio_capture", "STEP_TOLERANCES"]
+           "metrics", "hold_errors", "trio_capture", "STEP_TOLERANCES"]
 
 #: CVODES tolerances of the closed-loop steps (state of order one in these units).
 STEP_TOLERANCES = {"rel_tol": 1e-11, "abs_tol": 1e-13}
@@ -203,6 +203,28 @@ def simulate(model, law, equilibrium, x0, orbits, open_loop=False, use_null_spac
         out.append(run_history(dataclasses.replace(run, states=hill), t.length, 1.0 / t.orbit_rate, t.orbit_period,
                                "held three-craft tether", "Hill frame", "hill"))
     return out
+
+
+def hold_errors(tether, run):
+    """The errors of a held tether at each sample of a run (its `TimeHistory`), by name.
+
+    Returns
+    -------
+    dict
+        ``separation_m`` (the larger of r12's and r23's error), ``pitch_rad`` (|psi|, in-plane rotation of
+        the line 1-3), ``bend_in_plane_m``, ``tilt_rad`` (|theta|, out of the orbit plane) and
+        ``bend_out_of_plane_m`` (craft 2 off the line 1-3), each an array (n,).
+    """
+    y = run.hill
+    s, u = y[:, 0:3] * tether.length, y[:, 3:6] * tether.length
+    sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - tether.separations[0]),
+                     np.abs(np.linalg.norm(u, axis=1) - tether.separations[1]))
+    line = s + u
+    ell = line / np.linalg.norm(line, axis=1)[:, None]
+    off = s - np.sum(s * ell, axis=1)[:, None] * ell
+    return {"separation_m": sep, "pitch_rad": np.abs(np.arctan2(line[:, 1], line[:, 0])),
+            "bend_in_plane_m": np.abs(off[:, 1]), "tilt_rad": np.abs(np.arcsin(ell[:, 2])),
+            "bend_out_of_plane_m": np.abs(off[:, 2])}
 
 
 def metrics(tether, run, last_orbits=2.0):
