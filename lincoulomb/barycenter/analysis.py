@@ -109,7 +109,7 @@ class BarycenterResult(Verdict):
                 "checks": [r.to_dict() for r in self.requirements]}
 
     def figures(self):
-        """Figures by name: Figs. 1 and 2 and, with a momentum study, its figure (matplotlib `Figure` objects)."""
+        """Plots by name: Figs. 1 and 2 and, with a momentum study, its plot (`lincoulomb.core.plot.Plot` objects)."""
         out = {"fig1": fig1_deviations(self.table), "fig2": fig2_rate_against_position(self.table)}
         if self.scaling is not None:
             out["momentum"] = momentum_figure(self.scaling)

@@ -1,12 +1,18 @@
-"""Figures of the barycenter studies, as matplotlib `Figure` objects (object-oriented API).
+"""Plots of the barycenter studies (object-oriented matplotlib, each returning a `lincoulomb.core.plot.Plot`).
 
 Figs. 1 and 2 of Schaub & Kim (2004) from a `Table2Result`, and a momentum/OEB figure from a
-`ScalingResult`. The renderers turn them into PNG bytes (`lincoulomb.core.figures.png_bytes`).
+`ScalingResult`. Each takes an optional ``ax`` and computes nothing; the renderers turn them into
+PNG bytes (`lincoulomb.core.figures.png_bytes`).
 """
+
+from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
-from ..core.figures import new_figure
+from ..core.figures import literal
+from ..core.plot import Plot, collect, mark, panels
 from .elements import ELEMENT_NAMES
 
 __all__ = ["fig1_deviations", "fig2_rate_against_position", "momentum_figure"]
@@ -15,56 +21,105 @@ _LABELS = {"a": "δa", "e": "δe", "i": "δi", "raan": "δΩ", "argp": "δω", "
 _MARKERS = "osv^Dx"
 
 
-def fig1_deviations(result):
+def fig1_deviations(result: Any, *, ax: Any = None, title: str = "") -> Plot:
     """Fig. 1: Delta R (solid, left axis) and Delta Rdot (dashed, right axis) along each element's sweep.
 
     The abscissa is the separation each step sizes (k D / steps), the common scale of the
     six element differences.
+
+    Parameters
+    ----------
+    result : Table2Result
+    ax : axes, optional
+        The panel (its right axis is a twin made on it); a new figure by default.
+    title : str
+        Shown above the axes of a figure of its own.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``deviations`` (ΔR, then ΔṘ on the twin).
     """
-    fig = new_figure(figsize=(7.5, 4.8))
-    ax = fig.subplots()
-    ax2 = ax.twinx()
+    fig, axes = panels(ax, 1, figsize=(7.5, 4.8))
+    since = mark(axes)
+    ax1 = axes[0]
+    ax2 = ax1.twinx()
     for k, sweep in enumerate(result.sweeps):
         color = f"C{k}"
-        ax.plot(sweep.separations, sweep.dR, "-" + _MARKERS[k], color=color, ms=4, lw=1.3,
-                label=_LABELS[sweep.element])
+        ax1.plot(sweep.separations, sweep.dR, "-" + _MARKERS[k], color=color, ms=4, lw=1.3,
+                 label=_LABELS[sweep.element])
         ax2.plot(sweep.separations, sweep.dR_dot * 1e6, "--" + _MARKERS[k], color=color, ms=4, lw=1.1, mfc="none")
-    ax.set_xlabel(f"craft-to-barycenter separation sizing δα_i [m] (sizing: {result.study.sizing})")
-    ax.set_ylabel("ΔR [m]  (solid)")
+    ax1.set_xlabel(f"craft-to-barycenter separation sizing δα_i [m] (sizing: {result.study.sizing})")
+    ax1.set_ylabel("ΔR [m]  (solid)")
     ax2.set_ylabel("ΔṘ [μm/s]  (dashed)")
-    ax.grid(True, alpha=0.3)
-    ax.legend(title="varied element", loc="upper left", fontsize=8)
-    ax.set_title(f"CB-OEB deviations, {len(result.masses)} craft (Schaub & Kim 2004, Fig. 1)")
-    return fig
+    ax1.grid(True, alpha=0.3)
+    ax1.legend(title="varied element", loc="upper left", fontsize=8)
+    ax1.set_title(f"CB-OEB deviations, {len(result.masses)} craft (Schaub & Kim 2004, Fig. 1)")
+    if title and ax is None:
+        fig.suptitle(literal(title))
+    return collect(fig, axes, ["deviations"], since, twins={"deviations": [ax2]})
 
 
-def fig2_rate_against_position(result):
-    """Fig. 2: Delta Rdot against Delta R for each element's sweep (equal steps in delta alpha_i)."""
-    fig = new_figure(figsize=(6.5, 4.8))
-    ax = fig.subplots()
+def fig2_rate_against_position(result: Any, *, ax: Any = None, title: str = "") -> Plot:
+    """Fig. 2: Delta Rdot against Delta R for each element's sweep (equal steps in delta alpha_i).
+
+    Parameters
+    ----------
+    result : Table2Result
+    ax : axes, optional
+        A new figure by default.
+    title : str
+        Shown above the axes of a figure of its own.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``rate``.
+    """
+    fig, axes = panels(ax, 1, figsize=(6.5, 4.8))
+    since = mark(axes)
+    axis = axes[0]
     for k, sweep in enumerate(result.sweeps):
-        ax.plot(sweep.dR, sweep.dR_dot * 1e6, "-" + _MARKERS[k], color=f"C{k}", ms=4, lw=1.2,
-                label=_LABELS[sweep.element])
-    ax.set_xlabel("ΔR [m]")
-    ax.set_ylabel("ΔṘ [μm/s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(title="varied element", fontsize=8)
-    ax.set_title("ΔṘ against ΔR (Schaub & Kim 2004, Fig. 2)")
-    return fig
+        axis.plot(sweep.dR, sweep.dR_dot * 1e6, "-" + _MARKERS[k], color=f"C{k}", ms=4, lw=1.2,
+                  label=_LABELS[sweep.element])
+    axis.set_xlabel("ΔR [m]")
+    axis.set_ylabel("ΔṘ [μm/s]")
+    axis.grid(True, alpha=0.3)
+    axis.legend(title="varied element", fontsize=8)
+    axis.set_title("ΔṘ against ΔR (Schaub & Kim 2004, Fig. 2)")
+    if title and ax is None:
+        fig.suptitle(literal(title))
+    return collect(fig, axes, ["rate"], since)
 
 
-def momentum_figure(scaling):
+def momentum_figure(scaling: Any, *, ax: Any = None, title: str = "") -> Plot:
     """Angular momentum and OEB sum of the charged-formation runs.
 
     (a) For the run nearest scale 1: the change of the total momentum, the gravity angular
-    impulse, their difference, one craft's Coulomb angular impulse and the total Coulomb one.
+    impulse, their difference, one craft's Coulomb angular impulse and the total Coulomb one
+    (magnitudes of the run's vectors).
     (b) Max over time of |S_k| (solid) and of the element differences (dashed) against the
     separation scale, normalised to the smallest scale, with s and s^2 guides.
+
+    Parameters
+    ----------
+    scaling : ScalingResult
+    ax : sequence of 2 axes, optional
+        The panels (a) and (b); a new figure (one row) by default.
+    title : str
+        Shown above the panels of a figure of its own.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``momentum``, ``scaling``.
     """
     from matplotlib.ticker import FuncFormatter, NullFormatter
 
-    fig = new_figure(figsize=(12.0, 4.6))
-    ax1, ax2 = fig.subplots(1, 2)
+    fig, axes = panels(ax, (1, 2), figsize=(12.0, 4.6))
+    axes = axes.reshape(-1)
+    since = mark(axes)
+    ax1, ax2 = axes
     scale, h = scaling.reference()
     t = h.t_orbits[1:]
     curves = (("|H(t) − H(0)|", np.linalg.norm(h.H - h.H[0], axis=-1), "-", "C0"),
@@ -102,4 +157,6 @@ def momentum_figure(scaling):
     ax2.set_title("(b) (1/M) Σ m_i δα_i of the CB's elements (solid), δα_i (dashed)", fontsize=10)
     ax2.grid(True, alpha=0.3, which="both")
     ax2.legend(fontsize=7)
-    return fig
+    if title and ax is None:
+        fig.suptitle(literal(title))
+    return collect(fig, axes, ["momentum", "scaling"], since)
