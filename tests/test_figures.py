@@ -17,6 +17,7 @@ from lincoulomb.tether import plots
 from lincoulomb.tether.analysis import TetherAnalysis
 from lincoulomb.tether.laws import PDLaw
 from lincoulomb.tether.polynomial import pd_routh_stable
+from lincoulomb.tether.region import region_points, stability_region
 from lincoulomb.tether.rootlocus import decay_rate, pd_coefficients
 from lincoulomb.tether.stability import loop_transfer, nyquist_test
 
@@ -40,7 +41,7 @@ def paper():
 
 @pytest.fixture(scope="module")
 def figures(paper):
-    """The tether figures of the paper's design, built once; pyplot's figure list before and after."""
+    """The tether plots of the paper's design, built once; pyplot's figure list before and after."""
     import matplotlib.pyplot as plt
 
     before = list(plt.get_fignums())
@@ -50,15 +51,15 @@ def figures(paper):
     other = TetherAnalysis(lc.TetherDesign("other PD", paper.design.formation, PDLaw(10.5, 10.0), paper.design.initial))
     row = compare_row("other PD", other, (np.ones(4), 1.0))
     built = {
-        "region": plots.stability_region_figure(paper, rows=[row]),
+        "region": plots.stability_region_figure(stability_region(paper, rows=[row])),
         "loop": plots.bode_nyquist_figure(paper),
         "poles": plots.pole_map_figure(paper),
         "residual": plots.residual_figure(paper),
         "rootlocus": plots.rootlocus_figure(paper.root_locus),
         "response": plots.response_figure({"linear": paper.linear, "nonlinear": paper.nonlinear}, "paper"),
     }
-    for fig in built.values():
-        fig.draw_without_rendering()
+    for plot in built.values():
+        plot.figure.draw_without_rendering()
     return built, before, list(plt.get_fignums()), [row]
 
 
@@ -125,12 +126,12 @@ def test_region_marks_the_design_the_optimum_and_the_compared_pd_laws(paper, fig
     from dataclasses import replace
 
     rows = figures[3]
-    design, optimum, pd_rows, others = plots.region_points(paper, rows)
+    design, optimum, pd_rows, others = region_points(paper, rows)
     assert design == pytest.approx((12.0, 2.28 * 3.0**0.5)) and optimum == pytest.approx((12.0, 4.0), abs=1e-6)
     assert pd_rows == [("other PD", pytest.approx((10.5, 10.0)))] and others == []
     lqr = lc.load_tether_design(DESIGNS / "natarajan2006-lqr.toml")
     row = replace(rows[0], name="lqr", gain_nd=tuple(lqr.law.gain_nd))
-    assert plots.region_points(paper, [row])[3] == ["lqr"]                       # LQR: no point in the plane
+    assert region_points(paper, [row])[3] == ["lqr"]                       # LQR: no point in the plane
     texts = [h for h in figures[0]["region"].axes[0].get_legend().get_texts()]
     assert any("other PD (10.5, 10)" in t.get_text() for t in texts)
 
@@ -147,8 +148,8 @@ def test_pole_map_shows_both_uncontrollable_poles(paper, figures):
 
 
 def test_loop_figure_states_the_count_and_the_report_margins(paper, figures):
-    fig = figures[0]["loop"]
-    titles = " ".join(ax.get_title(loc="left") for ax in fig.axes)
+    plot = figures[0]["loop"]
+    titles = " ".join(ax.get_title(loc="left") for ax in plot.axes)
     assert "N = −1" in titles and "P = 1" in titles and "Z = N + P = 0" in titles
     assert f"GM {paper.check.figures.margins.gain_margin_db:.2f} dB".replace("-", "−") in titles
 
@@ -167,25 +168,24 @@ def test_figures_are_figures_and_leave_pyplot_alone(figures):
 
     built, before, after, _ = figures
     assert after == before
-    assert all(isinstance(fig, Figure) and fig.canvas.manager is None for fig in built.values())
+    assert all(isinstance(plot.figure, Figure) and plot.figure.canvas.manager is None for plot in built.values())
 
 
 def test_no_axis_has_an_offset_text(figures):
-    for name, fig in figures[0].items():
-        for ax in _axes(fig):
+    for name, plot in figures[0].items():
+        for ax in _axes(plot.figure):
             assert (ax.xaxis.get_offset_text().get_text(), ax.yaxis.get_offset_text().get_text()) == ("", ""), name
 
 
 def test_panels_are_labelled_in_order(figures):
     for name in ("loop", "rootlocus", "response"):
-        titles = [ax.get_title(loc="left") for ax in figures[0][name].axes if ax.get_title(loc="left")]
+        titles = [ax.get_title(loc="left") for ax in figures[0][name].axes.flat if ax.get_title(loc="left")]
         letters = sorted(t[:3] for t in titles)
         assert letters == [f"({c})" for c in "abcd"[:len(letters)]] and len(letters) >= 3, name
 
 
 def test_rootlocus_loci_are_continuous_lines(figures):
-    fig = figures[0]["rootlocus"]
-    ax_n, ax_alpha = fig.axes[:2]
+    ax_n, ax_alpha = figures[0]["rootlocus"].axes[0]
     assert ax_alpha.get_ylabel() == "Im λ [Ω]"
     loci = [line for line in ax_n.lines + ax_alpha.lines if line.get_linestyle() == "-" and len(line.get_xdata()) > 100]
     assert len(loci) == 4 * 3 + 4                                  # four branches per α in (a), four in (b)
@@ -197,7 +197,7 @@ def test_rootlocus_loci_are_continuous_lines(figures):
 
 @pytest.mark.parametrize("name", ["rootlocus", "region"])
 def test_design_and_optimum_markers_do_not_overlap(figures, name):
-    fig = figures[0][name]
+    fig = figures[0][name].figure
     pairs = 0
     for ax in _axes(fig):
         def drawn(line):
@@ -227,16 +227,16 @@ def test_one_colour_per_model_in_the_saturation_figure():
                             saturated_fraction_linear=0.0, saturated_fraction_nonlinear=0.0, capture_dL_m=1.0,
                             largest_dL_m=None, largest_dL_bracket=None, smallest_dL_m=None, smallest_dL_bracket=None,
                             largest_psi_rad=None, largest_psi_bracket=None)
-    fig = plots.saturation_figure(study, "saturated")
+    plot = plots.saturation_figure(study, "saturated")
     colours = {}
-    for ax in fig.axes:
+    for ax in plot.axes:
         for line in ax.lines:
             label = str(line.get_label())
             model = label.split(":")[0]
             if model in ("linear", "nonlinear"):
                 colours.setdefault(model, set()).add(line.get_color())
     assert colours["linear"] == {plots.LINEAR} and colours["nonlinear"] == {plots.NONLINEAR}
-    assert [ax.get_title(loc="left")[:3] for ax in fig.axes] == ["(a)", "(b)", "(c)"]
+    assert [ax.get_title(loc="left")[:3] for ax in plot.axes] == ["(a)", "(b)", "(c)"]
 
 
 def test_invariant_gamma_figure_has_no_exponent_and_says_microcoulomb():
@@ -245,10 +245,10 @@ def test_invariant_gamma_figure_has_no_exponent_and_says_microcoulomb():
 
     design = lc.load_design(DESIGNS / "hogan2010-circular.toml")
     charges = design_charges(design.shape)
-    fig = gamma_figure(charges, 20e-6, design.name)
-    fig.draw_without_rendering()
+    plot = gamma_figure(charges, 20e-6, design.name)
+    plot.figure.draw_without_rendering()
     texts = []
-    for ax in fig.axes:
+    for ax in plot.axes:
         assert (ax.xaxis.get_offset_text().get_text(), ax.yaxis.get_offset_text().get_text()) == ("", "")
         texts += [ax.get_xlabel(), ax.get_ylabel()] + [t.get_text() for t in ax.get_legend().get_texts()]
     assert not any("uC" in t for t in texts) and any("μC" in t for t in texts)
