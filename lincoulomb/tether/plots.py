@@ -318,7 +318,7 @@ def stability_region_figure(region: Any, *, ax: Any = None, title: str = "") -> 
                    "ls": "none"}, f"{literal(name)} ({p[0]:.4g}, {p[1]:.4g})")
               for k, (name, p) in enumerate(region.pd_rows)]
     zoom = region.zoom
-    inset = None
+    inset = axis
     if zoom is not None:
         inset = _inset(axis, zoom.box, [0.1, 0.52, 0.34, 0.44])
         inset.set_facecolor("white")
