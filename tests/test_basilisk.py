@@ -286,9 +286,9 @@ def test_comparison_is_first_order_in_the_step():
     from lincoulomb.actuator.basilisk_plots import basilisk_comparison_figure
     from lincoulomb.core.figures import png_bytes
 
-    fig = basilisk_comparison_figure(result)
-    assert len(fig.axes) == 3 and len(fig.axes[0].lines) == 3          # lincoulomb and the two steps
-    assert png_bytes(fig).startswith(b"\x89PNG")
+    plot = basilisk_comparison_figure(result)
+    assert len(plot.axes) == 3 and len(plot.lines["dL"]) == 3          # lincoulomb and the two steps
+    assert png_bytes(plot).startswith(b"\x89PNG")
     assert result.to_dict()["runs"][1]["step_s"] == 30.0
 
 
