@@ -195,11 +195,12 @@ def test_with_the_users_axes_a_plot_draws_into_exactly_those(results, name):
     axes = fig.subplots(*((grid, 1) if isinstance(grid, int) else grid))
     mine = list(np.ravel(axes))
     before = [_artists(a) for a in mine]
+    layout = fig.get_layout_engine()                  # None, unless rcParams ask for one (Basilisk's do)
     plot = function(*args, ax=axes, title="a title that needs a figure of its own")
     assert plot.figure is fig and list(plot.axes.flat) == mine
     assert all(_artists(a) > n for a, n in zip(mine, before)), "a panel of the user's left empty"
     assert len(fig.axes) == len(mine) + helpers and all(a in fig.axes for a in mine)
-    assert fig.get_suptitle() == "" and fig.get_layout_engine() is None
+    assert fig.get_suptitle() == "" and fig.get_layout_engine() is layout
     _lines_belong(plot)
     assert any(plot.lines.values()) or name == "robust.histogram_figure"        # histograms draw bars only
     fig.draw_without_rendering()
