@@ -191,11 +191,11 @@ def test_with_the_users_axes_a_plot_draws_into_exactly_those(results, name):
 
     build, grid, helpers = PLOTS[name]
     function, args = build(results)
-    fig = Figure()
+    fig = Figure(figsize=(9.0, 9.0), layout="none")   # whatever the rcParams say (Basilisk's turn autolayout on)
     axes = fig.subplots(*((grid, 1) if isinstance(grid, int) else grid))
     mine = list(np.ravel(axes))
     before = [_artists(a) for a in mine]
-    layout = fig.get_layout_engine()                  # None, unless rcParams ask for one (Basilisk's do)
+    layout = fig.get_layout_engine()
     plot = function(*args, ax=axes, title="a title that needs a figure of its own")
     assert plot.figure is fig and list(plot.axes.flat) == mine
     assert all(_artists(a) > n for a, n in zip(mine, before)), "a panel of the user's left empty"
