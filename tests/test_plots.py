@@ -234,6 +234,18 @@ def test_a_plot_takes_the_axes_as_any_sequence_and_refuses_axes_of_two_figures(r
         gamma_figure(results["charges"], ax=["not", "axes"])
 
 
+def test_the_loop_plot_takes_a_frequency_response_not_frequencies(results):
+    from lincoulomb.tether.plots import bode_nyquist_figure
+    from lincoulomb.tether.stability import loop_frequency_response
+
+    paper = results["paper"]
+    omega = np.logspace(-1, 1, 50)
+    plot = bode_nyquist_figure(paper, loop_frequency_response(paper.design.law, omega))
+    np.testing.assert_allclose(plot.lines["magnitude"][0].get_xdata(), omega)
+    with pytest.raises(ParameterError, match="frequency response"):
+        bode_nyquist_figure(paper, omega)
+
+
 def test_png_bytes_and_the_report_figure_take_a_plot(results):
     from lincoulomb.core.document import Figure
     from lincoulomb.core.figures import png_bytes

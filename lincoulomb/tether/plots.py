@@ -379,6 +379,11 @@ def bode_nyquist_figure(analysis: Any, response: Any = None, *, ax: Any = None, 
     -------
     Plot
         Lines by panel: ``magnitude``, ``phase``, ``nyquist``.
+
+    Raises
+    ------
+    ParameterError
+        If ``response`` is not a frequency response (frequencies alone: the plot computes nothing).
     """
     import control as ct
 
@@ -386,6 +391,9 @@ def bode_nyquist_figure(analysis: Any, response: Any = None, *, ax: Any = None, 
     stable = analysis.check.routh.stable
     test = analysis.nyquist
     response = analysis.loop_response if response is None else response
+    if not hasattr(response, "omega"):
+        raise ParameterError("response", "must be a frequency response, from "
+                                         "lincoulomb.tether.stability.loop_frequency_response(law, omega)")
     omega = np.asarray(response.omega)
     fig, axes = panels(ax, 3, figsize=(11.0, 6.0), mosaic=[["a", "c"], ["b", "c"]],
                        width_ratios=[1.1, 1.0])
