@@ -6,10 +6,8 @@ names a type checker cannot see, ``Any`` where a class should be.
 """
 
 import re
-import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 

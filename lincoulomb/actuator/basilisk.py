@@ -24,6 +24,7 @@ import dataclasses
 import math
 import textwrap
 import types
+from typing import Any
 from dataclasses import dataclass
 
 import numpy as np
@@ -218,13 +219,13 @@ def load_scenario(script: str, name: str = "lincoulomb_basilisk_scenario") -> ty
     module.__file__ = f"<{name}>"
     with matplotlib.rc_context():
         exec(compile(script, module.__file__, "exec"), module.__dict__)
-    run = module.run
+    run = getattr(module, "run")
 
-    def restoring(*args, **kwargs):
+    def restoring(*args: Any, **kwargs: Any) -> Any:
         with matplotlib.rc_context():
             return run(*args, **kwargs)
 
-    module.run = restoring
+    setattr(module, "run", restoring)
     return module
 
 

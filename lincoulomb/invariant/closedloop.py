@@ -22,7 +22,7 @@ import numpy as np
 from ..core.errors import ParameterError
 from ..core.verdict import Requirement
 
-__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_requirements", "floquet_requirement",
+__all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_errors", "hold_requirements", "floquet_requirement",
            "proof_requirements", "LAST_PERIODS"]
 
 #: The proof's errors are measured over the last periods of each run.
@@ -104,6 +104,17 @@ class ControlResult:
                 else max(values)
         return out
 
+    @cached_property
+    def case_errors(self):
+        """(separation error, craft 2's distance from the line 1-3) [m] at every sample of each case's run
+        (`hold_errors`), in the order of ``cases``."""
+        return tuple(hold_errors(self.plant, case.run) for case in self.cases)
+
+    @cached_property
+    def open_loop_errors(self):
+        """`hold_errors` of the open-loop run."""
+        return hold_errors(self.plant, self.open_loop)
+
     def to_dict(self, lazy=True):
         """The ``control`` object of ``lincoulomb invariant --json``; ``lazy=False`` leaves out the open loop and
         the capture search unless they were computed already."""
@@ -163,6 +174,19 @@ class ControlResult:
         if lazy or "capture" in self.__dict__:
             out["capture"] = self.capture
         return out
+
+
+def hold_errors(plant, run):
+    """Separation error (the larger of r12's and r23's from the design at the same time) and craft 2's
+    distance from the line 1-3 [m], at each sample of a held-shape run (its `TimeHistory`)."""
+    length = plant.length
+    s, u = run.x[:, 0:3] * length, run.x[:, 3:6] * length
+    design = plant.design_state(run.t / plant.time)
+    sep = np.maximum(np.abs(np.linalg.norm(s, axis=1) - np.linalg.norm(design[0:3], axis=0) * length),
+                     np.abs(np.linalg.norm(u, axis=1) - np.linalg.norm(design[3:6], axis=0) * length))
+    line = (s + u) / np.linalg.norm(s + u, axis=1)[:, None]
+    off = s - np.sum(s * line, axis=1)[:, None] * line
+    return sep, np.linalg.norm(off, axis=1)
 
 
 def _max_separation_error(plant, run):

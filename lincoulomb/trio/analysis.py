@@ -96,6 +96,20 @@ class TrioResult(Verdict):
         ok = all(c.metrics["completed"] for c in self.cases)
         return {k: (max(c.metrics[k] for c in self.cases) if ok and self.cases else None) for k in keys}
 
+    @cached_property
+    def case_errors(self):
+        """`lincoulomb.trio.nonlinear.hold_errors` of each case's run, in the order of ``cases``."""
+        from .nonlinear import hold_errors
+
+        return tuple(hold_errors(self.design.tether, case.run) for case in self.cases)
+
+    @cached_property
+    def open_loop_errors(self):
+        """`lincoulomb.trio.nonlinear.hold_errors` of the open-loop run."""
+        from .nonlinear import hold_errors
+
+        return hold_errors(self.design.tether, self.open_loop)
+
     @property
     def computed(self):
         """The analyses computed so far."""
