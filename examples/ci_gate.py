@@ -16,7 +16,7 @@ from lincoulomb.report.junit import junit_xml
 MIN_PHASE_MARGIN_DEG = 20.0
 
 
-def main():
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("paths", nargs="+")
     parser.add_argument("--junit")

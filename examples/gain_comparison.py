@@ -19,7 +19,7 @@ CANDIDATES = [(12.0, 3.949), (12.0, 4.0), (15.0, 4.0), (20.0, 6.0), (10.0, 1.0)]
 DESIGN = Path(__file__).resolve().parents[1] / "designs" / "natarajan2006.toml"
 
 
-def main():
+def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--orbits", type=float, default=3.0)
     args = parser.parse_args()

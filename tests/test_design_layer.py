@@ -117,8 +117,10 @@ def test_the_bounded_design_at_1_47_uC_fails_check_and_report_alike(tmp_path, ca
 
 #: (requirement, a limit the paper's design meets, one it fails), values from the paper's numbers:
 #: GM -2.499 dB, PM 19.61 deg, slowest decay 0.8779 Omega, settling 1.11 orbits.
-LIMITS = [("min_gain_margin_db", "2.0", "3.0"), ("min_phase_margin_deg", "15.0", "25.0"),
-          ("min_decay_rate_nd", "0.8", "0.9"), ("max_settling_orbits", "1.2", "1.0")]
+LIMITS = [pytest.param("min_gain_margin_db", "2.0", "3.0", marks=pytest.mark.slow),
+          ("min_phase_margin_deg", "15.0", "25.0"),       # the default suite: one of them (each is two reports)
+          pytest.param("min_decay_rate_nd", "0.8", "0.9", marks=pytest.mark.slow),
+          pytest.param("max_settling_orbits", "1.2", "1.0", marks=pytest.mark.slow)]
 
 
 @pytest.mark.parametrize("key, holds, fails", LIMITS)

@@ -54,6 +54,8 @@ for the craft's total charges.
 from dataclasses import dataclass
 from itertools import combinations
 
+from typing import Any
+
 import numpy as np
 
 from .errors import ParameterError
@@ -202,7 +204,8 @@ class ChargeAllocator:
     _MAX_ITER = 4000
     _VOLTAGE_STEP_TOL = 1e-10
 
-    def __init__(self, n_craft, q_max, epsilon=1e-3, tol=1e-10, max_iterations=50, v_max=None):
+    def __init__(self, n_craft: int, q_max: float | None, epsilon: float = 1e-3, tol: float = 1e-10,
+                 max_iterations: int = 50, v_max: Any = None) -> None:
         if not isinstance(n_craft, int) or n_craft < 2:
             raise ParameterError("n_craft", f"must be an integer >= 2, got {n_craft!r}")
         if v_max is None or q_max is not None:
@@ -356,7 +359,7 @@ class ChargeAllocator:
         worst = np.max(np.abs(voltage_rows @ q))
         return q / worst if worst > 1.0 else q
 
-    def solve(self, products, elastance=None):
+    def solve(self, products: Any, elastance: Any = None) -> AllocationResult:
         """Charges for commanded products (M values in the order of `pairs_of`) [C^2].
 
         With a voltage bound, ``elastance`` is the map V = S q [V/C] (N x N) at the current geometry.

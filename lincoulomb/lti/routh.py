@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import casadi as ca
+from typing import Any
+
 import numpy as np
 
 from ..core.errors import ParameterError
@@ -102,7 +104,7 @@ class RouthArray:
         return ca.Function(name, self.symbols, [ca.vertcat(*self.conditions)],
                            [s.name() for s in self.symbols], ["conditions"])
 
-    def stable_function(self, name="routh_stable"):
+    def stable_function(self, name: str = "routh_stable") -> Any:
         """CasADi Function mapping the symbols to 1 where every condition holds, else 0.
 
         At points where a leading entry vanishes the generic conditions are false, so
@@ -114,7 +116,7 @@ class RouthArray:
             ok = ca.logic_and(ok, c > 0)
         return ca.Function(name, self.symbols, [ok], [s.name() for s in self.symbols], ["stable"])
 
-    def readable_conditions(self):
+    def readable_conditions(self) -> list[str]:
         """Each condition as text, simplified: ``["C2 > 0", "C1 - 5 > 0", "12*C2/(C1 - 5) > 0", ...]``."""
         return [f"{readable(c)} > 0" for c in self.conditions]
 
@@ -126,7 +128,7 @@ class RouthArray:
         """
         return reduce_positivity(self.conditions)
 
-    def reduced_conditions(self):
+    def reduced_conditions(self) -> list[str]:
         """`reduced` as text, e.g. ``["C1 > 9", "C2 > 0"]``."""
         return [str(r) for r in self.reduced]
 

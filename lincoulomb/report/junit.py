@@ -6,9 +6,16 @@ judged is one ``<testcase>`` with an ``<error>`` (bad input) or a ``<failure>``
 (a simulation that failed).
 """
 
+from __future__ import annotations
+
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from ..core.fmt import num
+
+if TYPE_CHECKING:
+    from ..design.gate import GateEntry
 
 __all__ = ["MARKER", "junit_xml"]
 
@@ -25,7 +32,7 @@ def _case(suite, classname, name, failure=None, error=None):
     return case
 
 
-def junit_xml(entries, name="lincoulomb check"):
+def junit_xml(entries: Iterable[GateEntry], name: str = "lincoulomb check") -> str:
     """The JUnit XML text (UTF-8, with declaration) of a list of `GateEntry`."""
     root = ET.Element("testsuites", name=name)
     totals = {"tests": 0, "failures": 0, "errors": 0}
