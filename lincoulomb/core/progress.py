@@ -7,6 +7,8 @@ bar (or nothing) can follow them without the library knowing about terminals.
 
 import sys
 
+from .text import one_line
+
 __all__ = ["Progress", "NO_PROGRESS"]
 
 
@@ -14,7 +16,9 @@ class Progress:
     """A tqdm bar of ``total`` steps on ``stream`` (stderr), shown only where ``enabled`` (a terminal by default).
 
     Call it (or `step`) with a label before each step; `warn` prints a line above
-    the bar (also when the bar is hidden); `close` ends it.
+    the bar (also when the bar is hidden); `close` ends it. Labels and warnings are
+    printed as `lincoulomb.core.text.one_line` escapes them (a file name cannot drive
+    the terminal).
     """
 
     def __init__(self, total, enabled=None, stream=None, desc=None):
@@ -26,22 +30,22 @@ class Progress:
         if self.enabled:
             from tqdm import tqdm
 
-            self._bar = tqdm(total=self.total, file=self.stream, desc=desc, leave=False, dynamic_ncols=True,
-                             bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} {postfix}")
+            self._bar = tqdm(total=self.total, file=self.stream, desc=None if desc is None else one_line(desc),
+                             leave=False, dynamic_ncols=True, bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} {postfix}")
 
     def step(self, label):
         """Announce the step about to run."""
         if self._bar is not None:
             if self.done:
                 self._bar.update(1)
-            self._bar.set_postfix_str(str(label))
+            self._bar.set_postfix_str(one_line(label))
         self.done += 1
 
     __call__ = step
 
     def warn(self, message, prefix="lincoulomb report"):
         """A warning line on the stream, above the bar."""
-        text = f"{prefix}: warning: {message}"
+        text = f"{prefix}: warning: {one_line(message)}"
         if self._bar is not None:
             self._bar.write(text, file=self.stream)
         else:

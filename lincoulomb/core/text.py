@@ -1,10 +1,19 @@
-"""User text in messages: always one line, never unbounded."""
+"""User text in messages: always one line, never unbounded, never a terminal control."""
 
+import re
 import unicodedata
 
-__all__ = ["one_line", "show"]
+__all__ = ["one_line", "terminal_text", "markdown_text", "show"]
 
 _ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+#: Unicode categories that can move the cursor, recolour or retitle a terminal, or hide text.
+_CONTROL = ("Cc", "Cf", "Zl", "Zp", "Cs")
+
+
+def _escape(c):
+    if c in _ESCAPES:
+        return _ESCAPES[c]
+    return f"\\x{ord(c):02x}" if ord(c) < 0x100 else f"\\u{ord(c):04x}"
 
 
 def one_line(text):
@@ -13,15 +22,48 @@ def one_line(text):
     >>> one_line("a\nb\x00c")
     'a\\nb\\x00c'
     """
-    out = []
-    for c in str(text):
-        if c in _ESCAPES:
-            out.append(_ESCAPES[c])
-        elif unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp", "Cs"):
-            out.append(f"\\x{ord(c):02x}" if ord(c) < 0x100 else f"\\u{ord(c):04x}")
-        else:
-            out.append(c)
-    return "".join(out)
+    return "".join(_escape(c) if unicodedata.category(c) in _CONTROL else c for c in str(text))
+
+
+def terminal_text(text):
+    r"""``text`` as `one_line` escapes it, but keeping its line breaks and tabs: safe to print on a terminal
+    (no escape sequence, bell, carriage return or direction override reaches it).
+
+    >>> terminal_text("ok\n\x1b[2Jred\x07")
+    'ok\n\\x1b[2Jred\\x07'
+    """
+    return "".join(c if c in "\n\t" or unicodedata.category(c) not in _CONTROL else _escape(c) for c in str(text))
+
+
+#: Characters that make Markdown (GitHub's) links, images, code, strike-through or math anywhere, and an
+#: asterisk that can open emphasis (one before a space, as in "T* = 7776 s", cannot).
+_MD_ANYWHERE = re.compile(r"[\\`\[\]~$]|\*(?!\s|$)")
+#: An underscore that can open or close emphasis (not one inside a word, as in min_decay_rate).
+_MD_UNDERSCORE = re.compile(r"(?<![^\W_])_|_(?![^\W_])")
+#: What makes a heading, a quote, a list or a rule where a line starts.
+_MD_LINE_START = re.compile(r"^([ \t]*)([#>+=-]|\d+(?=[.)](?:\s|$)))", re.M)
+
+
+def markdown_text(text, html=True, line_start=True):
+    r"""``text`` as literal Markdown: no link, image, emphasis, code span, heading, list or raw HTML can come
+    from it (the characters that would start one are backslash-escaped, ``<`` and entities written as
+    ``&lt;`` and ``&amp;``). ``html=False`` leaves ``<`` and ``&`` alone, for a table cell, which
+    `lincoulomb.core.fmt.markdown_table` escapes itself (with ``|``); ``line_start=False`` leaves what only
+    counts where a line starts (``#``, ``-``, ``1.``), for a table cell (``-2.5`` stays as written).
+
+    >>> markdown_text("[click](javascript:x) **b** _i_ min_rate")
+    '\\[click\\](javascript:x) \\*\\*b\\** \\_i\\_ min_rate'
+    """
+    text = str(text)
+    if html:
+        text = re.sub(r"&(?=#?\w+;)", "&amp;", text)
+        text = re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
+    text = _MD_ANYWHERE.sub(lambda m: "\\" + m.group(), text)
+    text = _MD_UNDERSCORE.sub(r"\\_", text)
+    if not line_start:
+        return text
+    return _MD_LINE_START.sub(lambda m: m.group(1) + ("\\" + m.group(2) if not m.group(2).isdigit()
+                                                     else m.group(2) + "\\"), text)
 
 
 def show(value, limit=60):

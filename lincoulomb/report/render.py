@@ -11,16 +11,34 @@ import re
 
 from matplotlib import mathtext
 
-from ..core.fmt import markdown_table
 from ..core.document import Equation, Figure, Table
+from ..core.fmt import markdown_table
+from ..core.text import markdown_text
 
 __all__ = ["markdown", "html_page", "equation_png"]
 
 
+#: The markup a report's text may carry, as `html_page` renders it: code spans and bold; the rest is literal.
+_MARKUP = re.compile(r"(`[^`]+`|\*\*[^*]+\*\*)")
+
+
 def _md_text(text):
-    """Text safe in GitHub Markdown: no raw HTML tag, comment or entity can come from it (user text included)."""
-    text = re.sub(r"&(?=#?\w+;)", "&amp;", str(text))
-    return re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
+    """Text as literal GitHub Markdown but for its code spans and bold (the markup `html_page` renders): no link,
+    image, emphasis, heading, raw HTML tag or entity can come from it, whatever user text (a design's name, a
+    file name) it holds."""
+    out = []
+    for k, part in enumerate(_MARKUP.split(str(text))):
+        if k % 2 == 0:
+            out.append(markdown_text(part))
+        elif part.startswith("`"):
+            out.append(part)
+        else:
+            out.append(f"**{markdown_text(part[2:-2])}**")
+    return "".join(out)
+
+
+def _md_cell(value):
+    return markdown_text(value, html=False, line_start=False) if isinstance(value, str) else value
 
 
 def markdown(report):
@@ -33,7 +51,8 @@ def markdown(report):
             if isinstance(block, Figure):
                 out += [f"![{block.name}]({block.name})", "", f"*{_md_text(block.caption)}*", ""]
             elif isinstance(block, Table):
-                out += [markdown_table(block.headers, block.rows)]
+                out += [markdown_table([_md_cell(h) for h in block.headers],
+                                       [[_md_cell(c) for c in row] for row in block.rows])]
             elif isinstance(block, Equation):
                 out += ["$$", block.latex, "$$", ""]
             else:
