@@ -66,10 +66,11 @@ def render_text(design, result, momentum, checks):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, "barycenter")
-    with output_directory(args, NAME, [args.design]) as folder:
+    loaded = read_design(args.design, "barycenter")
+    design = loaded.design
+    with output_directory(args, NAME, [loaded.file], names=(*FIGURES.values(), "barycenter.json")) as folder:
         from ..barycenter.analysis import analyze_barycenter
 
         analysis = analyze_barycenter(design)

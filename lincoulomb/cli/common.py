@@ -1,6 +1,8 @@
-"""Shared pieces of the command modules: output-directory options and claiming."""
+"""Shared pieces of the command modules: output-directory options and claiming, the progress bar."""
 
+import contextlib
 from pathlib import Path
+
 from ..core.output import OutputDirectory
 from ..core.progress import Progress
 
@@ -14,18 +16,18 @@ def add_output_options(parser, default):
                         help="wait for another lincoulomb run writing the same directory instead of refusing")
 
 
-def output_directory(args, command, designs, default=None):
+def output_directory(args, command, designs, default=None, names=None, complete=True):
     """The `OutputDirectory` of a command, to claim with ``with``: ``--out``, else ``default``.
 
-    With neither (``default`` None and no ``--out``) the command writes nothing and
-    the context manager yields None.
+    ``designs`` are the `lincoulomb.core.designfile.DesignFile` objects the outputs come from, ``names`` the file
+    names the command may write (`OutputDirectory`). With neither ``--out`` nor ``default`` the command writes
+    nothing and the context manager yields None.
     """
-    import contextlib
-
-    target = args.out if args.out is not None else default
-    if target is None:
+    if args.out is None and default is None:
         return contextlib.nullcontext(None)
-    return OutputDirectory(Path(target) if target else target, command, designs, wait=args.wait)
+    target = args.out if args.out is not None else default
+    return OutputDirectory(Path(target) if target else target, command, designs, wait=args.wait, names=names,
+                           complete=complete, default=args.out is None)
 
 
 def add_quiet(parser):

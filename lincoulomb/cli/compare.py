@@ -6,8 +6,12 @@ from .common import add_output_options, add_quiet, output_directory, progress_ba
 from ..core.errors import DesignFileError
 from ..core.fmt import num, symbols, verdict
 from ..core.output import dumps, table_csv, table_markdown
+from ..core.text import markdown_text, one_line
 
 NAME = "compare"
+
+#: Every file compare writes.
+FILES = ("compare.md", "compare.csv")
 
 
 def add_parser(sub):
@@ -56,9 +60,10 @@ def terminal_table(rows, width=28):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import load_design, read_design
 
-    designs = [(path, load_design(path, "tether")) for path in args.designs]
+    loaded = [read_design(path, "tether") for path in args.designs]
+    designs = [(path, item.design) for path, item in zip(args.designs, loaded)]
     requirements = None
     judged = designs[0][1].name
     if args.requirements is not None:
@@ -67,7 +72,8 @@ def run(args):
         except DesignFileError as exc:
             raise DesignFileError("--requirements", str(exc)) from None
         judged = args.requirements
-    with output_directory(args, NAME, args.designs, Path("out") / designs[0][1].name) as out:
+    with output_directory(args, NAME, [item.file for item in loaded], Path("out") / designs[0][1].name,
+                          names=FILES) as out:
         from ..tether.analysis import compare
         from ..tether.compare import COLUMNS
 
@@ -78,13 +84,12 @@ def run(args):
         for row in rows:
             row["judged_against"] = judged
         horizon = designs[0][1].simulation.orbits
-        note = (f"Every row simulated over {horizon:g} orbits and judged against the requirements of "
-                f"{judged}.\n\n")
-        markdown = table_markdown(rows, COLUMNS)
-        out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": (note + markdown).encode()})
+        note = f"Every row simulated over {horizon:g} orbits and judged against the requirements of {{}}."
+        markdown = note.format(markdown_text(one_line(judged))) + "\n\n" + table_markdown(rows, COLUMNS)
+        out.publish({"compare.csv": table_csv(rows, COLUMNS).encode(), "compare.md": markdown.encode()})
     if args.json:
         print(dumps(rows))
     else:
         print(terminal_table(rows))
-        print(f"\n{note.strip()} Full table: {out.path / 'compare.md'} and compare.csv")
+        print(f"\n{note.format(one_line(judged))} Full table: {one_line(out.path / 'compare.md')} and compare.csv")
     return 0 if all(row["passed"] for row in rows[:len(designs)]) else 1

@@ -1,6 +1,9 @@
 """``lincoulomb export basilisk DESIGN.toml [--out scenario.py]``: the design's closed loop as a Basilisk scenario."""
 
+import shlex
+
 from ..core.output import write_owned_file
+from ..core.text import one_line
 
 NAME = "export"
 
@@ -35,6 +38,6 @@ def run(args):
         sys.stdout.write(text)
         return 0
     path = write_owned_file(args.out, text.encode("utf-8"), MARKER)
-    print(f"design {design.name}: wrote {path}; run it with `python {args.out} [--step S] [--csv FILE]` "
-          "(needs pip install bsk)")
+    print(f"design {design.name}: wrote {one_line(path)}; run it with `python {shlex.quote(one_line(args.out))} "
+          "[--step S] [--csv FILE]` (needs pip install bsk)")
     return 0

@@ -9,6 +9,10 @@ from ..core.output import dumps
 
 NAME = "invariant"
 
+#: Every file invariant may write.
+FILES = ("result.json", "gamma.png", "trajectories.png", "separations.png", "deviations.png", "hold_errors.png",
+         "hold_charges.png")
+
 
 def add_parser(sub):
     p = sub.add_parser(NAME, help="charges that hold a three-craft collinear invariant shape (Hogan & Schaub 2010)",
@@ -141,10 +145,11 @@ def output_files(result):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, ("invariant", "held"))
-    with output_directory(args, NAME, [args.design]) as out:
+    loaded = read_design(args.design, ("invariant", "held"))
+    design = loaded.design
+    with output_directory(args, NAME, [loaded.file], names=FILES) as out:
         from ..invariant.analysis import analyze_invariant
 
         result = analyze_invariant(design)

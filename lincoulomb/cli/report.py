@@ -1,12 +1,18 @@
 """``lincoulomb report DESIGN.toml [...] [--out DIR] [--quiet]``: reviewable design reports."""
 
 import contextlib
+import os
 from pathlib import Path
+
 from ..core.errors import ParameterError
 from ..core.output import OutputDirectory
 from ..core.progress import Progress
+from ..core.text import one_line
 
 NAME = "report"
+
+#: The files every report writes (its figures are known once it is made).
+FILES = ("report.md", "report.html", "metrics.json")
 
 
 def add_parser(sub):
@@ -24,6 +30,14 @@ def add_parser(sub):
     p.set_defaults(run=run)
 
 
+def _where(target):
+    """The directory ``target`` names, as far as it can be resolved (a symbolic-link loop is refused later)."""
+    try:
+        return Path(target).resolve()
+    except (OSError, RuntimeError):
+        return Path(os.path.abspath(target))
+
+
 def run(args):
     from ..design import read_design
 
@@ -31,12 +45,13 @@ def run(args):
         raise ParameterError("--out", "give one design with --out (several designs go to reports/<name>)")
     loaded = [read_design(path) for path in args.designs]
     targets = [args.out if args.out is not None else Path("reports") / item.design.name for item in loaded]
-    if len({Path(t).resolve() for t in targets}) < len(targets):
+    if len({_where(t) for t in targets}) < len(targets):
         raise ParameterError("designs", "two designs have the same name and would write the same report directory")
     failed = False
     with contextlib.ExitStack() as stack:
-        folders = [stack.enter_context(OutputDirectory(target, NAME, [path], wait=args.wait))
-                   for target, path in zip(targets, args.designs)]       # every destination, before computing
+        folders = [stack.enter_context(OutputDirectory(target, NAME, [item.file], wait=args.wait, names=FILES,
+                                                       complete=False, default=args.out is None))
+                   for target, item in zip(targets, loaded)]       # every destination, before computing
         from ..design import evaluate
         from ..report.build import make_report, report_files, steps
 
@@ -51,6 +66,6 @@ def run(args):
             progress.close()
             verdict = "passed" if evaluation.passed else "FAILED"
             print(f"{evaluation.name}: {verdict}; wrote report.md, report.html, metrics.json and "
-                  f"{len(report.figures())} figures to {folder.path}")
+                  f"{len(report.figures())} figures to {one_line(folder.path)}")
             failed = failed or not evaluation.passed
     return 1 if failed else 0

@@ -5,10 +5,15 @@ from ..core.errors import ParameterError
 from ..core.figures import png_bytes
 from ..core.fmt import num, vector, verdict, symbols
 from ..core.output import dumps
+from ..core.text import one_line
 from ..core.progress import Progress
 from ..robust.analysis import RobustAnalysis
 
 NAME = "robust"
+
+#: Every file robust may write.
+FILES = ("robust.json", "samples.csv", "spectral_radius.png", "plasma_offset.png", "mc_histograms.png",
+         "mc_failures.png")
 
 
 def add_parser(sub):
@@ -102,16 +107,17 @@ def _text(analysis, d, sym):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, "tether")
+    loaded = read_design(args.design, "tether")
+    design = loaded.design
     if args.samples is not None and not 1 <= args.samples <= 10**7:
         raise ParameterError("--samples", f"must be from 1 to 10^7, got {args.samples}")
     if args.seed is not None and not 0 <= args.seed < 2**64:
         raise ParameterError("--seed", f"must be from 0 to 2^64 - 1, got {args.seed}")
     if args.scheduler is not None and not args.scheduler.strip():
         raise ParameterError("--scheduler", "is empty; give a scheduler address such as tcp://host:8786")
-    with output_directory(args, NAME, [args.design]) as out:
+    with output_directory(args, NAME, [loaded.file], names=FILES) as out:
         bar = _Bar()
         analysis = RobustAnalysis(design, args.samples, args.seed, args.scheduler, progress=bar)
         try:
@@ -125,7 +131,8 @@ def run(args):
     else:
         print(_text(analysis, d, symbols()))
         if out is not None:
-            print(f"wrote robust.json{', samples.csv' if d['montecarlo'] else ''} and the figures to {out.path}")
+            print(f"wrote robust.json{', samples.csv' if d['montecarlo'] else ''} and the figures to "
+                  f"{one_line(out.path)}")
     return 0 if analysis.passed else 1
 
 

@@ -8,8 +8,12 @@ from ..core.errors import ParameterError
 from ..core.figures import png_bytes
 from ..core.fmt import symbols
 from ..core.output import dumps
+from ..core.text import one_line
 
 NAME = "rootlocus"
+
+#: Every file rootlocus writes.
+FILES = ("rootlocus.png", "rootlocus.json")
 
 
 def add_parser(sub):
@@ -28,13 +32,14 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
     for alpha in args.alpha or ():
         if not (math.isfinite(alpha) and abs(alpha) <= 1e3):
             raise ParameterError("--alpha", f"must be finite and at most 1000 in magnitude, got {alpha!r}")
-    design = load_design(args.design, "tether")
-    with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+    loaded = read_design(args.design, "tether")
+    design = loaded.design
+    with output_directory(args, NAME, [loaded.file], Path("out") / design.name, names=FILES) as out:
         from ..tether.plots import rootlocus_figure
         from ..tether.rootlocus import root_locus_study
 
@@ -59,5 +64,5 @@ def run(args):
     for alpha, rows in result["mode_decay_rates"].items():
         print(f"  alpha = {alpha}: " + "  ".join(f"n={r['n']:g}: {r['slow_decay_rate_nd']:.3f}/{r['fast_decay_rate_nd']:.3f}"
                                            for r in rows))
-    print(f"wrote rootlocus.png and rootlocus.json to {out.path}")
+    print(f"wrote rootlocus.png and rootlocus.json to {one_line(out.path)}")
     return 0

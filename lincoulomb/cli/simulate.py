@@ -8,8 +8,12 @@ from ..core.errors import ParameterError
 from ..core.figures import png_bytes
 from ..core.fmt import num, symbols
 from ..core.output import dumps
+from ..core.text import one_line
 
 NAME = "simulate"
+
+#: Every file simulate may write.
+FILES = ("linear.csv", "nonlinear.csv", "metrics.json", "response.png", "saturation.png")
 
 
 def add_parser(sub):
@@ -29,12 +33,13 @@ def add_parser(sub):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, "tether")
+    loaded = read_design(args.design, "tether")
+    design = loaded.design
     if args.orbits is not None and not (math.isfinite(args.orbits) and 0 < args.orbits <= 1000):
         raise ParameterError("--orbits", f"must be positive, finite and at most 1000, got {args.orbits!r}")
-    with output_directory(args, NAME, [args.design], Path("out") / design.name) as out:
+    with output_directory(args, NAME, [loaded.file], Path("out") / design.name, names=FILES) as out:
         from ..tether.plots import response_figure, saturation_figure
         from ..tether.saturation import STUDY_STEPS, saturation_study
         from ..tether.validation import MODELS, validate
@@ -62,7 +67,7 @@ def run(args):
     else:
         sym = symbols()
         m = result.metrics
-        print(f"design {design.name}: wrote {', '.join(sorted(files))} to {out.path}")
+        print(f"design {design.name}: wrote {', '.join(sorted(files))} to {one_line(out.path)}")
         for name in models:
             mm = m[name]
             print(f"  {name:<9} settling {sym['dL']} {num(mm['settling_orbits_dL'], '.3f', none='not settled')} "

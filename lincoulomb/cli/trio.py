@@ -9,6 +9,9 @@ from ..core.output import dumps
 
 NAME = "trio"
 
+#: Every file trio may write.
+FILES = ("result.json", "hold_errors.png", "hold_charges.png")
+
 
 def add_parser(sub):
     p = sub.add_parser(NAME, help="three craft on the orbit radial held by charge feedback (three-craft tether)",
@@ -104,10 +107,11 @@ def output_files(result):
 
 
 def run(args):
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, "trio")
-    with output_directory(args, NAME, [args.design]) as out:
+    loaded = read_design(args.design, "trio")
+    design = loaded.design
+    with output_directory(args, NAME, [loaded.file], names=FILES) as out:
         from ..trio.analysis import analyze_trio
 
         result = analyze_trio(design)

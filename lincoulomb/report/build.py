@@ -13,6 +13,7 @@ from ..core.document import Report, Section, Table
 from ..core.fmt import requirement_rows
 from ..core.output import OutputDirectory, dumps
 from ..core.progress import Progress
+from ..core.text import one_line
 from .render import html_page, markdown
 
 __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",
@@ -56,10 +57,10 @@ def make_report(evaluation, progress=None):
                "kind": evaluation.kind.name, "passed": evaluation.passed,
                "requirements": [r.to_dict() for r in evaluation.requirements],
                "analyses": list(evaluation.analyses), **evaluation.analysis.metrics()}
-    provenance = ([] if file is None else [f"design file `{file.path.name}`, SHA-256 `{file.sha256}`"])
+    provenance = ([] if file is None else [f"design file `{one_line(file.path.name)}`, SHA-256 `{file.sha256}`"])
     provenance += ["software: " + ", ".join(f"{k} {v}" for k, v in versions.items())]
     if file is not None:
-        provenance.append(f"regenerate with `lincoulomb report {file.path.as_posix()}`")
+        provenance.append(f"regenerate with `lincoulomb report {one_line(file.path.as_posix())}`")
     provenance.append(f"verdict: **{'PASSED' if evaluation.passed else 'FAILED'}**")
     return Report(title=f"Design report: {evaluation.name}", provenance=provenance, sections=sections,
                   metrics=metrics)
