@@ -1,23 +1,52 @@
 """``python -m lincoulomb`` and the ``lincoulomb`` console script.
 
-The entry point imports the command line inside a handler, so Ctrl-C at any
-moment after the interpreter has started prints one line and exits 130.
+The entry point first installs handlers of Ctrl-C, SIGTERM and SIGHUP that print
+one line and exit at once (130, 143, 129), then imports the command line: a signal
+at any moment after the interpreter has started, even in the first milliseconds,
+ends the run with one line and no traceback. While a command runs, its own
+handlers (`lincoulomb.core.interrupt`) let it clean up and say which results
+stand; once it has returned, further signals are ignored and the run exits with
+its verdict.
 """
 
 import os
+import signal
 import sys
+
+#: The signals handled here, and their exit status.
+_EXITS = {signal.SIGINT: 130, signal.SIGTERM: 143}
+if hasattr(signal, "SIGHUP"):
+    _EXITS[signal.SIGHUP] = 129
+_WORDS = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
+
+
+def _command():
+    """The command named on the command line, if it is a plain word (it is printed)."""
+    word = next((a for a in sys.argv[1:] if not a.startswith("-")), "")
+    return word if word.isprintable() and word.isascii() and len(word) <= 20 else ""
+
+
+def _early(signum, frame):
+    """Before the command runs: nothing to clean up, so one line and the exit status, at once."""
+    command = _command()
+    word = _WORDS.get(signum, f"terminated ({signal.Signals(signum).name})")
+    try:
+        os.write(2, f"lincoulomb{' ' + command if command else ''}: {word}\n".encode("utf-8", "replace"))
+    except OSError:
+        pass
+    os._exit(_EXITS[signum])
 
 
 def entry():
     """Run the command line; returns the exit status."""
-    try:
-        from .cli import main
-    except KeyboardInterrupt:
-        command = next((a for a in sys.argv[1:] if not a.startswith("-")), "")
-        print(f"lincoulomb{' ' + command if command else ''}: interrupted", file=sys.stderr)
-        return _leave(130)
+    for signum in _EXITS:
+        signal.signal(signum, _early)
+    from .cli import main
+
     code = main()
-    return _leave(code) if code in (130, 143) else code
+    for signum in _EXITS:
+        signal.signal(signum, signal.SIG_IGN)       # the verdict is in: nothing may turn it into a traceback
+    return _leave(code) if code in _EXITS.values() else code
 
 
 def _leave(code):

@@ -158,7 +158,7 @@ def test_ctrl_c_prints_one_line_exits_130_and_keeps_the_previous_report(tmp_path
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=300)
-    assert proc.returncode == 130 and err == "lincoulomb report: interrupted\n"
+    assert proc.returncode == 130 and err == f"lincoulomb report: interrupted; {out} was left as it was\n"
     assert tree(tmp_path) == before
 
 
@@ -169,7 +169,7 @@ def test_sigterm_exits_143_and_cleans_up(tmp_path):
     time.sleep(1.5)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=300)
-    assert proc.returncode == 143 and err == "lincoulomb report: terminated\n"
+    assert proc.returncode == 143 and err == f"lincoulomb report: terminated; {out} was left as it was\n"
     assert list(tmp_path.iterdir()) == []
 
 

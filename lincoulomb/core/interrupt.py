@@ -1,4 +1,4 @@
-"""Ctrl-C and SIGTERM that are never lost: signal handlers that also remember the signal.
+"""Ctrl-C, SIGTERM and SIGHUP that are never lost: signal handlers that also remember the signal.
 
 Python raises the handler's exception wherever the main thread happens to be;
 raised inside a callback (a weakref finalizer of the import system, say) it is
@@ -7,20 +7,40 @@ printed as "ignored" and the run goes on, to exit 0 as if nothing had happened.
 published, `lincoulomb.core.output`, and once more when the command returns)
 raises the signal's exception again if it was swallowed, so an interrupted or
 terminated run never replaces the previous results and never reports success.
+SIGHUP (the terminal closed) ends a run as SIGTERM does, with its own exit status.
 """
 
 import signal
 import threading
 
-__all__ = ["Terminated", "install", "uninstall", "requested", "check"]
+__all__ = ["Terminated", "SIGNALS", "install", "uninstall", "requested", "check"]
+
+#: The signals that end a run cleanly: Ctrl-C, SIGTERM and, where it exists, SIGHUP.
+SIGNALS = tuple(s for s in (signal.SIGINT, signal.SIGTERM, getattr(signal, "SIGHUP", None)) if s is not None)
 
 
 class Terminated(BaseException):
-    """Raised by the SIGTERM handler so that cleanup runs as for Ctrl-C."""
+    """Raised by the SIGTERM and SIGHUP handlers so that cleanup runs as for Ctrl-C.
+
+    Attributes
+    ----------
+    signum : int
+        The signal (`signal.SIGTERM` or `signal.SIGHUP`); the exit status is 128 + signum.
+    """
+
+    def __init__(self, signum=signal.SIGTERM):
+        super().__init__(signum)
+        self.signum = int(signum)
+
+    @property
+    def what(self):
+        """``terminated``, or ``terminated (SIGHUP)`` for another signal than SIGTERM."""
+        return "terminated" if self.signum == signal.SIGTERM else f"terminated ({signal.Signals(self.signum).name})"
 
 
 _INTERRUPTED = threading.Event()
 _TERMINATED = threading.Event()
+_received = {"signum": signal.SIGTERM}
 _previous: dict = {}
 
 
@@ -29,19 +49,20 @@ def _on_sigint(signum, frame):
     raise KeyboardInterrupt
 
 
-def _on_sigterm(signum, frame):
+def _on_termination(signum, frame):
+    _received["signum"] = signum
     _TERMINATED.set()
-    raise Terminated()
+    raise Terminated(signum)
 
 
 def install():
-    """Use the remembering SIGINT and SIGTERM handlers (main thread only); returns whether they were installed."""
+    """Use the remembering handlers of `SIGNALS` (main thread only); returns whether they were installed."""
     if threading.current_thread() is not threading.main_thread():
         return False
     _INTERRUPTED.clear()
     _TERMINATED.clear()
-    _previous[signal.SIGINT] = signal.signal(signal.SIGINT, _on_sigint)
-    _previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, _on_sigterm)
+    for signum in SIGNALS:
+        _previous[signum] = signal.signal(signum, _on_sigint if signum == signal.SIGINT else _on_termination)
     return True
 
 
@@ -53,13 +74,13 @@ def uninstall():
 
 
 def requested():
-    """Whether a Ctrl-C or a SIGTERM arrived since `install`."""
+    """Whether a Ctrl-C, a SIGTERM or a SIGHUP arrived since `install`."""
     return _INTERRUPTED.is_set() or _TERMINATED.is_set()
 
 
 def check():
     """Raise `Terminated` or `KeyboardInterrupt` if the signal arrived (even if its exception was swallowed)."""
     if _TERMINATED.is_set():
-        raise Terminated()
+        raise Terminated(_received["signum"])
     if _INTERRUPTED.is_set():
         raise KeyboardInterrupt
