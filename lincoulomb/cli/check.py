@@ -2,14 +2,17 @@
 
 One design file: the full stability summary of a two-craft design (or the
 verdicts of a three-craft or barycenter design). Several, or a folder (every
-``*.toml`` below it): one summary line per design. The exit status is the worst
-of them: 0 every requirement holds, 1 one fails (or a simulation does), 2 bad input.
+``*.toml`` below it, `lincoulomb.design.gate.walk`): one line per entry, judged,
+skipped or unreadable, and a count. The exit status is the worst of them: 0 every
+requirement holds, 1 one fails (or a simulation does), 2 bad input (an entry that
+cannot be read included).
 """
 
 from ..core.errors import ParameterError
 from ..core.fmt import num, symbols, verdict
 from ..core.output import dumps, write_owned_file
-from ..report.junit import junit_xml
+from ..core.text import one_line
+from ..report.junit import MARKER, junit_xml
 from .common import progress_bar
 
 NAME = "check"
@@ -19,9 +22,13 @@ def add_parser(sub):
     p = sub.add_parser(NAME, help="check designs against their requirements (a CI gate)",
                        description="Routh-Hurwitz conditions, closed-loop poles, damping, margins and settling "
                                    "of two-craft designs (and the verdicts of three-craft and barycenter designs), "
-                                   "checked against [requirements]. Folders are searched for *.toml. Exit status: "
-                                   "the worst design's (0 all hold, 1 a requirement or simulation fails, 2 bad "
-                                   "input).")
+                                   "checked against [requirements]. Folders are searched for *.toml: a link to a "
+                                   "folder is followed, every folder walked once; hidden folders, virtualenvs and "
+                                   "TOML files that are no design (none of the top-level keys a design kind reads) "
+                                   "are SKIPPED lines; anything below that cannot be read as a design (a folder "
+                                   "that cannot be listed, a dangling link, a pipe, a device) is an ERROR line. "
+                                   "The exit status is the worst entry's: 0 all hold, 1 a requirement or "
+                                   "simulation fails, 2 bad input or an entry that cannot be read.")
     p.add_argument("designs", nargs="+", metavar="DESIGN", help="design files (TOML) or folders of them")
     p.add_argument("--json", action="store_true", help="print JSON: one object for one design file, else a list")
     p.add_argument("--junit", metavar="FILE", help="also write JUnit XML (one testcase per requirement)")
@@ -76,60 +83,76 @@ def render_text(evaluation, stream=None):
 
 
 def summary_line(entry, stream=None):
-    """One line per design: status, name, kind and why it fails."""
+    """One line per entry: status, name (or path), kind and why it fails or was skipped."""
     none = symbols(stream)["none"]
-    label = entry.name or entry.path
+    label = one_line(entry.name or entry.path)
     if entry.error is not None:
-        return f"ERROR   {label}: {entry.error}"
+        return f"ERROR   {label}: {one_line(entry.error)}"
+    if entry.skipped is not None:
+        return f"SKIPPED {label}: {one_line(entry.skipped)}"
     if entry.failure is not None:
-        return f"FAILED  {label} ({entry.kind}): simulation failed: {entry.failure}"
+        return f"FAILED  {label} ({entry.kind}): simulation failed: {one_line(entry.failure)}"
     failed = [f"{r.name} ({r.detail or num(r.value, none=none)})" for r in entry.requirements if not r.passed]
     held = sum(r.passed for r in entry.requirements)
     if failed:
-        return f"FAILED  {label} ({entry.kind}): " + "; ".join(failed)
+        return f"FAILED  {label} ({entry.kind}): " + one_line("; ".join(failed))
     return f"PASSED  {label} ({entry.kind}): {held} requirement{'s' if held != 1 else ''} hold"
+
+
+def count_line(entries):
+    """The last line over several entries: designs judged by outcome, and what was skipped."""
+    judged = [e for e in entries if e.skipped is None]
+    counts = [sum(e.status == k for e in judged) for k in (0, 1, 2)]
+    line = f"{len(judged)} design(s): {counts[0]} passed, {counts[1]} failed, {counts[2]} bad input"
+    skipped = len(entries) - len(judged)
+    if skipped:
+        line += f"; {skipped} skipped (not designs, hidden folders, virtualenvs, folders reached twice)"
+    return line
 
 
 def run(args):
     import sys
     from pathlib import Path
 
-    from ..design.gate import design_paths, gate_status, run_gate
+    from ..design.gate import gate_status, judge, walk
 
-    paths = design_paths(args.designs)
-    single = len(args.designs) == 1 and len(paths) == 1 and not Path(args.designs[0]).is_dir()
     if args.junit is not None and not args.junit.strip():
         raise ParameterError("--junit", "is empty; give a file name")
-
-    bar = progress_bar(args, len(paths), NAME) if len(paths) > 1 else None
-    entries = run_gate(paths, progress=None if bar is None else (lambda path: bar(Path(path).name)))
+    single = len(args.designs) == 1 and not Path(args.designs[0]).is_dir()
+    walked = walk(args.designs)
+    total = sum(f.error is None and f.note is None for _, found in walked for f in found)
+    bar = progress_bar(args, total, NAME) if total > 1 else None
+    entries = judge(walked, progress=None if bar is None else (lambda path: bar(Path(path).name)))
     if bar is not None:
         bar.close()
     status = gate_status(entries)
     if args.junit is not None:
-        write_owned_file(args.junit, junit_xml(entries).encode("utf-8"), b"<!-- written by lincoulomb check -->",
-                         option="--junit")
+        write_owned_file(args.junit, junit_xml(entries).encode("utf-8"), MARKER, option="--junit")
     if single:
-        entry = entries[0]
-        if entry.error is not None:
-            print(f"lincoulomb {NAME}: error: {entry.error}", file=sys.stderr)
-            return status
-        if entry.failure is not None:
-            print(f"lincoulomb {NAME}: simulation failed: {entry.failure}", file=sys.stderr)
-            return status
-        if args.json:
-            print(dumps(entry.evaluation.to_dict()))
-        elif entry.kind == "tether":
-            print(render_text(entry.evaluation))
-        else:
-            print(summary_line(entry))
-        return status
+        return _single(args, entries[0], status)
     if args.json:
         print(dumps([e.to_dict() for e in entries]))
     else:
         for entry in entries:
             print(summary_line(entry))
-        counts = [sum(e.status == k for e in entries) for k in (0, 1, 2)]
-        print(f"{len(entries)} design(s): {counts[0]} passed, {counts[1]} failed, {counts[2]} bad input",
-              file=sys.stderr if status else sys.stdout)
+        print(count_line(entries), file=sys.stderr if status else sys.stdout)
+    return status
+
+
+def _single(args, entry, status):
+    """The output of ``check`` on one design file."""
+    import sys
+
+    if entry.error is not None:
+        print(f"lincoulomb {NAME}: error: {one_line(entry.error)}", file=sys.stderr)
+        return status
+    if entry.failure is not None:
+        print(f"lincoulomb {NAME}: simulation failed: {one_line(entry.failure)}", file=sys.stderr)
+        return status
+    if args.json:
+        print(dumps(entry.evaluation.to_dict()))
+    elif entry.kind == "tether":
+        print(render_text(entry.evaluation))
+    else:
+        print(summary_line(entry))
     return status
