@@ -3,7 +3,7 @@
 import re
 import unicodedata
 
-__all__ = ["one_line", "terminal_text", "markdown_text", "show"]
+__all__ = ["one_line", "terminal_text", "markdown_text", "markdown_line_starts", "show"]
 
 _ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
 #: Unicode categories that can move the cursor, recolour or retitle a terminal, or hide text.
@@ -60,8 +60,15 @@ def markdown_text(text, html=True, line_start=True):
         text = re.sub(r"<(?=[A-Za-z/!?])", "&lt;", text)
     text = _MD_ANYWHERE.sub(lambda m: "\\" + m.group(), text)
     text = _MD_UNDERSCORE.sub(r"\\_", text)
-    if not line_start:
-        return text
+    return markdown_line_starts(text) if line_start else text
+
+
+def markdown_line_starts(text):
+    r"""``text`` with what would start a heading, a quote, a list or a rule where a line starts escaped.
+
+    >>> markdown_line_starts("# not a heading\n1. not a list")
+    '\\# not a heading\n1\\. not a list'
+    """
     return _MD_LINE_START.sub(lambda m: m.group(1) + ("\\" + m.group(2) if not m.group(2).isdigit()
                                                      else m.group(2) + "\\"), text)
 

@@ -13,28 +13,49 @@ from matplotlib import mathtext
 
 from ..core.document import Equation, Figure, Table
 from ..core.fmt import markdown_table
-from ..core.text import markdown_text
+from ..core.text import markdown_line_starts, markdown_text
 
 __all__ = ["markdown", "html_page", "equation_png"]
 
 
 #: The markup a report's text may carry, as `html_page` renders it: code spans and bold; the rest is literal.
-_MARKUP = re.compile(r"(`[^`]+`|\*\*[^*]+\*\*)")
+_CODE = re.compile(r"(`[^`]+`)")
+_BOLD = re.compile(r"(\*\*[^*]+\*\*)")
 
 
-def _md_text(text):
+def _user_texts(report):
+    """What the user wrote that a report's text may quote: the design's name and file name, the names of the
+    designs it is compared with (longest first)."""
+    metrics = report.metrics if isinstance(report.metrics, dict) else {}
+    texts = {metrics.get("design"), metrics.get("design_file")}
+    rows = metrics.get("comparison")
+    if isinstance(rows, list):
+        texts |= {row.get("name") for row in rows if isinstance(row, dict)}
+    return sorted((t for t in texts if isinstance(t, str) and t), key=len, reverse=True)
+
+
+def _md_text(text, user=()):
     """Text as literal GitHub Markdown but for its code spans and bold (the markup `html_page` renders): no link,
-    image, emphasis, heading, raw HTML tag or entity can come from it, whatever user text (a design's name, a
-    file name) it holds."""
+    image, emphasis, heading, raw HTML tag or entity can come from it; the ``user`` texts in it (a design's name,
+    a file name) are literal even where they look like bold or code."""
+    quoted = re.compile("(" + "|".join(re.escape(t) for t in user) + ")") if user else None
     out = []
-    for k, part in enumerate(_MARKUP.split(str(text))):
-        if k % 2 == 0:
-            out.append(markdown_text(part))
-        elif part.startswith("`"):
-            out.append(part)
-        else:
-            out.append(f"**{markdown_text(part[2:-2])}**")
-    return "".join(out)
+    for k, part in enumerate(_CODE.split(str(text))):
+        if k % 2:
+            out.append(part)                    # a code span: literal as it stands
+            continue
+        pieces = quoted.split(part) if quoted is not None else [part]
+        for j, piece in enumerate(pieces):
+            out.append(_literal(piece) if j % 2 else _md_bold(piece))
+    return markdown_line_starts("".join(out))
+
+
+def _literal(text):
+    return markdown_text(text, line_start=False)
+
+
+def _md_bold(text):
+    return "".join(f"**{_literal(p[2:-2])}**" if k % 2 else _literal(p) for k, p in enumerate(_BOLD.split(text)))
 
 
 def _md_cell(value):
@@ -43,20 +64,21 @@ def _md_cell(value):
 
 def markdown(report):
     """Markdown text of the report; figures are referenced by file name."""
-    out = [f"# {_md_text(report.title)}", ""]
-    out += [f"- {_md_text(line)}" for line in report.provenance] + [""]
+    user = _user_texts(report)
+    out = [f"# {markdown_text(report.title)}", ""]
+    out += [f"- {_md_text(line, user)}" for line in report.provenance] + [""]
     for section in report.sections:
-        out += [f"## {_md_text(section.title)}", ""]
+        out += [f"## {markdown_text(section.title)}", ""]
         for block in section.blocks:
             if isinstance(block, Figure):
-                out += [f"![{block.name}]({block.name})", "", f"*{_md_text(block.caption)}*", ""]
+                out += [f"![{block.name}]({block.name})", "", f"*{_md_text(block.caption, user)}*", ""]
             elif isinstance(block, Table):
                 out += [markdown_table([_md_cell(h) for h in block.headers],
                                        [[_md_cell(c) for c in row] for row in block.rows])]
             elif isinstance(block, Equation):
                 out += ["$$", block.latex, "$$", ""]
             else:
-                out += [_md_text(block), ""]
+                out += [_md_text(block, user), ""]
     return "\n".join(out).rstrip() + "\n"
 
 
