@@ -41,9 +41,16 @@ def entry():
     """Run the command line; returns the exit status."""
     for signum in _EXITS:
         signal.signal(signum, _early)
-    from .cli import main
+    from .core.interrupt import Terminated
 
-    code = main()
+    try:
+        from .cli import main
+
+        code = main()
+    except KeyboardInterrupt:       # a second Ctrl-C while the first one was being said
+        return _leave(130)
+    except Terminated as exc:
+        return _leave(128 + exc.signum)
     for signum in _EXITS:
         signal.signal(signum, signal.SIG_IGN)       # the verdict is in: nothing may turn it into a traceback
     return _leave(code) if code in _EXITS.values() else code

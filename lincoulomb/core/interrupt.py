@@ -67,10 +67,17 @@ def install():
 
 
 def uninstall():
-    """Restore the handlers that `install` replaced."""
-    while _previous:
-        signum, handler = _previous.popitem()
-        signal.signal(signum, handler)
+    """Restore the handlers that `install` replaced (with the signals blocked meanwhile: one that arrives goes to
+    the restored handler, not to a half-restored state)."""
+    blockable = hasattr(signal, "pthread_sigmask") and threading.current_thread() is threading.main_thread()
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, set(SIGNALS)) if blockable else None
+    try:
+        while _previous:
+            signum, handler = _previous.popitem()
+            signal.signal(signum, handler)
+    finally:
+        if mask is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
 def requested():
