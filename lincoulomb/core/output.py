@@ -185,7 +185,7 @@ class OutputDirectory:
                  default=False):
         text = os.fspath(path)
         self.option = "output directory" if default else option
-        self._hint = "; it is the default without --out: choose another with --out DIR" if default else ""
+        self._hint = "; it is the default (no --out given): choose another with --out DIR" if default else ""
         if not str(text).strip():
             raise ParameterError(option, "is empty; give a directory")
         self.path = Path(os.path.abspath(text))
@@ -232,8 +232,8 @@ class OutputDirectory:
         path = self.path
         try:
             os.lstat(path)
-        except FileNotFoundError:
-            pass
+        except (FileNotFoundError, NotADirectoryError):
+            pass                        # a missing part is created below, or named if it is a file
         cwd = Path.cwd().resolve()
         if path.is_symlink():
             raise self._error("is a symbolic link; give the directory it points to")
