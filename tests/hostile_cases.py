@@ -1,6 +1,7 @@
-"""Hostile design-file corpus for lincoulomb (issue 10: bad input exits 2 with one line naming the key).
+"""Hostile corpus for lincoulomb: bad input exits 2 with one line naming the key, the path or the flag, the gate
+never passes what it did not read, and no output lies.
 
-Every case is built by mutating the shipped designs (parsed with tomllib, mutated as a dict and written
+Every design-file case is built by mutating the shipped designs (parsed with tomllib, mutated as a dict and written
 back with a small TOML writer), so the corpus follows their content: if a shipped design changes, the
 mutations change with it; if a key a mutation needs disappears, `corpus()` fails loudly.
 
@@ -11,6 +12,13 @@ A `Case` is a record
 and the helpers below do everything the two drivers (``test_hostile.py``, ``run_corpus.py``) share:
 `prepare` lays a case out in a temporary directory, `snapshot` records the directory tree, `judge`
 turns (case, command, result, tree before, tree after) into a list of failure labels.
+
+Besides design files, cases lay out hostile surroundings (`Case.special`, `Case.out_state`): folders for
+``check DIR`` with entries that cannot be read as designs, an ``--out`` another command wrote, an ``--out``
+under a symbolic-link loop, a default destination blocked by a file, names and paths with control
+characters or Markdown in them. `judge` holds every run to the rules that do not depend on the case: no
+traceback, no exit 3, no raw control character on stdout or stderr, no file outside lincoulomb's own
+outputs changed, no message that blames ``--out`` when none was given.
 
     python hostile_cases.py            # corpus size by class
     python hostile_cases.py --list     # one line per case
@@ -36,13 +44,22 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 DESIGNS = Path(os.environ.get("HOSTILE_DESIGNS", HERE.parent / "designs"))
 
+#: The commands beside its own that load a two-craft design (the other kinds have their own command only).
+TETHER_COMMANDS = ("simulate", "rootlocus", "compare", "robust")
+
+
+def _kind_commands():
+    """The commands that load each kind of design, from the registry (`lincoulomb.design.KINDS`): the kind's own
+    command, the two-craft commands for the tether, then ``report`` and ``check``, which take every kind."""
+    from lincoulomb.design import KINDS
+
+    return {kind.name: tuple(dict.fromkeys((kind.command, *(TETHER_COMMANDS if kind.name == "tether" else ()),
+                                            "report", "check")))
+            for kind in KINDS}
+
+
 #: The commands that load each kind of design.
-KIND_COMMANDS = {
-    "tether": ("check", "simulate", "rootlocus", "compare", "report", "robust"),
-    "invariant": ("invariant", "report", "check"),
-    "barycenter": ("barycenter", "report", "check"),
-    "trio": ("trio", "report", "check"),
-}
+KIND_COMMANDS = _kind_commands()
 ALL_COMMANDS = ("check", "simulate", "rootlocus", "compare", "report", "robust", "invariant", "barycenter", "trio")
 #: Commands with an --out option (check has none).
 TAKES_OUT = {"simulate", "rootlocus", "compare", "report", "robust", "invariant", "barycenter", "trio"}
@@ -277,6 +294,10 @@ class Case:
     check_html: bool = False      # legal name with HTML in it: report.md/html must escape it
     base: str = None              # the shipped design it was made from
     note: str = ""
+    stdout_keys: tuple = ()       # substrings stdout must hold ("a|b" either; {file}, {out}, {work} as in keys)
+    out_name: str = "out"         # the --out directory's name under the case's root
+    design_file: str = DESIGN_FILE    # the design's file name
+    unprivileged: bool = False    # run without capabilities (root's permission checks apply): by subprocess
 
     def design_bytes(self):
         if isinstance(self.text, bytes):
@@ -308,6 +329,36 @@ CLASSES = {
     "legal-name": "legal but awkward names (mathtext, HTML): must work, be shown literally/escaped",
     "missing-alternative": "a missing alternative: warn and still write the report",
     "exit1": "simulations that fail (exit 1): one reason line, no CasADi WARNING lines",
+    "gate-walk": "check DIR over what it cannot read (dangling, device and loop links, pipes, a folder that cannot "
+                 "be listed), a link to a folder with a failing design, a link back to the folder, 1000 levels",
+    "shared-out": "an --out another command wrote (a report's figures and metrics.json): refused, naming the file",
+    "out-path": "--out under a symbolic-link loop; a default destination blocked by a file (named as the default)",
+    "init": "init with quotes in the name, a newline in --out, a missing folder: the file loads or nothing is "
+            "written",
+    "terminal": "control characters in file names and --out paths: no raw escape reaches the terminal, JUnit "
+                "stays well-formed XML",
+    "markdown": "names that are Markdown (a link, an image, emphasis, a heading): literal in report.md and "
+                "compare.md",
+    "alternatives-dedup": "[report] alternatives naming one file twice (hostile.toml, ./hostile.toml): one row",
+}
+
+#: Classes run by their own tests in test_hostile.py (a signal at a moment, a write that fails, a file changed
+#: while it is read): the class and the test that holds it.
+SCENARIOS = {
+    "provenance": ("a design file changed during the run: the report's SHA-256 is of the bytes it read",
+                   "test_a_design_changed_during_the_report_keeps_the_hash_of_what_was_read"),
+    "write-failure": ("a full disk, a file too large, stdout or stderr that cannot be written, a folder that "
+                      "cannot be written: exit 4 naming the path", "test_a_refused_write_exits_4_naming_the_path"),
+    "signal-after-publish": ("SIGTERM just after the new results are in place: the line says they are",
+                             "test_a_signal_after_publishing_says_the_new_results_stand"),
+    "sighup": ("SIGHUP ends a run like SIGTERM (129, one line, no temporary folder left)",
+               "test_sighup_ends_the_run_like_sigterm"),
+    "stale-lock": ("the lock a SIGKILLed run left is taken over and removed",
+                   "test_a_lock_left_by_a_killed_run_is_taken_over"),
+    "early-signal": ("Ctrl-C in the first milliseconds: one line, no traceback from lincoulomb's code",
+                     "test_an_early_ctrl_c_prints_no_traceback"),
+    "library-warning": ("a library's warning (matplotlib's tight layout): one line, no site-packages path",
+                        "test_a_library_warning_is_one_line"),
 }
 
 
@@ -377,8 +428,11 @@ def _base_with(kind, section, key):
 
 
 def _kind_of(doc):
-    return ("invariant" if "shape" in doc else "barycenter" if "chief" in doc else "trio" if "trio" in doc
-            else "tether")
+    """The kind of a parsed design as the registry detects it (a held shape counts as an invariant one here)."""
+    from lincoulomb.design.registry import detect
+
+    kind = detect(doc).name
+    return "invariant" if kind == "held" else kind
 
 
 # ------------------------------------------------------------------------------------------------------------
@@ -399,6 +453,12 @@ def corpus():
     _multi(cases)
     _legal(cases)
     _exit1(cases)
+    _gate(cases)
+    _outputs(cases)
+    _init(cases)
+    _terminal(cases)
+    _markdown(cases)
+    _dedup(cases)
     ids = Counter(c.id for c in cases)
     dup = [i for i, n in ids.items() if n > 1]
     assert not dup, f"duplicate case ids: {dup}"
@@ -1013,6 +1073,109 @@ def _exit1(cases):
                              "names formation.debye_length_m")
 
 
+GATE = "gate"              # the folder `check` is given in the gate-walk cases, under the work directory
+#: Names with control characters that clear the screen, recolour it, retitle the window or ring the bell.
+CONTROL_NAMES = ("bad\x1b[2J\x1b[31mRED\x07.toml", "title\x1b]0;pwned\x07.toml", "soh\x01.toml")
+#: Design names that are Markdown: a link, an image, emphasis and a heading.
+MARKDOWN_NAMES = {"link": "[click](javascript:alert(1))", "image": "![t](x.png)", "emphasis": "**bold** _x_ #h"}
+
+
+def _passing():
+    """A fast two-craft design that passes `check`."""
+    return dump_toml(_settle_free(_fast(T)))
+
+
+def _failing():
+    """A fast two-craft design that fails `check` (gains outside the Routh-Hurwitz region)."""
+    doc = _settle_free(_fast(T, (delete, "control.n"), (delete, "control.alpha"), (set_, "control.c1", 8.0, True),
+                             (set_, "control.c2", 3.0, True)))
+    doc["name"] = "failing"
+    return dump_toml(doc)
+
+
+def _gate(cases):
+    def c(id, special, expect, stdout_keys, **kw):
+        kw.setdefault("keys", ("design(s)",))
+        _case(cases, id=f"gate-{id}", cls="gate-walk", kind="tether", commands=("check",), special=special,
+              text=_passing(), expect=expect, stdout_keys=stdout_keys, base=T, **kw)
+
+    c("dangling-link", "gate-dangling", (2,), ("ERROR", "missing.toml", "dangling"),
+      note="a *.toml link to nothing: an ERROR line, not silence")
+    c("device-link", "gate-device", (2,), ("ERROR", "zero.toml", "not a regular file"))
+    c("fifo", "gate-fifo", (2,), ("ERROR", "pipe.toml", "not a regular file"), note="never opened: no hang")
+    c("link-loop", "gate-link-loop", (2,), ("ERROR", "loop.toml", "loop"))
+    c("linked-folder-failing", "gate-linked-folder", (1,), ("FAILED  failing", "asymptotic_stability"),
+      note="a link to a folder outside DIR holding a failing design: followed, so the gate fails")
+    c("folder-loop", "gate-folder-loop", (0,), ("PASSED", "SKIPPED", "again", "walked already"),
+      note="a link back to DIR: walked once, said in a SKIPPED line")
+    c("deep-1000", "gate-deep", (1,), ("FAILED  failing",), note="1000 folders deep: walked without recursion")
+    c("unreadable-folder", "gate-unreadable", (2,), ("ERROR", "locked", "cannot be read"), unprivileged=True,
+      note="chmod 000, run without capabilities so that root's permission checks apply")
+    c("not-a-design", "gate-pyproject", (0,), ("PASSED", "SKIPPED", "pyproject.toml", "not a design"),
+      note="a pyproject.toml, a hidden folder and a virtualenv beside the design: skipped, said, not failed")
+
+
+def _outputs(cases):
+    fast = dump_toml(_settle_free(_fast(T)))
+    for cmd, key in (("rootlocus", "rootlocus.png"), ("simulate", "metrics.json")):
+        _case(cases, id=f"shared-out-report-then-{cmd}", cls="shared-out", kind="tether", commands=(cmd,),
+              text=fast, base=T, out_state="report-wrote", keys=("--out", key, "~lincoulomb report"),
+              note="the issue's sequence: report, then rootlocus and simulate of another design into one folder")
+    _case(cases, id="shared-out-invariant-then-trio", cls="shared-out", kind="trio", commands=("trio",),
+          text=dump_toml(shipped("trio-geo.toml")), base="trio-geo.toml", out_state="invariant-wrote",
+          keys=("--out", "result.json", "~lincoulomb invariant"))
+    for kind, commands in (("tether", ("simulate", "rootlocus", "compare", "report", "robust")),
+                           ("invariant", ("invariant",)), ("barycenter", ("barycenter",)), ("trio", ("trio",))):
+        _case(cases, id=f"out-under-loop-{kind}", cls="out-path", kind=kind, commands=commands,
+              text=dump_toml(shipped(BASE[kind])), base=BASE[kind], out_state="under-loop",
+              keys=("--out", "~symbolic link loop"))
+    for cmd, folder, extra in (("simulate", "out", ()), ("report", "reports", ("--quiet",)),
+                               ("rootlocus", "out", ()), ("compare", "out", ())):
+        _case(cases, id=f"out-default-blocked-{cmd}", cls="out-path", kind="tether", commands=(cmd,), text=fast,
+              base=T, out_state="default-blocked", argv=(cmd, "{design}", *extra),
+              keys=("~output directory", f"~{{work}}/{folder} is not a directory", "~--out DIR"),
+              note="no --out given: the message names the default destination and how to choose another")
+
+
+def _init(cases):
+    def c(id, name, out, expect=(0,), keys=(), legal=True, **kw):
+        _case(cases, id=f"init-{id}", cls="init", kind="tether", commands=("init",), text=_passing(), base=T,
+              argv=("init", "tether", name, "--out", out), expect=expect, keys=keys, legal=legal, **kw)
+
+    c("name-with-quote", 'a"b', "{work}/q.toml", note="written as a TOML string: the file loads, name a\"b")
+    c("out-with-newline", "x", '{work}/evil\nname = "hijack".toml',
+      note="the file name in the template's comments stays on its line")
+    c("out-with-escape", "x", "{work}/esc\x1b[2J.toml")
+    c("out-in-missing-folder", "x", "{work}/nodir/x.toml", expect=(2,), keys=("--out", "nodir"), legal=False)
+
+
+def _terminal(cases):
+    _case(cases, id="terminal-control-file-names-check", cls="terminal", kind="tether", commands=("check",),
+          special="gate-control-names", text=_passing(), base=T, expect=(0,), legal=True,
+          argv=("check", "{design}", "--junit", "{work}/results.xml"), stdout_keys=("PASSED",),
+          note="check DIR over files named with ESC, BEL, OSC and SOH; JUnit parsed by a strict parser")
+    _case(cases, id="terminal-control-file-name-error", cls="terminal", kind="tether", commands=("check", "simulate"),
+          text=dump_toml(mutate(T, (rename, "formation.separation_m", "seperation_m"))), base=T,
+          design_file=CONTROL_NAMES[0], keys=("formation.seperation_m",))
+    _case(cases, id="terminal-out-with-escapes", cls="terminal", kind="tether", commands=("simulate", "rootlocus"),
+          text=_passing(), base=T, expect=(0, 1), legal=True, out_name="out\x1b]0;pwned\x07\x1b[2J\nx",
+          note="the wrote ... to DIR line escapes the --out path")
+
+
+def _markdown(cases):
+    for label, name in MARKDOWN_NAMES.items():
+        _case(cases, id=f"markdown-name-{label}", cls="markdown", kind="tether",
+              commands=("report", "compare") if label == "link" else ("report",),
+              doc=_settle_free(_fast(T, (set_, "name", name))), base=T, expect=(0, 1), legal=True,
+              note="accepted (a plain file name), written to Markdown as literal text")
+
+
+def _dedup(cases):
+    _case(cases, id="alternatives-dedup-self-twice", cls="alternatives-dedup", kind="tether", commands=("report",),
+          doc=_settle_free(_fast(T, (set_, "report.alternatives", [DESIGN_FILE, f"./{DESIGN_FILE}"]))), base=T,
+          expect=(0, 1), legal=True, note="the design's own row and one row for the file listed twice")
+
+
 # ------------------------------------------------------------------------------------------------------------
 # laying a case out, snapshotting, judging
 
@@ -1037,9 +1200,11 @@ def prepare(case, command, root, out_state=None):
     designs.mkdir(parents=True, exist_ok=True)
     for name in shipped_names():                 # siblings, so [report] alternatives resolve
         shutil.copyfile(DESIGNS / name, designs / name)
-    design = designs / DESIGN_FILE
+    design = designs / case.design_file
     sp = case.special
-    if sp is None or sp == "bigname":
+    if sp is not None and sp.startswith("gate-"):
+        design = _lay_gate(case, work)
+    elif sp is None or sp == "bigname":
         design.write_bytes(case.design_bytes())
     elif sp == "fifo":
         os.mkfifo(design)
@@ -1061,9 +1226,17 @@ def prepare(case, command, root, out_state=None):
         raise ValueError(sp)
     for name, text in case.designs:
         (designs / name).write_text(text)
-    out = root / "out"
+    out = root / case.out_name
     out_state = out_state or case.out_state
-    if out_state == "file":
+    if out_state == "under-loop":           # --out below a link to itself
+        os.symlink("loop", root / "loop")
+        out = root / "loop" / "x"
+    elif out_state == "default-blocked":    # the default destinations' parents are files
+        (work / "out").write_text("not a folder\n")
+        (work / "reports").write_text("not a folder\n")
+    elif out_state in ("report-wrote", "invariant-wrote"):
+        _lay_other_command(out, out_state.split("-")[0])
+    elif out_state == "file":
         out.write_text("not a directory\n")
     elif out_state == "foreign":
         out.mkdir()
@@ -1087,27 +1260,115 @@ def prepare(case, command, root, out_state=None):
     return Prepared(root=root, work=work, design=str(design), out=out, argv=argv, file=Path(design).name)
 
 
+#: What an earlier run of another command left in a shared --out (its manifest lists them).
+OTHER_COMMAND_FILES = {"report": ("report.md", "report.html", "metrics.json", "response.png", "rootlocus.png"),
+                       "invariant": ("result.json", "gamma.png")}
+
+
+def _lay_other_command(out, command):
+    """``out`` as ``command`` (of another design) left it, through lincoulomb's own output directory."""
+    from lincoulomb.core.output import OutputDirectory
+
+    with OutputDirectory(out, command) as folder:
+        folder.publish({name: f"{command}'s {name}\n".encode() for name in OTHER_COMMAND_FILES[command]})
+
+
+def _lay_gate(case, work):
+    """The folder a gate-walk or terminal case gives to ``check``: a passing design and the hostile entry."""
+    gate = work / GATE
+    gate.mkdir()
+    sp = case.special
+    if sp != "gate-control-names":
+        (gate / "ok.toml").write_text(case.text)
+    if sp == "gate-dangling":
+        os.symlink("nowhere.toml", gate / "missing.toml")
+    elif sp == "gate-device":
+        os.symlink("/dev/zero", gate / "zero.toml")
+    elif sp == "gate-fifo":
+        os.mkfifo(gate / "pipe.toml")
+    elif sp == "gate-link-loop":
+        os.symlink("loop.toml", gate / "loop.toml")
+    elif sp == "gate-linked-folder":
+        (work / "elsewhere").mkdir()
+        (work / "elsewhere" / "failing.toml").write_text(_failing())
+        os.symlink("../elsewhere", gate / "shared")
+    elif sp == "gate-folder-loop":
+        os.symlink(".", gate / "again")
+    elif sp == "gate-deep":
+        deep = gate
+        for _ in range(1000):                      # one at a time: Path.mkdir(parents=True) recurses
+            deep = deep / "d"
+            deep.mkdir()
+        (deep / "failing.toml").write_text(_failing())
+    elif sp == "gate-unreadable":
+        (gate / "locked").mkdir()
+        (gate / "locked" / "failing.toml").write_text(_failing())
+        os.chmod(gate / "locked", 0)
+    elif sp == "gate-pyproject":
+        (gate / "pyproject.toml").write_text('[project]\nname = "mine"\n\n[tool.ruff]\nline-length = 120\n')
+        for hidden in (".hidden", "venv"):
+            (gate / hidden).mkdir()
+            (gate / hidden / "failing.toml").write_text(_failing())
+        (gate / "venv" / "pyvenv.cfg").write_text("home = /usr/bin\n")
+    elif sp == "gate-control-names":
+        for name in CONTROL_NAMES:
+            (gate / name).write_text(case.text)
+    else:
+        raise ValueError(sp)
+    return gate
+
+
+def remove_tree(root):
+    """Remove ``root`` without recursion (a 1000-level tree defeats shutil.rmtree's), permissions restored."""
+    root = Path(root)
+    if not root.exists():
+        return
+    stack, folders = [root], []
+    while stack:
+        folder = stack.pop()
+        os.chmod(folder, 0o755)
+        folders.append(folder)
+        with os.scandir(folder) as listing:
+            for entry in listing:
+                if entry.is_dir(follow_symlinks=False):
+                    stack.append(Path(entry.path))
+                else:
+                    os.unlink(entry.path)
+    for folder in reversed(folders):
+        os.rmdir(folder)
+
+
+def _entries(root):
+    """Every path below ``root`` (links not followed), walked without recursion."""
+    stack = [Path(root)]
+    while stack:
+        folder = stack.pop()
+        with os.scandir(folder) as listing:
+            for entry in listing:
+                yield Path(entry.path)
+                if entry.is_dir(follow_symlinks=False):
+                    stack.append(Path(entry.path))
+
+
 def snapshot(root):
     """{relative path: (type, size, sha256/target)} of every entry under ``root`` (special files not opened)."""
     root = Path(root)
     tree = {}
-    for dirpath, dirnames, filenames in os.walk(root):
-        for name in dirnames + filenames:
-            p = Path(dirpath) / name
-            rel = str(p.relative_to(root))
-            st = os.lstat(p)
-            if stat.S_ISLNK(st.st_mode):
-                tree[rel] = ("link", os.readlink(p))
-            elif stat.S_ISDIR(st.st_mode):
-                tree[rel] = ("dir",)
-            elif stat.S_ISREG(st.st_mode):
-                h = hashlib.sha256()
-                with open(p, "rb") as f:
-                    for chunk in iter(lambda: f.read(1 << 20), b""):
-                        h.update(chunk)
-                tree[rel] = ("file", st.st_size, h.hexdigest())
-            else:
-                tree[rel] = ("special", stat.S_IFMT(st.st_mode))
+    for p in _entries(root):
+        rel = str(p.relative_to(root))
+        st = os.lstat(p)
+        if stat.S_ISLNK(st.st_mode):
+            tree[rel] = ("link", os.readlink(p))
+        elif stat.S_ISDIR(st.st_mode):
+            tree[rel] = ("dir", stat.S_IMODE(st.st_mode))
+        elif stat.S_ISREG(st.st_mode):
+            h = hashlib.sha256()
+            with open(p, "rb") as f:
+                for chunk in iter(lambda: f.read(1 << 20), b""):
+                    h.update(chunk)
+            tree[rel] = ("file", st.st_size, h.hexdigest())
+        else:
+            tree[rel] = ("special", stat.S_IFMT(st.st_mode))
     return tree
 
 
@@ -1118,6 +1379,7 @@ class Result:
     elapsed: float
     timed_out: bool = False
     crashed: str = ""       # an exception that escaped main() (in process), or a signal
+    stdout: str = ""
 
 
 def child_env():
@@ -1132,8 +1394,24 @@ def child_env():
 SUBPROCESS_MEMORY = 3 << 30
 
 
-def run_subprocess(python, prep, timeout=30.0, memory=SUBPROCESS_MEMORY):
-    """``python -m lincoulomb ARGV`` in ``prep.work`` with a timeout and a memory limit; a `Result`."""
+#: A command-line prefix that runs a program without capabilities (root's permission checks then apply).
+UNPRIVILEGED = ("setpriv", "--bounding-set=-all", "--inh-caps=-all", "--")
+
+
+def unprivileged_prefix():
+    """`UNPRIVILEGED` if it works here (setpriv present, allowed to drop capabilities), else None."""
+    import subprocess
+
+    if shutil.which("setpriv") is None:
+        return None
+    probe = subprocess.run([*UNPRIVILEGED, sys.executable, "-c", "import os; os.listdir('/proc/self')"],
+                           capture_output=True)
+    return UNPRIVILEGED if probe.returncode == 0 else None
+
+
+def run_subprocess(python, prep, timeout=30.0, memory=SUBPROCESS_MEMORY, prefix=()):
+    """``python -m lincoulomb ARGV`` in ``prep.work`` with a timeout and a memory limit (after ``prefix``, such
+    as `UNPRIVILEGED`); a `Result`."""
     import resource
     import signal
     import subprocess
@@ -1143,16 +1421,16 @@ def run_subprocess(python, prep, timeout=30.0, memory=SUBPROCESS_MEMORY):
         resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
 
     start = time.monotonic()
-    proc = subprocess.Popen([python, "-m", "lincoulomb", *prep.argv], cwd=prep.work, env=child_env(),
-                            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+    proc = subprocess.Popen([*prefix, python, "-m", "lincoulomb", *prep.argv], cwd=prep.work, env=child_env(),
+                            stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True, preexec_fn=limit)
     timed_out = False
     try:
-        _, err = proc.communicate(timeout=timeout)
+        out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
         timed_out = True
         os.killpg(proc.pid, signal.SIGKILL)
-        _, err = proc.communicate()
+        out, err = proc.communicate()
     elapsed = time.monotonic() - start
     code = None if timed_out else proc.returncode
     crashed = ""
@@ -1160,7 +1438,7 @@ def run_subprocess(python, prep, timeout=30.0, memory=SUBPROCESS_MEMORY):
         crashed = f"killed by signal {-code} ({signal.Signals(-code).name})"
         code = None
     return Result(code=code, stderr=err.decode("utf-8", "replace"), elapsed=elapsed, timed_out=timed_out,
-                  crashed=crashed)
+                  crashed=crashed, stdout=out.decode("utf-8", "replace"))
 
 
 def _vm_size():
@@ -1187,6 +1465,7 @@ def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
     import warnings
 
     err = tempfile.TemporaryFile()
+    out = tempfile.TemporaryFile()
     r, w = os.pipe()
     start = time.monotonic()
     sys.stdout.flush()
@@ -1200,7 +1479,7 @@ def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
             os.chdir(prep.work)
             null = os.open(os.devnull, os.O_RDWR)
             os.dup2(null, 0)
-            os.dup2(null, 1)
+            os.dup2(out.fileno(), 1)
             os.dup2(err.fileno(), 2)
             sys.stdin = open(0, closefd=False)
             sys.stdout = open(1, "w", closefd=False)
@@ -1224,6 +1503,7 @@ def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
         finally:
             try:
                 sys.stderr.flush()
+                sys.stdout.flush()
                 os.write(w, status)
             finally:
                 os._exit(0)
@@ -1247,6 +1527,9 @@ def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
     err.seek(0)
     text = err.read().decode("utf-8", "replace")
     err.close()
+    out.seek(0)
+    printed = out.read().decode("utf-8", "replace")
+    out.close()
     code, crashed = None, ""
     if not timed_out:
         if status.lstrip("-").isdigit():
@@ -1255,7 +1538,7 @@ def run_forked(prep, timeout=15.0, memory_extra=5 << 29):
             crashed = f"killed by signal {os.WTERMSIG(wstatus)} ({signal.Signals(os.WTERMSIG(wstatus)).name})"
         else:
             crashed = "exception escaped main()" if status == "exc" else "child died"
-    return Result(code=code, stderr=text, elapsed=elapsed, timed_out=timed_out, crashed=crashed)
+    return Result(code=code, stderr=text, elapsed=elapsed, timed_out=timed_out, crashed=crashed, stdout=printed)
 
 
 #: Failure labels, in the order of the findings table.
@@ -1282,6 +1565,13 @@ LABELS = {
     "name-not-literal": "legal name not shown literally",
     "raw-html": "HTML in the name not escaped in report.md/html",
     "no-warning": "missing alternative: no warning naming it",
+    "raw-control": "a raw control character (escape, bell, carriage return, ...) on stdout or stderr",
+    "stdout-key-missing": "stdout does not name the entry (the ERROR, FAILED or SKIPPED line)",
+    "blames-out": "no --out was given, yet the message blames --out",
+    "junit-not-xml": "the JUnit file is not well-formed XML",
+    "markdown-live": "report.md or compare.md turns user text into a link, an image or raw HTML",
+    "init-not-loaded": "init: the written file does not load, or not with the name given",
+    "rows-repeated": "an alternative listed twice makes two comparison rows",
 }
 
 EXPECTED_OUTPUTS = {
@@ -1320,7 +1610,7 @@ def _message(stderr):
 
 
 def _key_named(spec, stderr, prep):
-    subst = {"{file}": prep.file, "{out}": str(prep.out)}
+    subst = {"{file}": prep.file, "{out}": str(prep.out), "{work}": str(prep.work)}
     unquoted = stderr.replace('"', "")     # a key outside TOML's bare-key letters is quoted as TOML writes it
     for o in spec.split("|"):
         for k, v in subst.items():
@@ -1371,6 +1661,12 @@ def judge(case, command, result, before, after, prep):
             problems.append("multi-line-stderr")
     if "WARNING(" in err:
         problems.append("casadi-warnings")
+    if _raw_control(err) or _raw_control(result.stdout):
+        problems.append("raw-control")
+    if not all(_key_named(k, result.stdout, prep) for k in case.stdout_keys):
+        problems.append("stdout-key-missing")
+    if "--out" not in prep.argv and "--out:" in err:
+        problems.append("blames-out")
     # the tree
     added = sorted(set(after) - set(before))
     removed = sorted(set(before) - set(after))
@@ -1381,7 +1677,7 @@ def judge(case, command, result, before, after, prep):
         problems.append("files-lost")
     if case.legal:
         if code in (0, 1):
-            problems += _judge_outputs(case, command, prep)
+            problems += _judge_outputs(case, command, prep, result)
         if case.cls == "missing-alternative" and command == "report" and code in (0, 1):
             report = prep.out / "report.md"
             text = err + (report.read_text() if report.is_file() else "")
@@ -1392,9 +1688,82 @@ def judge(case, command, result, before, after, prep):
     return problems
 
 
-def _judge_outputs(case, command, prep):
+def _raw_control(text):
+    """Whether ``text`` holds a character that drives a terminal (anything but line breaks and tabs)."""
+    import unicodedata
+
+    return any(c not in "\n\t" and unicodedata.category(c) in ("Cc", "Cf", "Zl", "Zp") for c in text)
+
+
+def _markdown_inline(md):
+    """(type, text, attributes) of every inline token of a Markdown text as GitHub-flavoured Markdown parses it,
+    each run of inline text first as ("inline", its plain text, {}); None without markdown-it."""
+    try:
+        from markdown_it import MarkdownIt
+    except ImportError:
+        return None
+    out = []
+    for token in MarkdownIt("commonmark").enable("table").enable("strikethrough").parse(md):
+        if token.type == "html_block":
+            out.append(("html_block", token.content, {}))
+        if token.type != "inline":
+            continue
+        children = token.children or []
+        out.append(("inline", "".join(c.content for c in children if c.type in ("text", "code_inline")), {}))
+        out += [(c.type, c.content, dict(c.attrs)) for c in children]
+    return out
+
+
+def _judge_markdown(md, name, local):
+    """Labels for a Markdown file whose user text (``name``) is live or not shown literally."""
+    inline = _markdown_inline(md)
+    if inline is None:                      # no parser here: the raw text at least
+        return [] if name in md else ["name-not-literal"]
+    problems = []
+    if any(kind in ("link_open", "html_inline", "html_block") or (kind == "image" and attrs.get("src") not in local)
+           for kind, _, attrs in inline):
+        problems.append("markdown-live")
+    if not any(kind == "inline" and name in text for kind, text, _ in inline):
+        problems.append("name-not-literal")
+    return problems
+
+
+def _judge_init(prep, result):
+    argv = prep.argv
+    target = Path(argv[argv.index("--out") + 1])
+    try:
+        data = tomllib.loads(target.read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError):
+        return ["init-not-loaded"]
+    problems = [] if data.get("name") == argv[2] else ["init-not-loaded"]
+    if len(result.stdout.splitlines()) != 1:
+        problems.append("raw-control")
+    return problems
+
+
+def _judge_junit(prep):
+    import xml.dom.minidom
+
+    argv = prep.argv
+    try:
+        xml.dom.minidom.parse(argv[argv.index("--junit") + 1])
+    except Exception:                                   # noqa: BLE001 - whatever the parser objects to
+        return ["junit-not-xml"]
+    return []
+
+
+def _judge_outputs(case, command, prep, result):
     problems = []
     out = prep.out
+    if case.cls == "init":
+        return _judge_init(prep, result)
+    if "--junit" in prep.argv:
+        return _judge_junit(prep)
+    if case.cls == "alternatives-dedup":
+        import json
+        rows = json.loads((out / "metrics.json").read_text())["comparison"]
+        name = tomllib.loads(case.text)["name"]
+        return [] if [r["name"] for r in rows].count(name) == 2 else ["rows-repeated"]
     if case.cls == "missing-alternative":
         if command == "report":
             if not (out / "report.md").is_file():
@@ -1413,13 +1782,13 @@ def _judge_outputs(case, command, prep):
     if command == "report":
         md = (out / "report.md").read_text()
         html = (out / "report.html").read_text()
-        if case.check_html:
-            if "<img" in md.lower() or "<img onerror" in html.lower():
-                problems.append("raw-html")
-        elif name not in md and name.replace("$", "\\$") not in md:
-            problems.append("name-not-literal")
+        if case.check_html and ("<img" in md.lower() or "<img onerror" in html.lower()):
+            problems.append("raw-html")
+        problems += _judge_markdown(md, f"Design report: {name}", {p.name for p in out.glob("*.png")})
         if not any(out.glob("*.png")):
             problems.append("outputs-missing")
+    if command == "compare":
+        problems += _judge_markdown((out / "compare.md").read_text(), name, set())
     return problems
 
 

@@ -1,4 +1,4 @@
-"""The hostile corpus against lincoulomb's command line (issue 10).
+"""The hostile corpus against lincoulomb's command line.
 
 Every case of `hostile_cases.corpus()` runs with every command that loads its kind of design, in a
 fresh temporary directory (the working directory, the design beside copies of the shipped ones,
@@ -19,6 +19,10 @@ How a run is made:
 The legal cases (``x$^$`` names must work, an HTML name is escaped, a missing alternative only warns)
 and the failing simulations (exit 1 with one reason line, no CasADi ``WARNING(...)``) have their own
 tests. A corpus case marked slow (a collision CVODES grinds on for 15 s) runs only with ``-m slow``.
+Cases that need root's permission checks (a folder nobody may list) run by subprocess without
+capabilities (``setpriv``), or are skipped saying why. The classes that need a moment rather than an
+input (a signal just after publishing, a design file changed during the run, a write the disk refuses:
+`hostile_cases.SCENARIOS`) have a test each at the end.
 
     python -m pytest -q test_hostile.py                 # each case with one command, in turn (about 40 s)
     python -m pytest -q test_hostile.py -m "slow or not slow"   # every case with every command
@@ -26,10 +30,16 @@ tests. A corpus case marked slow (a collision CVODES grinds on for 15 s) runs on
     python -m pytest -q test_hostile.py -m slow         # the rest of the matrix and the slow case(s)
 """
 
+import hashlib
+import json
+import os
+import random
 import signal
+import subprocess
 import sys
 import time
 import warnings
+from pathlib import Path
 
 import pytest
 
@@ -59,7 +69,7 @@ def _params(select, rotate=False):
     for index, case in enumerate(c for c in CASES if select(c)):
         chosen = case.commands[index % len(case.commands)] if case.commands else None
         for cmd in case.commands:
-            marks = (pytest.mark.slow,) if rotate and cmd != chosen else ()
+            marks = (pytest.mark.slow,) if (rotate and cmd != chosen) or case.slow else ()
             out.append(pytest.param(case, cmd, id=f"{case.id}-{cmd}", marks=marks))
     return out
 
@@ -114,27 +124,33 @@ def _may_compute(case):
     return case.legal or 0 in case.expect
 
 
-def _run_case(case, cmd, tmp_path, how, capfd=None, monkeypatch=None, out_state=None):
+def _run_case(case, cmd, tmp_path, how, capfd=None, monkeypatch=None, out_state=None, prefix=()):
     prep = hc.prepare(case, cmd, tmp_path, out_state=out_state)
-    before = hc.snapshot(tmp_path)
-    if how == "inproc":
-        monkeypatch.chdir(prep.work)
-        capfd.readouterr()
-        result = run_in_process(prep.argv, LEGAL_TIMEOUT if _may_compute(case) else INPROC_TIMEOUT)
-        result.stderr = capfd.readouterr().err
-    elif how == "fork":
-        result = hc.run_forked(prep, timeout=LEGAL_TIMEOUT if _may_compute(case) else FORK_TIMEOUT)
-    else:
-        result = hc.run_subprocess(sys.executable, prep, timeout=SUBPROCESS_TIMEOUT)
-    after = hc.snapshot(tmp_path)
-    problems = hc.judge(case, cmd, result, before, after, prep)
-    assert not problems, _explain(case, cmd, prep, result, problems, before, after)
+    try:
+        before = hc.snapshot(tmp_path)
+        if how == "inproc":
+            monkeypatch.chdir(prep.work)
+            capfd.readouterr()
+            result = run_in_process(prep.argv, LEGAL_TIMEOUT if _may_compute(case) else INPROC_TIMEOUT)
+            captured = capfd.readouterr()
+            result.stderr, result.stdout = captured.err, captured.out
+        elif how == "fork":
+            result = hc.run_forked(prep, timeout=LEGAL_TIMEOUT if _may_compute(case) else FORK_TIMEOUT)
+        else:
+            result = hc.run_subprocess(sys.executable, prep, timeout=SUBPROCESS_TIMEOUT, prefix=prefix)
+        after = hc.snapshot(tmp_path)
+        problems = hc.judge(case, cmd, result, before, after, prep)
+        assert not problems, _explain(case, cmd, prep, result, problems, before, after)
+    finally:
+        if case.special in ("gate-deep", "gate-unreadable"):
+            hc.remove_tree(tmp_path / "work")          # pytest's own clean-up recurses, and needs permissions
 
 
 SEPARATE = {"legal-name", "missing-alternative", "exit1"}
 
 
-@pytest.mark.parametrize("case,cmd", _params(lambda c: not c.isolate and c.cls not in SEPARATE, rotate=True))
+@pytest.mark.parametrize("case,cmd", _params(lambda c: not c.isolate and not c.unprivileged and c.cls not in SEPARATE,
+                                             rotate=True))
 def test_bad_input_in_process(case, cmd, tmp_path, capfd, monkeypatch):
     """Exit 2, one stderr line naming the key, nothing written or removed."""
     _run_case(case, cmd, tmp_path, "inproc", capfd, monkeypatch)
@@ -144,6 +160,22 @@ def test_bad_input_in_process(case, cmd, tmp_path, capfd, monkeypatch):
 def test_bad_input_forked(case, cmd, tmp_path):
     """The same for inputs that hang or exhaust memory on a broken tool (fifo, /dev/zero, huge sizes)."""
     _run_case(case, cmd, tmp_path, "fork")
+
+
+@pytest.fixture(scope="module")
+def unprivileged():
+    """The command prefix that drops every capability, or a skip saying why there is none."""
+    prefix = hc.unprivileged_prefix()
+    if prefix is None:
+        pytest.skip("cannot run without capabilities here (no setpriv, or not allowed to drop them): a folder "
+                    "nobody may read is readable to root, so the case would prove nothing")
+    return prefix
+
+
+@pytest.mark.parametrize("case,cmd", _params(lambda c: c.unprivileged))
+def test_permission_cases_without_capabilities(case, cmd, tmp_path, unprivileged):
+    """As a user whom permissions bind (root without capabilities): a folder that cannot be listed is an ERROR."""
+    _run_case(case, cmd, tmp_path, "subprocess", prefix=unprivileged)
 
 
 @pytest.mark.parametrize("case,cmd", [pytest.param(c, SUBPROCESS_SMOKE[c.id], id=f"{c.id}-{SUBPROCESS_SMOKE[c.id]}")
@@ -210,13 +242,27 @@ def test_expectations_are_satisfiable(case, tmp_path):
     written) passes, so a failure above is the tool's, not an impossible expectation."""
     cmd = case.commands[0]
     prep = hc.prepare(case, cmd, tmp_path)
-    names = []
-    for spec in case.keys:
-        first = spec.split("|")[0].lstrip("~").replace("{file}", prep.file).replace("{out}", str(prep.out))
-        names.append(first)
-    line = f"lincoulomb {cmd}: error: {'; '.join(names) or 'input'}: invalid"
-    if case.suggest:
-        line += f" (did you mean {case.suggest}?)"
-    result = hc.Result(code=2, stderr=line + "\n", elapsed=0.01)
-    tree = hc.snapshot(tmp_path)
-    assert hc.judge(case, cmd, result, tree, tree, prep) == []
+    try:
+        subst = {"{file}": prep.file, "{out}": str(prep.out), "{work}": str(prep.work)}
+
+        def first(spec):
+            """The first way of naming the key that an answer may print (no raw control character)."""
+            options = []
+            for text in spec.split("|"):
+                text = text.lstrip("~")
+                for key, value in subst.items():
+                    text = text.replace(key, value)
+                options.append(text)
+            return next((o for o in options if not hc._raw_control(o)), options[0])
+
+        names = [first(spec) for spec in case.keys]
+        line = f"lincoulomb {cmd}: error: {'; '.join(names) or 'input'}: invalid"
+        if case.suggest:
+            line += f" (did you mean {case.suggest}?)"
+        result = hc.Result(code=2, stderr=line + "\n", elapsed=0.01,
+                           stdout=" ".join(first(spec) for spec in case.stdout_keys) + "\n")
+        tree = hc.snapshot(tmp_path)
+        assert hc.judge(case, cmd, result, tree, tree, prep) == []
+    finally:
+        if case.special in ("gate-deep", "gate-unreadable"):
+            hc.remove_tree(tmp_path / "work")
