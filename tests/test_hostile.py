@@ -30,10 +30,12 @@ input (a signal just after publishing, a design file changed during the run, a w
     python -m pytest -q test_hostile.py -m slow         # the rest of the matrix and the slow case(s)
 """
 
+import contextlib
 import hashlib
 import json
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -266,3 +268,237 @@ def test_expectations_are_satisfiable(case, tmp_path):
     finally:
         if case.special in ("gate-deep", "gate-unreadable"):
             hc.remove_tree(tmp_path / "work")
+
+
+# ------------------------------------------------------------------------------------------------------------
+# the classes that need a moment rather than an input (hostile_cases.SCENARIOS)
+
+ROOT = Path(__file__).resolve().parents[1]
+SATURATED = ROOT / "designs" / "natarajan2006-saturated.toml"     # its report runs for a minute: time to signal
+
+
+def _fast_design(tmp_path, name="d.toml"):
+    """A fast passing two-craft design of its own (no [report] alternatives to look for)."""
+    path = tmp_path / name
+    path.write_text(hc.dump_toml(hc._settle_free(hc._fast(hc.T, (hc.delete, "report")))))
+    return path
+
+
+def _cli(*args):
+    return [sys.executable, "-m", "lincoulomb", *args]
+
+
+def _outside(tmp_path, *owned):
+    """The tree under ``tmp_path`` without lincoulomb's own outputs ``owned`` (paths relative to it)."""
+    return {k: v for k, v in hc.snapshot(tmp_path).items() if not any(k == o or k.startswith(o + "/") for o in owned)}
+
+
+def test_every_scenario_class_has_its_test():
+    for cls, (_, test) in hc.SCENARIOS.items():
+        assert callable(globals().get(test)), (cls, test)
+
+
+def test_a_design_changed_during_the_report_keeps_the_hash_of_what_was_read(tmp_path, monkeypatch, capsys):
+    """The report's numbers come from the bytes read at load; its SHA-256 (report.md, metrics.json, the
+    manifest) is of those bytes, not of what the file holds when the report is written."""
+    import lincoulomb.report.build as build
+    from lincoulomb.cli import main
+
+    design = _fast_design(tmp_path)
+    read = design.read_bytes()
+    changed = read.replace(b'name = "natarajan2006"', b'name = "changed-meanwhile"') + b"# edited during the run\n"
+    real = build.make_report
+
+    def edit_then_make(evaluation, progress=None):
+        design.write_bytes(changed)
+        return real(evaluation, progress)
+
+    monkeypatch.setattr(build, "make_report", edit_then_make)
+    out = tmp_path / "r"
+    assert main(["report", str(design), "--out", str(out), "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    digest = hashlib.sha256(read).hexdigest()
+    metrics = json.loads((out / "metrics.json").read_text())
+    manifest = json.loads((out / "lincoulomb-manifest.json").read_text())
+    assert metrics["design"] == "natarajan2006" and metrics["design_sha256"] == digest
+    assert manifest["outputs"]["report"]["designs"] == [{"file": "d.toml", "sha256": digest}]
+    assert f"SHA-256 `{digest}`" in (out / "report.md").read_text()
+    assert design.read_bytes() == changed                      # the user's edit is theirs: untouched
+
+
+def _file_size_limit(limit):
+    """A child's set-up: files at most ``limit`` bytes, a write past it failing with EFBIG (not killed)."""
+    def limit_file_size():
+        import resource
+
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return limit_file_size
+
+
+WRITE_FAILURES = {
+    # label: (argv after the design, stdout, stderr, what the one line names, the outputs that may appear)
+    "file-too-large": (["simulate", "{design}", "--out", "{tmp}/sim"], None, subprocess.PIPE,
+                       ("could not write output", "{tmp}/sim/", "File too large"), ()),
+    "stdout-full": (["check", "{design}", "--json"], "/dev/full", subprocess.PIPE,
+                    ("could not write output", "stdout", "No space left on device"), ()),
+    "stdout-full-files-written": (["simulate", "{design}", "--out", "{tmp}/sim", "--json"], "/dev/full",
+                                  subprocess.PIPE, ("could not write output", "stdout"), ("sim",)),
+    "stderr-full": (["check", "{tmp}/missing.toml"], None, "/dev/full", (), ()),
+    "junit-too-large": (["check", "{design}", "--junit", "{tmp}/results.xml"], None, subprocess.PIPE,
+                        ("could not write output", "{tmp}/results.xml", "File too large"), ()),
+}
+
+
+@pytest.mark.parametrize("label", WRITE_FAILURES)
+def test_a_refused_write_exits_4_naming_the_path(label, tmp_path):
+    """Exit 4 (neither 1, a failed requirement, nor 2, bad input), one line naming what could not be written,
+    nothing half-written and nothing else touched."""
+    argv, stdout, stderr, named, owned = WRITE_FAILURES[label]
+    design = _fast_design(tmp_path)
+    if label == "junit-too-large":                          # three designs' testcases: past the 4 KiB limit
+        for k in range(3):
+            _fast_design(tmp_path, f"more{k}.toml")
+        argv = ["check", str(tmp_path), "--junit", "{tmp}/results.xml"]
+    argv = [a.format(design=design, tmp=tmp_path) for a in argv]
+    before = hc.snapshot(tmp_path)
+    with contextlib.ExitStack() as stack:
+        out = stack.enter_context(open(stdout, "w")) if stdout else subprocess.DEVNULL
+        err = stack.enter_context(open(stderr, "w")) if isinstance(stderr, str) else stderr
+        proc = subprocess.run(_cli(*argv), cwd=tmp_path, stdout=out, stderr=err, env=hc.child_env(), timeout=300,
+                              preexec_fn=_file_size_limit(1024) if "too-large" in label else None)
+    assert proc.returncode == 4, proc.stderr
+    if named:
+        lines = proc.stderr.decode().splitlines()
+        assert len(lines) == 1 and all(n.format(tmp=tmp_path) in lines[0] for n in named), lines
+    assert _outside(tmp_path, *owned) == before                 # no temporary leftovers, nothing else changed
+    if owned:                                                   # the files are complete: only stdout failed
+        assert {"metrics.json", "response.png", "lincoulomb-manifest.json"} <= {p.name for p in (tmp_path / "sim").iterdir()}
+
+
+def test_a_folder_that_cannot_be_written_exits_4_naming_it(tmp_path, unprivileged):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    os.chmod(locked, 0o555)
+    design = _fast_design(tmp_path)
+    before = hc.snapshot(tmp_path)
+    proc = subprocess.run([*unprivileged, *_cli("simulate", str(design), "--out", str(locked / "sim"))],
+                          cwd=tmp_path, capture_output=True, text=True, env=hc.child_env(), timeout=300)
+    assert proc.returncode == 4 and proc.stderr.count("\n") == 1, proc.stderr
+    assert "could not write output" in proc.stderr and str(locked) in proc.stderr and "Permission denied" in proc.stderr
+    assert hc.snapshot(tmp_path) == before
+
+
+@pytest.mark.parametrize("moment", ["after", "before"])
+def test_a_signal_after_publishing_says_the_new_results_stand(moment, tmp_path, monkeypatch, capsys):
+    """SIGTERM just after the new results are in place: the line says they are (exit 143); just before: the
+    previous results stay and the line says so."""
+    from lincoulomb.cli import main
+    from lincoulomb.core import output
+
+    design = _fast_design(tmp_path)
+    out = tmp_path / "sim"
+    assert main(["simulate", str(design), "--out", str(out), "--orbits", "0.2"]) == 0
+    previous = {p.name: p.read_bytes() for p in out.iterdir()}
+    capsys.readouterr()
+    real = output.OutputDirectory.publish
+
+    def publish_and_signal(self, files):
+        if moment == "before":
+            os.kill(os.getpid(), signal.SIGTERM)
+        path = real(self, files)
+        os.kill(os.getpid(), signal.SIGTERM)
+        return path
+
+    monkeypatch.setattr(output.OutputDirectory, "publish", publish_and_signal)
+    assert main(["simulate", str(design), "--out", str(out), "--orbits", "0.3"]) == 143
+    err = capsys.readouterr().err
+    now = {p.name: p.read_bytes() for p in out.iterdir()}
+    if moment == "after":
+        assert err == f"lincoulomb simulate: terminated after writing the new results to {out}\n"
+        assert now != previous and set(now) == set(previous)
+    else:
+        assert err == f"lincoulomb simulate: terminated; {out} was left as it was\n"
+        assert now == previous
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.toml", "sim"]
+
+
+def test_sighup_ends_the_run_like_sigterm(tmp_path):
+    out = tmp_path / "report"
+    proc = subprocess.Popen(_cli("report", str(SATURATED), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, env=hc.child_env())
+    time.sleep(2.0)
+    proc.send_signal(signal.SIGHUP)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode == 129 and err == f"lincoulomb report: terminated (SIGHUP); {out} was left as it was\n"
+    assert list(tmp_path.iterdir()) == []                    # no .report.lincoulomb-tmp-*, no lock
+
+
+def test_a_lock_left_by_a_killed_run_is_taken_over(tmp_path, capsys):
+    from lincoulomb.cli import main
+
+    out = tmp_path / "report"
+    proc = subprocess.Popen(_cli("report", str(SATURATED), "--out", str(out), "--quiet"), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, env=hc.child_env())
+    lock = tmp_path / ".report.lincoulomb-lock"
+    deadline = time.monotonic() + 60
+    while not lock.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.kill()
+    proc.wait()
+    assert lock.exists() and lock.stat().st_size == 0          # what SIGKILL leaves, every time
+    design = _fast_design(tmp_path)
+    assert main(["simulate", str(design), "--out", str(out), "--orbits", "0.2"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.toml", "report"]    # taken over, then removed
+
+
+#: What runs before the entry point: importing the package itself (one line and a lazy table).
+_BEFORE_ENTRY = ("lincoulomb/__init__.py", "lincoulomb/core/__init__.py", "lincoulomb/core/lazy.py")
+
+
+def _our_traceback(err):
+    """A traceback (or an "Exception ignored" report) through lincoulomb's code once its entry point runs; one
+    from the interpreter's own start-up (site, runpy, importing the package) is not lincoulomb's to prevent."""
+    frames = re.findall(r'File "([^"]+)"', err)
+    return any("/lincoulomb/" in f and not f.endswith(_BEFORE_ENTRY) for f in frames)
+
+
+@pytest.mark.parametrize("tries", [pytest.param(12, id="12"), pytest.param(60, id="60", marks=pytest.mark.slow)])
+def test_an_early_ctrl_c_prints_no_traceback(tries, tmp_path):
+    """Ctrl-C at random moments of a short run's first 150 ms: exit 130 with one line, or the verdict."""
+    design = _fast_design(tmp_path)
+    rng = random.Random(2024)
+    for _ in range(tries):
+        proc = subprocess.Popen(_cli("check", str(design)), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                                text=True, env=hc.child_env())
+        time.sleep(rng.uniform(0.0, 0.15))
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        assert not _our_traceback(err), err
+        if proc.returncode == 130 and "Traceback" not in err:
+            assert err == "lincoulomb check: interrupted\n", err
+        else:
+            assert proc.returncode in (0, -signal.SIGINT) or "Traceback" in err, (proc.returncode, err)
+
+
+def test_a_library_warning_is_one_line(tmp_path, monkeypatch, capsys):
+    """A library's warning (matplotlib's tight layout, which an extreme --alpha gives on some machines) is said
+    in one line naming the library, without its path or category."""
+    import lincoulomb.tether.plots as plots
+    from lincoulomb.cli import main
+
+    real = plots.rootlocus_figure
+    where = os.path.join(os.path.dirname(os.__file__), "site-packages", "matplotlib", "layout_engine.py")
+
+    def warn_then_draw(*args, **kwargs):
+        warnings.warn_explicit("Tight layout not applied. tight_layout cannot make Axes height small enough to "
+                               "accommodate all Axes decorations.", UserWarning, where, 190,
+                               module="matplotlib.layout_engine")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(plots, "rootlocus_figure", warn_then_draw)
+    design = _fast_design(tmp_path)
+    assert main(["rootlocus", str(design), "--alpha", "300", "--out", str(tmp_path / "rl")]) == 0
+    err = capsys.readouterr().err
+    assert err == ("lincoulomb rootlocus: warning from matplotlib: Tight layout not applied. tight_layout cannot make "
+                   "Axes height small enough to accommodate all Axes decorations.\n")

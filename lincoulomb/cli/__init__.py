@@ -79,7 +79,7 @@ def build_parser():
 
 def main(argv=None):
     """Run the command line; returns the exit status."""
-    state = {"command": "lincoulomb"}
+    state = {"command": _command_named(sys.argv[1:] if argv is None else argv)}
     forget_destinations()
     try:
         interrupt.install()
@@ -97,6 +97,12 @@ def main(argv=None):
         return EXIT_NOT_WRITTEN
     finally:
         interrupt.uninstall()
+
+
+def _command_named(argv):
+    """``lincoulomb CMD`` for the command the arguments name, before they are parsed (for a Ctrl-C meanwhile)."""
+    word = next((a for a in argv if not str(a).startswith("-")), None)
+    return f"lincoulomb {word}" if word in COMMANDS else "lincoulomb"
 
 
 def _parse_and_run(argv, state):

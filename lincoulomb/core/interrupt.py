@@ -7,10 +7,14 @@ printed as "ignored" and the run goes on, to exit 0 as if nothing had happened.
 published, `lincoulomb.core.output`, and once more when the command returns)
 raises the signal's exception again if it was swallowed, so an interrupted or
 terminated run never replaces the previous results and never reports success.
-SIGHUP (the terminal closed) ends a run as SIGTERM does, with its own exit status.
+While installed, such a swallowed signal exception is not printed either (Python
+would print it as "Exception ignored in ...", with a traceback): `check` raises it
+where it can be handled. SIGHUP (the terminal closed) ends a run as SIGTERM does,
+with its own exit status.
 """
 
 import signal
+import sys
 import threading
 
 __all__ = ["Terminated", "SIGNALS", "install", "uninstall", "requested", "check"]
@@ -55,6 +59,16 @@ def _on_termination(signum, frame):
     raise Terminated(signum)
 
 
+def _unraisable(hook):
+    """An unraisable-exception hook that keeps quiet about the signals' own exceptions (remembered, raised again
+    by `check`) and passes anything else to ``hook``."""
+    def quiet(unraisable):
+        if not isinstance(unraisable.exc_value, (KeyboardInterrupt, Terminated)):
+            hook(unraisable)
+    quiet.lincoulomb_previous = hook
+    return quiet
+
+
 def install():
     """Use the remembering handlers of `SIGNALS` (main thread only); returns whether they were installed."""
     if threading.current_thread() is not threading.main_thread():
@@ -63,6 +77,7 @@ def install():
     _TERMINATED.clear()
     for signum in SIGNALS:
         _previous[signum] = signal.signal(signum, _on_sigint if signum == signal.SIGINT else _on_termination)
+    sys.unraisablehook = _unraisable(sys.unraisablehook)
     return True
 
 
@@ -75,6 +90,7 @@ def uninstall():
         while _previous:
             signum, handler = _previous.popitem()
             signal.signal(signum, handler)
+        sys.unraisablehook = getattr(sys.unraisablehook, "lincoulomb_previous", sys.unraisablehook)
     finally:
         if mask is not None:
             signal.pthread_sigmask(signal.SIG_SETMASK, mask)
