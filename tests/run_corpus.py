@@ -3,9 +3,11 @@
 
 Every case of `hostile_cases.corpus()` runs with every command that loads its kind of design, as
 ``PYTHON -m lincoulomb ...`` in a fresh temporary directory, with a timeout and an address-space
-limit. Each run is judged against issue 10's contract (see `hostile_cases.judge`) and the failures
-are counted: exit 3, tracebacks, hangs, wrong exit 0, multi-line stderr, key not named, files
-written or lost, ...
+limit (the permission cases without capabilities, through ``setpriv``, where that works). Each run is
+judged against the corpus's contract (see `hostile_cases.judge`) and the failures are counted: exit 3,
+tracebacks, hangs, wrong exit 0, multi-line stderr, key not named, raw control characters, files
+written or lost, ... The classes that need a moment rather than an input (`hostile_cases.SCENARIOS`)
+are tests of their own in test_hostile.py.
 
     python tests/run_corpus.py                                   # this interpreter's lincoulomb
     python tests/run_corpus.py --python /path/to/venv/bin/python # another installation
@@ -19,7 +21,6 @@ Exit status: 0 when every run meets the contract, 1 otherwise.
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -57,12 +58,15 @@ def target_version(python):
         return f"unknown ({exc})"
 
 
-def run_one(hc, python, case, command, timeout, fork=False):
+def run_one(hc, python, case, command, timeout, fork=False, unprivileged=None):
     root = Path(tempfile.mkdtemp(prefix="hostile-"))
     try:
         prep = hc.prepare(case, command, root)
         before = hc.snapshot(root)
-        result = hc.run_forked(prep, timeout=timeout) if fork else hc.run_subprocess(python, prep, timeout=timeout)
+        if case.unprivileged:
+            result = hc.run_subprocess(python, prep, timeout=timeout, prefix=unprivileged)
+        else:
+            result = hc.run_forked(prep, timeout=timeout) if fork else hc.run_subprocess(python, prep, timeout=timeout)
         after = hc.snapshot(root)
         problems = hc.judge(case, command, result, before, after, prep)
         added = sorted(set(after) - set(before))
@@ -73,7 +77,7 @@ def run_one(hc, python, case, command, timeout, fork=False):
                 "stderr": result.stderr[:3000], "stderr_lines": len(hc._stderr_lines(result.stderr)),
                 "problems": problems, "added": added[:20], "removed": removed[:20], "note": case.note}
     finally:
-        shutil.rmtree(root, ignore_errors=True)
+        hc.remove_tree(root)                   # without recursion: a case's tree may be 1000 folders deep
 
 
 def main(argv=None):
@@ -84,6 +88,10 @@ def main(argv=None):
     import hostile_cases as hc
 
     cases = hc.corpus()
+    unprivileged = hc.unprivileged_prefix()
+    if unprivileged is None:
+        print("skipping the permission cases: cannot drop capabilities here (no setpriv, or not allowed)")
+        cases = [c for c in cases if not c.unprivileged]
     runs = [(c, cmd) for c in cases for cmd in c.commands
             if (not args.classes or c.cls in args.classes) and (not args.ids or any(i in c.id for i in args.ids))
             and (not args.commands or cmd in args.commands)]
@@ -104,10 +112,11 @@ def main(argv=None):
 
     if args.fork:                          # fork from the main thread only
         for k, (c, cmd) in enumerate(runs, 1):
-            done(k, run_one(hc, args.python, c, cmd, args.timeout, True))
+            done(k, run_one(hc, args.python, c, cmd, args.timeout, True, unprivileged))
     else:
         with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-            futures = [pool.submit(run_one, hc, args.python, c, cmd, args.timeout) for c, cmd in runs]
+            futures = [pool.submit(run_one, hc, args.python, c, cmd, args.timeout, False, unprivileged)
+                       for c, cmd in runs]
             for k, f in enumerate(futures, 1):
                 done(k, f.result())
     elapsed = time.monotonic() - start

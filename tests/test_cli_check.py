@@ -173,3 +173,22 @@ def test_text_output_falls_back_to_ascii_where_the_terminal_cannot_show_unicode(
     done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=600)
     assert done.returncode == 0, done.stderr
     done.stdout.encode("ascii")
+
+
+@pytest.mark.parametrize("command", [None, "check", "simulate", "report", "init"])
+def test_help_documents_the_exit_status_including_4_for_output_not_written(capsys, command):
+    assert main(([command] if command else []) + ["--help"]) in (0, None)
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Exit status: 0 success" in text and "2 bad input" in text
+    assert "4 an output could not be written (one line naming the path" in text
+    assert "129, 130, 143 hung up (SIGHUP), interrupted (Ctrl-C), terminated (SIGTERM)" in text
+
+
+def test_a_summary_line_escapes_what_the_file_name_holds(capsys, tmp_path):
+    folder = tmp_path / "d"
+    folder.mkdir()
+    (folder / "a\x1b[2J\x1b]0;x\x07.toml").write_text(PAPER.replace("separation_m", "seperation_m"))
+    (folder / "ok.toml").write_text(PAPER.split("[report]")[0].replace("max_settling_orbits = 1.5\n", ""))
+    code, out, err = run(capsys, "check", str(folder))
+    assert code == 2 and "\x1b" not in out + err and "\x07" not in out + err
+    assert f"ERROR   {folder}/a\\x1b[2J\\x1b]0;x\\x07.toml: formation.seperation_m: unknown key" in out

@@ -6,6 +6,7 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from lincoulomb.cli import main
+from lincoulomb.report.junit import xml_text
 
 from conftest import DESIGNS
 
@@ -105,3 +106,151 @@ def test_the_gate_judges_the_robustness_requirements_as_lincoulomb_robust_does(t
         assert rows[name]["passed"] == bool(robust[name].passed)
     assert rows["min_success_rate"]["passed"] is False and d["passed"] is False and code == 1
     assert rows["min_control_period_s"]["value"] > 1800.0            # the sampled bound holds (about 7777 s)
+
+
+# --- the walk: the gate never passes what it did not read -----------------------------------------------------
+
+FAILING = PAPER.split("[report]")[0].replace('"natarajan2006"', '"failing"').replace(
+    "n = 12.0\nalpha = 2.28", "c1 = 8.0\nc2 = 3.0").replace("[requirements]\nmin_decay_rate_nd = 0.5\n"
+                                                            "max_settling_orbits = 1.5\n", "")
+PASSING = PAPER.split("[report]")[0].replace("[requirements]\nmin_decay_rate_nd = 0.5\nmax_settling_orbits = 1.5\n", "")
+
+
+def _tree(folder):
+    import hostile_cases as hc
+
+    return hc.snapshot(folder)
+
+
+@pytest.mark.parametrize("entry, make, words", [
+    ("dangling.toml", lambda p: p.symlink_to("nowhere.toml"), "is a dangling symbolic link (to nowhere.toml)"),
+    ("device.toml", lambda p: p.symlink_to("/dev/null"), "is not a regular file (a pipe, socket or device)"),
+    ("pipe.toml", lambda p: __import__("os").mkfifo(p), "is not a regular file (a pipe, socket or device)"),
+    ("loop.toml", lambda p: p.symlink_to("loop.toml"), "is a symbolic link loop"),
+])
+def test_an_entry_that_cannot_be_read_is_an_error_line_and_exit_2(tmp_path, capsys, entry, make, words):
+    folder = tmp_path / "designs"
+    folder.mkdir()
+    (folder / "ok.toml").write_text(PASSING)
+    make(folder / entry)
+    before = _tree(tmp_path)
+    assert main(["check", str(folder), "--junit", str(tmp_path / "r.xml")]) == 2
+    out, err = capsys.readouterr()
+    assert f"ERROR   {folder / entry}: {words}" in out.splitlines()
+    assert err == "2 design(s): 1 passed, 0 failed, 1 bad input\n"
+    root = ET.parse(tmp_path / "r.xml").getroot()
+    assert (root.get("tests"), root.get("errors")) == ("3", "1")
+    after = _tree(tmp_path)
+    assert after.pop("r.xml")[0] == "file" and after == before
+
+
+def test_a_linked_folder_is_followed_once_and_its_failing_design_fails_the_gate(tmp_path, capsys):
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "elsewhere" / "failing.toml").write_text(FAILING)
+    folder = tmp_path / "designs"
+    folder.mkdir()
+    (folder / "ok.toml").write_text(PASSING)
+    (folder / "shared").symlink_to("../elsewhere")
+    (folder / "again").symlink_to(".")                    # a loop back to the folder: walked once
+    (folder / "twice").symlink_to("../elsewhere")         # a second link to a folder: walked once
+    assert main(["check", str(folder)]) == 1
+    out, err = capsys.readouterr()
+    lines = out.splitlines()
+    assert sum(line.startswith("FAILED  failing (tether): asymptotic_stability") for line in lines) == 1
+    assert f"SKIPPED {folder / 'again'}: leads to {folder}, walked already" in lines
+    assert any(line.startswith(f"SKIPPED {folder / 'twice'}: leads to ") for line in lines)
+    assert err == "2 design(s): 1 passed, 1 failed, 0 bad input; 2 skipped (not designs, hidden folders, " \
+                  "virtualenvs, folders reached twice)\n"
+
+
+def test_a_tree_1000_folders_deep_is_walked(tmp_path, capsys):
+    import hostile_cases as hc
+
+    folder = tmp_path / "designs"
+    folder.mkdir()
+    deep = folder
+    for _ in range(1000):
+        deep = deep / "d"
+        deep.mkdir()
+    (deep / "failing.toml").write_text(FAILING)
+    try:
+        assert main(["check", str(folder), "--quiet"]) == 1
+        out, _ = capsys.readouterr()
+        assert out.startswith("FAILED  failing (tether)")
+    finally:
+        hc.remove_tree(folder)
+
+
+def test_files_that_are_no_design_hidden_folders_and_virtualenvs_are_skipped_and_said(tmp_path, capsys):
+    folder = tmp_path / "project"
+    folder.mkdir()
+    (folder / "design.toml").write_text(PASSING)
+    (folder / "pyproject.toml").write_text('[project]\nname = "mine"\n')
+    for hidden in (".git", "venv"):
+        (folder / hidden).mkdir()
+        (folder / hidden / "failing.toml").write_text(FAILING)
+    (folder / "venv" / "pyvenv.cfg").write_text("home = /usr/bin\n")
+    assert main(["check", str(folder), "--json"]) == 0
+    entries = {e["file"]: e for e in json.loads(capsys.readouterr().out)}
+    assert entries[str(folder / "design.toml")]["passed"] is True
+    for name in (".git", "venv", "pyproject.toml"):
+        entry = entries[str(folder / name)]
+        assert entry["status"] == 0 and entry["passed"] is False and entry["skipped"]
+    assert "none of its top-level keys is one a design kind reads" in entries[str(folder / "pyproject.toml")]["skipped"]
+    # named on the command line, the same file is judged as a design
+    assert main(["check", str(folder / "pyproject.toml")]) == 2
+    assert "name" in capsys.readouterr().err
+
+
+def test_a_folder_holding_no_design_is_an_error(tmp_path, capsys):
+    folder = tmp_path / "project"
+    folder.mkdir()
+    (folder / "pyproject.toml").write_text('[project]\nname = "mine"\n')
+    assert main(["check", str(folder)]) == 2
+    out, _ = capsys.readouterr()
+    assert f"ERROR   {folder}: holds no design file (1 entry skipped)" in out.splitlines()
+
+
+def test_the_design_keys_are_every_kinds_top_level_tables():
+    """The "not a design" rule reads the registry: every kind's loader declares its top-level keys, and they
+    cover its template's tables."""
+    import sys
+    import tomllib
+
+    from lincoulomb.design import KINDS
+    from lincoulomb.design.gate import design_keys
+
+    for kind in KINDS:
+        declared = set(sys.modules[kind.load.__module__].TOP_KEYS)
+        template = tomllib.loads(kind.template.replace("{name}", "x").replace("{file}", "x.toml"))
+        assert set(template) <= declared <= set(design_keys()), kind.name
+    assert {"formation", "shape", "chief", "trio", "control"} <= set(design_keys())
+
+
+def test_design_paths_names_the_entry_it_cannot_read(tmp_path):
+    from lincoulomb.core.errors import ParameterError
+    from lincoulomb.design import design_paths
+
+    (tmp_path / "ok.toml").write_text(PASSING)
+    (tmp_path / "gone.toml").symlink_to("nowhere.toml")
+    with pytest.raises(ParameterError, match="gone.toml is a dangling symbolic link"):
+        design_paths([tmp_path])
+
+
+def test_junit_is_well_formed_whatever_the_file_names_hold(tmp_path, capsys):
+    import xml.dom.minidom
+
+    folder = tmp_path / "designs"
+    folder.mkdir()
+    names = ("bad\x1b[2J\x1b[31mRED\x07.toml", "title\x1b]0;pwned\x07.toml", "soh\x01\ufffe.toml")
+    for name in names:
+        (folder / name).write_text(PAPER.replace("seperation", "x").replace("separation_m = 25.0", "seperation_m = 1"))
+    junit = tmp_path / "r.xml"
+    assert main(["check", str(folder), "--junit", str(junit)]) == 2
+    out, err = capsys.readouterr()
+    assert not any(c in out + err for c in "\x1b\x07\x01\r")
+    assert "bad\\x1b[2J\\x1b[31mRED\\x07.toml" in out
+    document = xml.dom.minidom.parse(str(junit))            # expat: strict XML 1.0
+    files = {s.getAttribute("file") for s in document.getElementsByTagName("testsuite")}
+    assert files == {xml_text(folder / n) for n in names}
+    assert xml_text(folder / names[2]).endswith("soh\\x01\\ufffe.toml")

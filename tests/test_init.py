@@ -63,3 +63,52 @@ def test_init_never_overwrites_and_checks_the_name(tmp_path, monkeypatch, capsys
     assert main(["init", "tether", "a/b"]) == 2
     err = capsys.readouterr().err
     assert "never overwrites" in err and "name: must be a plain file name" in err
+
+
+@pytest.mark.parametrize("kind", [k.name for k in REGISTRY])
+def test_a_name_with_quotes_is_written_as_a_toml_string_and_loads(kind, tmp_path, monkeypatch, capsys):
+    from lincoulomb.design import read_design
+
+    monkeypatch.chdir(tmp_path)
+    name = 'a"b \'c\' {x}'
+    assert main(["init", kind, name, "--out", "q.toml"]) == 0
+    assert capsys.readouterr().out == f"wrote q.toml: {next(k for k in REGISTRY if k.name == kind).article} " \
+        f"{next(k for k in REGISTRY if k.name == kind).noun} design; edit it, then run " \
+        f"`lincoulomb {next(k for k in REGISTRY if k.name == kind).command} q.toml`\n"
+    loaded = read_design(tmp_path / "q.toml", kind)
+    assert loaded.design.name == name
+
+
+def test_an_out_path_with_a_newline_stays_in_the_comments(tmp_path, monkeypatch, capsys):
+    import tomllib
+
+    monkeypatch.chdir(tmp_path)
+    target = 'evil\nname = "hijack".toml'
+    assert main(["init", "tether", "x", "--out", target]) == 0
+    out = capsys.readouterr().out
+    assert out.count("\n") == 1 and "evil\\nname" in out
+    text = (tmp_path / target).read_text()
+    assert tomllib.loads(text)["name"] == "x" and 'name = "hijack"' not in text.split("\n# ")[0]
+    assert sum(line.startswith("name") for line in text.splitlines()) == 1
+
+
+def test_an_out_in_a_missing_folder_is_bad_input_and_writes_nothing(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["init", "tether", "x", "--out", "nodir/x.toml"]) == 2
+    assert capsys.readouterr().err == "lincoulomb init: error: --out: nodir/x.toml is in a folder that does not exist\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_template_that_does_not_load_is_never_written(tmp_path, monkeypatch, capsys):
+    """The template is loaded before it is written: a broken one is an internal error and leaves nothing."""
+    import dataclasses
+
+    import lincoulomb.cli.init as init
+
+    broken = {k.name: dataclasses.replace(k, template=k.template.replace("[formation]", "[formaton]"))
+              for k in REGISTRY}
+    monkeypatch.setattr(init, "_kinds", lambda: broken)
+    monkeypatch.chdir(tmp_path)
+    assert main(["init", "tether", "x"]) == 3
+    assert "formaton" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []

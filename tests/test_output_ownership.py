@@ -192,3 +192,91 @@ def test_sigkill_at_a_random_moment_never_mixes_results(tmp_path, seed):
         manifest = json.loads(now[MANIFEST])
         assert now == old or set(now) == set(manifest["outputs"]["simulate"]["files"]) | {MANIFEST}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["sim"]
+
+
+def _variant(tmp_path, name, design_name):
+    """A short two-craft design of its own (one orbit, no alternatives) named ``design_name``."""
+    text = PAPER.read_text().split("[report]")[0].replace('"natarajan2006"', f'"{design_name}"')
+    text = text.replace("orbits = 3.0", "orbits = 1.0").replace("max_settling_orbits = 1.5\n", "")
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_commands_sharing_an_out_never_replace_each_others_files(tmp_path, capsys):
+    """report d --out X, then rootlocus v2 --out X and simulate v2 --out X: both refused, naming the file the report
+    wrote, and X (report.md and the figures it points at) byte-identical; the manifest still lists them."""
+    d, v2 = _variant(tmp_path, "d.toml", "d"), _variant(tmp_path, "v2.toml", "v2")
+    out = tmp_path / "X"
+    assert main(["report", str(d), "--out", str(out), "--quiet"]) == 0
+    capsys.readouterr()
+    before = tree(tmp_path)
+    for command, clash in (("rootlocus", "rootlocus.png"), ("simulate", "metrics.json")):
+        assert main([command, str(v2), "--out", str(out)]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"--out: {out} holds '{clash}'" in err and "`lincoulomb report`" in err
+        assert "from d.toml" in err
+    assert tree(tmp_path) == before
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert set(manifest["outputs"]) == {"report"}
+    assert {"report.md", "rootlocus.png", "response.png", "metrics.json"} <= set(manifest["outputs"]["report"]["files"])
+
+
+def test_a_report_into_a_folder_where_another_command_wrote_its_figure_is_refused_before_replacing(tmp_path, capsys):
+    """The report's figure names are known only once it is made: it is refused then, and nothing is replaced."""
+    d = _variant(tmp_path, "d.toml", "d")
+    out = tmp_path / "X"
+    assert main(["rootlocus", str(d), "--out", str(out)]) == 0
+    capsys.readouterr()
+    before = tree(tmp_path)
+    assert main(["report", str(d), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds 'rootlocus.png', which `lincoulomb rootlocus` wrote there" in err
+    assert tree(tmp_path) == before
+
+
+def test_a_command_declares_every_file_it_writes(tmp_path):
+    """A file outside a command's declared names is a bug (exit 3 in the suite), not a silent collision."""
+    with OutputDirectory(tmp_path / "o", "simulate", names=("metrics.json",)) as folder:
+        with pytest.raises(ValueError, match="declared"):
+            folder.publish({"metrics.json": b"{}", "other.csv": b""})
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_manifest_hashes_the_bytes_read_not_the_file_as_it_is_now(tmp_path):
+    from lincoulomb.core.designfile import read_design_file
+
+    design = tmp_path / "d.toml"
+    design.write_bytes(PAPER.read_bytes())
+    file = read_design_file(design)
+    design.write_text("# replaced after it was read\n")
+    with OutputDirectory(tmp_path / "o", "simulate", [file]) as folder:
+        folder.publish({"a.csv": b"x"})
+    record = json.loads((tmp_path / "o" / MANIFEST).read_text())["outputs"]["simulate"]["designs"][0]
+    import hashlib
+    assert record == {"file": "d.toml", "sha256": hashlib.sha256(PAPER.read_bytes()).hexdigest()}
+
+
+@pytest.mark.parametrize("command", ["simulate", "report"])
+def test_a_blocked_default_destination_is_named_as_the_default(tmp_path, capsys, monkeypatch, command):
+    monkeypatch.chdir(tmp_path)
+    d = _variant(tmp_path, "d.toml", "d")
+    folder = "reports" if command == "report" else "out"
+    (tmp_path / folder).write_text("mine")
+    before = tree(tmp_path)
+    assert main([command, str(d), *(["--quiet"] if command == "report" else [])]) == 2
+    err = capsys.readouterr().err
+    assert err == (f"lincoulomb {command}: error: output directory: {tmp_path / folder / 'd'} cannot be created: "
+                   f"{tmp_path / folder} is not a directory; it is the default (no --out given): choose another "
+                   "with --out DIR\n")
+    assert tree(tmp_path) == before
+
+
+def test_out_under_a_symbolic_link_loop_is_bad_input_naming_out(tmp_path, capsys):
+    (tmp_path / "loop").symlink_to("loop")
+    d = _variant(tmp_path, "d.toml", "d")
+    for command in ("simulate", "rootlocus", "compare", "report"):
+        assert main([command, str(d), "--out", str(tmp_path / "loop" / "x"), "--quiet"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "--out:" in err and "symbolic link loop" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["d.toml", "loop"]

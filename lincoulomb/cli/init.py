@@ -68,9 +68,12 @@ def _check_loads(kind, text, target):
     """The template as a design of its kind, or an internal error: a template must load as written."""
     from ..design.registry import detect
 
-    data = parse_design_bytes(text.encode("utf-8"), target)
-    found = detect(data)
-    found.load(data, Path(target))
+    try:
+        data = parse_design_bytes(text.encode("utf-8"), target)
+        found = detect(data)
+        found.load(data, Path(target))
+    except DesignFileError as exc:
+        raise RuntimeError(f"the {kind.name} template does not load ({exc}); nothing was written") from None
     if found.name != kind.name:
         raise RuntimeError(f"the {kind.name} template loads as a {found.name} design")
 
