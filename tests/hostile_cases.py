@@ -1164,16 +1164,19 @@ def _terminal(cases):
 
 def _markdown(cases):
     for label, name in MARKDOWN_NAMES.items():
-        _case(cases, id=f"markdown-name-{label}", cls="markdown", kind="tether",
-              commands=("report", "compare") if label == "link" else ("report",),
-              doc=_settle_free(_fast(T, (set_, "name", name))), base=T, expect=(0, 1), legal=True,
-              note="accepted (a plain file name), written to Markdown as literal text")
+        for command in ("report", "compare") if label == "link" else ("report",):
+            _case(cases, id=f"markdown-name-{label}-{command}", cls="markdown", kind="tether", commands=(command,),
+                  doc=_settle_free(_fast(T, (set_, "name", name))), base=T, expect=(0, 1), legal=True,
+                  slow=label != "emphasis" and command == "report",
+                  note="accepted (a plain file name), written to Markdown as literal text")
 
 
 def _dedup(cases):
     _case(cases, id="alternatives-dedup-self-twice", cls="alternatives-dedup", kind="tether", commands=("report",),
           doc=_settle_free(_fast(T, (set_, "report.alternatives", [DESIGN_FILE, f"./{DESIGN_FILE}"]))), base=T,
-          expect=(0, 1), legal=True, note="the design's own row and one row for the file listed twice")
+          expect=(0, 1), legal=True, slow=True,
+          note="the design's own row and one row for the file listed twice (a report: under -m slow; "
+               "test_hostile's load_alternatives test is the default suite's case)")
 
 
 # ------------------------------------------------------------------------------------------------------------

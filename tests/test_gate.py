@@ -163,6 +163,7 @@ def test_a_linked_folder_is_followed_once_and_its_failing_design_fails_the_gate(
                   "virtualenvs, folders reached twice)\n"
 
 
+@pytest.mark.slow              # the corpus case gate-deep-1000 is the default suite's
 def test_a_tree_1000_folders_deep_is_walked(tmp_path, capsys):
     import hostile_cases as hc
 

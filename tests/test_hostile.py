@@ -304,9 +304,11 @@ def test_a_design_changed_during_the_report_keeps_the_hash_of_what_was_read(tmp_
     import lincoulomb.report.build as build
     from lincoulomb.cli import main
 
-    design = _fast_design(tmp_path)
+    design = tmp_path / "d.toml"                              # a barycenter study: the quickest report
+    design.write_text(hc.dump_toml(hc._fast(hc.B)))
     read = design.read_bytes()
-    changed = read.replace(b'name = "natarajan2006"', b'name = "changed-meanwhile"') + b"# edited during the run\n"
+    name = hc.shipped(hc.B)["name"]
+    changed = read.replace(f'name = "{name}"'.encode(), b'name = "changed-meanwhile"') + b"# edited meanwhile\n"
     real = build.make_report
 
     def edit_then_make(evaluation, progress=None):
@@ -320,7 +322,7 @@ def test_a_design_changed_during_the_report_keeps_the_hash_of_what_was_read(tmp_
     digest = hashlib.sha256(read).hexdigest()
     metrics = json.loads((out / "metrics.json").read_text())
     manifest = json.loads((out / "lincoulomb-manifest.json").read_text())
-    assert metrics["design"] == "natarajan2006" and metrics["design_sha256"] == digest
+    assert metrics["design"] == name and metrics["design_sha256"] == digest
     assert manifest["outputs"]["report"]["designs"] == [{"file": "d.toml", "sha256": digest}]
     assert f"SHA-256 `{digest}`" in (out / "report.md").read_text()
     assert design.read_bytes() == changed                      # the user's edit is theirs: untouched
@@ -338,19 +340,20 @@ def _file_size_limit(limit):
 
 WRITE_FAILURES = {
     # label: (argv after the design, stdout, stderr, what the one line names, the outputs that may appear)
-    "file-too-large": (["simulate", "{design}", "--out", "{tmp}/sim"], None, subprocess.PIPE,
+    "file-too-large": (["simulate", "{design}", "--out", "{tmp}/sim", "--orbits", "0.2"], None, subprocess.PIPE,
                        ("could not write output", "{tmp}/sim/", "File too large"), ()),
     "stdout-full": (["check", "{design}", "--json"], "/dev/full", subprocess.PIPE,
                     ("could not write output", "stdout", "No space left on device"), ()),
-    "stdout-full-files-written": (["simulate", "{design}", "--out", "{tmp}/sim", "--json"], "/dev/full",
-                                  subprocess.PIPE, ("could not write output", "stdout"), ("sim",)),
+    "stdout-full-files-written": (["simulate", "{design}", "--out", "{tmp}/sim", "--json", "--orbits", "0.2"],
+                                  "/dev/full", subprocess.PIPE, ("could not write output", "stdout"), ("sim",)),
     "stderr-full": (["check", "{tmp}/missing.toml"], None, "/dev/full", (), ()),
     "junit-too-large": (["check", "{design}", "--junit", "{tmp}/results.xml"], None, subprocess.PIPE,
                         ("could not write output", "{tmp}/results.xml", "File too large"), ()),
 }
 
 
-@pytest.mark.parametrize("label", WRITE_FAILURES)
+@pytest.mark.parametrize("label", [pytest.param(k, marks=[pytest.mark.slow] if k == "junit-too-large" else [])
+                                   for k in WRITE_FAILURES])
 def test_a_refused_write_exits_4_naming_the_path(label, tmp_path):
     """Exit 4 (neither 1, a failed requirement, nor 2, bad input), one line naming what could not be written,
     nothing half-written and nothing else touched."""
@@ -502,3 +505,15 @@ def test_a_library_warning_is_one_line(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err == ("lincoulomb rootlocus: warning from matplotlib: Tight layout not applied. tight_layout cannot make "
                    "Axes height small enough to accommodate all Axes decorations.\n")
+
+
+def test_an_alternative_listed_twice_is_compared_once(tmp_path):
+    """``[report] alternatives = ["self.toml", "./self.toml"]``: one file, one row (the report's comparison is
+    the corpus case alternatives-dedup-self-twice, under -m slow)."""
+    from lincoulomb.design import load_design
+    from lincoulomb.tether.analysis import load_alternatives
+
+    design = tmp_path / "self.toml"
+    design.write_text(hc.dump_toml(hc._fast(hc.T, (hc.set_, "report.alternatives", ["self.toml", "./self.toml"]))))
+    loaded, missing = load_alternatives(load_design(design, "tether"), load_design)
+    assert [name for name, _ in loaded] == ["self.toml"] and missing == ()

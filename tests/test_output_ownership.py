@@ -222,6 +222,21 @@ def test_commands_sharing_an_out_never_replace_each_others_files(tmp_path, capsy
     assert {"report.md", "rootlocus.png", "response.png", "metrics.json"} <= set(manifest["outputs"]["report"]["files"])
 
 
+def test_a_name_known_only_when_publishing_is_refused_then_and_nothing_is_replaced(tmp_path):
+    """A report's figure names are known once it is made: publish refuses a name another command wrote."""
+    from lincoulomb.core.errors import ParameterError
+
+    out = tmp_path / "X"
+    with OutputDirectory(out, "rootlocus") as folder:
+        folder.publish({"rootlocus.png": b"the locus", "rootlocus.json": b"{}"})
+    before = tree(tmp_path)
+    with OutputDirectory(out, "report", names=("report.md",), complete=False) as folder:
+        with pytest.raises(ParameterError, match="holds 'rootlocus.png', which `lincoulomb rootlocus` wrote"):
+            folder.publish({"report.md": b"see rootlocus.png", "rootlocus.png": b"the report's figure"})
+    assert tree(tmp_path) == before
+
+
+@pytest.mark.slow
 def test_a_report_into_a_folder_where_another_command_wrote_its_figure_is_refused_before_replacing(tmp_path, capsys):
     """The report's figure names are known only once it is made: it is refused then, and nothing is replaced."""
     d = _variant(tmp_path, "d.toml", "d")
