@@ -44,18 +44,21 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 DESIGNS = Path(os.environ.get("HOSTILE_DESIGNS", HERE.parent / "designs"))
 
-#: The commands beside its own that load a two-craft design (the other kinds have their own command only).
-TETHER_COMMANDS = ("simulate", "rootlocus", "compare", "robust")
+#: The commands beside its own that load a two-craft design (the other kinds have their own command only), in
+#: the order the corpus takes them: before ``report``, and after it.
+TETHER_COMMANDS = (("simulate", "rootlocus", "compare"), ("robust",))
 
 
 def _kind_commands():
     """The commands that load each kind of design, from the registry (`lincoulomb.design.KINDS`): the kind's own
-    command, the two-craft commands for the tether, then ``report`` and ``check``, which take every kind."""
+    command, the two-craft commands for the tether, ``report`` and ``check``, which take every kind."""
     from lincoulomb.design import KINDS
 
-    return {kind.name: tuple(dict.fromkeys((kind.command, *(TETHER_COMMANDS if kind.name == "tether" else ()),
-                                            "report", "check")))
-            for kind in KINDS}
+    def commands(kind):
+        before, after = TETHER_COMMANDS if kind.name == "tether" else ((), ())
+        return tuple(dict.fromkeys((kind.command, *before, "report", *after, "check")))
+
+    return {kind.name: commands(kind) for kind in KINDS}
 
 
 #: The commands that load each kind of design.
@@ -1164,11 +1167,12 @@ def _terminal(cases):
 
 def _markdown(cases):
     for label, name in MARKDOWN_NAMES.items():
-        for command in ("report", "compare") if label == "link" else ("report",):
-            _case(cases, id=f"markdown-name-{label}-{command}", cls="markdown", kind="tether", commands=(command,),
-                  doc=_settle_free(_fast(T, (set_, "name", name))), base=T, expect=(0, 1), legal=True,
-                  slow=label != "emphasis" and command == "report",
-                  note="accepted (a plain file name), written to Markdown as literal text")
+        for kind, command in (("tether", "report"), ("tether", "compare"), ("barycenter", "report")):
+            _case(cases, id=f"markdown-name-{label}-{kind}-{command}", cls="markdown", kind=kind,
+                  commands=(command,), doc=_settle_free(_fast(BASE[kind], (set_, "name", name))), base=BASE[kind],
+                  expect=(0, 1), legal=True, slow=(kind, command) == ("tether", "report") or label == "image",
+                  note="accepted (a plain file name), written to Markdown as literal text (the tether report "
+                       "under -m slow: the barycenter's is the quickest report)")
 
 
 def _dedup(cases):

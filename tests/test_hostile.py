@@ -352,7 +352,11 @@ WRITE_FAILURES = {
 }
 
 
-@pytest.mark.parametrize("label", [pytest.param(k, marks=[pytest.mark.slow] if k == "junit-too-large" else [])
+#: Cases that add nothing the others do not show, left to -m slow.
+SLOW_WRITE_FAILURES = ("junit-too-large", "stdout-full-files-written")
+
+
+@pytest.mark.parametrize("label", [pytest.param(k, marks=[pytest.mark.slow] if k in SLOW_WRITE_FAILURES else [])
                                    for k in WRITE_FAILURES])
 def test_a_refused_write_exits_4_naming_the_path(label, tmp_path):
     """Exit 4 (neither 1, a failed requirement, nor 2, bad input), one line naming what could not be written,
@@ -430,7 +434,7 @@ def test_sighup_ends_the_run_like_sigterm(tmp_path):
     out = tmp_path / "report"
     proc = subprocess.Popen(_cli("report", str(SATURATED), "--out", str(out), "--quiet"), stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=hc.child_env())
-    time.sleep(2.0)
+    time.sleep(1.0)
     proc.send_signal(signal.SIGHUP)
     _, err = proc.communicate(timeout=300)
     assert proc.returncode == 129 and err == f"lincoulomb report: terminated (SIGHUP); {out} was left as it was\n"

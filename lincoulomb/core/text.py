@@ -22,7 +22,10 @@ def one_line(text):
     >>> one_line("a\nb\x00c")
     'a\\nb\\x00c'
     """
-    return "".join(_escape(c) if unicodedata.category(c) in _CONTROL else c for c in str(text))
+    text = str(text)
+    if text.isprintable():              # the common case, at C speed
+        return text
+    return "".join(_escape(c) if unicodedata.category(c) in _CONTROL else c for c in text)
 
 
 def terminal_text(text):
@@ -32,7 +35,10 @@ def terminal_text(text):
     >>> terminal_text("ok\n\x1b[2Jred\x07")
     'ok\n\\x1b[2Jred\\x07'
     """
-    return "".join(c if c in "\n\t" or unicodedata.category(c) not in _CONTROL else _escape(c) for c in str(text))
+    text = str(text)
+    if text.replace("\n", "").replace("\t", "").isprintable():
+        return text
+    return "".join(c if c in "\n\t" or unicodedata.category(c) not in _CONTROL else _escape(c) for c in text)
 
 
 #: Characters that make Markdown (GitHub's) links, images, code, strike-through or math anywhere, and an
