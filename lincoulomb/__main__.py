@@ -27,12 +27,16 @@ def _command():
 
 
 def _early(signum, frame):
-    """Before the command runs: nothing to clean up, so one line and the exit status, at once."""
+    """Before the command runs, or just after: nothing to clean up, so one line and the exit status, at once
+    (once the command line is loaded, the line says which results stand)."""
     command = _command()
     word = _WORDS.get(signum, f"terminated ({signal.Signals(signum).name})")
+    name = f"lincoulomb{' ' + command if command else ''}"
+    cli = sys.modules.get(f"{__package__}.cli")
     try:
-        os.write(2, f"lincoulomb{' ' + command if command else ''}: {word}\n".encode("utf-8", "replace"))
-    except OSError:
+        line = cli.stopped_line(name, word) if cli is not None else f"{name}: {word}"
+        os.write(2, (line + "\n").encode("utf-8", "replace"))
+    except Exception:                       # noqa: BLE001 - nothing may stop the exit
         pass
     os._exit(_EXITS[signum])
 

@@ -1123,7 +1123,7 @@ def _outputs(cases):
     for cmd, key in (("rootlocus", "rootlocus.png"), ("simulate", "metrics.json")):
         _case(cases, id=f"shared-out-report-then-{cmd}", cls="shared-out", kind="tether", commands=(cmd,),
               text=fast, base=T, out_state="report-wrote", keys=("--out", key, "~lincoulomb report"),
-              note="the issue's sequence: report, then rootlocus and simulate of another design into one folder")
+              note="report, then rootlocus and simulate of another design, into one folder")
     _case(cases, id="shared-out-invariant-then-trio", cls="shared-out", kind="trio", commands=("trio",),
           text=dump_toml(shipped("trio-geo.toml")), base="trio-geo.toml", out_state="invariant-wrote",
           keys=("--out", "result.json", "~lincoulomb invariant"))

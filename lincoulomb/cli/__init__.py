@@ -29,7 +29,7 @@ from ..core.text import one_line
 from ..core.version import __version__
 from .streams import guarded_streams
 
-__all__ = ["main", "COMMANDS", "EXIT_CODES"]
+__all__ = ["main", "COMMANDS", "EXIT_CODES", "stopped_line"]
 
 #: Command modules, in the order ``--help`` lists them.
 COMMANDS = ("report", "check", "simulate", "rootlocus", "compare", "robust", "invariant", "barycenter", "trio",
@@ -125,8 +125,9 @@ def _say(text):
         print(text, file=sys.stderr, flush=True)
 
 
-def _stopped(command, what, code):
-    """One line for a run a signal ended, saying which results stand; returns ``code``."""
+def stopped_line(command, what):
+    """The line of a run a signal ended (``what``: ``interrupted``, ...), saying which results stand: the
+    destinations it published, and those it claimed and left as they were."""
     claimed, published = destinations()
     kept = [p for p in claimed if p not in published]
     text = f"{command}: {what}"
@@ -135,7 +136,12 @@ def _stopped(command, what, code):
     if kept:
         text += "; " + ", ".join(one_line(p) for p in kept) + (" was" if len(kept) == 1 else " were") + \
             " left as " + ("it was" if len(kept) == 1 else "they were")
-    _say(text)
+    return text
+
+
+def _stopped(command, what, code):
+    """Say `stopped_line`; returns ``code``."""
+    _say(stopped_line(command, what))
     return code
 
 
