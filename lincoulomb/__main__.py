@@ -32,11 +32,16 @@ def _early(signum, frame):
     command = _command()
     word = _WORDS.get(signum, f"terminated ({signal.Signals(signum).name})")
     name = f"lincoulomb{' ' + command if command else ''}"
-    cli = sys.modules.get(f"{__package__}.cli")
+    line = f"{name}: {word}"
+    stopped = getattr(sys.modules.get(f"{__package__}.cli"), "stopped_line", None)   # None while it loads
+    if stopped is not None:
+        try:
+            line = stopped(name, word)
+        except Exception:                   # noqa: BLE001 - the plain line will do
+            pass
     try:
-        line = cli.stopped_line(name, word) if cli is not None else f"{name}: {word}"
         os.write(2, (line + "\n").encode("utf-8", "replace"))
-    except Exception:                       # noqa: BLE001 - nothing may stop the exit
+    except OSError:
         pass
     os._exit(_EXITS[signum])
 
