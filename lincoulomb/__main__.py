@@ -17,6 +17,9 @@ import sys
 _EXITS = {signal.SIGINT: 130, signal.SIGTERM: 143}
 if hasattr(signal, "SIGHUP"):
     _EXITS[signal.SIGHUP] = 129
+#: One BLAS thread unless the user says otherwise: lincoulomb's matrices are small (a 6-state DARE), and on a
+#: busy machine a threaded BLAS spins its threads and makes each solve tens of times slower.
+_BLAS_THREADS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 _WORDS = {signal.SIGINT: "interrupted", signal.SIGTERM: "terminated"}
 
 
@@ -50,6 +53,8 @@ def entry():
     """Run the command line; returns the exit status."""
     for signum in _EXITS:
         signal.signal(signum, _early)
+    for name in _BLAS_THREADS:
+        os.environ.setdefault(name, "1")
     from .core.interrupt import Terminated
 
     try:

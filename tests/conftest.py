@@ -17,6 +17,12 @@ ROOT = Path(__file__).resolve().parents[1]
 DESIGNS = ROOT / "designs"
 
 
+@pytest.fixture(scope="session")
+def strict_mypy_cache(tmp_path_factory):
+    """One mypy cache for the ``--strict --follow-imports=silent`` runs: lincoulomb and its libraries are read once."""
+    return tmp_path_factory.mktemp("mypy-strict")
+
+
 @pytest.fixture
 def paper_design():
     from lincoulomb import load_tether_design

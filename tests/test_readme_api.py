@@ -22,11 +22,11 @@ def test_the_readme_api_block_runs(tmp_path):
     (ROOT / "response.png").unlink()            # the block saves one figure in the current folder
 
 
-def test_the_readme_api_block_type_checks_strictly(tmp_path):
+def test_the_readme_api_block_type_checks_strictly(tmp_path, strict_mypy_cache):
     from mypy import api
 
     script = tmp_path / "readme_api.py"
     script.write_text(_block())
-    stdout, stderr, status = api.run(["--strict", "--follow-imports=silent", "--cache-dir", str(tmp_path / "cache"),
+    stdout, stderr, status = api.run(["--strict", "--follow-imports=silent", "--cache-dir", str(strict_mypy_cache),
                                       str(script)])
     assert status == 0, stdout + stderr

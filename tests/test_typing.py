@@ -24,14 +24,14 @@ def test_mypy_finds_no_issue(tmp_path):
     assert status == 0, stdout + stderr
 
 
-def test_a_users_script_over_every_public_name_type_checks_strictly(tmp_path):
+def test_a_users_script_over_every_public_name_type_checks_strictly(strict_mypy_cache):
     import lincoulomb
 
     script = ROOT / "tests" / "typed" / "user_script.py"
     text = script.read_text()
     assert all(re.search(rf"\blc\.{re.escape(name)}\b", text) for name in lincoulomb.__all__), \
         "the script must use every name of lincoulomb.__all__"
-    stdout, stderr, status = _mypy("--strict", "--follow-imports=silent", "--cache-dir", str(tmp_path), str(script))
+    stdout, stderr, status = _mypy("--strict", "--follow-imports=silent", "--cache-dir", str(strict_mypy_cache), str(script))
     assert status == 0, stdout + stderr
     revealed = dict(re.findall(r"user_script\.py:(\d+): note: Revealed type is \"([^\"]+)\"", stdout))
     lines = text.splitlines()
@@ -43,9 +43,9 @@ def test_a_users_script_over_every_public_name_type_checks_strictly(tmp_path):
                      "reveal_type(loaded)": "lincoulomb.tether.params.TetherDesign"}
 
 
-def test_the_examples_type_check_strictly(tmp_path):
+def test_the_examples_type_check_strictly(strict_mypy_cache):
     examples = sorted(str(p) for p in (ROOT / "examples").glob("*.py"))
-    stdout, stderr, status = _mypy("--strict", "--follow-imports=silent", "--cache-dir", str(tmp_path), *examples)
+    stdout, stderr, status = _mypy("--strict", "--follow-imports=silent", "--cache-dir", str(strict_mypy_cache), *examples)
     assert status == 0, stdout + stderr
 
 

@@ -52,13 +52,13 @@ def tether_history(t: np.ndarray, orbit_period: float, states: dict[str, np.ndar
     extra : dict, optional
         More inputs or outputs: name -> (history, unit, label).
     """
-    q1, q2 = equal_magnitude_charges(charge_product)
     signals = {name: states[name] for name in STATES}
-    signals.update(q1=q1 * 1e6, q2=q2 * 1e6, Q=np.asarray(charge_product) * 1e12)
-    inputs = ["q1", "q2", "Q"]
-    if commanded is not None:
-        signals["Q_cmd"] = np.asarray(commanded) * 1e12
-        inputs.append("Q_cmd")
+    with np.errstate(over="ignore"):  # the linear response of an unstable design may leave the float range: inf
+        q1, q2 = equal_magnitude_charges(charge_product)
+        signals.update(q1=q1 * 1e6, q2=q2 * 1e6, Q=np.asarray(charge_product) * 1e12)
+        if commanded is not None:
+            signals["Q_cmd"] = np.asarray(commanded) * 1e12
+    inputs = ["q1", "q2", "Q"] + (["Q_cmd"] if commanded is not None else [])
     units = {name: unit for name, (unit, _) in SIGNALS.items()}
     labels = {name: label for name, (_, label) in SIGNALS.items()}
     for name, (value, unit, label) in (extra or {}).items():
