@@ -13,11 +13,11 @@ current-limit searches, the comparison with Basilisk) and the verdicts on ``max_
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..core.timing import timed_property
 from ..core.errors import ParameterError, SimulationError
 from ..core.verdict import Requirement
 from ..core.fmt import UNICODE, num
@@ -227,6 +227,9 @@ class ActuatorAnalysis:
         With an ``actuator`` section.
     """
 
+    #: The analyses' names in the timings of an evaluation (`lincoulomb.core.timing`).
+    timing_prefix = "actuator."
+
     def __init__(self, design: TetherDesign) -> None:
         if design.actuator is None:
             raise ParameterError("actuator", "the design has no [actuator] section")
@@ -236,7 +239,7 @@ class ActuatorAnalysis:
         done = [n for n in ("check", "lag_sweep", "capture", "current_limit", "basilisk") if n in self.__dict__]
         return f"<ActuatorAnalysis {self.design.name!r}, computed: {', '.join(done) or 'nothing yet'}>"
 
-    @cached_property
+    @timed_property
     def check(self) -> ActuatorCheck:
         """Voltages at the reference, the lag bound and the nonlinear loop with the actuator."""
         return actuator_check(self.design)
@@ -249,7 +252,7 @@ class ActuatorAnalysis:
             return ()
         return actuator_requirements(self.design, self.check)
 
-    @cached_property
+    @timed_property
     def lag_sweep(self) -> Any:
         """(tau_c [s], max Re(pole) [Ω]) of the lag-augmented loop over a log grid around the bound
         (`lincoulomb.actuator.lag.lag_sweep`)."""
@@ -261,7 +264,7 @@ class ActuatorAnalysis:
         w = self.design.formation.orbit_rate
         return lag_sweep(self.design.law, w, self.check.lag.tau_nd, None if tau_c is None else tau_c * w)
 
-    @cached_property
+    @timed_property
     def capture(self) -> Any:
         """Largest initial δL the loop with the actuator still captures (`lincoulomb.actuator.closedloop.
         CaptureSearch`), None when the actuator loop is not simulated."""
@@ -271,7 +274,7 @@ class ActuatorAnalysis:
 
         return capture_dL(self.design)
 
-    @cached_property
+    @timed_property
     def current_limit(self) -> Any:
         """The current-limit study (`lincoulomb.actuator.closedloop.CurrentLimitStudy`), None when the actuator
         loop is not simulated."""
@@ -281,7 +284,7 @@ class ActuatorAnalysis:
 
         return current_limit_study(self.design)
 
-    @cached_property
+    @timed_property
     def basilisk(self) -> tuple[Any, str | None]:
         """(`lincoulomb.actuator.basilisk.BasiliskComparison`, None) for single-sphere craft when Basilisk is
         installed, else (None, why not)."""

@@ -13,7 +13,7 @@ from ..core.fmt import num, symbols, verdict
 from ..core.output import dumps, write_owned_file
 from ..core.text import one_line
 from ..report.junit import MARKER, junit_xml
-from .common import progress_bar
+from .common import jobs_count, progress_bar
 
 NAME = "check"
 
@@ -33,6 +33,9 @@ def add_parser(sub):
     p.add_argument("--json", action="store_true", help="print JSON: one object for one design file, else a list")
     p.add_argument("--junit", metavar="FILE", help="also write JUnit XML (one testcase per requirement)")
     p.add_argument("--quiet", action="store_true", help="no progress bar over several designs")
+    p.add_argument("-j", "--jobs", type=jobs_count, default=1, metavar="N",
+                   help="judge the designs in N worker processes (0: one per core); the output, exit status and "
+                        "JUnit file are those of a serial run")
     p.set_defaults(run=run)
 
 
@@ -122,7 +125,7 @@ def run(args):
     walked = walk(args.designs)
     total = sum(f.error is None and f.note is None for _, found in walked for f in found)
     bar = progress_bar(args, total, NAME) if total > 1 else None
-    entries = judge(walked, progress=None if bar is None else (lambda path: bar(Path(path).name)))
+    entries = judge(walked, progress=None if bar is None else (lambda path: bar(Path(path).name)), jobs=args.jobs)
     if bar is not None:
         bar.close()
     status = gate_status(entries)

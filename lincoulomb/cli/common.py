@@ -37,3 +37,16 @@ def add_quiet(parser):
 def progress_bar(args, total, desc):
     """A `lincoulomb.core.progress.Progress` of ``total`` steps, hidden under ``--quiet`` or off a terminal."""
     return Progress(total, enabled=False if getattr(args, "quiet", False) else None, desc=desc)
+
+
+def jobs_count(text):
+    """The ``-j N`` option: a whole number of worker processes, 0 for one per core."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number of worker processes (0: one per core)")
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{value} is negative; give a number of worker processes (0: one per core)")
+    return value

@@ -8,6 +8,7 @@ from ..core.errors import ParameterError
 from ..core.output import OutputDirectory
 from ..core.progress import Progress
 from ..core.text import one_line
+from .common import jobs_count
 
 NAME = "report"
 
@@ -27,6 +28,9 @@ def add_parser(sub):
     p.add_argument("--wait", action="store_true",
                    help="wait for another lincoulomb run writing the same directory instead of refusing")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("-j", "--jobs", type=jobs_count, default=1, metavar="N",
+                   help="make the reports in N worker processes (0: one per core); each is written as it is "
+                        "done, the lines are printed in the designs' order")
     p.set_defaults(run=run)
 
 
@@ -52,6 +56,11 @@ def run(args):
         folders = [stack.enter_context(OutputDirectory(target, NAME, [item.file], wait=args.wait, names=FILES,
                                                        complete=False, default=args.out is None))
                    for target, item in zip(targets, loaded)]       # every destination, before computing
+        from ..core.workers import worker_count
+
+        workers = min(worker_count(args.jobs), len(loaded))
+        if workers > 1:
+            return _in_workers(args, folders, loaded, workers)
         from ..design import evaluate
         from ..report.build import make_report, report_files, steps
 
@@ -64,8 +73,45 @@ def run(args):
             progress.step("writing")
             folder.publish(report_files(report))
             progress.close()
-            verdict = "passed" if evaluation.passed else "FAILED"
-            print(f"{evaluation.name}: {verdict}; wrote report.md, report.html, metrics.json and "
-                  f"{len(report.figures())} figures to {one_line(folder.path)}")
+            print(_written(evaluation.name, evaluation.passed, len(report.figures()), folder))
             failed = failed or not evaluation.passed
     return 1 if failed else 0
+
+
+def _written(name, passed, figures, folder):
+    return (f"{name}: {'passed' if passed else 'FAILED'}; wrote report.md, report.html, metrics.json and "
+            f"{figures} figures to {one_line(folder.path)}")
+
+
+def _in_workers(args, folders, loaded, workers):
+    """``report -j N``: the reports made in worker processes, each published as soon as it is done; the lines
+    in the designs' order."""
+    import sys
+
+    from ..core.workers import Died, run_in_workers
+    from ..report.build import build_report
+
+    progress = Progress(len(loaded), enabled=None if not args.quiet else False, desc=NAME)
+    lines: dict[int, str] = {}
+    shown = [0]
+    status = [0]
+
+    def done(k, built):
+        if isinstance(built, Died):
+            lines[k] = f"lincoulomb {NAME}: {one_line(loaded[k].design.name)}: {built.reason}"
+            status[0] = max(status[0], 1)
+        else:
+            for reason in built.warnings:
+                progress.warn(reason)
+            folders[k].publish(built.files)
+            lines[k] = _written(built.name, built.passed, built.figures, folders[k])
+            status[0] = max(status[0], 0 if built.passed else 1)
+        progress.step(loaded[k].design.name)
+        while shown[0] in lines:               # in the designs' order, as soon as the earlier ones are out
+            line = lines.pop(shown[0])
+            print(line, file=sys.stderr if line.startswith("lincoulomb ") else sys.stdout, flush=True)
+            shown[0] += 1
+
+    run_in_workers(build_report, [item.file for item in loaded], workers, done)
+    progress.close()
+    return status[0]

@@ -15,11 +15,13 @@ or renderer computes, adds or amends a verdict.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..core.designfile import DesignFile
 from ..core.kind import DesignKind
+from ..core.timing import ledger
 from ..core.verdict import Requirement, Verdict
 from .registry import kind_of, load_design
 
@@ -44,6 +46,11 @@ class Evaluation(Verdict):
         The analyses the verdicts needed (computed by `evaluate`).
     file : DesignFile, optional
         The file the design was read from (its bytes and SHA-256).
+    seconds : float
+        Wall time of the evaluation.
+    timings : dict
+        Seconds of each timed analysis the evaluation ran, exclusive (`lincoulomb.core.timing`): ``check``,
+        ``nonlinear``, ``robust.montecarlo``, ``control.cases``, ...
     """
 
     design: Any
@@ -52,6 +59,8 @@ class Evaluation(Verdict):
     requirements: tuple[Requirement, ...]
     analyses: tuple[str, ...]
     file: DesignFile | None = None
+    seconds: float = field(default=0.0, compare=False)
+    timings: dict[str, float] = field(default_factory=dict, compare=False)
 
     @property
     def name(self) -> str:
@@ -93,6 +102,9 @@ def evaluate(design: Any, file: DesignFile | None = None) -> Evaluation:
         When an analysis a verdict needs cannot run (a diverging verification, say).
     """
     kind = kind_of(design)
-    analysis = kind.analyze(design, load_design)
-    requirements = tuple(analysis.requirements)
-    return Evaluation(design, kind, analysis, requirements, tuple(analysis.computed), file)
+    start = time.perf_counter()
+    with ledger() as timings:
+        analysis = kind.analyze(design, load_design)
+        requirements = tuple(analysis.requirements)
+    return Evaluation(design, kind, analysis, requirements, tuple(analysis.computed), file,
+                      time.perf_counter() - start, dict(timings))

@@ -23,6 +23,11 @@ deep), and the gate never passes what it did not read:
   ``trio``, ``control``, ...), such as a ``pyproject.toml``, is a skipped entry,
   not a verdict; a folder that holds no design at all is an error entry. A file
   named on the command line is always judged as a design.
+
+With ``jobs`` above one, `judge` judges the design files in that many worker
+processes (`judge_in_parallel`): the entries, their order and their verdicts are
+those of a serial run; a worker that dies (a crash in a native library, a kill)
+fails the design it was judging with the reason, and the others keep theirs.
 """
 
 from __future__ import annotations
@@ -31,8 +36,9 @@ import errno
 import os
 import stat
 import sys
+import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -44,8 +50,8 @@ from ..core.verdict import Requirement
 from .evaluation import Evaluation, evaluate
 from .registry import KINDS, detect
 
-__all__ = ["GateEntry", "Found", "walk", "design_keys", "design_paths", "check_one", "judge", "run_gate",
-           "gate_status"]
+__all__ = ["GateEntry", "Found", "walk", "design_keys", "design_paths", "check_one", "judge", "judge_in_parallel",
+           "run_gate", "gate_status", "worker_count"]
 
 
 @dataclass(frozen=True)
@@ -59,7 +65,8 @@ class GateEntry:
     name, kind : str or None
         The design's name and kind, when it could be read.
     evaluation : Evaluation or None
-        Its verdict, when it could be judged.
+        Its verdict, when it was judged in this process (an entry from a worker process carries its
+        requirements and summary only).
     error : str or None
         Why the file is bad input (status 2).
     failure : str or None
@@ -67,19 +74,37 @@ class GateEntry:
     skipped : str or None
         Why the entry was not judged (status 0, no verdict): a TOML file that is no design, a hidden folder,
         a virtualenv, a folder walked already.
+    requirements : tuple of Requirement
+        The verdicts, when it was judged.
+    summary : dict or None
+        The figures of the check (`Evaluation.to_dict`), for an entry from a worker process.
+    seconds : float
+        Wall time of reading and judging the file.
+    started : float or None
+        When its judging started (seconds since the epoch).
+    timings : dict
+        Seconds of each analysis (`Evaluation.timings`).
     """
 
     path: str
     name: str | None = None
     kind: str | None = None
-    evaluation: Evaluation | None = None
+    evaluation: Evaluation | None = field(default=None, repr=False, compare=False)
     error: str | None = None
     failure: str | None = None
     skipped: str | None = None
+    requirements: tuple[Requirement, ...] = ()
+    summary: dict[str, Any] | None = field(default=None, repr=False)
+    seconds: float = field(default=0.0, compare=False)
+    started: float | None = field(default=None, compare=False)
+    timings: dict[str, float] = field(default_factory=dict, repr=False, compare=False)
 
-    @property
-    def requirements(self) -> tuple[Requirement, ...]:
-        return () if self.evaluation is None else self.evaluation.requirements
+    def detached(self) -> GateEntry:
+        """The entry without its `Evaluation` (which holds compiled functions), its summary kept: what a
+        worker process sends back."""
+        if self.evaluation is None:
+            return self
+        return replace(self, evaluation=None, summary=self.evaluation.to_dict())
 
     @property
     def status(self) -> int:
@@ -94,8 +119,9 @@ class GateEntry:
                                "passed": self.status == 0 and self.skipped is None, "error": self.error,
                                "failure": self.failure, "skipped": self.skipped,
                                "requirements": [r.to_dict() for r in self.requirements]}
-        if self.evaluation is not None:
-            out["check"] = self.evaluation.to_dict()
+        summary = self.evaluation.to_dict() if self.evaluation is not None else self.summary
+        if summary is not None:
+            out["check"] = summary
         return out
 
 
@@ -238,6 +264,13 @@ def _not_a_design(data: dict) -> str | None:
 def check_one(path: str | os.PathLike[str], found_in_folder: bool = False) -> GateEntry:
     """The `GateEntry` of one design file, read once. ``found_in_folder``: a TOML file that is no design is
     skipped (`GateEntry.skipped`) instead of judged."""
+    started, start = time.time(), time.perf_counter()
+    entry = _check_one(path, found_in_folder)
+    timings = entry.evaluation.timings if entry.evaluation is not None else {}
+    return replace(entry, seconds=time.perf_counter() - start, started=started, timings=timings)
+
+
+def _check_one(path: str | os.PathLike[str], found_in_folder: bool) -> GateEntry:
     try:
         file = read_design_file(path)
     except ParameterError as exc:
@@ -256,41 +289,87 @@ def check_one(path: str | os.PathLike[str], found_in_folder: bool = False) -> Ga
         return GateEntry(str(path), design.name, kind.name, failure=one_line(exc))
     except ParameterError as exc:
         return GateEntry(str(path), design.name, kind.name, error=one_line(exc))
-    return GateEntry(str(path), design.name, kind.name, evaluation=evaluation)
+    return GateEntry(str(path), design.name, kind.name, evaluation=evaluation, requirements=evaluation.requirements)
 
 
 def _judge(found: Found, progress: Callable[[Path], None] | None) -> GateEntry:
     if found.error is not None:
-        return GateEntry(str(found.path), error=found.error)
+        return GateEntry(str(found.path), error=found.error, started=time.time())
     if found.note is not None:
-        return GateEntry(str(found.path), skipped=found.note)
+        return GateEntry(str(found.path), skipped=found.note, started=time.time())
     if progress is not None:
         progress(found.path)
     return check_one(found.path, found_in_folder=not found.named)
 
 
-def run_gate(paths: Iterable[str | os.PathLike[str]],
-             progress: Callable[[Path], None] | None = None) -> list[GateEntry]:
+def run_gate(paths: Iterable[str | os.PathLike[str]], progress: Callable[[Path], None] | None = None,
+             jobs: int = 1) -> list[GateEntry]:
     """`GateEntry` of every entry under ``paths`` (see `walk`), in order; a folder whose TOML files are all
     skipped adds an error entry (it holds no design).
 
-    ``progress``, if given, is called with each path before it is checked.
+    ``progress``, if given, is called with each path once it is judged (serially: before). ``jobs``: worker
+    processes (`judge_in_parallel`; 0: one per core).
     """
-    return judge(walk(paths), progress)
+    return judge(walk(paths), progress, jobs)
 
 
-def judge(walked: list[tuple[Path, list[Found]]],
-          progress: Callable[[Path], None] | None = None) -> list[GateEntry]:
+def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], None] | None = None,
+          jobs: int = 1) -> list[GateEntry]:
     """`GateEntry` of every entry of a `walk` (see `run_gate`)."""
+    items = [item for _, found in walked for item in found]
+    workers = min(worker_count(jobs), sum(f.error is None and f.note is None for f in items))
+    if workers > 1:
+        flat = iter(judge_in_parallel(items, workers, progress))
+    else:
+        flat = (_judge(item, progress) for item in items)
     entries = []
     for root, found in walked:
-        judged = [_judge(item, progress) for item in found]
+        judged = [next(flat) for _ in found]
         if root.is_dir() and not any(e.skipped is None for e in judged):
             skipped = sum(e.skipped is not None for e in judged)
             judged.append(GateEntry(str(root), error=f"holds no design file ({skipped} entr"
-                                                     f"{'y' if skipped == 1 else 'ies'} skipped)"))
+                                                     f"{'y' if skipped == 1 else 'ies'} skipped)",
+                                    started=time.time()))
         entries.extend(judged)
     return entries
+
+
+def worker_count(jobs: int) -> int:
+    """The worker processes ``jobs`` asks for (`lincoulomb.core.workers.worker_count`; 0: one per core)."""
+    from ..core.workers import worker_count as count
+
+    if jobs < 0:
+        raise ParameterError("-j", f"is {jobs}; give a number of worker processes (0: one per core)")
+    return count(jobs)
+
+
+def _judge_detached(found: Found) -> GateEntry:
+    """`_judge` in a worker process: the entry without what cannot be sent back."""
+    return _judge(found, None).detached()
+
+
+def judge_in_parallel(items: list[Found], workers: int, progress: Callable[[Path], None] | None = None,
+                      work: Callable[[Found], GateEntry] = _judge_detached) -> list[GateEntry]:
+    """`GateEntry` of each of ``items``, in order, the design files judged by ``work`` in ``workers``
+    processes (`lincoulomb.core.workers.run_in_workers`). A design whose worker dies, alone as well as with
+    the others, fails with the reason (status 1); the others keep their verdicts."""
+    from ..core.workers import Died, run_in_workers
+
+    out: list[GateEntry | None] = [None] * len(items)
+    todo = []
+    for k, item in enumerate(items):
+        if item.error is not None or item.note is not None:
+            out[k] = _judge(item, None)
+        else:
+            todo.append(k)
+
+    def finished(index: int, entry: object) -> None:
+        if progress is not None:
+            progress(items[todo[index]].path)
+
+    for k, result in zip(todo, run_in_workers(work, [items[k] for k in todo], workers, finished)):
+        out[k] = GateEntry(str(items[k].path), failure=result.reason) if isinstance(result, Died) else result
+    return [entry for entry in out if entry is not None]
 
 
 def gate_status(entries: Iterable[GateEntry]) -> int:

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..core.timing import timed
 from ..core.verdict import Requirement, Verdict
 from .charges import charge_bound, design_charges
 from .shape import effective_mu
@@ -144,7 +145,8 @@ def analyze_invariant(design, simulate=True):
     verification = None
     if simulate:
         settings = design.verification
-        verification = verify_design(shape, charges.products, settings.periods, settings.samples_per_period)
+        with timed("verification"):
+            verification = verify_design(shape, charges.products, settings.periods, settings.samples_per_period)
         dev = verification.deviations
         stab = verification.stability
         note = (f"; the shape is open-loop unstable (Floquet multiplier {stab.largest:.3g} per period, "

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.timing import timed
 from ..core.verdict import Requirement
 
 __all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_errors", "hold_requirements", "floquet_requirement",
@@ -243,34 +244,40 @@ def analyze_control(design, charges, capture=None):
             check_charge_bound(plant, design.max_abs_charge)
     except ParameterError as exc:
         return ControlResult(s, h, plant, error=exc.message)
-    sm = sampled_model(plant, s.steps)
-    weights = s.weights() or bryson_weights(plant, allowed, s.charge_margin)
-    law = design_hold_law(plant, s.steps, allowed, s.charge_margin, design.max_abs_charge, s.method, weights,
-                          s.momentum_feedforward, s.bending_damper, sampled=sm)
+    with timed("control.law"):
+        sm = sampled_model(plant, s.steps)
+        weights = s.weights() or bryson_weights(plant, allowed, s.charge_margin)
+        law = design_hold_law(plant, s.steps, allowed, s.charge_margin, design.max_abs_charge, s.method, weights,
+                              s.momentum_feedforward, s.bending_damper, sampled=sm)
     reduced = continuous = radius = offset = None
-    if not shape.elliptic:
-        model = circular_model(plant)
-        report = controllability(model)
-        uncontrollable = tuple(uncontrollable_summary(report))
-        reachability = {"reachability_rank": report.kalman_rank, "reduced_rank": report.reduced_rank,
-                        "phase_controllable": report.phase_controllable}
-        reduced = reduced_model(model)
-        continuous = lqr_design(reduced, *weights)
-        radius = sampled_spectral_radius(reduced, continuous.gain, sm.dt)
-        offset = sampled_momentum_offset(sm, law.gains[0])
-    else:
-        reachability = periodic_controllability(sm)
-        uncontrollable = tuple(reachability["modes"])
+    with timed("control.closed_loop"):
+        if not shape.elliptic:
+            model = circular_model(plant)
+            report = controllability(model)
+            uncontrollable = tuple(uncontrollable_summary(report))
+            reachability = {"reachability_rank": report.kalman_rank, "reduced_rank": report.reduced_rank,
+                            "phase_controllable": report.phase_controllable}
+            reduced = reduced_model(model)
+            continuous = lqr_design(reduced, *weights)
+            radius = sampled_spectral_radius(reduced, continuous.gain, sm.dt)
+            offset = sampled_momentum_offset(sm, law.gains[0])
+        else:
+            reachability = periodic_controllability(sm)
+            uncontrollable = tuple(reachability["modes"])
     cases = h.cases()
-    runs = simulate_hold(law, np.column_stack([perturbed_state(plant, **kw) for kw in cases.values()]), h.periods)
+    with timed("control.cases"):
+        runs = simulate_hold(law, np.column_stack([perturbed_state(plant, **kw) for kw in cases.values()]),
+                             h.periods)
     held = tuple(HoldCase(name, dict(kw), perturbation_size(plant, **kw), run, hold_metrics(law, run, LAST_PERIODS))
                  for (name, kw), run in zip(cases.items(), runs))
 
     @lru_cache(maxsize=1)
     def open_loop():
-        return simulate_hold(law, perturbed_state(plant, **cases["in-plane"]), h.periods, open_loop=True)[0]
+        with timed("control.open_loop"):
+            return simulate_hold(law, perturbed_state(plant, **cases["in-plane"]), h.periods, open_loop=True)[0]
 
     @lru_cache(maxsize=1)
+    @timed("control.capture")
     def search_capture():
         case = cases["in-plane"]
         hi = _capture_limit(plant, case)

@@ -153,16 +153,18 @@ def equal_magnitude_gammas(nominal, null):
     """
     nominal = np.asarray(nominal, dtype=float)
     null = np.asarray(null, dtype=float)
-    out = []
+    found = []
     for i, j, a, b in EQUAL_MAGNITUDE_PAIRS:
         for s in (1, -1):
             den = null[a] - s * null[b]
             if den == 0.0 or abs(den) <= 1e-14 * (abs(null[a]) + abs(null[b])):
                 continue
-            g = float((s * nominal[b] - nominal[a]) / den)
-            value = max_abs_charge(nominal, null, g)
-            out.append(GammaCandidate(g, (i, j), s, math.isfinite(value), value))
-    return out
+            found.append(((i, j), s, float((s * nominal[b] - nominal[a]) / den)))
+    if not found:
+        return []
+    values = max_abs_charge(nominal, null, np.array([g for _, _, g in found]))   # all six at once
+    return [GammaCandidate(g, craft, s, math.isfinite(value), float(value))
+            for (craft, s, g), value in zip(found, values)]
 
 
 def degenerate_solution(nominal, null):

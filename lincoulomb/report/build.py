@@ -7,6 +7,7 @@ judges a requirement.
 """
 
 import platform
+from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 
 from ..core.document import Report, Section, Table
@@ -17,7 +18,7 @@ from ..core.text import one_line
 from .render import html_page, markdown
 
 __all__ = ["PACKAGES", "software_versions", "steps", "make_report", "report_files", "write_report",
-           "requirements_section"]
+           "requirements_section", "BuiltReport", "build_report"]
 
 PACKAGES = ("lincoulomb", "numpy", "scipy", "control", "casadi", "osqp", "sympy", "matplotlib")
 
@@ -83,3 +84,41 @@ def write_report(report, out, design_path=None):
     """
     with OutputDirectory(out, "report", [] if design_path is None else [design_path]) as folder:
         return folder.publish(report_files(report))
+
+
+@dataclass(frozen=True)
+class BuiltReport:
+    """The files of one design's report, made away from where they are written (``report -j``).
+
+    Attributes
+    ----------
+    name : str
+        The design's name.
+    passed : bool
+        Its verdict.
+    files : dict
+        {name: bytes} (`report_files`).
+    figures : int
+        How many of them are figures.
+    warnings : tuple of str
+        What the report says before it starts (an alternative that cannot be compared).
+    """
+
+    name: str
+    passed: bool
+    files: dict
+    figures: int
+    warnings: tuple = ()
+
+
+def build_report(file):
+    """The `BuiltReport` of a design file already read (`lincoulomb.core.designfile.DesignFile`): load,
+    evaluate, make the report and its files, as ``lincoulomb report`` does for one design."""
+    from ..design import evaluate
+    from ..design.registry import detect
+
+    design = detect(file.data).load(file.data, file.path)
+    evaluation = evaluate(design, file)
+    warnings = tuple(getattr(evaluation.analysis, "warnings", ()))
+    report = make_report(evaluation)
+    return BuiltReport(evaluation.name, evaluation.passed, report_files(report), len(report.figures()), warnings)

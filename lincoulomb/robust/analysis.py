@@ -8,8 +8,8 @@ Carlo study of its ``[uncertainty]`` (`lincoulomb.robust.montecarlo`) and the ve
 """
 
 import math
-from functools import cached_property
 
+from ..core.timing import timed_property
 from ..core.verdict import Requirement, Verdict
 
 __all__ = ["RobustAnalysis"]
@@ -30,6 +30,9 @@ class RobustAnalysis(Verdict):
         ``progress(done, total)`` after each Monte Carlo chunk.
     """
 
+    #: The analyses' names in the timings of an evaluation (`lincoulomb.core.timing`).
+    timing_prefix = "robust."
+
     def __init__(self, design, samples=None, seed=None, scheduler=None, progress=None):
         self.design = design
         self.samples, self.seed, self.scheduler, self.progress = samples, seed, scheduler, progress
@@ -39,28 +42,28 @@ class RobustAnalysis(Verdict):
         """The analyses computed so far."""
         return tuple(n for n in ("parametric", "offset", "sampling", "montecarlo") if n in self.__dict__)
 
-    @cached_property
+    @timed_property
     def parametric(self):
         """The `lincoulomb.robust.parametric.ParametricResult`."""
         from .parametric import parametric_analysis
 
         return parametric_analysis(self.design)
 
-    @cached_property
+    @timed_property
     def offset(self):
         """The `lincoulomb.robust.offset.OffsetResult`, None when the nominal loop is unstable."""
         from .offset import offset_study
 
         return offset_study(self.design) if self.stable else None
 
-    @cached_property
+    @timed_property
     def sampling(self):
         """The `lincoulomb.robust.sampled.SamplingResult`, None when the continuous loop is unstable."""
         from .sampled import sampling_analysis
 
         return sampling_analysis(self.design) if self.stable else None
 
-    @cached_property
+    @timed_property
     def montecarlo(self):
         """The `lincoulomb.robust.montecarlo.MonteCarloResult`; None without ``[uncertainty]`` or ``samples``."""
         if self.design.uncertainty is None and self.samples is None:
@@ -69,7 +72,7 @@ class RobustAnalysis(Verdict):
 
         return monte_carlo(self.design, self.samples, self.seed, self.scheduler, progress=self.progress)
 
-    @cached_property
+    @timed_property
     def stable(self):
         """Whether the nominal continuous closed loop is asymptotically stable (Routh-Hurwitz)."""
         from ..lti.routh import routh_array
@@ -77,7 +80,7 @@ class RobustAnalysis(Verdict):
 
         return routh_array(closed_loop_polynomial(self.design.law)).stable
 
-    @cached_property
+    @timed_property
     def requirements(self):
         """Verdicts: nominal stability (continuous, and sampled at the design's period), then the
         ``[requirements]`` ``min_debye_length_m``, ``min_control_period_s`` and ``min_success_rate`` set."""

@@ -20,12 +20,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..core.errors import DesignFileError, SimulationError
+from ..core.timing import timed_property
 from ..core.verdict import Requirement, Verdict
 from .compare import ComparisonRow, candidates, compare_row, on_common_terms
 from ..core.fmt import num
@@ -94,7 +94,7 @@ class TetherAnalysis(Verdict):
         self._given = None if alternatives is None else (tuple(alternatives), tuple(missing))
         self._load = load
 
-    @cached_property
+    @timed_property
     def _alternatives(self) -> tuple[tuple[tuple[str, TetherDesign], ...], tuple[str, ...]]:
         if self._given is not None:
             return self._given
@@ -132,14 +132,14 @@ class TetherAnalysis(Verdict):
                                           "requirements"), rows))
         return tables
 
-    @cached_property
+    @timed_property
     def linear(self) -> TimeHistory:
         """The linear closed-loop response (`lincoulomb.tether.response.linear_response`)."""
         from .response import linear_response
 
         return linear_response(self.design)
 
-    @cached_property
+    @timed_property
     def _nonlinear(self) -> tuple[TimeHistory | None, str | None]:
         from .nonlinear.simulate import nonlinear_response
 
@@ -158,21 +158,21 @@ class TetherAnalysis(Verdict):
         """Why the nonlinear simulation failed (None when it ran)."""
         return self._nonlinear[1]
 
-    @cached_property
+    @timed_property
     def check(self) -> CheckResult:
         """The `lincoulomb.tether.check.CheckResult`: Routh-Hurwitz, poles, margins and their verdicts."""
         from .check import check_design
 
         return check_design(self.design, self.linear)
 
-    @cached_property
+    @timed_property
     def nyquist(self) -> NyquistTest:
         """The Nyquist criterion on the loop broken at the charge input (`lincoulomb.tether.stability.NyquistTest`)."""
         from .stability import nyquist_test
 
         return nyquist_test(self.design.law)
 
-    @cached_property
+    @timed_property
     def loop_response(self) -> Any:
         """python-control's frequency response of the loop broken at the charge input, 0.01 to 100 Ω
         (`lincoulomb.tether.stability.loop_frequency_response`), for a Bode plot."""
@@ -180,7 +180,7 @@ class TetherAnalysis(Verdict):
 
         return loop_frequency_response(self.design.law)
 
-    @cached_property
+    @timed_property
     def stability_region(self) -> StabilityRegion:
         """The PD gain plane with the design, the optimum and the compared laws
         (`lincoulomb.tether.region.stability_region`; runs the comparison if it has not run yet)."""
@@ -188,14 +188,14 @@ class TetherAnalysis(Verdict):
 
         return stability_region(self)
 
-    @cached_property
+    @timed_property
     def validation(self) -> Validation:
         """Linear against nonlinear (`lincoulomb.tether.validation.Validation`)."""
         from .validation import compare_models
 
         return compare_models(self.design, self.linear, self.nonlinear)
 
-    @cached_property
+    @timed_property
     def residual(self) -> ResidualStudy | None:
         """The residual study (`lincoulomb.tether.validation.ResidualStudy`), None if a run failed."""
         from .validation import residual_study
@@ -207,14 +207,14 @@ class TetherAnalysis(Verdict):
         except SimulationError:
             return None
 
-    @cached_property
+    @timed_property
     def root_locus(self) -> RootLocusStudy:
         """The root-locus study of the gains (`lincoulomb.tether.rootlocus.RootLocusStudy`)."""
         from .rootlocus import root_locus_study
 
         return root_locus_study(self.design.law)
 
-    @cached_property
+    @timed_property
     def saturation(self) -> SaturationStudy | None:
         """The charge-bound study with its capture search (`lincoulomb.tether.saturation.SaturationStudy`), None
         without a bound."""
@@ -224,7 +224,7 @@ class TetherAnalysis(Verdict):
 
         return saturation_study(self.design, linear=self.linear, nonlinear=self._nonlinear)
 
-    @cached_property
+    @timed_property
     def comparison(self) -> list[ComparisonRow]:
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
         designs = [(self.design.name, self.design)] + list(self.alternatives)

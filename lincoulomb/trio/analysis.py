@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.timing import timed
 from ..core.verdict import Requirement, Verdict
 
 __all__ = ["TrioCase", "TrioResult", "analyze_trio", "LAST_ORBITS"]
@@ -202,7 +203,8 @@ def analyze_trio(design, capture=None):
     from .nonlinear import initial_state, trio_capture, metrics, nonlinear_model, perturbation_size, simulate
 
     t, c, h = design.tether, design.control, design.hold
-    eq = equilibrium(t)
+    with timed("equilibrium"):
+        eq = equilibrium(t)
     model = hill_model(t, eq.products)
     a, b = model.linearize()
     a_fd, b_fd = finite_difference_model(model)
@@ -229,23 +231,28 @@ def analyze_trio(design, capture=None):
     weights = (np.diag(c.q_weights), np.diag(c.r_weights)) if c.q_weights is not None else \
         bryson_weights(t, eq.charges, model.product_scale, c.max_separation_error, c.along_track_error,
                        c.charge_margin)
-    law = lqr_law(model, weights, c.steps, q_max)
+    with timed("control.law"):
+        law = lqr_law(model, weights, c.steps, q_max)
     k_full = law.continuous_gain
-    closed = stability(a, b, k_full)
+    with timed("control.closed_loop"):
+        closed = stability(a, b, k_full)
     closed = {key: closed[key] for key in ("characteristic_polynomial", "routh_verdict", "routh_rhp_roots",
                                            "max_real")}
     nl = nonlinear_model(t, model.product_scale)
     cases = h.cases()
-    runs = simulate(nl, law, eq, np.column_stack([initial_state(t, **kw) for kw in cases.values()]), h.orbits)
+    with timed("control.cases"):
+        runs = simulate(nl, law, eq, np.column_stack([initial_state(t, **kw) for kw in cases.values()]), h.orbits)
     held = tuple(TrioCase(name, dict(kw), perturbation_size(t, **kw), run, metrics(t, run, LAST_ORBITS))
                  for (name, kw), run in zip(cases.items(), runs))
     @lru_cache(maxsize=1)
     def open_loop():
-        return simulate(nl, law, eq, initial_state(t, **cases["in-plane"]), h.orbits, open_loop=True)[0]
+        with timed("control.open_loop"):
+            return simulate(nl, law, eq, initial_state(t, **cases["in-plane"]), h.orbits, open_loop=True)[0]
 
     sep, pitch, bend = design.limits.resolved(t, c)
 
     @lru_cache(maxsize=1)
+    @timed("control.capture")
     def search_capture():
         case = cases["in-plane"]
         hi = _capture_limit(t, case)
