@@ -8,6 +8,7 @@ from ..core.errors import ParameterError
 from ..core.output import OutputDirectory
 from ..core.progress import Progress
 from ..core.text import one_line
+from ..core.workers import Died, run_in_workers, worker_count
 from .common import jobs_count
 
 NAME = "report"
@@ -56,8 +57,6 @@ def run(args):
         folders = [stack.enter_context(OutputDirectory(target, NAME, [item.file], wait=args.wait, names=FILES,
                                                        complete=False, default=args.out is None))
                    for target, item in zip(targets, loaded)]       # every destination, before computing
-        from ..core.workers import worker_count
-
         workers = min(worker_count(args.jobs), len(loaded))
         if workers > 1:
             return _in_workers(args, folders, loaded, workers)
@@ -88,7 +87,6 @@ def _in_workers(args, folders, loaded, workers):
     in the designs' order."""
     import sys
 
-    from ..core.workers import Died, run_in_workers
     from ..report.build import build_report
 
     progress = Progress(len(loaded), enabled=None if not args.quiet else False, desc=NAME)

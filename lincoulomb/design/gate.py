@@ -45,6 +45,7 @@ from typing import Any
 
 from ..core.designfile import read_design_file
 from ..core.errors import ParameterError, SimulationError
+from ..core import workers
 from ..core.text import one_line
 from ..core.verdict import Requirement
 from .evaluation import Evaluation, evaluate
@@ -317,9 +318,9 @@ def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], Non
           jobs: int = 1) -> list[GateEntry]:
     """`GateEntry` of every entry of a `walk` (see `run_gate`)."""
     items = [item for _, found in walked for item in found]
-    workers = min(worker_count(jobs), sum(f.error is None and f.note is None for f in items))
-    if workers > 1:
-        flat = iter(judge_in_parallel(items, workers, progress))
+    count = min(worker_count(jobs), sum(f.error is None and f.note is None for f in items))
+    if count > 1:
+        flat = iter(judge_in_parallel(items, count, progress))
     else:
         flat = (_judge(item, progress) for item in items)
     entries = []
@@ -336,11 +337,9 @@ def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], Non
 
 def worker_count(jobs: int) -> int:
     """The worker processes ``jobs`` asks for (`lincoulomb.core.workers.worker_count`; 0: one per core)."""
-    from ..core.workers import worker_count as count
-
     if jobs < 0:
         raise ParameterError("-j", f"is {jobs}; give a number of worker processes (0: one per core)")
-    return count(jobs)
+    return workers.worker_count(jobs)
 
 
 def _judge_detached(found: Found) -> GateEntry:
@@ -348,13 +347,11 @@ def _judge_detached(found: Found) -> GateEntry:
     return _judge(found, None).detached()
 
 
-def judge_in_parallel(items: list[Found], workers: int, progress: Callable[[Path], None] | None = None,
+def judge_in_parallel(items: list[Found], count: int, progress: Callable[[Path], None] | None = None,
                       work: Callable[[Found], GateEntry] = _judge_detached) -> list[GateEntry]:
-    """`GateEntry` of each of ``items``, in order, the design files judged by ``work`` in ``workers``
+    """`GateEntry` of each of ``items``, in order, the design files judged by ``work`` in ``count``
     processes (`lincoulomb.core.workers.run_in_workers`). A design whose worker dies, alone as well as with
     the others, fails with the reason (status 1); the others keep their verdicts."""
-    from ..core.workers import Died, run_in_workers
-
     out: list[GateEntry | None] = [None] * len(items)
     todo = []
     for k, item in enumerate(items):
@@ -367,8 +364,9 @@ def judge_in_parallel(items: list[Found], workers: int, progress: Callable[[Path
         if progress is not None:
             progress(items[todo[index]].path)
 
-    for k, result in zip(todo, run_in_workers(work, [items[k] for k in todo], workers, finished)):
-        out[k] = GateEntry(str(items[k].path), failure=result.reason) if isinstance(result, Died) else result
+    for k, result in zip(todo, workers.run_in_workers(work, [items[k] for k in todo], count, finished)):
+        died = isinstance(result, workers.Died)
+        out[k] = GateEntry(str(items[k].path), failure=result.reason) if died else result
     return [entry for entry in out if entry is not None]
 
 
