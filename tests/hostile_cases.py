@@ -777,6 +777,9 @@ def _keys(cases):
     _case(cases, id="key-n-alpha-and-c1-c2", cls="key", kind="tether", base=T,
           doc=mutate(T, (set_, "control.c1", 12.0, True), (set_, "control.c2", 4.0, True)),
           keys="control.c1|control.c2|control.n")
+    _case(cases, id="key-lqr-weights-and-bryson", cls="key", kind="tether", base=LQR,
+          doc=mutate(LQR, (set_, "control.q_diag", [1.0, 0.0, 1.0, 0.0], True), (set_, "control.r", 1.0, True)),
+          keys=("control.max_dL_m", "q_diag", "max_psi_rad", "max_dQ_C2", "not both"))
 
 
 # wrong-type variants: (label, value factory)

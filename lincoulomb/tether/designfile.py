@@ -165,7 +165,13 @@ def _law(t, formation):
             if t.has(key):
                 raise t.error(key, "is a PD key; law = \"lqr\" takes q_diag and r, or max_dL_m, max_psi_rad and "
                                    "max_dQ_C2")
-        if t.has("q_diag") or t.has("r"):
+        weights = [key for key in ("q_diag", "r") if t.has(key)]
+        bryson = [key for key in ("max_dL_m", "max_psi_rad", "max_dQ_C2") if t.has(key)]
+        if weights and bryson:
+            raise t.error(bryson[0], f"is a Bryson limit and the file also sets {' and '.join(weights)}; give "
+                                     "either the weights q_diag and r or the Bryson limits max_dL_m, max_psi_rad "
+                                     "and max_dQ_C2, not both")
+        if weights:
             from .laws import LQRLaw
 
             return LQRLaw.from_weights(t.numbers("q_diag", required=True, count=4, minimum=0.0, maximum=1e12),
