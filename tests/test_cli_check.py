@@ -160,7 +160,8 @@ def test_unstable_design_has_no_gain_margin_interval(capsys, write_design):
 
 @pytest.mark.parametrize("args", [["check", "natarajan2006.toml"], ["simulate", "natarajan2006.toml", "--model",
                                   "linear", "--orbits", "0.5"], ["compare", "natarajan2006.toml", "--no-builtin"],
-                                  ["barycenter", "schaub-kim-table1.toml"]])
+                                  ["barycenter", "schaub-kim-table1.toml"], ["invariant", "hogan2010-circular.toml"],
+                                  ["robust", "natarajan2006.toml", "--samples", "8"]])
 def test_text_output_falls_back_to_ascii_where_the_terminal_cannot_show_unicode(tmp_path, args):
     import os
     import subprocess

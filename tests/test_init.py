@@ -112,3 +112,17 @@ def test_a_template_that_does_not_load_is_never_written(tmp_path, monkeypatch, c
     assert main(["init", "tether", "x"]) == 3
     assert "formaton" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_without_out_a_message_names_the_default_file_not_the_flag(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "x.toml").write_text("precious")
+    assert main(["init", "tether", "x"]) == 2
+    assert capsys.readouterr().err == ("lincoulomb init: error: output file: x.toml exists; lincoulomb init never "
+                                       "overwrites a file; it is the default (no --out given): choose another with "
+                                       "--out FILE\n")
+    assert main(["init", "tether", "x", "--out", "x.toml"]) == 2
+    assert capsys.readouterr().err == "lincoulomb init: error: --out: x.toml exists; lincoulomb init never overwrites a file\n"
+    assert (tmp_path / "x.toml").read_text() == "precious"
+    assert main(["init", "tether", "y"]) == 0
+    assert capsys.readouterr().out == "wrote y.toml: a two-craft tether design; edit it, then run `lincoulomb check y.toml`\n"

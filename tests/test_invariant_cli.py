@@ -64,6 +64,17 @@ def test_bound_below_optimum_exits_1_with_required_bound(capsys, write_design):
     assert len(err.strip().splitlines()) == 1
 
 
+def test_text_writes_units_and_symbols_alike(capsys, write_design):
+    """The charge bound's own words (an analysis's message) in μC like every other charge of the summary."""
+    code, out, _ = run(capsys, "invariant", write_design(CIRCULAR + "\n[charge]\nmax_abs_uC = 10.0\n"))
+    lines = out.splitlines()
+    assert code == 1 and "  charges q1, q2, q3 = [13.7937, -13.7937, 2.24898] μC (largest 13.7937 μC)" in lines
+    assert ("  charge bound: the shape cannot be held with |q| ≤ 10 μC: the smallest possible largest charge is "
+            "13.7937 μC; raise the bound by 3.79372 μC (37.9 %)") in lines
+    assert lines[0].startswith("design hogan2010-circular: circular collinear shape, χ = 0.5, masses [100, 75, 50] kg")
+    assert "uC" not in out and "C^2" not in out and "chi" not in out
+
+
 def test_bound_above_optimum_passes(capsys, write_design):
     path = write_design(CIRCULAR + "\n[charge]\nmax_abs_uC = 15.0\n")
     code, out, _ = run(capsys, "invariant", path, "--json")

@@ -82,7 +82,7 @@ def test_bound_below_the_equilibrium_charges_exits_1_with_the_reason(capsys, wri
                        "--json")
     d = json.loads(out)
     assert code == 1 and d["control"]["designed"] is False
-    assert "raise the bound by 1.79372 uC" in d["control"]["error"]
+    assert "raise the bound by 1.79372 μC" in d["control"]["error"]
     assert any(r["name"] == "hold_law" and not r["passed"] for r in d["requirements"])
 
 

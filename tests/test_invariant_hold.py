@@ -74,7 +74,7 @@ def test_a_bound_below_the_equilibrium_charges_fails_with_the_reason(circular):
     with pytest.raises(ParameterError) as err:
         design_hold_law(circular, q_max=0.9 * q0)
     assert err.value.field == "q_max"
-    assert "cannot be held" in err.value.message and "raise the bound by 1.37937 uC" in err.value.message
+    assert "cannot be held" in err.value.message and "raise the bound by 1.37937 μC" in err.value.message
     design_hold_law(circular, q_max=1.01 * q0)                       # just above: accepted
 
 

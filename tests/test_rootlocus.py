@@ -101,6 +101,25 @@ def test_rootlocus_cli_json(tmp_path, capsys):
     assert json.loads((tmp_path / "rootlocus.json").read_text()) == d
 
 
+def test_one_alpha_flag_takes_several_values_as_the_repeated_flag_does(tmp_path, capsys):
+    design = str(DESIGNS / "natarajan2006.toml")
+    assert main(["rootlocus", design, "--alpha", "2", "2.28", "3", "--json", "--out", str(tmp_path / "a")]) == 0
+    one = json.loads(capsys.readouterr().out)
+    assert main(["rootlocus", design, "--alpha", "2", "--alpha", "2.28", "--alpha", "3", "--json", "--out",
+                 str(tmp_path / "b")]) == 0
+    repeated = json.loads(capsys.readouterr().out)
+    assert one["alphas"] == repeated["alphas"] == [2.0, 2.28, 2.309401, 3.0]   # and the optimum's, 4/sqrt(3)
+    assert one["mode_decay_rates"] == repeated["mode_decay_rates"]
+
+
+def test_the_design_after_the_alpha_values_is_named_in_the_error(tmp_path, capsys):
+    code = main(["rootlocus", "--alpha", "2", "3", str(DESIGNS / "natarajan2006.toml"), "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and err.startswith("lincoulomb rootlocus: error: argument --alpha: '")
+    assert "natarajan2006.toml' is not a number" in err and "give the design file before it" in err
+    assert not (tmp_path / "o").exists()
+
+
 def test_closed_form_quartic_on_nearly_repeated_pairs():
     # two pole pairs with nearly equal real parts and frequencies: the ill-conditioned corner
     n = 3000

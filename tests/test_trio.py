@@ -110,7 +110,7 @@ def test_nonlinear_hold_with_point_mass_gravity():
 
 def test_bound_below_the_equilibrium_charges_fails_with_the_reason():
     eq = equilibrium(SYMMETRIC)
-    with pytest.raises(ParameterError, match="least largest equilibrium charge is 2.35463 uC"):
+    with pytest.raises(ParameterError, match="least largest equilibrium charge is 2.35463 μC"):
         check_charge_bound(eq, 0.95 * eq.max_abs_charge)
     check_charge_bound(eq, 1.001 * eq.max_abs_charge)
 
@@ -142,12 +142,37 @@ def test_cli_reports_the_tether_and_its_controller(capsys, write_design, tmp_pat
         assert (tmp_path / "out" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_cli_text_writes_the_symbols_in_unicode_and_falls_back_to_ascii(capsys, write_design):
+    from lincoulomb.cli.trio import render_text
+    from lincoulomb.core.fmt import ASCII
+    from lincoulomb.design import read_design
+    from lincoulomb.trio.analysis import analyze_trio
+
+    path = write_design(SHORT)
+    code, out, _ = run(capsys, "trio", path)
+    lines = out.splitlines()
+    assert code == 0 and lines[0] == ("design trio-geo: three craft on the orbit radial, masses [150, 150, 150] kg, "
+                                      "separations [25, 25] m, Ω = 7.2915e-05 rad/s")
+    assert lines[4].startswith("    in-plane det(λI − A) = [1, 0, -13, 0, -329, 0, 945, 0, 8748]: unstable")
+    assert lines[6] == "    modes [Ω]:"
+    assert ("      +0 ± 2j: tilt θ (rigid, the two-craft θ); oscillation, uncontrollable: restored by the gravity "
+            "gradient and the line tension, undamped") in lines
+    assert "C² (γ = -1.84809e-12 C², least largest charge; invariant shape at n = √3 Ω agrees" in lines[1]
+    for ascii_word in ("Omega", "theta", "psi", "uC", "C^2", "lI", "+-", "gamma", "sqrt"):
+        assert ascii_word not in out
+    ascii = render_text(analyze_trio(read_design(path, "trio").design), ASCII)
+    ascii.encode("ascii")
+    assert ascii.splitlines()[0].endswith("separations [25, 25] m, Omega = 7.2915e-05 rad/s")
+    assert "      +0 +- 2j: tilt theta (rigid, the two-craft theta); oscillation" in ascii
+    assert "invariant shape at n = sqrt(3) Omega agrees" in ascii
+
+
 def test_cli_bound_below_equilibrium_exits_1_with_the_reason(capsys, write_design):
     code, out, err = run(capsys, "trio", write_design(SHORT.replace("max_abs_uC = 3.061", "max_abs_uC = 2.0")),
                          "--json")
     d = json.loads(out)
     assert code == 1 and d["control"]["designed"] is False
-    assert "raise the bound by 0.35463 uC" in d["control"]["error"] and "FAILED" in err
+    assert "raise the bound by 0.35463 μC" in d["control"]["error"] and "FAILED" in err
 
 
 @pytest.mark.parametrize("old, new, key", [

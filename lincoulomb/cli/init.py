@@ -78,15 +78,19 @@ def _check_loads(kind, text, target):
         raise RuntimeError(f"the {kind.name} template loads as a {found.name} design")
 
 
-def _write_new(target, text):
-    """Create ``target`` with ``text``; never replaces anything. A partly written file is removed."""
+def _write_new(target, text, default=False):
+    """Create ``target`` with ``text``; never replaces anything. A partly written file is removed. ``default``:
+    the target is the default NAME.toml (no ``--out`` given), and a message about it says so."""
+    option, hint = (("output file", "; it is the default (no --out given): choose another with --out FILE")
+                    if default else ("--out", ""))
     try:
         handle = open(target, "x", encoding="utf-8")
     except FileExistsError:
-        raise ParameterError("--out", f"{one_line(target)} exists; lincoulomb init never overwrites a file") from None
+        raise ParameterError(option, f"{one_line(target)} exists; lincoulomb init never overwrites a file"
+                                     + hint) from None
     except OSError as exc:
         if exc.errno in _PATH_ERRORS:
-            raise ParameterError("--out", f"{one_line(target)} {_PATH_ERRORS[exc.errno]}") from None
+            raise ParameterError(option, f"{one_line(target)} {_PATH_ERRORS[exc.errno]}{hint}") from None
         raise OutputError(target, exc.strerror or exc) from None
     try:
         with handle:
@@ -106,7 +110,7 @@ def run(args):
         raise ParameterError("--out", "is empty; give a file name")
     text = template_text(kind, args.name, target)
     _check_loads(kind, text, target)
-    _write_new(target, text)
+    _write_new(target, text, default=args.out is None)
     try:
         read_design(target, kind.name)
     except DesignFileError as exc:

@@ -4,7 +4,7 @@ import sys
 
 from .common import add_output_options, output_directory
 from ..core.figures import png_bytes
-from ..core.fmt import vector, symbols
+from ..core.fmt import in_symbols, vector, symbols
 from ..core.output import dumps
 
 NAME = "invariant"
@@ -32,50 +32,53 @@ def _vec(values, spec=".5g"):
     return "[" + vector(values, spec) + "]"
 
 
-def render_text(result):
-    sym = symbols()
+def render_text(result, sym=None):
+    """The summary of an invariant-shape result, in the names ``sym`` of `lincoulomb.core.fmt.symbols` (those of
+    stdout by default)."""
+    sym = symbols() if sym is None else sym
     d = result.to_dict()
-    lines = [f"design {d['design']}: {d['orbit']} collinear shape, chi = {d['chi']:.6g}, "
+    chi, c2, le = sym["chi"], sym["C^2"], sym["le"]
+    lines = [f"design {d['design']}: {d['orbit']} collinear shape, {chi} = {d['chi']:.6g}, "
              f"masses {_vec(d['masses_kg'])} kg, period {d['period_s']:.6g} s (n = {d['mean_motion_rad_s']:.6g} rad/s)",
              f"  separations r12, r23: apoapsis {_vec(d['separations_m']['apoapsis'])} m, "
              f"periapsis {_vec(d['separations_m']['periapsis'])} m, e = {d['eccentricity']:.4g}",
              f"  semi-major axes a1, a2, a3 = {_vec(d['semi_major_axes_m'])} m",
-             f"  nominal products Q^12, Q^13, Q^23 = {_vec(d['charge_products_nominal_C2'])} C^2 (Eq. 23)",
-             f"  gamma = {d['gamma']:.6g} C^2 (Eq. 29; search {d['gamma_check']['bracketing_gamma_C2']:.6g}, "
+             f"  nominal products Q^12, Q^13, Q^23 = {_vec(d['charge_products_nominal_C2'])} {c2} (Eq. 23)",
+             f"  {sym['gamma']} = {d['gamma']:.6g} {c2} (Eq. 29; search {d['gamma_check']['bracketing_gamma_C2']:.6g}, "
              f"largest charge agrees to {abs(d['gamma_check']['relative_difference']):.1e})",
-             f"  products Q12, Q13, Q23 = {_vec(d['charge_products_C2'])} C^2",
+             f"  products Q12, Q13, Q23 = {_vec(d['charge_products_C2'])} {c2}",
              f"  charges q1, q2, q3 = {_vec(d['charges_uC'], '.6g')} {sym['uC']} (largest {d['max_abs_charge_uC']:.6g} {sym['uC']})"]
     if d["debye_length_m"] is not None:
         lines.append(f"  Debye length {d['debye_length_m']:.6g} m: "
                      + ("compensated in the charges" if d["shielding_compensated"]
                         else "not compensated (an elliptic shape is not invariant under shielding)"))
     if d["charge_bound"] is not None:
-        lines.append(f"  charge bound: {d['charge_bound']['message']}")
+        lines.append(f"  charge bound: {in_symbols(d['charge_bound']['message'], sym)}")
     v = d["verification"]
     if v is not None:
         s = v["stability"]
         lines.append(f"  verification (CVODES, {v['periods']:g} periods centred on the design state): "
-                     f"|r23/r12 - chi| <= {v['max_ratio_error']:.3g}, collinearity <= "
-                     f"{v['max_collinearity_error_m']:.3g} m, separation error <= {v['max_separation_error_m']:.3g} m")
+                     f"|r23/r12 {sym['minus']} {chi}| {le} {v['max_ratio_error']:.3g}, collinearity {le} "
+                     f"{v['max_collinearity_error_m']:.3g} m, separation error {le} {v['max_separation_error_m']:.3g} m")
         (a12, b12), (a23, b23) = v["separation_range_m"]["r12"], v["separation_range_m"]["r23"]
         lines.append(f"    r12 in [{a12:.6g}, {b12:.6g}] m, r23 in [{a23:.6g}, {b23:.6g}] m; "
                      f"energy drift {v['max_energy_drift_rel']:.2g}")
-        lines.append("    forward run, largest |r23/r12 - chi| per period: "
+        lines.append(f"    forward run, largest |r23/r12 {sym['minus']} {chi}| per period: "
                      + ", ".join(f"{p['max_ratio_error']:.2g}" for p in v["forward"]["per_period"])
-                     + ("" if v["forward"]["completed"] else f" (stopped: {v['forward']['error']})"))
+                     + ("" if v["forward"]["completed"] else f" (stopped: {in_symbols(v['forward']['error'], sym)})"))
         lines.append(f"    open loop {'unstable' if s['unstable'] else 'not unstable'}: Floquet multiplier "
                      f"{s['max_floquet_multiplier']:.4g} per period, e-folding time "
                      f"{s['e_folding_time_periods']:.3g} periods")
     if "control" in d:
         lines.extend(_control_lines(d["control"], sym))
-    lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(r.detail for r in result.failures))
+    lines.append("PASSED" if result.passed else "FAILED: " + "; ".join(in_symbols(r.detail, sym) for r in result.failures))
     return "\n".join(lines)
 
 
 def _control_lines(c, sym):
     """The controller and its nonlinear proof, for `render_text`."""
     if not c["designed"]:
-        return [f"  control: no hold law ({c['error']})"]
+        return [f"  control: no hold law ({in_symbols(c['error'], sym)})"]
     lines = [f"  control: {c['law']}, every {c['control_period_s']:.6g} s ({c['steps_per_period']} steps per period), "
              f"{c['weights']} weights (separation error {c['max_separation_error_m']:.3g} m, charge margin "
              f"{c['charge_margin']:.3g}), charges within {c['charge_bound_uC']:.6g} {sym['uC']}",
@@ -97,15 +100,16 @@ def _control_lines(c, sym):
     lines.append(f"    nonlinear proof, {nl['periods']:g} periods, errors over the last {nl['last_periods']:g}:")
     for case in nl["cases"]:
         if not case["completed"]:
-            lines.append(f"      {case['name']}: stopped: {case['error']}")
+            lines.append(f"      {case['name']}: stopped: {in_symbols(case['error'], sym)}")
             continue
         lines.append(f"      {case['name']}: separation {case['max_separation_error_m']:.3g} m, line distance "
                      f"{case['max_collinearity_error_m']:.3g} m (in plane {case['max_collinearity_in_plane_m']:.3g}),"
-                     f" |r23/r12 - chi| {case['max_ratio_error']:.3g}, peak |q| {case['max_abs_charge_uC']:.6g} "
+                     f" |r23/r12 {sym['minus']} {sym['chi']}| {case['max_ratio_error']:.3g}, peak |q| {case['max_abs_charge_uC']:.6g} "
                      f"{sym['uC']}, saturated {100 * case['saturated_fraction']:.3g} %")
     ol = c["open_loop"]
     lines.append(f"    open loop from the in-plane case: separation error {ol['max_separation_error_m']:.3g} m"
-                 + (f", stopped after {ol['completed_periods']:.3g} periods ({ol['error']})" if ol["error"] else ""))
+                 + (f", stopped after {ol['completed_periods']:.3g} periods ({in_symbols(ol['error'], sym)})" if ol["error"]
+                    else ""))
     cap = c["capture"]
     if cap is not None:
         if cap["largest_perturbation_m"] is None:
@@ -160,6 +164,6 @@ def run(args):
     print(dumps(data) if args.json else render_text(result))
     if not result.passed:
         for r in result.failures:
-            print(f"lincoulomb {NAME}: FAILED: {r.detail}", file=sys.stderr)
+            print(f"lincoulomb {NAME}: FAILED: {in_symbols(r.detail, symbols(sys.stderr))}", file=sys.stderr)
         return 1
     return 0

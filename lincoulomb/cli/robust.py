@@ -3,7 +3,7 @@
 from .common import add_output_options, output_directory
 from ..core.errors import ParameterError
 from ..core.figures import png_bytes
-from ..core.fmt import num, vector, verdict, symbols
+from ..core.fmt import in_symbols, num, vector, verdict, symbols
 from ..core.output import dumps
 from ..core.text import one_line
 from ..core.progress import Progress
@@ -50,10 +50,17 @@ class _Bar:
             self.bar.close()
 
 
+def _with_unit(value, unit, sym):
+    """A requirement's value or limit with its unit (a number only: not a verdict word or an absent value)."""
+    text = num(value, none=sym["none"])
+    number = isinstance(value, (int, float)) and not isinstance(value, bool)
+    return f"{text} {in_symbols(unit, sym)}" if unit and number else text
+
+
 def _text(analysis, d, sym):
     design = analysis.design
     p = d["parametric"]
-    lines = [f"design {design.name}: {design.law.describe()}",
+    lines = [f"design {design.name}: {design.law.describe(sym)}",
              "  Routh-Hurwitz in " + ", ".join(p["symbols"]) + ": " + "; ".join(p["reduced_conditions"])]
     if d["plasma_offset"] is not None:
         lam, why = analysis.min_debye_length()
@@ -91,15 +98,15 @@ def _text(analysis, d, sym):
         lines.append(f"    most influential ({sens['ranked_by']}, Spearman): "
                      + (", ".join(f"{n} {ranked[n]:+.3f}" for n in sens["most_influential"]) or "none")
                      + ("" if "derived" not in sens else
-                        f"; derived: effective gain k mu_r0/mu_r {num(sens['derived']['effective_gain'], '+.3f')}, "
+                        f"; derived: effective gain k {sym['mu']}_r0/{sym['mu']}_r {num(sens['derived']['effective_gain'], '+.3f')}, "
                         f"its distance from 1 {num(sens['derived']['effective_gain_error'], '+.3f')}"))
         for w in mc["worst"][:3]:
             params = ", ".join(f"{k}={v:.4g}" for k, v in w["parameters"].items())
             lines.append(f"    sample {w['index']}: {w['status']}, final-orbit max |{sym['dL']}| "
                          f"{num(w['final_orbit_max_abs_dL_m'], '.3g')} m ({params})")
-    lines.append("  requirement                value        limit        result")
+    lines.append("  requirement                value          limit          result")
     for r in analysis.requirements:
-        lines.append(f"    {r.name:<24} {num(r.value, none=sym['none']):<12} {num(r.limit, none=sym['none']):<12} "
+        lines.append(f"    {r.name:<24} {_with_unit(r.value, r.unit, sym):<14} {_with_unit(r.limit, r.unit, sym):<14} "
                      f"{verdict(r.passed)}")
     lines.append("PASSED" if analysis.passed else "FAILED: " + "; ".join(
         f"{r.name} ({r.detail or num(r.value)})" for r in analysis.failures))

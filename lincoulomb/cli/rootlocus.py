@@ -1,5 +1,6 @@
 """``lincoulomb rootlocus DESIGN.toml [--json] [--out DIR]``: the gain study of Sec. IV and Fig. 4."""
 
+import argparse
 import math
 from pathlib import Path
 
@@ -16,6 +17,15 @@ NAME = "rootlocus"
 FILES = ("rootlocus.png", "rootlocus.json")
 
 
+def _alpha(text):
+    """One value of ``--alpha``; a word that is no number is most likely the design written after the values."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{one_line(repr(text))} is not a number (--alpha takes every value up to the "
+                                         "next flag: give the design file before it)") from None
+
+
 def add_parser(sub):
     p = sub.add_parser(NAME, help="root-locus study of the PD gains and their optimum",
                        description="Loci of the four coupled poles as n sweeps (9, 20] for several alpha "
@@ -23,8 +33,9 @@ def add_parser(sub):
                                    "and the gains that maximize the slowest decay rate (CasADi NLP). "
                                    "Writes DIR/rootlocus.png and DIR/rootlocus.json.")
     p.add_argument("design", help="design file (TOML)")
-    p.add_argument("--alpha", type=float, action="append", help="alpha of a locus over n (repeatable; "
-                   "default 2 and 2.28)")
+    p.add_argument("--alpha", type=_alpha, nargs="+", action="extend", metavar="A",
+                   help="alpha of the loci over n, one or more values (--alpha 2 2.28 3; the flag may also be "
+                        "repeated; default 2 and 2.28)")
     add_output_options(p, "default: out/<design name>")
     p.add_argument("--json", action="store_true", help="print the study as JSON")
     add_quiet(p)

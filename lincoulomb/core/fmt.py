@@ -11,16 +11,20 @@
 import sys
 from typing import Any
 
-__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "UNICODE", "ASCII", "markdown_table",
-           "html_table"]
+__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "in_symbols", "UNICODE", "ASCII",
+           "markdown_table", "html_table"]
 
 #: What an absent value prints as.
 NONE = "—"
 
 UNICODE = {"uC": "μC", "uC2": "μC²", "Omega": "Ω", "C1": "C̃1", "C2": "C̃2", "psi": "ψ", "theta": "θ", "dL": "δL",
-           "deg": "°", "le": "≤", "none": NONE, "m3": "m³", "s2": "s²"}
+           "deg": "°", "le": "≤", "none": NONE, "m3": "m³", "s2": "s²", "C^2": "C²", "lambda": "λ", "sqrt": "√",
+           "pm": "±", "mu": "μ", "chi": "χ", "gamma": "γ", "minus": "−"}
 ASCII = {"uC": "uC", "uC2": "uC^2", "Omega": "Omega", "C1": "C~1", "C2": "C~2", "psi": "psi", "theta": "theta",
-         "dL": "dL", "deg": " deg", "le": "<=", "none": "-", "m3": "m^3", "s2": "s^2"}
+         "dL": "dL", "deg": " deg", "le": "<=", "none": "-", "m3": "m^3", "s2": "s^2", "C^2": "C^2", "lambda": "l",
+         "sqrt": "sqrt", "pm": "+-", "mu": "mu", "chi": "chi", "gamma": "gamma", "minus": "-"}
+#: The Unicode names in `in_symbols`' order: the longest first (μC² before μC before μ).
+_TO_ASCII = sorted(((UNICODE[k], ASCII[k]) for k in UNICODE), key=lambda pair: -len(pair[0]))
 
 
 def symbols(stream=None):
@@ -32,6 +36,21 @@ def symbols(stream=None):
     except (UnicodeEncodeError, LookupError):
         return ASCII
     return UNICODE
+
+
+def in_symbols(text, sym):
+    """``text`` (an analysis's words, written with `UNICODE` names) in the names ``sym`` of `symbols`: as it is for
+    `UNICODE`, with every Unicode name replaced by its ASCII one for `ASCII`.
+
+    >>> in_symbols("tilt θ, peak 2.4 μC, 1.2 μC²", ASCII)
+    'tilt theta, peak 2.4 uC, 1.2 uC^2'
+    """
+    text = str(text)
+    if sym is not ASCII:
+        return text
+    for unicode, ascii in _TO_ASCII:
+        text = text.replace(unicode, ascii)
+    return text
 
 
 def verdict(passed):

@@ -223,11 +223,11 @@ class ChargeBound:
 
     def message(self):
         if self.satisfied:
-            return (f"all charges within {self.bound * 1e6:.6g} uC for gamma in "
-                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C^2")
-        return (f"the shape cannot be held with |q| <= {self.bound * 1e6:.6g} uC: the smallest possible "
-                f"largest charge is {self.required * 1e6:.6g} uC; raise the bound by "
-                f"{self.shortfall * 1e6:.6g} uC ({100 * self.shortfall / self.bound:.3g} %)")
+            return (f"all charges within {self.bound * 1e6:.6g} μC for γ in "
+                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C²")
+        return (f"the shape cannot be held with |q| ≤ {self.bound * 1e6:.6g} μC: the smallest possible "
+                f"largest charge is {self.required * 1e6:.6g} μC; raise the bound by "
+                f"{self.shortfall * 1e6:.6g} μC ({100 * self.shortfall / self.bound:.3g} %)")
 
     def to_dict(self):
         return {"max_abs_uC": self.bound * 1e6, "required_uC": self.required * 1e6, "satisfied": self.satisfied,

@@ -40,9 +40,9 @@ def check_charge_bound(equilibrium, q_max):
     one-parameter family: no member of Q^ + gamma N fits, whatever the feedback."""
     need = equilibrium.max_abs_charge
     if q_max < need:
-        raise ParameterError("q_max", f"the tether cannot be held with |q| <= {q_max * 1e6:.6g} uC: the least "
-                                      f"largest equilibrium charge is {need * 1e6:.6g} uC; raise the bound by "
-                                      f"{(need - q_max) * 1e6:.6g} uC ({100 * (need - q_max) / q_max:.3g} %)")
+        raise ParameterError("q_max", f"the tether cannot be held with |q| ≤ {q_max * 1e6:.6g} μC: the least "
+                                      f"largest equilibrium charge is {need * 1e6:.6g} μC; raise the bound by "
+                                      f"{(need - q_max) * 1e6:.6g} μC ({100 * (need - q_max) / q_max:.3g} %)")
 
 
 @dataclass(frozen=True)

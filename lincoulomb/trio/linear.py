@@ -211,9 +211,9 @@ def mode_table(a, b, chi, rtol=1e-9):
         homothetic = float(sum(abs(v[c] * h[0] + v[3 + c] * h[1]) ** 2 for c in range(3)) / np.sum(mag**2))
         out = share["out_of_plane"] > 0.5
         if out:
-            name = "tilt theta (rigid, the two-craft theta)" if homothetic > 0.5 else "out-of-plane bend"
+            name = "tilt θ (rigid, the two-craft θ)" if homothetic > 0.5 else "out-of-plane bend"
         else:
-            name = ("stretch and pitch psi (homothetic: the two-craft dL and psi)" if homothetic > 0.5
+            name = ("stretch and pitch ψ (homothetic: the two-craft δL and ψ)" if homothetic > 0.5
                     else "ratio r23/r12 and in-plane bend")
         controllable = _rank(np.hstack([a - lam * np.eye(12), b]), rtol) == 12
         if lam.real > 1e-9:
