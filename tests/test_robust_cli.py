@@ -64,6 +64,25 @@ def test_passing_design_exits_0(capsys, write_design):
     assert "success 1, 95 % interval [0.6756, 1]" in out
 
 
+def test_text_names_the_units_and_which_actuator_error_each_gain_limit_is_for(capsys, write_design):
+    text = PAPER.split("[report]")[0].replace("orbits = 3.0", "orbits = 3.0\ncontrol_period_s = 600.0")
+    text = text.replace("max_settling_orbits = 1.5", "max_settling_orbits = 1.5\nmin_debye_length_m = 100.0\n"
+                        "min_control_period_s = 1800.0\nmin_success_rate = 0.5")
+    text += "\n[uncertainty]\nsamples = 8\ndL_m = [0.4, 0.6]\n"
+    code = main(["robust", str(write_design(text))])
+    lines = capsys.readouterr().out.splitlines()
+    assert code == 0
+    assert ("  actuator gain k: stable for k in (0.75, inf) with the error on the feedback part only (Q_eq + k δQ); on "
+            "the whole command (k Q, as the Monte Carlo draws it) for k > 0.9492 (below it no equilibrium: a fold at "
+            "δL = 3.125 m)") in lines
+    rows = lines[lines.index("  requirement                value          limit          result") + 1:-1]
+    assert rows == ["    asymptotic_stability     stable         stable         pass",
+                    "    sampled_stability        600 s          7777 s         pass",
+                    "    min_debye_length_m       77.86 m        100 m          pass",
+                    "    min_control_period_s     7777 s         1800 s         pass",
+                    "    min_success_rate         0.6756         0.5            pass"]
+
+
 @pytest.mark.parametrize("label,text,message", [
     ("std out of range", "[uncertainty]\nmass_rel_std = [0.5, 0.05]\n", "uncertainty.mass_rel_std: must be at most 0.1"),
     ("unknown key", "[uncertainty]\nsample = 10\n", "uncertainty.sample: unknown key; did you mean 'samples'?"),

@@ -30,6 +30,28 @@ def test_vacuum_offset_roots_in_closed_form():
     assert O.equilibrium_offset(0.0, -1.0, C1 / 3, 0.94) is None
 
 
+def test_a_gain_error_on_the_whole_command_loses_the_equilibrium_at_eq_o3_not_at_0_75():
+    k_star, x_star = O.command_gain_fold(C1 / 3)
+    assert (k_star, x_star) == (pytest.approx(729 / 768, abs=1e-15), pytest.approx(1 / 8, abs=1e-15))
+    k_num, x_num = O.min_command_gain(0.0, -1.0, PD)                 # continuation, Newton roots, CasADi poles
+    assert k_num == pytest.approx(k_star, abs=1e-9) and x_num == pytest.approx(x_star, abs=1e-5)
+    above = O.equilibrium_offset(0.0, -1.0, C1 / 3, 1.001 * k_star)
+    assert above is not None and np.max(O.offset_poles(above, 0.0, -1.0, PD, k=1.001 * k_star).real) < 0
+    assert O.equilibrium_offset(0.0, -1.0, C1 / 3, 0.999 * k_star) is None
+    # an error on the feedback part only keeps the equilibrium and the loop stable down to 9/C1 = 0.75
+    for k, stable in ((0.751, True), (0.9, True), (0.749, False)):
+        assert bool(np.linalg.eigvals(closed_loop_matrix(PD, 0.0, k)).real.max() < 0) is stable
+    # in a plasma, against a direct minimization of k(x) = (1 + x)^3 / ((1 + K_x x) f(r (1 + x))) over x
+    from scipy.optimize import minimize_scalar
+
+    r = 0.25
+    direct = minimize_scalar(lambda x: (1 + x) ** 3 / ((1 + C1 / 3 * x) * O.shielding(r * (1 + x))),
+                             bounds=(0.0, 0.5), method="bounded", options={"xatol": 1e-12})
+    k_r, x_r = O.min_command_gain(r, -1.0, PD)
+    assert k_r == pytest.approx(direct.fun, abs=1e-9) and x_r == pytest.approx(direct.x, abs=1e-4)
+    assert k_r == pytest.approx(0.98117, abs=1e-5)
+
+
 def test_offset_small_r_asymptotics():
     for r in (1e-3, 3e-3, 1e-2):
         x = O.equilibrium_offset(r, -1.0, C1 / 3)

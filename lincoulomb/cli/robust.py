@@ -65,9 +65,14 @@ def _text(analysis, d, sym):
     if d["plasma_offset"] is not None:
         lam, why = analysis.min_debye_length()
         k = p["actuator_gain_interval"]
-        lines.append(f"  stable down to a Debye length of {lam:.4g} m ({why}); actuator gain k in "
-                     + ("none" if k is None else f"({num(k[0])}, {num(k[1], none='inf')})"))
         o = d["plasma_offset"]
+        lines.append(f"  stable down to a Debye length of {lam:.4g} m ({why})")
+        lines.append("  actuator gain k: stable for k in "
+                     + ("none" if k is None else f"({num(k[0])}, {num(k[1], none='inf')})")
+                     + f" with the error on the feedback part only (Q_eq + k {sym['dQ']}); on the whole command "
+                     f"(k Q, as the Monte Carlo draws it) for k > {o['min_command_gain']:.4g}"
+                     + ("" if o["offset_at_min_command_gain_m"] is None else
+                        f" (below it no equilibrium: a fold at {sym['dL']} = {o['offset_at_min_command_gain_m']:.4g} m)"))
         law = "vacuum" if o["law_debye_length_m"] is None else f"{o['law_debye_length_m']:g} m"
         lines.append(f"  offset of the law (equilibrium charge for {law}): " + ", ".join(
             f"{r['debye_length_m']:.4g} m -> {num(r['offset_m'], '.3g', none='none held')}"

@@ -19,10 +19,10 @@ NONE = "—"
 
 UNICODE = {"uC": "μC", "uC2": "μC²", "Omega": "Ω", "C1": "C̃1", "C2": "C̃2", "psi": "ψ", "theta": "θ", "dL": "δL",
            "deg": "°", "le": "≤", "none": NONE, "m3": "m³", "s2": "s²", "C^2": "C²", "lambda": "λ", "sqrt": "√",
-           "pm": "±", "mu": "μ", "chi": "χ", "gamma": "γ", "minus": "−"}
+           "pm": "±", "mu": "μ", "chi": "χ", "gamma": "γ", "minus": "−", "dQ": "δQ"}
 ASCII = {"uC": "uC", "uC2": "uC^2", "Omega": "Omega", "C1": "C~1", "C2": "C~2", "psi": "psi", "theta": "theta",
          "dL": "dL", "deg": " deg", "le": "<=", "none": "-", "m3": "m^3", "s2": "s^2", "C^2": "C^2", "lambda": "l",
-         "sqrt": "sqrt", "pm": "+-", "mu": "mu", "chi": "chi", "gamma": "gamma", "minus": "-"}
+         "sqrt": "sqrt", "pm": "+-", "mu": "mu", "chi": "chi", "gamma": "gamma", "minus": "-", "dQ": "dQ"}
 #: The Unicode names in `in_symbols`' order: the longest first (μC² before μC before μ).
 _TO_ASCII = sorted(((UNICODE[k], ASCII[k]) for k in UNICODE), key=lambda pair: -len(pair[0]))
 

@@ -17,6 +17,18 @@ extra |Q| balances it. To first order, from Eq. (P6) about the shielded equilibr
 .. math::  x_1 = \frac{3\,(1 + f(r)\,q_0)}{3 f(r) K_x - s(r)}
            \;\approx\; \frac{3 r^2}{2(C_1 - 9)} \quad(\text{vacuum law, PD})                     (O2)
 
+An actuator gain error on the whole command (the craft realise k Q, as in the Monte Carlo) moves the
+equilibrium too, unlike one on the feedback part alone (k dQ, whose gain interval is Eq. P10 of
+`lincoulomb.robust.parametric`). In vacuum (O1) is :math:`(1 + x)^3 = k (K_x x - q_0)`: a root near
+nadir exists while k is at least the minimum of :math:`(1 + x)^3/(K_x x - q_0)`, reached at
+
+.. math::  x^* = \frac{K_x + 3 q_0}{2 K_x}, \qquad k^* = \frac{(1 + x^*)^3}{K_x x^* - q_0}          (O3)
+
+(a fold: the stable branch through x = 0 at k = 1 meets an unstable one). For Table 1 (K_x = 4,
+q0 = -1) x* = 1/8 and k* = 729/768 = 0.9492: the whole-command gain must stay above 0.949, not the
+0.75 of a feedback-only error. `command_gain_fold` is (O3), `min_command_gain` follows the branch
+numerically (any plasma).
+
 Following the branch through x = 0 as lambda falls, its equilibrium stays stable until a real
 pole of the linearization about it reaches 0: a fold (saddle-node) of (O1), below whose Debye
 length the law holds no formation at all and the craft drift apart. `holding_limit` finds it by
@@ -38,7 +50,7 @@ from .parametric import shielding, stiffness
 from .params import Uncertainty
 
 __all__ = ["law_charge", "equilibrium_residual", "first_order_offset", "equilibrium_offset", "offset_poles",
-           "holding_limit", "OffsetResult", "offset_study"]
+           "holding_limit", "command_gain_fold", "min_command_gain", "OffsetResult", "offset_study"]
 
 
 def law_charge(design):
@@ -152,6 +164,55 @@ def holding_limit(r0, q0, gain, r_max=50.0, steps=400):
     return math.inf, None
 
 
+def command_gain_fold(kx, q0=-1.0):
+    """(k*, x*) of Eq. (O3): the smallest gain on the whole command at which the vacuum law still holds a
+    nadir equilibrium, and that equilibrium's x = dL/L_ref; None when the law has no fold (K_x x* - q0 <= 0).
+
+    >>> command_gain_fold(4.0)                 # Table 1, C~1 = 12: K_x = C~1/3
+    (0.94921875, 0.125)
+    """
+    x = (kx + 3.0 * q0) / (2.0 * kx)
+    lever = kx * x - q0
+    if lever <= 0.0:
+        return None
+    return (1.0 + x) ** 3 / lever, x
+
+
+def _holds_at_gain(k, r, q0, gain, guess):
+    x = equilibrium_offset(r, q0, float(gain[2]), k=k, guess=guess)
+    if x is None or np.max(offset_poles(x, r, q0, gain, k=k).real) >= 0:
+        return None
+    return x
+
+
+def min_command_gain(r, q0, gain, steps=200):
+    """(k_min, x at k_min): the smallest gain on the whole command (the craft realise k Q) at which the law
+    holds a stable equilibrium, following the branch of Eq. (O1) from k = 1 down (Newton from the previous
+    root, poles by `offset_poles`) and bisecting (50 halvings) between the last holding and the first failing
+    k. (0.0, None) if it holds down to k = 1e-3; (1.0, None) if it does not hold at k = 1.
+
+    It agrees with the closed form `command_gain_fold` in vacuum (a test).
+    """
+    x = _holds_at_gain(1.0, r, q0, gain, 0.0)
+    if x is None:
+        return 1.0, None
+    previous = 1.0
+    for k in np.geomspace(1.0, 1e-3, steps)[1:]:
+        found = _holds_at_gain(k, r, q0, gain, x)
+        if found is None:
+            good, bad = previous, k
+            for _ in range(50):
+                mid = 0.5 * (good + bad)
+                trial = _holds_at_gain(mid, r, q0, gain, x)
+                if trial is None:
+                    bad = mid
+                else:
+                    good, x = mid, trial
+            return float(good), float(x)
+        previous, x = float(k), found
+    return 0.0, None
+
+
 @dataclass(frozen=True)
 class OffsetResult:
     """The separation the design's law holds in plasmas it was not designed for (`offset_study`).
@@ -165,6 +226,9 @@ class OffsetResult:
         ``first_order_m`` (Eq. O2), ``charge_product_ratio`` (Q/Q_ref held), ``slowest_decay_nd``.
     holding_debye_length : float
         Smallest Debye length at which the law holds a stable equilibrium [m] (0 if every one).
+    command_gain, command_gain_offset : float, float or None
+        Smallest gain on the whole command (the craft realise k Q) at which the law still holds a stable
+        equilibrium in the design's nominal plasma (`min_command_gain`), and that equilibrium's dL [m].
     checks : tuple of dict
         Nonlinear simulations (5 orbits from the nadir, theta = 0) against Eq. (O1).
     curve : dict
@@ -178,11 +242,14 @@ class OffsetResult:
     holding_offset: float | None
     checks: tuple
     curve: dict
+    command_gain: float = 0.0
+    command_gain_offset: float | None = None
 
     def to_dict(self):
         return {"law_debye_length_m": self.law_debye_length, "equation": "(1 + x)^3 + k*(q0 - K_x*x)*f(r*(1 + x)) = 0",
                 "offsets": list(self.rows), "min_holding_debye_length_m": self.holding_debye_length,
-                "offset_at_min_holding_m": self.holding_offset, "nonlinear_checks": list(self.checks)}
+                "offset_at_min_holding_m": self.holding_offset, "min_command_gain": self.command_gain,
+                "offset_at_min_command_gain_m": self.command_gain_offset, "nonlinear_checks": list(self.checks)}
 
 
 def _lengths(design):
@@ -213,6 +280,7 @@ def offset_study(design):
     gain = tuple(float(v) for v in design.law.gain_nd)
     r0 = 0.0 if f.debye_length is None else f.separation / f.debye_length
     r_limit, x_limit = holding_limit(r0, q0, gain)
+    k_min, x_k = min_command_gain(r0, q0, gain)
     holding = 0.0 if r_limit == math.inf else (math.inf if r_limit == 0.0 else f.separation / r_limit)
     rows = []
     for lam in _lengths(design):
@@ -241,4 +309,4 @@ def offset_study(design):
              "first_order_m": np.array([first_order_offset(f.separation / lam, q0, kx) * f.separation for lam in grid])}
     return OffsetResult(law_debye_length=f.debye_length, rows=tuple(rows), holding_debye_length=holding,
                         holding_offset=None if x_limit is None else x_limit * f.separation, checks=tuple(checks),
-                        curve=curve)
+                        curve=curve, command_gain=k_min, command_gain_offset=None if x_k is None else x_k * f.separation)

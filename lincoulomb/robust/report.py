@@ -33,7 +33,14 @@ def section(robust):
             ("smallest Debye length the law's own equilibrium charge holds", num(
                 None if d["plasma_offset"] is None else d["plasma_offset"]["min_holding_debye_length_m"], ".5g", " m")),
             ("stable down to", f"{lam:.5g} m: {why}"),
-            ("stable actuator gains k", "none" if k is None else f"{num(k[0], '.5g')} < k < {num(k[1], '.5g', none='∞')}")]
+            ("stable actuator gains k, the error on the feedback part only (the craft realise Q_eq + k·δQ)",
+             "none" if k is None else f"{num(k[0], '.5g')} < k < {num(k[1], '.5g', none='∞')}")]
+    if d["plasma_offset"] is not None:
+        o = d["plasma_offset"]
+        rows.append(("smallest actuator gain k on the whole command (the craft realise k·Q, as in the Monte Carlo)",
+                     f"{o['min_command_gain']:.5g}" + ("" if o["offset_at_min_command_gain_m"] is None else
+                                                       f": no equilibrium below it (a fold at δL = "
+                                                       f"{o['offset_at_min_command_gain_m']:.4g} m)")))
     if p["boundary_check"] is not None:
         b = p["boundary_check"]
         rows.append(("largest real pole of the nonlinear model's finite-difference linearization at 1.001 and "
