@@ -66,3 +66,42 @@ def test_residual_hardly_depends_on_psi(paper_design):
     assert with_psi == pytest.approx(without, rel=0.05)
     # and without theta, a psi offset leaves no residual
     assert residual(variant(paper_design, psi=0.2, theta=0.0)) < 1e-5
+
+
+def _theta_amplitudes(design, orbits):
+    """max |theta| over each orbit of the nonlinear run."""
+    import numpy as np
+
+    h = nonlinear_response(design, orbits=orbits)
+    t, theta = np.asarray(h.t_orbits), np.abs(np.asarray(h.theta))
+    return np.array([theta[(t >= k) & (t < k + 1)].max() for k in range(int(orbits))])
+
+
+def test_the_nonlinear_pd_loop_drains_theta_slowly_as_theta_squared(paper_design):
+    """Uncontrollable (undamped) in the linear model, the libration loses about 1.2 theta^2 of its amplitude per
+    orbit on the nonlinear one: 0.100 -> 0.084 rad over 20 orbits for Table 1 (the README's numbers)."""
+    import numpy as np
+
+    def drain(amplitudes):         # -d ln A / d orbit over A^2, from the third orbit on (the transient gone)
+        a = amplitudes[2:]
+        return float(np.mean(-np.diff(np.log(a)) / (0.5 * (a[1:] + a[:-1])) ** 2))
+
+    full = _theta_amplitudes(paper_design, 20.0)
+    assert full[2] == pytest.approx(0.100, abs=5e-4) and full[-1] == pytest.approx(0.084, abs=5e-4)
+    assert drain(full) == pytest.approx(1.2, abs=0.05)
+    half = _theta_amplitudes(variant(paper_design, theta=0.05), 20.0)
+    assert drain(half) == pytest.approx(drain(full), rel=0.03)          # the same law at half the amplitude
+
+
+def test_the_residual_study_of_the_shipped_3_orbit_run(paper_design):
+    """The README's residual per theta(0) over the report's 3 orbits: 2.03 cm, 7.80 cm, and 0.10 mm without
+    theta, which is the in-plane transient still decaying (the linear run leaves 0.08 mm)."""
+    from lincoulomb.tether.validation import residual_study
+
+    runs = {(r.theta, r.reference_charge): r for r in residual_study(paper_design).runs}
+    assert runs[0.1, "linearized"].measured_ptp_dL == pytest.approx(0.0780, abs=5e-5)
+    assert runs[0.1, "linearized"].predicted_ptp_dL == pytest.approx(0.0780, abs=5e-5)
+    assert runs[0.05, "linearized"].measured_ptp_dL == pytest.approx(0.0203, abs=5e-5)
+    assert runs[0.0, "linearized"].measured_ptp_dL == pytest.approx(1.01e-4, abs=1e-6)
+    linear = validate(paper_design).metrics["linear"]["final_orbit_ptp_dL_m"]
+    assert linear == pytest.approx(7.9e-5, abs=1e-6)

@@ -130,7 +130,8 @@ class CheckResult(Verdict):
             "uncontrollable_modes": [
                 {"pole_nd": [float(p.real), float(p.imag)],
                  "frequency_rad_s": float(abs(p.imag)) * formation.orbit_rate,
-                 "note": "out-of-plane theta libration, uncontrollable by charge (Eq. 41a), undamped at 2 Omega"}
+                 "note": "out-of-plane theta libration, uncontrollable by charge (Eq. 41a), undamped at 2 Omega "
+                                 "in the linear model"}
                 for p in sorted(f.uncontrollable_nd, key=lambda p: p.imag)],
         }
         return out

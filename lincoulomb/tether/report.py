@@ -127,7 +127,8 @@ def _poles(design, check):
         f"{num(d['settling_orbits_dL'], '.3f')} orbits, ψ {num(d['settling_orbits_psi'], '.3f')} orbits.",
         _margin_sentence(check),
         "The out-of-plane libration θ (poles ±2j Ω, 2Ω = "
-        f"{2 * design.formation.orbit_rate:.4e} rad/s) is uncontrollable by charge (Eq. 41a): it stays undamped.")
+        f"{2 * design.formation.orbit_rate:.4e} rad/s) is uncontrollable by charge (Eq. 41a): the linear loop "
+        "leaves it undamped (on the nonlinear model only its second-order coupling to δL and ψ reaches it).")
     return section
 
 
