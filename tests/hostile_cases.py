@@ -77,7 +77,7 @@ SCHEMA = {
     "tether": {
         "": ["name", "formation", "control", "simulation", "requirements", "charge", "report"],
         "formation": ["masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
-                      "debye_length_m"],
+                      "debye_length_m", "debye_model"],
         "control": ["law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2"],
         "simulation": ["dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
                        "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol",
@@ -139,7 +139,7 @@ HINTS = {
     "alternatives": ["natarajan2006-optimum.toml"], "periapsis_separations_m": [40.0, 20.0],
     "max_ratio_error": 1e-5, "max_collinearity_error_m": 5e-4, "max_separation_error_m": 5e-4,
     "mu_m3_s2": 3.986004418e14, "eval_M_deg": -19.0, "velocities_m_s": [[0, 0, 0], [0, 0, 0], [0, 0, 0]],
-    "debye_length_m_momentum": 100.0,
+    "debye_length_m_momentum": 100.0, "debye_model": "paper",
 }
 
 
@@ -777,6 +777,9 @@ def _keys(cases):
     _case(cases, id="key-n-alpha-and-c1-c2", cls="key", kind="tether", base=T,
           doc=mutate(T, (set_, "control.c1", 12.0, True), (set_, "control.c2", 4.0, True)),
           keys="control.c1|control.c2|control.n")
+    _case(cases, id="key-debye-model-unknown", cls="key", kind="tether", base=T,
+          doc=mutate(T, (set_, "formation.debye_model", "debye-hueckel", True)),
+          keys=("formation.debye_model", "'potential-gradient'", "'paper'", "debye-hueckel"))
     _case(cases, id="key-lqr-weights-and-bryson", cls="key", kind="tether", base=LQR,
           doc=mutate(LQR, (set_, "control.q_diag", [1.0, 0.0, 1.0, 0.0], True), (set_, "control.r", 1.0, True)),
           keys=("control.max_dL_m", "q_diag", "max_psi_rad", "max_dQ_C2", "not both"))

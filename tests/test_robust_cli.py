@@ -83,6 +83,22 @@ def test_text_names_the_units_and_which_actuator_error_each_gain_limit_is_for(ca
                     "    min_success_rate         0.6756         0.5            pass"]
 
 
+def test_the_paper_shielding_key_reaches_the_verdict(capsys, write_design):
+    """debye_model = "paper" (e^(-L/lambda)): the vacuum law holds no stable formation below 537.4 m, so the
+    robust design's min_debye_length_m = 100 m fails; the default passes it (77.86 m)."""
+    text = ROBUST.read_text().replace("orbit_rate_rad_s = 7.2915e-5", 'orbit_rate_rad_s = 7.2915e-5\ndebye_model = "paper"')
+    code = main(["robust", str(write_design(text)), "--samples", "8", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    rows = {r["name"]: r for r in d["requirements"]}
+    assert code == 1 and d["parametric"]["debye_model"] == d["plasma_offset"]["debye_model"] == "paper"
+    assert rows["min_debye_length_m"]["value"] == pytest.approx(537.36, abs=0.01) and not rows["min_debye_length_m"]["passed"]
+    assert d["parametric"]["min_stable_debye_length_m"] == pytest.approx(114.866, abs=1e-3)
+    code = main(["robust", str(write_design(text)), "--samples", "8"])
+    out = capsys.readouterr().out.splitlines()
+    assert out[1] == "  Debye shielding (formation.debye_model = 'paper'): f = e^(-r), the paper's (Natarajan & Schaub Eq. 2), r = L/λ"
+    assert out[2] == "  Routh-Hurwitz in C1, C2, r, k: C2*k > 0; C1*k*exp(-r) - 3*r - 9 > 0"
+
+
 @pytest.mark.parametrize("label,text,message", [
     ("std out of range", "[uncertainty]\nmass_rel_std = [0.5, 0.05]\n", "uncertainty.mass_rel_std: must be at most 0.1"),
     ("unknown key", "[uncertainty]\nsample = 10\n", "uncertainty.sample: unknown key; did you mean 'samples'?"),

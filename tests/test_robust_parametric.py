@@ -134,3 +134,49 @@ def test_nonlinear_loop_below_min_debye_length_settles_on_the_other_branch(paper
     branch = O.equilibrium_offset(r, -1.0 / P.shielding(r), C1 / 3, guess=-0.05)
     assert branch < -0.01
     assert below.dL[-1] == pytest.approx(branch * 25.0, abs=1e-3)
+
+
+def test_the_paper_shielding_has_its_own_stiffness_and_a_lambert_w_boundary():
+    """debye_model = "paper": f = e^(-r) (Natarajan & Schaub Eq. 2), s = 9 + 3r (P8'), r* = W(C1 e^3/3) - 3 (P9')."""
+    r = np.linspace(0.05, 3, 30)
+    h = 1e-6
+    dlogf = (np.log(P.shielding(r + h, "paper")) - np.log(P.shielding(r - h, "paper"))) / (2 * h)
+    np.testing.assert_allclose(P.stiffness(r, "paper"), 9 - 3 * r * dlogf, rtol=1e-8)
+    np.testing.assert_allclose(P.shielding(r, "paper"), np.exp(-r), rtol=1e-15)
+    for k in (0.76, 1.0, 1.5):
+        lambert = P.paper_min_debye_ratio(C1, k)                         # closed form (SciPy's Lambert W)
+        assert P.min_debye_ratio(C1, k, model="paper") == pytest.approx(lambert, rel=1e-12)     # CasADi Newton
+        assert P.min_stable_debye_ratio(PD, k, model="paper") == pytest.approx(lambert, rel=1e-9)   # eigenvalues
+    assert 25.0 / P.paper_min_debye_ratio(C1) == pytest.approx(114.866, abs=1e-3)
+    assert P.reduced_parametric_conditions(P.parametric_routh("paper").conditions) == [
+        sp.StrictGreaterThan(sp.Symbol("C2") * sp.Symbol("k"), 0),
+        sp.StrictGreaterThan(sp.Symbol("C1") * sp.Symbol("k") * sp.exp(-sp.Symbol("r")) - 3 * sp.Symbol("r") - 9, 0)]
+
+
+@pytest.mark.parametrize("debye", [None, 100.0, 40.0])
+def test_the_nonlinear_model_with_the_paper_shielding_linearizes_to_its_p6(debye):
+    f = lc.TwoCraftFormation(150.0, 150.0, 25.0, 7.2915e-5, debye_length=debye, debye_model="paper")
+    r = 0.0 if debye is None else 25.0 / debye
+    m = P.parametric_model(r, 0.85, "paper")
+    a, b, residual = P.nonlinear_linearization(f, 0.85, "jacobian")
+    np.testing.assert_allclose(a, m.A, atol=1e-10, rtol=0)
+    np.testing.assert_allclose(b, m.B, atol=1e-12, rtol=0)
+    assert np.abs(residual).max() < 1e-10            # q0 = -1/e^(-r) is the shielded equilibrium
+
+
+def test_the_two_shielding_models_give_table1_different_debye_bounds(paper_design):
+    from lincoulomb.robust.analysis import RobustAnalysis
+
+    paper = dataclasses.replace(paper_design, formation=dataclasses.replace(paper_design.formation,
+                                                                            debye_model="paper"))
+    derived, printed = RobustAnalysis(paper_design), RobustAnalysis(paper)
+    assert derived.parametric.min_debye_length == pytest.approx(33.6528, abs=1e-4)       # root of (P9)
+    assert printed.parametric.min_debye_length == pytest.approx(25.0 / P.paper_min_debye_ratio(C1), rel=1e-12)
+    above, below = printed.parametric.boundary_check["max_real_pole_nd"]   # the nonlinear model's own crossing
+    assert above < 0 < below
+    assert derived.offset.holding_debye_length == pytest.approx(77.8576, abs=1e-3)
+    assert printed.offset.holding_debye_length == pytest.approx(537.4, abs=0.1)
+    for check in printed.offset.checks:      # Eq. (O1) with e^(-r) against the Monte Carlo's nonlinear runs
+        assert abs(check["difference_m"]) < 5e-5 and check["predicted_m"] > 0.5
+    assert printed.to_dict()["parametric"]["debye_model"] == "paper"
+    assert printed.to_dict()["parametric"]["reduced_conditions"][1] == "C1*k*exp(-r) - 3*r - 9 > 0"

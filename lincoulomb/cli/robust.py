@@ -60,7 +60,11 @@ def _with_unit(value, unit, sym):
 def _text(analysis, d, sym):
     design = analysis.design
     p = d["parametric"]
+    shielding = ("e^(-r), the paper's (Natarajan & Schaub Eq. 2)" if design.formation.debye_model == "paper" else
+                 "(1 + r) e^(-r), the force of a shielded charge")
     lines = [f"design {design.name}: {design.law.describe(sym)}",
+             f"  Debye shielding (formation.debye_model = {design.formation.debye_model!r}): f = {shielding}, "
+             "r = L/lambda".replace("lambda", sym["lambda"]),
              "  Routh-Hurwitz in " + ", ".join(p["symbols"]) + ": " + "; ".join(p["reduced_conditions"])]
     if d["plasma_offset"] is not None:
         lam, why = analysis.min_debye_length()

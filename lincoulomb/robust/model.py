@@ -8,7 +8,8 @@ sample varies as inputs:
 * the mass fractions w1 = m1/M, w2 = m2/M: r1 = R + eps w2 rho, r2 = R - eps w1 rho;
 * the Coulomb scale c = mu_r0/mu_r: the law's charge, sized for the nominal masses, accelerates rho
   by :math:`3\,c\,(Q/|Q_{ref}|)\, f\,\tilde\rho/|\tilde\rho|^3` (|Q_ref| of the nominal design);
-* the Debye ratio ell = L_ref/lambda of the true plasma: f = (1 + ell l) e^(-ell l), l = |rho|;
+* the Debye ratio ell = L_ref/lambda of the true plasma: f = (1 + ell l) e^(-ell l), l = |rho|, or
+  e^(-ell l) with the paper's shielding (the formation's ``debye_model``);
 * the actuator: the craft realise Q = k Q_cmd + b (gain k, bias b in units of |Q_ref|).
 
 The law is the design's, Q_cmd/|Q_ref| = q_eq - K z, on the measured in-plane state z = (psi,

@@ -46,6 +46,7 @@ import numpy as np
 
 from ..core.integrate import quiet
 from ..tether.nonlinear.equilibrium import reference_equilibrium
+from ..core.coulomb import DEFAULT_DEBYE_MODEL
 from .parametric import shielding, stiffness
 from .params import Uncertainty
 
@@ -60,37 +61,37 @@ def law_charge(design):
     return float(q0), float(design.law.gain_nd[2])
 
 
-def equilibrium_residual(x, r, q0, kx, k=1.0, b=0.0):
-    """Left side of Eq. (O1) (floats, arrays or CasADi expressions)."""
-    return (1 + x) ** 3 + (k * (q0 - kx * x) + b) * shielding(r * (1 + x))
+def equilibrium_residual(x, r, q0, kx, k=1.0, b=0.0, model=DEFAULT_DEBYE_MODEL):
+    """Left side of Eq. (O1) (floats, arrays or CasADi expressions); ``model`` the shielding f."""
+    return (1 + x) ** 3 + (k * (q0 - kx * x) + b) * shielding(r * (1 + x), model)
 
 
-def first_order_offset(r, q0, kx, k=1.0):
+def first_order_offset(r, q0, kx, k=1.0, model=DEFAULT_DEBYE_MODEL):
     """x_1 of Eq. (O2), the linear-model offset (x = dL/L_ref)."""
-    f = shielding(r)
-    return 3.0 * (1.0 + f * q0) / (3.0 * k * f * kx - stiffness(r))
+    f = shielding(r, model)
+    return 3.0 * (1.0 + f * q0) / (3.0 * k * f * kx - stiffness(r, model))
 
 
-@lru_cache(maxsize=1)
-def _offset_solver():
+@lru_cache(maxsize=2)
+def _offset_solver(model=DEFAULT_DEBYE_MODEL):
     x, par = ca.SX.sym("x"), ca.SX.sym("par", 5)      # r, q0, K_x, k, b
-    residual = equilibrium_residual(x, par[0], par[1], par[2], par[3], par[4])
+    residual = equilibrium_residual(x, par[0], par[1], par[2], par[3], par[4], model)
     fun = ca.Function("o1", [x, par], [residual])
     solver = ca.rootfinder("offset", "newton", fun, {"abstol": 1e-14, "abstolStep": 1e-16, "max_iter": 60,
                                                      "error_on_fail": True, "show_eval_warnings": False})
     return fun, solver
 
 
-def equilibrium_offset(r, q0, kx, k=1.0, b=0.0, guess=None):
+def equilibrium_offset(r, q0, kx, k=1.0, b=0.0, guess=None, model=DEFAULT_DEBYE_MODEL):
     """Root x of Eq. (O1) near ``guess`` (default the first-order offset), CasADi Newton; None if none.
 
     >>> round(equilibrium_offset(25 / 100, -1.0, 4.0) * 25, 6)      # Table 1, vacuum law, lambda = 100 m
     0.91155
     """
-    fun, solver = _offset_solver()
+    fun, solver = _offset_solver(model)
     par = [r, q0, kx, k, b]
     if guess is None:
-        guess = first_order_offset(r, q0, kx, k)
+        guess = first_order_offset(r, q0, kx, k, model)
         guess = guess if math.isfinite(guess) and abs(guess) < 1.0 else 0.0
     try:
         with quiet():
@@ -100,38 +101,38 @@ def equilibrium_offset(r, q0, kx, k=1.0, b=0.0, guess=None):
     return root if abs(float(fun(root, par))) < 1e-12 and root > -1.0 else None
 
 
-@lru_cache(maxsize=1)
-def _pole_jacobian():
+@lru_cache(maxsize=2)
+def _pole_jacobian(model=DEFAULT_DEBYE_MODEL):
     s, par, gain = ca.SX.sym("s", 4), ca.SX.sym("par", 4), ca.SX.sym("K", 4)    # par: x_eq, r, q0, k; then b
     b = ca.SX.sym("b")
     psi, dpsi, ell, dell = s[0], s[1], s[2], s[3]
     r, q0, k = par[1], par[2], par[3]
     q = k * (q0 - ca.dot(gain, ca.vertcat(psi, dpsi, ell - 1, dell))) + b
-    acc_l = ell * dpsi**2 + 2 * ell * dpsi + 3 * ell * ca.cos(psi) ** 2 + 3 * q * shielding(r * ell) / ell**2
+    acc_l = ell * dpsi**2 + 2 * ell * dpsi + 3 * ell * ca.cos(psi) ** 2 + 3 * q * shielding(r * ell, model) / ell**2
     acc_psi = -3 * ca.sin(psi) * ca.cos(psi) - 2 * dell * (dpsi + 1) / ell
     rhs = ca.vertcat(dpsi, acc_psi, dell, acc_l)
     jac = ca.substitute(ca.jacobian(rhs, s), s, ca.vertcat(0, 0, 1 + par[0], 0))
     return ca.Function("offset_jacobian", [par, gain, b], [jac])
 
 
-def offset_poles(x_eq, r, q0, gain, k=1.0, b=0.0):
+def offset_poles(x_eq, r, q0, gain, k=1.0, b=0.0, model=DEFAULT_DEBYE_MODEL):
     """Closed-loop in-plane poles (tau units) about an equilibrium of Eq. (O1).
 
     CasADi jacobian of the polar model of Eqs. (P2)-(P3) in canonical units,
     l'' = l psi'^2 + 2 l psi' + 3 l cos^2 psi + 3 q f(r l)/l^2,
     psi'' = -3 sin psi cos psi - 2 l'(psi' + 1)/l, with q = k (q0 - K z) + b, z = (psi, psi', l - 1, l').
     """
-    return np.linalg.eigvals(np.array(_pole_jacobian()([x_eq, r, q0, k], list(gain), b)))
+    return np.linalg.eigvals(np.array(_pole_jacobian(model)([x_eq, r, q0, k], list(gain), b)))
 
 
-def _holds(r, q0, gain, guess):
-    x = equilibrium_offset(r, q0, float(gain[2]), guess=guess)
-    if x is None or np.max(offset_poles(x, r, q0, gain).real) >= 0:
+def _holds(r, q0, gain, guess, model=DEFAULT_DEBYE_MODEL):
+    x = equilibrium_offset(r, q0, float(gain[2]), guess=guess, model=model)
+    if x is None or np.max(offset_poles(x, r, q0, gain, model=model).real) >= 0:
         return None
     return x
 
 
-def holding_limit(r0, q0, gain, r_max=50.0, steps=400):
+def holding_limit(r0, q0, gain, r_max=50.0, steps=400, model=DEFAULT_DEBYE_MODEL):
     """Largest Debye ratio r the law holds a stable equilibrium at, following the branch from r0.
 
     Continuation in r on a logarithmic grid from ``r0`` (the design's nominal plasma), Newton from
@@ -143,18 +144,18 @@ def holding_limit(r0, q0, gain, r_max=50.0, steps=400):
         r_limit is inf (and x_limit None) if the branch holds up to ``r_max``; 0.0 if it does not
         hold even at r0.
     """
-    x = _holds(r0, q0, gain, 0.0)
+    x = _holds(r0, q0, gain, 0.0, model)
     if x is None:
         return 0.0, None
     start = max(r0, 1e-4)
     previous = r0
     for r in np.geomspace(start, r_max, steps)[1:]:
-        found = _holds(r, q0, gain, x)
+        found = _holds(r, q0, gain, x, model)
         if found is None:
             good, bad = previous, r
             for _ in range(50):
                 mid = 0.5 * (good + bad)
-                trial = _holds(mid, q0, gain, x)
+                trial = _holds(mid, q0, gain, x, model)
                 if trial is None:
                     bad = mid
                 else:
@@ -178,14 +179,14 @@ def command_gain_fold(kx, q0=-1.0):
     return (1.0 + x) ** 3 / lever, x
 
 
-def _holds_at_gain(k, r, q0, gain, guess):
-    x = equilibrium_offset(r, q0, float(gain[2]), k=k, guess=guess)
-    if x is None or np.max(offset_poles(x, r, q0, gain, k=k).real) >= 0:
+def _holds_at_gain(k, r, q0, gain, guess, model=DEFAULT_DEBYE_MODEL):
+    x = equilibrium_offset(r, q0, float(gain[2]), k=k, guess=guess, model=model)
+    if x is None or np.max(offset_poles(x, r, q0, gain, k=k, model=model).real) >= 0:
         return None
     return x
 
 
-def min_command_gain(r, q0, gain, steps=200):
+def min_command_gain(r, q0, gain, steps=200, model=DEFAULT_DEBYE_MODEL):
     """(k_min, x at k_min): the smallest gain on the whole command (the craft realise k Q) at which the law
     holds a stable equilibrium, following the branch of Eq. (O1) from k = 1 down (Newton from the previous
     root, poles by `offset_poles`) and bisecting (50 halvings) between the last holding and the first failing
@@ -193,17 +194,17 @@ def min_command_gain(r, q0, gain, steps=200):
 
     It agrees with the closed form `command_gain_fold` in vacuum (a test).
     """
-    x = _holds_at_gain(1.0, r, q0, gain, 0.0)
+    x = _holds_at_gain(1.0, r, q0, gain, 0.0, model)
     if x is None:
         return 1.0, None
     previous = 1.0
     for k in np.geomspace(1.0, 1e-3, steps)[1:]:
-        found = _holds_at_gain(k, r, q0, gain, x)
+        found = _holds_at_gain(k, r, q0, gain, x, model)
         if found is None:
             good, bad = previous, k
             for _ in range(50):
                 mid = 0.5 * (good + bad)
-                trial = _holds_at_gain(mid, r, q0, gain, x)
+                trial = _holds_at_gain(mid, r, q0, gain, x, model)
                 if trial is None:
                     bad = mid
                 else:
@@ -244,9 +245,10 @@ class OffsetResult:
     curve: dict
     command_gain: float = 0.0
     command_gain_offset: float | None = None
+    debye_model: str = DEFAULT_DEBYE_MODEL
 
     def to_dict(self):
-        return {"law_debye_length_m": self.law_debye_length, "equation": "(1 + x)^3 + k*(q0 - K_x*x)*f(r*(1 + x)) = 0",
+        return {"debye_model": self.debye_model, "law_debye_length_m": self.law_debye_length, "equation": "(1 + x)^3 + k*(q0 - K_x*x)*f(r*(1 + x)) = 0",
                 "offsets": list(self.rows), "min_holding_debye_length_m": self.holding_debye_length,
                 "offset_at_min_holding_m": self.holding_offset, "min_command_gain": self.command_gain,
                 "offset_at_min_command_gain_m": self.command_gain_offset, "nonlinear_checks": list(self.checks)}
@@ -279,16 +281,17 @@ def offset_study(design):
     q0, kx = law_charge(design)
     gain = tuple(float(v) for v in design.law.gain_nd)
     r0 = 0.0 if f.debye_length is None else f.separation / f.debye_length
-    r_limit, x_limit = holding_limit(r0, q0, gain)
-    k_min, x_k = min_command_gain(r0, q0, gain)
+    model = f.debye_model
+    r_limit, x_limit = holding_limit(r0, q0, gain, model=model)
+    k_min, x_k = min_command_gain(r0, q0, gain, model=model)
     holding = 0.0 if r_limit == math.inf else (math.inf if r_limit == 0.0 else f.separation / r_limit)
     rows = []
     for lam in _lengths(design):
         r = f.separation / lam
-        x = equilibrium_offset(r, q0, kx) if r <= r_limit else None
-        poles = None if x is None else offset_poles(x, r, q0, gain)
+        x = equilibrium_offset(r, q0, kx, model=model) if r <= r_limit else None
+        poles = None if x is None else offset_poles(x, r, q0, gain, model=model)
         rows.append({"debye_length_m": lam, "offset_m": None if x is None else x * f.separation,
-                     "first_order_m": float(first_order_offset(r, q0, kx)) * f.separation,
+                     "first_order_m": float(first_order_offset(r, q0, kx, model=model)) * f.separation,
                      "charge_product_ratio": None if x is None else abs(q0 - kx * x),
                      "slowest_decay_nd": None if poles is None else float(-np.max(poles.real))})
     held = [row for row in rows if row["offset_m"] is not None]
@@ -303,10 +306,12 @@ def offset_study(design):
     branch, x = [], 0.0
     for lam in grid[::-1]:        # follow the branch from the long Debye lengths inwards
         r = f.separation / lam
-        x = equilibrium_offset(r, q0, kx, guess=x) if r <= r_limit and x is not None else None
+        x = equilibrium_offset(r, q0, kx, guess=x, model=model) if r <= r_limit and x is not None else None
         branch.append(np.nan if x is None else x * f.separation)
     curve = {"debye_length_m": grid, "offset_m": np.array(branch[::-1]),
-             "first_order_m": np.array([first_order_offset(f.separation / lam, q0, kx) * f.separation for lam in grid])}
+             "first_order_m": np.array([first_order_offset(f.separation / lam, q0, kx, model=model) * f.separation
+                                        for lam in grid])}
     return OffsetResult(law_debye_length=f.debye_length, rows=tuple(rows), holding_debye_length=holding,
                         holding_offset=None if x_limit is None else x_limit * f.separation, checks=tuple(checks),
-                        curve=curve, command_gain=k_min, command_gain_offset=None if x_k is None else x_k * f.separation)
+                        curve=curve, command_gain=k_min, command_gain_offset=None if x_k is None else x_k * f.separation,
+                        debye_model=model)

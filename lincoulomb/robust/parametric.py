@@ -45,6 +45,15 @@ the gain-error interval is closed form:
 
 .. math::  k > \frac{s(r)}{f(r)\,C_1} \quad (C_1, C_2 > 0), \qquad\text{no upper limit}          (P10)
 
+With the paper's shielding (``debye_model = "paper"``, Natarajan & Schaub's Eq. 2: f = e^{-r},
+`lincoulomb.core.coulomb.shielding`) the log-slope is -L f'/f = r instead of r^2/(1 + r), so
+
+.. math::  s(r) = 9 + 3r, \qquad k C_1 e^{-r} > 9 + 3r                                              (P8')
+
+whose boundary has a closed form in Lambert's W: :math:`(3 + r) e^{3 + r} = k C_1 e^3/3`, so
+:math:`r^* = W(k C_1 e^3/3) - 3` (P9'), and k > s(r)/(f(r) C1) as in (P10). For Table 1 the
+boundary moves from lambda_min = 33.65 m to 114.87 m.
+
 The derived model is checked against the nonlinear inertial model (`lincoulomb.tether.nonlinear`)
 linearized about the shielded equilibrium, by CasADi's exact jacobian and by central finite
 differences (`nonlinear_linearization`).
@@ -60,7 +69,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from ..core.coulomb import debye_factor
+from ..core.coulomb import DEFAULT_DEBYE_MODEL, debye_factor, shielding_slope
 from ..core.errors import ParameterError
 from ..lti.routh import routh_array
 from ..lti.symbolic import characteristic_polynomial, reduce_positivity, to_sympy
@@ -69,32 +78,35 @@ from ..tether.polynomial import pd_gain_symbols
 
 __all__ = ["shielding", "stiffness", "parametric_symbols", "parametric_matrices", "parametric_model",
            "closed_loop_matrix", "parametric_characteristic_polynomial", "parametric_routh", "law_routh",
-           "reduced_parametric_conditions", "min_debye_ratio", "min_stable_debye_ratio", "gain_interval",
+           "reduced_parametric_conditions", "min_debye_ratio", "paper_min_debye_ratio", "min_stable_debye_ratio",
+           "gain_interval",
            "hill_dynamics", "nonlinear_linearization", "HILL_TO_CANONICAL", "ParametricResult",
            "parametric_analysis"]
 
 _R, _K = ca.SX.sym("r"), ca.SX.sym("k")
 
 
-def shielding(r):
-    r"""Debye factor :math:`f(r) = (1 + r)e^{-r}` at r = L/lambda (floats, arrays, CasADi); Eq. (P1).
+def shielding(r, model=DEFAULT_DEBYE_MODEL):
+    r"""Debye factor at r = L/lambda (floats, arrays, CasADi): :math:`f(r) = (1 + r)e^{-r}`, Eq. (P1), or
+    the paper's :math:`e^{-r}` for ``model="paper"`` (`lincoulomb.core.coulomb.shielding`).
 
     >>> round(float(shielding(0.25)), 6)
     0.973501
     """
-    return debye_factor(r, 1.0)
+    return debye_factor(r, 1.0, model)
 
 
-def stiffness(r):
-    r"""Open-loop canonical stiffness of x, :math:`s(r) = 9 + 3r^2/(1 + r)`, Eq. (P5).
+def stiffness(r, model=DEFAULT_DEBYE_MODEL):
+    r"""Open-loop canonical stiffness of x, :math:`s(r) = 9 + 3r^2/(1 + r)`, Eq. (P5); 9 + 3r, Eq. (P8'), for
+    the paper's shielding.
 
-    3 from the gravity gradient, 6 from the 1/L^2 of the Coulomb force at Q_eq, 3r^2/(1 + r) from
-    its shielding.
+    3 from the gravity gradient, 6 from the 1/L^2 of the Coulomb force at Q_eq, 3 times the
+    log-slope -L f'/f of the shielding (`lincoulomb.core.coulomb.shielding_slope`) from the shielding.
 
-    >>> stiffness(0.0), round(stiffness(1.0), 6)
-    (9.0, 10.5)
+    >>> stiffness(0.0), round(stiffness(1.0), 6), stiffness(1.0, "paper")
+    (9.0, 10.5, 12.0)
     """
-    return 9.0 + 3.0 * r**2 / (1.0 + r)
+    return 9.0 + 3.0 * shielding_slope(r, model)
 
 
 def parametric_symbols():
@@ -103,30 +115,31 @@ def parametric_symbols():
     return c1, c2, _R, _K
 
 
-def parametric_matrices(r=0.0, k=1.0):
+def parametric_matrices(r=0.0, k=1.0, model=DEFAULT_DEBYE_MODEL):
     """In-plane canonical (A 4x4, B 4x1) of Eq. (P6) as CasADi SX (numbers or symbols).
 
-    States (psi, psi', x, x'), input u = dQ/|Q_ref| (vacuum Q_ref); r = L_ref/lambda, k the actuator gain.
+    States (psi, psi', x, x'), input u = dQ/|Q_ref| (vacuum Q_ref); r = L_ref/lambda, k the actuator gain,
+    ``model`` the shielding (`lincoulomb.core.coulomb.DEBYE_MODELS`).
     """
     a = ca.SX.zeros(4, 4)
     a[0, 1] = a[2, 3] = 1
     a[1, 0], a[1, 3] = -3, -2
-    a[3, 1], a[3, 2] = 2, stiffness(r)
+    a[3, 1], a[3, 2] = 2, stiffness(r, model)
     b = ca.SX.zeros(4, 1)
-    b[3, 0] = 3 * k * shielding(r)
+    b[3, 0] = 3 * k * shielding(r, model)
     return a, b
 
 
-def _numeric(r, k):
-    a, b = parametric_matrices(float(r), float(k))
+def _numeric(r, k, model=DEFAULT_DEBYE_MODEL):
+    a, b = parametric_matrices(float(r), float(k), model)
     return np.array(ca.DM(ca.evalf(a))), np.array(ca.DM(ca.evalf(b)))
 
 
-def parametric_model(r=0.0, k=1.0):
+def parametric_model(r=0.0, k=1.0, model=DEFAULT_DEBYE_MODEL):
     """The six-state model of Eq. (P6) as a python-control `StateSpace` (`canonical_model` at r = 0, k = 1)."""
     import control as ct
 
-    a4, b4 = _numeric(r, k)
+    a4, b4 = _numeric(r, k, model)
     a = np.zeros((6, 6))
     a[IN_PLANE, IN_PLANE] = a4
     a[4, 5], a[5, 4] = 1.0, -4.0
@@ -136,13 +149,13 @@ def parametric_model(r=0.0, k=1.0):
                  outputs=list(CANONICAL_STATES), name="tether_shielded")
 
 
-def closed_loop_matrix(gain, r=0.0, k=1.0):
+def closed_loop_matrix(gain, r=0.0, k=1.0, model=DEFAULT_DEBYE_MODEL):
     """Numeric in-plane closed-loop matrix A - B K of Eq. (P6) for the law u = -K z (K over psi, psi', x, x')."""
-    a, b = _numeric(r, k)
+    a, b = _numeric(r, k, model)
     return a - b @ np.asarray(gain, dtype=float).reshape(1, 4)
 
 
-def parametric_characteristic_polynomial(c1=None, c2=None, r=None, k=None):
+def parametric_characteristic_polynomial(c1=None, c2=None, r=None, k=None, model=DEFAULT_DEBYE_MODEL):
     """det(lambda I - A + B K) of Eq. (P6) under the PD law (Eq. P7), highest power first, CasADi SX.
 
     Derived with `lincoulomb.lti.symbolic.characteristic_polynomial`; every argument left None is the
@@ -151,32 +164,34 @@ def parametric_characteristic_polynomial(c1=None, c2=None, r=None, k=None):
     s1, s2, sr, sk = parametric_symbols()
     c1, c2 = (s1 if c1 is None else c1), (s2 if c2 is None else c2)
     r, k = (sr if r is None else r), (sk if k is None else k)
-    a, b = parametric_matrices(r, k)
+    a, b = parametric_matrices(r, k, model)
     return characteristic_polynomial(a - ca.mtimes(b, ca.horzcat(0, 0, c1 / 3, c2 / 3)))
 
 
-@lru_cache(maxsize=1)
-def parametric_routh():
-    """The symbolic Routh array of Eq. (P7) in (C1, C2, r, k) (`lincoulomb.lti.routh.routh_array`), built once."""
-    return routh_array(parametric_characteristic_polynomial(), symbols=list(parametric_symbols()))
+@lru_cache(maxsize=2)
+def parametric_routh(model=DEFAULT_DEBYE_MODEL):
+    """The symbolic Routh array of Eq. (P7) in (C1, C2, r, k) (`lincoulomb.lti.routh.routh_array`), built once
+    per shielding model."""
+    return routh_array(parametric_characteristic_polynomial(model=model), symbols=list(parametric_symbols()))
 
 
 @lru_cache(maxsize=16)
-def law_routh(gain):
+def law_routh(gain, model=DEFAULT_DEBYE_MODEL):
     """Symbolic Routh array in (r, k) for a law with the numeric gain ``gain`` (tuple K over psi, psi', x, x')."""
-    a, b = parametric_matrices(_R, _K)
+    a, b = parametric_matrices(_R, _K, model)
     coefficients = characteristic_polynomial(a - ca.mtimes(b, ca.DM(gain).T))
     return routh_array(coefficients, symbols=[_R, _K])
 
 
-@lru_cache(maxsize=1)
-def _pd_texts():
-    """(polynomial, conditions, reduced conditions) of the PD law as text: the same for every PD design."""
+@lru_cache(maxsize=2)
+def _pd_texts(model=DEFAULT_DEBYE_MODEL):
+    """(polynomial, conditions, reduced conditions) of the PD law as text: the same for every PD design of a
+    shielding model."""
     from ..lti.symbolic import readable
 
-    return (tuple(readable(c) for c in parametric_characteristic_polynomial()),
-            tuple(parametric_routh().readable_conditions()),
-            tuple(str(c) for c in reduced_parametric_conditions(parametric_routh().conditions)))
+    routh = parametric_routh(model)
+    return (tuple(readable(c) for c in parametric_characteristic_polynomial(model=model)),
+            tuple(routh.readable_conditions()), tuple(str(c) for c in reduced_parametric_conditions(routh.conditions)))
 
 
 def reduced_parametric_conditions(conditions=None, nonnegative=("r",)):
@@ -237,33 +252,54 @@ def reduced_parametric_conditions(conditions=None, nonnegative=("r",)):
     return (reduce_positivity(single) if single else []) + [sp.StrictGreaterThan(e, 0) for e in out]
 
 
-def min_debye_ratio(c1, k=1.0):
-    """Largest stable r = L_ref/lambda of the PD law with gain C1 (C2 > 0), the root r* of Eq. (P9).
+def min_debye_ratio(c1, k=1.0, model=DEFAULT_DEBYE_MODEL):
+    """Largest stable r = L_ref/lambda of the PD law with gain C1 (C2 > 0), the root r* of Eq. (P9), or of
+    Eq. (P8') for the paper's shielding.
 
     The left side minus the right of (P9) decreases strictly for r >= 0, so the root is unique when
     k C1 > 9 (returns 0.0 otherwise: unstable even in vacuum). CasADi Newton rootfinder on the log of
-    (P9) in z = log r, started from the small-r estimate r^2 = (kC1 - 9)/(3 + kC1/2).
+    the boundary in z = log r, started from the small-r estimate r^2 = (kC1 - 9)/(3 + kC1/2)
+    (r = (kC1 - 9)/(kC1 + 3) for the paper's shielding, whose root is also `paper_min_debye_ratio`).
 
-    >>> round(min_debye_ratio(12.0), 10)
-    0.7428802571
+    >>> round(min_debye_ratio(12.0), 10), round(min_debye_ratio(12.0, model="paper"), 10)
+    (0.7428802571, 0.217644722)
     """
     gain = k * c1
     if gain <= 9.0:
         return 0.0
     z = ca.SX.sym("z")
     r = ca.exp(z)
-    residual = ca.log(gain) + 2 * ca.log(1 + r) - r - ca.log(9 * (1 + r) + 3 * r**2)
+    if model == "paper":
+        residual = ca.log(gain) - r - ca.log(9 + 3 * r)
+        guess = (gain - 9.0) / (gain + 3.0)
+    else:
+        residual = ca.log(gain) + 2 * ca.log(1 + r) - r - ca.log(9 * (1 + r) + 3 * r**2)
+        guess = np.sqrt((gain - 9.0) / (3.0 + gain / 2.0))
     solver = ca.rootfinder("min_debye_ratio", "newton", ca.Function("p9", [z], [residual]),
                            {"abstol": 1e-14, "abstolStep": 1e-16, "max_iter": 100})
-    guess = np.sqrt((gain - 9.0) / (3.0 + gain / 2.0))
     return float(np.exp(float(solver(np.log(guess)))))
 
 
-def _max_real(gain, r, k):
-    return float(np.linalg.eigvals(closed_loop_matrix(gain, r, k)).real.max())
+def paper_min_debye_ratio(c1, k=1.0):
+    """r* of Eq. (P9') in closed form, the paper's shielding: W(k C1 e^3/3) - 3 (Lambert W, SciPy); 0.0 when
+    k C1 <= 9.
+
+    >>> round(paper_min_debye_ratio(12.0), 10)
+    0.217644722
+    """
+    from scipy.special import lambertw
+
+    gain = k * c1
+    if gain <= 9.0:
+        return 0.0
+    return float(lambertw(gain * np.exp(3.0) / 3.0).real) - 3.0
 
 
-def min_stable_debye_ratio(gain, k=1.0, r_max=50.0):
+def _max_real(gain, r, k, model=DEFAULT_DEBYE_MODEL):
+    return float(np.linalg.eigvals(closed_loop_matrix(gain, r, k, model)).real.max())
+
+
+def min_stable_debye_ratio(gain, k=1.0, r_max=50.0, model=DEFAULT_DEBYE_MODEL):
     """Largest r such that the loop u = -K z is stable on [0, r] (any law; numeric).
 
     Scans r on a logarithmic grid up to ``r_max`` for the first unstable point and refines the
@@ -273,17 +309,17 @@ def min_stable_debye_ratio(gain, k=1.0, r_max=50.0):
     """
     from scipy.optimize import brentq
 
-    if _max_real(gain, 0.0, k) >= 0:
+    if _max_real(gain, 0.0, k, model) >= 0:
         return 0.0
     previous = 0.0
     for r in np.geomspace(1e-3, r_max, 400):
-        if _max_real(gain, r, k) >= 0:
-            return float(brentq(lambda v: _max_real(gain, v, k), previous, r, xtol=1e-14, rtol=1e-13))
+        if _max_real(gain, r, k, model) >= 0:
+            return float(brentq(lambda v: _max_real(gain, v, k, model), previous, r, xtol=1e-14, rtol=1e-13))
         previous = r
     return float("inf")
 
 
-def gain_interval(c1, c2, r=0.0):
+def gain_interval(c1, c2, r=0.0, model=DEFAULT_DEBYE_MODEL):
     """Actuator gains k for which the PD loop is stable, Eq. (P10): (lo, hi), None if empty.
 
     (s(r)/(f(r) C1), inf) for C1, C2 > 0; (-inf, s(r)/(f(r) C1)) for C1, C2 < 0.
@@ -293,7 +329,7 @@ def gain_interval(c1, c2, r=0.0):
     """
     if c1 == 0.0:
         return None
-    edge = float(stiffness(r) / (shielding(r) * c1))
+    edge = float(stiffness(r, model) / (shielding(r, model) * c1))
     if c1 > 0 and c2 > 0:
         return (edge, float("inf"))
     if c1 < 0 and c2 < 0:
@@ -301,12 +337,12 @@ def gain_interval(c1, c2, r=0.0):
     return None
 
 
-def _numeric_gain_interval(gain, r):
+def _numeric_gain_interval(gain, r, model=DEFAULT_DEBYE_MODEL):
     """Interval of k around 1 where u = -K z is stable (any law): log grid [1e-3, 1e3], brentq at the edges."""
     from scipy.optimize import brentq
 
     grid = np.geomspace(1e-3, 1e3, 601)
-    ok = np.array([_max_real(gain, r, k) < 0 for k in grid])
+    ok = np.array([_max_real(gain, r, k, model) < 0 for k in grid])
     if not ok.any():
         return None
     idx = np.flatnonzero(ok)
@@ -316,7 +352,7 @@ def _numeric_gain_interval(gain, r):
         i -= 1
     while j < grid.size - 1 and ok[j + 1]:
         j += 1
-    g = lambda k: _max_real(gain, r, k)  # noqa: E731
+    g = lambda k: _max_real(gain, r, k, model)  # noqa: E731
     lo = 0.0 if i == 0 else float(brentq(g, grid[i - 1], grid[i], xtol=1e-14))
     hi = float("inf") if j == grid.size - 1 else float(brentq(g, grid[j], grid[j + 1], xtol=1e-14))
     return (lo, hi)
@@ -372,7 +408,7 @@ def nonlinear_linearization(formation, k=1.0, method="jacobian", step=1e-5):
         by O(L/r_c) for unequal masses, O((L/r_c)^2) for equal ones.
     """
     fun = hill_dynamics(formation)
-    q0 = -1.0 / float(debye_factor(formation.separation, formation.debye_length))
+    q0 = -1.0 / float(debye_factor(formation.separation, formation.debye_length, formation.debye_model))
     h0 = np.array([1.0, 0, 0, 0, 0, 0])
     g0 = np.array(fun(h0, q0)).ravel()
     if method == "jacobian":
@@ -419,6 +455,8 @@ class ParametricResult:
     boundary_check : dict
         Largest real part of the poles of the finite-difference linearization just above and just
         below lambda_min (it changes sign there).
+    debye_model : str
+        The shielding every number assumes (`lincoulomb.core.coulomb.DEBYE_MODELS`).
     """
 
     symbols: tuple
@@ -432,23 +470,28 @@ class ParametricResult:
     closed_form: bool
     linearization_error: dict
     boundary_check: dict | None
+    debye_model: str = DEFAULT_DEBYE_MODEL
 
     def to_dict(self):
         lo, hi = self.gain_interval if self.gain_interval is not None else (None, None)
-        return {"symbols": list(self.symbols), "characteristic_polynomial": list(self.polynomial),
+        paper = self.debye_model == "paper"
+        boundary = ("k*C1*exp(-r) = 9 + 3*r (closed form: r* = W(k*C1*e**3/3) - 3, Lambert W)" if paper else
+                    "k*C1*(1 + r)**2*exp(-r) = 9*(1 + r) + 3*r**2 (no closed form; root r*)")
+        form = ("k > s(r)/(f(r)*C1), s = 9 + 3*r, f = exp(-r)" if paper else
+                "k > s(r)/(f(r)*C1), s = 9 + 3*r**2/(1 + r), f = (1 + r)*exp(-r)")
+        return {"debye_model": self.debye_model, "symbols": list(self.symbols),
+                "characteristic_polynomial": list(self.polynomial),
                 "conditions": list(self.conditions), "reduced_conditions": list(self.reduced_conditions),
-                "boundary_equation": ("k*C1*(1 + r)**2*exp(-r) = 9*(1 + r) + 3*r**2 (no closed form; root r*)"
-                                      if self.closed_form else "largest real pole = 0 (numeric)"),
+                "boundary_equation": boundary if self.closed_form else "largest real pole = 0 (numeric)",
                 "debye_ratio": self.debye_ratio, "min_stable_debye_ratio": self.min_debye_ratio,
                 "min_stable_debye_length_m": self.min_debye_length,
                 "actuator_gain_interval": None if self.gain_interval is None else [lo, hi],
-                "actuator_gain_interval_form": ("k > s(r)/(f(r)*C1), s = 9 + 3*r**2/(1 + r), f = (1 + r)*exp(-r)"
-                                                if self.closed_form else "numeric"),
+                "actuator_gain_interval_form": form if self.closed_form else "numeric",
                 "linearization_error": self.linearization_error, "boundary_check": self.boundary_check}
 
 
 def _linearization_error(formation, r, k=1.0):
-    model = parametric_model(r, k)
+    model = parametric_model(r, k, formation.debye_model)
     a_ref, b_ref = model.A, model.B
     out = {}
     for method in ("jacobian", "finite-difference"):
@@ -477,23 +520,24 @@ def parametric_analysis(design):
     from ..tether.laws import PDLaw
 
     formation, law = design.formation, design.law
+    model = formation.debye_model
     gain = tuple(float(v) for v in law.gain_nd)
     r0 = 0.0 if formation.debye_length is None else formation.separation / formation.debye_length
     if isinstance(law, PDLaw):
         symbols = ("C1", "C2", "r", "k")
-        polynomial, conditions, reduced = _pd_texts()
-        r_star = min_debye_ratio(law.c1) if law.c2 > 0 else 0.0
-        interval = gain_interval(law.c1, law.c2, r0)
+        polynomial, conditions, reduced = _pd_texts(model)
+        r_star = min_debye_ratio(law.c1, model=model) if law.c2 > 0 else 0.0
+        interval = gain_interval(law.c1, law.c2, r0, model)
         closed = True
     else:
-        routh = law_routh(gain)
+        routh = law_routh(gain, model)
         symbols = ("r", "k")
-        a, b = parametric_matrices(_R, _K)
+        a, b = parametric_matrices(_R, _K, model)
         polynomial = tuple(readable(c) for c in characteristic_polynomial(a - ca.mtimes(b, ca.DM(gain).T)))
         conditions = tuple(routh.readable_conditions())
         reduced = tuple(str(c) for c in reduced_parametric_conditions(routh.conditions))
-        r_star = min_stable_debye_ratio(gain)
-        interval = _numeric_gain_interval(gain, r0)
+        r_star = min_stable_debye_ratio(gain, model=model)
+        interval = _numeric_gain_interval(gain, r0, model)
         closed = False
     lam_min = float("inf") if r_star == 0.0 else formation.separation / r_star
     check = None
@@ -505,4 +549,5 @@ def parametric_analysis(design):
     return ParametricResult(symbols=symbols, polynomial=polynomial, conditions=conditions,
                             reduced_conditions=reduced, debye_ratio=r0, min_debye_ratio=r_star,
                             min_debye_length=lam_min, gain_interval=interval, closed_form=closed,
-                            linearization_error=_linearization_error(formation, r0), boundary_check=check)
+                            linearization_error=_linearization_error(formation, r0), boundary_check=check,
+                            debye_model=model)

@@ -18,9 +18,13 @@ def section(robust):
     d = robust.to_dict()
     p = d["parametric"]
     out = Section("Robustness: plasma, actuator gain, sampled control, Monte Carlo")
+    forms = (("s(r) = 9 + 3r and f(r) = e^(−r) (the paper's shielding, Natarajan & Schaub Eq. 2: "
+              "`debye_model = \"paper\"`)") if p["debye_model"] == "paper" else
+             "s(r) = 9 + 3r²/(1 + r) and f(r) = (1 + r)e^(−r) (the force of a shielded charge: `debye_model = "
+             "\"potential-gradient\"`)")
     out.add("A plasma of Debye length λ (r = L_ref/λ) and an actuator gain error k (the craft realise k·δQ) "
                 "change the δL equation of the linear model: x″ = 2ψ′ + s(r) x + 3k f(r) u with stiffness "
-                "s(r) = 9 + 3r²/(1 + r) and f(r) = (1 + r)e^(−r), derived about the shielded equilibrium Q_ref/f "
+                f"{forms}, derived about the shielded equilibrium Q_ref/f "
                 "(`lincoulomb.robust.parametric`). Linearizing the nonlinear model by finite differences gives the "
                 f"same matrices to {p['linearization_error']['finite-difference']['max_abs_dA']:.1e}. The "
                 "Routh–Hurwitz conditions in " + ", ".join(p["symbols"]) + " reduce to:",

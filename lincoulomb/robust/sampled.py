@@ -30,6 +30,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
+from ..core.coulomb import DEFAULT_DEBYE_MODEL
 from .parametric import closed_loop_matrix, parametric_matrices
 
 __all__ = ["in_plane", "zoh", "zoh_expm", "zoh_eig", "sampled_closed_loop", "spectral_radius", "max_stable_period",
@@ -43,29 +44,30 @@ CHECK_DL_FRACTION = 4e-4
 
 
 @lru_cache(maxsize=32)
-def _in_plane(r, k):
+def _in_plane(r, k, model=DEFAULT_DEBYE_MODEL):
     import casadi as ca
 
-    a, b = parametric_matrices(r, k)
+    a, b = parametric_matrices(r, k, model)
     return np.array(ca.DM(ca.evalf(a))), np.array(ca.DM(ca.evalf(b)))
 
 
-def in_plane(r=0.0, k=1.0):
-    """Numeric in-plane canonical (A, B) of Eq. (P6) (r = L_ref/lambda, k the actuator gain)."""
-    a, b = _in_plane(float(r), float(k))
+def in_plane(r=0.0, k=1.0, model=DEFAULT_DEBYE_MODEL):
+    """Numeric in-plane canonical (A, B) of Eq. (P6) (r = L_ref/lambda, k the actuator gain, ``model`` the
+    shielding)."""
+    a, b = _in_plane(float(r), float(k), model)
     return a.copy(), b.copy()
 
 
 @lru_cache(maxsize=32)
-def _block_eigen(r, k):
-    a, b = _in_plane(r, k)
+def _block_eigen(r, k, model=DEFAULT_DEBYE_MODEL):
+    a, b = _in_plane(r, k, model)
     big = np.zeros((5, 5))
     big[:4, :4], big[:4, 4:] = a, b
     w, v = np.linalg.eig(big)
     return w, v, np.linalg.inv(v)
 
 
-def zoh_eig(r, k, period):
+def zoh_eig(r, k, period, model=DEFAULT_DEBYE_MODEL):
     """(Phi, Gamma) of Eq. (S1) through the eigendecomposition of [[A, B], [0, 0]] (computed once per r, k).
 
     The block matrix is diagonalizable: its eigenvalues are 0 and those of A, which solve
@@ -73,7 +75,7 @@ def zoh_eig(r, k, period):
     exp(M T) = V exp(Lambda T) V^-1 at the cost of one small product per period: the fast path of the
     scans and the figure (SciPy's ``expm`` and python-control refine the bounds).
     """
-    w, v, vi = _block_eigen(float(r), float(k))
+    w, v, vi = _block_eigen(float(r), float(k), model)
     e = ((v * np.exp(w * period)) @ vi).real
     return e[:4, :4], e[:4, 4:]
 
@@ -98,7 +100,7 @@ def zoh_expm(a, b, period):
     return e[:n, :n], e[:n, n:]
 
 
-def sampled_closed_loop(gain, period, delay=0, r=0.0, k=1.0, method="control"):
+def sampled_closed_loop(gain, period, delay=0, r=0.0, k=1.0, method="control", model=DEFAULT_DEBYE_MODEL):
     """Transition matrix of the sampled loop, Eq. (S2) (``delay`` 0) or (S3) (``delay`` 1).
 
     Parameters
@@ -112,9 +114,9 @@ def sampled_closed_loop(gain, period, delay=0, r=0.0, k=1.0, method="control"):
         of the block matrix (`zoh_eig`).
     """
     if method == "eig":
-        phi, gam = zoh_eig(r, k, period)
+        phi, gam = zoh_eig(r, k, period, model)
     else:
-        a, b = in_plane(r, k)
+        a, b = in_plane(r, k, model)
         phi, gam = (zoh if method == "control" else zoh_expm)(a, b, period)
     kk = np.asarray(gain, dtype=float).reshape(1, 4)
     if delay == 0:
@@ -124,12 +126,12 @@ def sampled_closed_loop(gain, period, delay=0, r=0.0, k=1.0, method="control"):
     raise ParameterError("delay", f"must be 0 or 1, got {delay!r}")
 
 
-def spectral_radius(gain, period, delay=0, r=0.0, k=1.0, method="control"):
+def spectral_radius(gain, period, delay=0, r=0.0, k=1.0, method="control", model=DEFAULT_DEBYE_MODEL):
     """Largest |eigenvalue| of the sampled loop (stable iff below 1)."""
-    return float(np.max(np.abs(np.linalg.eigvals(sampled_closed_loop(gain, period, delay, r, k, method)))))
+    return float(np.max(np.abs(np.linalg.eigvals(sampled_closed_loop(gain, period, delay, r, k, method, model)))))
 
 
-def max_stable_period(gain, delay=0, r=0.0, k=1.0, method="control", t_max=40.0):
+def max_stable_period(gain, delay=0, r=0.0, k=1.0, method="control", t_max=40.0, model=DEFAULT_DEBYE_MODEL):
     """Longest stable control period T* (tau units): the first crossing of rho = 1 from T = 0.
 
     rho(T) is scanned upward from 0 in steps of 0.02/max|p| (p the continuous closed-loop poles) up to
@@ -141,32 +143,32 @@ def max_stable_period(gain, delay=0, r=0.0, k=1.0, method="control", t_max=40.0)
     """
     from scipy.optimize import brentq
 
-    poles = np.linalg.eigvals(closed_loop_matrix(gain, r, k))
+    poles = np.linalg.eigvals(closed_loop_matrix(gain, r, k, model))
     if np.max(poles.real) >= 0:
         raise ParameterError("gain", "the continuous closed loop is not asymptotically stable: no sampling bound")
     step = 0.02 / np.max(np.abs(poles))
     lo = 0.0
     for hi in np.arange(step, t_max + step / 2, step):
-        if spectral_radius(gain, hi, delay, r, k, "eig") >= 1.0:
+        if spectral_radius(gain, hi, delay, r, k, "eig", model) >= 1.0:
             break
         lo = hi
     else:
         return math.inf
     scan = "eig" if method == "eig" else "expm"
-    scan_rho = lambda t: spectral_radius(gain, t, delay, r, k, scan) - 1.0  # noqa: E731
+    scan_rho = lambda t: spectral_radius(gain, t, delay, r, k, scan, model) - 1.0  # noqa: E731
     t_star = brentq(scan_rho, max(lo, 1e-12), hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
     if method in ("expm", "eig"):
         return float(t_star)
     # python-control's root, bracketed tightly about the block exponential's (wide bracket if it falls outside)
-    rho = lambda t: spectral_radius(gain, t, delay, r, k, method) - 1.0  # noqa: E731
+    rho = lambda t: spectral_radius(gain, t, delay, r, k, method, model) - 1.0  # noqa: E731
     near = (t_star * (1 - 1e-8), t_star * (1 + 1e-8))
     if rho(near[0]) < 0 < rho(near[1]):
         lo, hi = near
     return float(brentq(rho, max(lo, 1e-12), hi, xtol=1e-13, rtol=4 * np.finfo(float).eps))
 
 
-def _critical(gain, period, delay, r):
-    ev = np.linalg.eigvals(sampled_closed_loop(gain, period, delay, r))
+def _critical(gain, period, delay, r, model=DEFAULT_DEBYE_MODEL):
+    ev = np.linalg.eigvals(sampled_closed_loop(gain, period, delay, r, model=model))
     z = ev[np.argmin(np.abs(np.abs(ev) - 1.0))]
     return [float(z.real), float(z.imag)]
 
@@ -197,7 +199,7 @@ def _nonlinear_check(design, period_tau, delay, gain, r):
                                 simulation=dataclasses.replace(design.simulation, control_period=period_tau / f.orbit_rate,
                                                                orbits=CHECK_ORBITS, samples_per_orbit=50))
     per_orbit = 2.0 * math.pi / period_tau
-    predicted = spectral_radius(gain, period_tau, delay, r) ** per_orbit
+    predicted = spectral_radius(gain, period_tau, delay, r, model=f.debye_model) ** per_orbit
     out = {"delay_samples": delay, "control_period_s": period_tau / f.orbit_rate, "initial_dL_m": dl0,
            "predicted_growth_per_orbit": predicted}
     try:
@@ -250,16 +252,17 @@ def sampling_analysis(design, nonlinear=True):
     f = design.formation
     gain = tuple(float(v) for v in design.law.gain_nd)
     r = 0.0 if f.debye_length is None else f.separation / f.debye_length
-    bounds = {d: max_stable_period(gain, d, r) for d in (0, 1)}
-    independent = max_stable_period(gain, 0, r, method="expm")
-    critical = {name: (_critical(gain, t, d, r) if math.isfinite(t) else None)
+    model = f.debye_model
+    bounds = {d: max_stable_period(gain, d, r, model=model) for d in (0, 1)}
+    independent = max_stable_period(gain, 0, r, method="expm", model=model)
+    critical = {name: (_critical(gain, t, d, r, model) if math.isfinite(t) else None)
                 for name, d, t in (("no_delay", 0, bounds[0]), ("one_sample_delay", 1, bounds[1]))}
     finite = [t for t in bounds.values() if math.isfinite(t)]
     top = 2.0 * max(finite) if finite else 2.0 * math.pi
     periods = np.linspace(top / 240, top, 240)
     curve = {"period_s": periods / f.orbit_rate,
-             "rho": [spectral_radius(gain, t, 0, r, method="eig") for t in periods],
-             "rho_delayed": [spectral_radius(gain, t, 1, r, method="eig") for t in periods]}
+             "rho": [spectral_radius(gain, t, 0, r, method="eig", model=model) for t in periods],
+             "rho_delayed": [spectral_radius(gain, t, 1, r, method="eig", model=model) for t in periods]}
     checks = []
     if nonlinear:
         for delay in (0, 1):

@@ -9,6 +9,7 @@
     orbit_rate_rad_s = 7.2915e-5      # or orbit_radius_m
     coulomb_constant = 8.99e9         # optional
     debye_length_m = 1000.0           # optional, no shielding by default
+    debye_model = "potential-gradient"   # optional: or "paper" (Natarajan & Schaub's Eq. 2)
     [control]
     law = "pd"
     n = 12.0                          # with alpha, or c1 and c2
@@ -44,6 +45,7 @@ import math
 from pathlib import Path, PurePosixPath
 
 from ..core.constants import MU_EARTH, R_EARTH
+from ..core.coulomb import DEBYE_MODELS, DEFAULT_DEBYE_MODEL
 from ..core.designfile import context
 from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
@@ -83,7 +85,7 @@ BOUNDS = {
 #: The tables of the tether itself (the two-craft design kind adds ``[uncertainty]`` and ``[actuator]``).
 TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
-                  "debye_length_m")
+                  "debye_length_m", "debye_model")
 CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
 SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
                    "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
@@ -93,7 +95,8 @@ REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rat
 
 _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
                      "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
-                     "coulomb_constant": "coulomb_constant", "debye_length": "debye_length_m"}
+                     "coulomb_constant": "coulomb_constant", "debye_length": "debye_length_m",
+                     "debye_model": "debye_model"}
 _LAW_FIELDS = {"c1": "c1", "c2": "c2", "n": "n", "alpha": "alpha", "q_diag": "q_diag", "r": "r",
                "max_dL": "max_dL_m", "max_psi": "max_psi_rad", "max_dQ": "max_dQ_C2"}
 _SIMULATION_FIELDS = {"dL": "dL_m", "psi": "psi_rad", "theta": "theta_rad", "dL_dot": "dL_dot_m_s",
@@ -125,6 +128,7 @@ def _formation(t):
             raise t.error("debye_length_m", f"must be at least separation_m / 50 = {separation / 50:.4g} m (the "
                                             f"shielded force would vanish), got {show(debye)}")
         extra["debye_length"] = debye
+    extra["debye_model"] = t.string("debye_model", default=DEFAULT_DEBYE_MODEL, choices=DEBYE_MODELS)
     with context(t, _FORMATION_FIELDS):
         if which == "orbit_rate_rad_s":
             return TwoCraftFormation(masses[0], masses[1], separation, rate, **extra)
@@ -289,6 +293,10 @@ orbit_rate_rad_s = 7.2915e-5     # orbit rate Omega [rad/s] (GEO); or give orbit
 # orbit_radius_m = 42164e3       # circular orbit radius [m] about the Earth, above 6378137 m
 # coulomb_constant = 8.99e9      # k_c [N m^2/C^2], the paper's value
 # debye_length_m = 1000.0        # plasma Debye length [m] (vacuum if absent), at least L_ref / 50
+# debye_model = "potential-gradient"  # how a plasma shields the force, wherever a Debye length applies
+#                                # (this one, [uncertainty] debye_length_m, the robust study):
+#                                # "potential-gradient", (1 + L/lambda) e^(-L/lambda), the force of a
+#                                # shielded charge; or "paper", e^(-L/lambda) (Natarajan & Schaub Eq. 2)
 
 [control]
 law = "pd"                       # "pd" (Natarajan & Schaub Eq. 18) or "lqr"

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..core.allocation import two_craft_charges
 from ..core.constants import COULOMB_CONSTANT, MU_EARTH
+from ..core.coulomb import DEFAULT_DEBYE_MODEL, check_debye_model
 from ..core.errors import ParameterError
 from ..core.validate import check_positive
 
@@ -90,8 +91,13 @@ class TwoCraftFormation:
     debye_length : float, optional
         Plasma Debye length lambda_d [m]; None (the default) for no shielding. It
         enters the nonlinear model and the equilibrium charges
-        (`lincoulomb.coulomb.debye_factor`); the linear models and Eq. (7) are the
+        (`lincoulomb.core.coulomb.debye_factor`); the linear models and Eq. (7) are the
         paper's, unshielded.
+    debye_model : str, optional
+        How the plasma shields the force, wherever a Debye length applies (this one, the robustness
+        studies' and the Monte Carlo's): ``"potential-gradient"`` (default), the force of a shielded
+        charge, (1 + L/lambda) e^(-L/lambda); or ``"paper"``, Natarajan & Schaub's Eq. (2), e^(-L/lambda)
+        (`lincoulomb.core.coulomb.DEBYE_MODELS`).
 
     Raises
     ------
@@ -112,12 +118,14 @@ class TwoCraftFormation:
     coulomb_constant: float = COULOMB_CONSTANT
     mu: float = MU_EARTH
     debye_length: float | None = None
+    debye_model: str = DEFAULT_DEBYE_MODEL
 
     def __post_init__(self):
         for field in ("m1", "m2", "separation", "orbit_rate", "coulomb_constant", "mu"):
             object.__setattr__(self, field, check_positive(field, getattr(self, field)))
         if self.debye_length is not None:
             object.__setattr__(self, "debye_length", check_positive("debye_length", self.debye_length))
+        check_debye_model(self.debye_model)
         try:
             derived = (self.reference_charge_product, self.orbit_radius, self.coulomb_constant / self.separation**2)
         except (OverflowError, ZeroDivisionError):
@@ -129,11 +137,12 @@ class TwoCraftFormation:
     @classmethod
     def from_orbit_radius(cls, m1: float, m2: float, separation: float, orbit_radius: float,
                           coulomb_constant: float = COULOMB_CONSTANT, mu: float = MU_EARTH,
-                          debye_length: float | None = None) -> TwoCraftFormation:
+                          debye_length: float | None = None,
+                          debye_model: str = DEFAULT_DEBYE_MODEL) -> TwoCraftFormation:
         """Build the formation from the orbit radius r_c [m] instead of the rate."""
         radius = check_positive("orbit_radius", orbit_radius)
         return cls(m1, m2, separation, orbit_rate_from_radius(radius, check_positive("mu", mu)),
-                   coulomb_constant, mu, debye_length)
+                   coulomb_constant, mu, debye_length, debye_model)
 
     @property
     def total_mass(self):

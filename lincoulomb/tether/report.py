@@ -52,6 +52,8 @@ def _parameters(design):
         ("orbit radius r_c = (μ/Ω²)^(1/3)", f"{f.orbit_radius / 1e3:.6g} km"),
         ("Coulomb constant k_c", f"{f.coulomb_constant:.4g} N m²/C²"),
         ("Debye length", "none (vacuum)" if f.debye_length is None else f"{f.debye_length:g} m"),
+        ("Debye shielding (debye_model)", "e^(−L/λ), the paper's Eq. (2)" if f.debye_model == "paper"
+         else "(1 + L/λ) e^(−L/λ), the force of a shielded charge"),
         ("Q_ref, Eq. (7)", f"{f.reference_charge_product * 1e12:.6g} μC²"),
         ("reference charges q1, q2, Eqs. (21)-(22)", f"{q1 * 1e6:.5g} μC, {q2 * 1e6:.5g} μC"),
         ("charge law", design.law.describe()),

@@ -111,7 +111,8 @@ def tether_model(formation, gravity=True, parametric=False):
     Parameters
     ----------
     formation : TwoCraftFormation
-        Its ``debye_length`` (None: no shielding) sets the Debye factor of the nominal model.
+        Its ``debye_length`` (None: no shielding) sets the Debye factor of the nominal model, its
+        ``debye_model`` the form of every Debye factor (the parametric model's too).
     gravity : bool
         False switches gravity off (for the invariants of internal forces).
     parametric : bool
@@ -127,12 +128,13 @@ def tether_model(formation, gravity=True, parametric=False):
     masses = (formation.m1, formation.m2, big_m)
     offsets = (eps * formation.m1 / big_m, eps * formation.m2 / big_m)
     ode, gravity_ode = _dynamics(x, q, mu, masses, offsets, 1.0,
-                                 lambda length: debye_factor(length * formation.separation, formation.debye_length))
+                                 lambda length: debye_factor(length * formation.separation, formation.debye_length,
+                                                             formation.debye_model))
     p = ca.SX.sym("p", 0)
     if parametric:
         p = ca.SX.sym("p", len(PARAMETERS))
         ode, _ = _dynamics(x, q, mu, (p[0], p[1], 1.0), (eps * p[0], eps * p[1]), p[2],
-                           lambda length: shielding(p[3] * length))
+                           lambda length: shielding(p[3] * length, formation.debye_model))
     hill_expr = _hill_coordinates(x, gravity_ode)
     hill = ca.Function("hill", [x], [hill_expr], ["x"], ["hill"])
     return TetherModel(x=x, q=q, p=p, ode=ode, gravity_ode=gravity_ode, hill=hill, hill_expr=hill_expr)

@@ -57,7 +57,7 @@ class NadirEquilibrium:
 
 def linearized_equilibrium(formation):
     """The paper's equilibrium: Q_ref of Eq. (7) (over the Debye factor, if any) at rate Omega."""
-    shield = debye_factor(formation.separation, formation.debye_length)
+    shield = debye_factor(formation.separation, formation.debye_length, formation.debye_model)
     return NadirEquilibrium(formation.reference_charge_product / shield, formation.orbit_rate,
                             formation.orbit_radius, "linearized")
 
@@ -68,7 +68,7 @@ def _exact_at_radius(formation, r_c):
     r1 = r_c + m2 * length / big_m
     r2 = r_c - m1 * length / big_m
     rate_sq = mu / (big_m * r_c) * (m1 / r1**2 + m2 / r2**2)
-    shield = debye_factor(length, formation.debye_length)
+    shield = debye_factor(length, formation.debye_length, formation.debye_model)
     q = (-mu * formation.reduced_mass * length**3 / (formation.coulomb_constant * shield * r_c)
          * (r1**2 + r1 * r2 + r2**2) / (r1**2 * r2**2))
     return q, rate_sq
