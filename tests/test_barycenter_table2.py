@@ -35,6 +35,8 @@ def test_table2_i_raan_e_rows_at_table1_epoch_within_half_a_percent(at_epoch):
     for name in ("i", "raan", "e"):
         d_r, d_v = _rel(at_epoch.row(name))
         assert abs(d_r) < 5e-3 and abs(d_v) < 5e-3, name
+    worst = max(abs(d) for name in ("i", "raan") for d in _rel(at_epoch.row(name)))
+    assert worst == pytest.approx(2.2e-3, abs=1e-4)                 # the README's "i and Omega rows to 0.23 %"
 
 
 def test_table2_reproduced_at_M_minus_19_1():

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
 from ..core.verdict import Requirement
-from ..core.fmt import UNICODE, num
+from ..core.fmt import UNICODE, brief, num
 from ..core.text import one_line
 
 if TYPE_CHECKING:
@@ -40,6 +40,9 @@ class LagBound:
     conditions: tuple[str, ...]      # reduced Routh-Hurwitz conditions (PD law, in C1, C2, tau), or in tau alone
     eigen_below: float               # max Re(pole) at 0.999 tau* (negative: stable)
     eigen_above: float | None        # max Re(pole) at 1.001 tau* (positive: unstable); None if tau* is infinite
+
+    def __repr__(self) -> str:
+        return brief(self, f"largest charging time constant {self.tau_s:.5g} s (τ̃* = {self.tau_nd:.5g})", self.method)
 
     def to_dict(self):
         return {"max_lag_nd": _finite(self.tau_nd), "max_charging_time_constant_s": _finite(self.tau_s),
@@ -90,6 +93,14 @@ class ActuatorCheck:
     nonlinear_error: str | None
     nonlinear_skipped: str | None = None     # why the loop was not simulated (multi-sphere craft)
     max_abs_current_A: float | None = None
+
+    def __repr__(self) -> str:
+        v = ", ".join(f"{x / 1e3:+.6g}" for x in self.reference_voltages_V)
+        return brief(self, f"reference voltages {v} kV" + ("" if self.max_abs_voltage_V is None else
+                                                           f" (limit {self.max_abs_voltage_V / 1e3:.4g} kV)"),
+                     f"largest charging time constant {self.lag.tau_s:.5g} s, lag margin {num(self.lag_margin, '.4g')}",
+                     "nonlinear loop " + ("run" if self.nonlinear is not None else
+                                          f"not run ({self.nonlinear_error or self.nonlinear_skipped})"))
 
     @property
     def voltage_margin(self) -> float | None:

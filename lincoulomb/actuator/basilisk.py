@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief, num
 from ..core.history import TimeHistory
 from ..core.version import __version__
 from .scenario_body import BODY
@@ -239,6 +240,9 @@ class BasiliskRun:
     max_abs_voltage_V: float
     max_charge_drift: float       # largest |q(t) / q(t_k) - 1| of craft 1 within a control period (every step)
 
+    def __repr__(self) -> str:
+        return brief(self, f"step {self.step_s:g} s", f"max |ΔδL| {self.max_abs_diff_dL_m:.3g} m against lincoulomb")
+
 
 @dataclass(frozen=True)
 class BasiliskComparison:
@@ -268,6 +272,12 @@ class BasiliskComparison:
     extrapolated_diff_dL_m: float | None
     hold: str = "voltage"
     drift_effect_dL_m: float | None = None
+
+    def __repr__(self) -> str:
+        return brief(self, "max |ΔδL| per step: " + ", ".join(f"{r.step_s:g} s -> {r.max_abs_diff_dL_m:.3g} m"
+                                                              for r in self.runs),
+                     f"order {num(self.order, '.3g')}, extrapolated {num(self.extrapolated_diff_dL_m, '.3g', ' m')}",
+                     title=self.design)
 
     def to_dict(self):
         return {"design": self.design, "control_period_s": self.control_period_s, "orbits": self.orbits,

@@ -47,6 +47,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
+from ..core.fmt import brief, num
 from ..core.history import TimeHistory
 from ..tether.laws.command import charge_command
 from .elastance import craft_elastance, two_sphere_charges, two_sphere_voltages
@@ -353,6 +354,10 @@ class CaptureSearch:
     orbits: float
     static_dL_m: float | None = None     # L_max - L_ref of `voltage_capture_separation`
 
+    def __repr__(self) -> str:
+        return brief(self, f"captured up to δL(0) = {num(self.largest_dL_m, '.4g', ' m')} ({self.orbits:g}-orbit runs, "
+                           f"searched to {self.limit_m:.4g} m)", f"static limit {num(self.static_dL_m, '.4g', ' m')}")
+
     def to_dict(self):
         return {"largest_captured_dL_m": self.largest_dL_m, "bracket_m": self.bracket, "searched_up_to_m": self.limit_m,
                 "orbits": self.orbits, "static_capture_dL_m": self.static_dL_m}
@@ -399,6 +404,12 @@ class CurrentLimitStudy:
 
     unlimited_peak_A: float
     rows: tuple
+
+    def __repr__(self) -> str:
+        return brief(self, f"peak current without a limit {self.unlimited_peak_A * 1e6:.3g} μA",
+                     "capture per limit: " + ", ".join(f"{i * 1e6:.3g} μA -> {num(c.largest_dL_m, '.3g', ' m')}"
+                                                       for i, _, c in self.rows[:4]) + (", ..." if len(self.rows) > 4
+                                                                                         else ""))
 
     def to_dict(self):
         return {"unlimited_peak_current_uA": self.unlimited_peak_A * 1e6,

@@ -40,6 +40,7 @@ import numpy as np
 
 from ..core.constants import J2_EARTH, MU_EARTH, R_EARTH
 from ..core.coulomb import debye_factor
+from ..core.fmt import brief
 from ..core.history import TimeHistory
 from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from .deviation import element_barycenter_residual
@@ -287,6 +288,11 @@ class ScalingResult:
     difference_exponents: np.ndarray
     momentum_exponent: float
     histories: tuple = field(repr=False, default=())     # one TimeHistory per scale, in the order of scales
+
+    def __repr__(self) -> str:
+        return brief(self, f"scales {', '.join(f'{s:g}' for s in self.scales)}",
+                     "OEB sum growth exponents " + ", ".join(f"{k} {v:.3f}" for k, v in zip(ELEMENT_NAMES, self.exponents)),
+                     f"H - H_cb exponent {self.momentum_exponent:.3f}")
 
     def reference(self):
         """(scale, history) of the run nearest scale 1."""

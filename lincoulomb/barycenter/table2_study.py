@@ -29,6 +29,7 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..core.constants import MU_EARTH
 from ..core.errors import ParameterError
+from ..core.fmt import brief
 from .deviation import approximate_deviation, barycenter_deviation, deviation_constants
 from .params import SIZING_RULES, DeviationStudy, check_masses
 from .elements import ELEMENT_NAMES, check_elements, state_offset, true_anomaly
@@ -232,6 +233,13 @@ class Table2Result:
 
     def row(self, element):
         return next(r for r in self.rows if r.element == element)
+
+    def __repr__(self) -> str:
+        def diff(r):
+            paper = r.paper[2]
+            return f"{r.element} {r.dR:.6g} m" + (f" ({r.dR / paper - 1:+.1e})" if paper else "")
+
+        return brief(self, f"{len(self.rows)} rows, ΔR (against the paper): " + ", ".join(diff(r) for r in self.rows))
 
     def conventions(self):
         return {

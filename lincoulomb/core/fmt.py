@@ -11,8 +11,8 @@
 import sys
 from typing import Any
 
-__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "in_symbols", "UNICODE", "ASCII",
-           "markdown_table", "html_table"]
+__all__ = ["NONE", "num", "vector", "verdict", "requirement_rows", "symbols", "in_symbols", "brief", "UNICODE",
+           "ASCII", "markdown_table", "html_table"]
 
 #: What an absent value prints as.
 NONE = "—"
@@ -51,6 +51,18 @@ def in_symbols(text, sym):
     for unicode, ascii in _TO_ASCII:
         text = text.replace(unicode, ascii)
     return text
+
+
+def brief(obj, *parts, title=None):
+    """The short ``repr`` of a result: ``<Type 'title': part; part>``, its key numbers and no arrays.
+
+    >>> class Study: pass
+    >>> brief(Study(), "slowest decay 0.8779 Ω", "", title="natarajan2006")
+    "<Study 'natarajan2006': slowest decay 0.8779 Ω>"
+    """
+    head = f"<{type(obj).__name__}" + ("" if title is None else f" {str(title)!r}")
+    parts = [str(p) for p in parts if p]
+    return head + (": " + "; ".join(parts) if parts else "") + ">"
 
 
 def verdict(passed):

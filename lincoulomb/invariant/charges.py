@@ -14,6 +14,7 @@ import numpy as np
 
 from ..core.constants import COULOMB_CONSTANT
 from ..core.errors import ParameterError
+from ..core.fmt import brief, vector
 from ..core.validate import check_positive
 from . import linf
 from .shape import (charge_magnitudes, charges_from_products, nominal_products, null_vector, products_on_line,
@@ -72,6 +73,10 @@ class ChargeDesign:
         """Largest charge magnitude at the chosen gamma [C]."""
         return float(np.max(np.abs(self.charges)))
 
+    def __repr__(self) -> str:
+        return brief(self, f"χ = {self.chi:.6g}, charges q1, q2, q3 = [{vector(np.asarray(self.charges) * 1e6)}] μC "
+                           f"(largest {self.max_abs_charge * 1e6:.6g} μC)", f"γ = {self.gamma:.6g} C²")
+
     @property
     def agreement(self):
         """Relative difference of the largest charge found by Eq. (29) and by the search."""
@@ -115,6 +120,10 @@ class GammaSweep:
     real: np.ndarray
     magnitudes: np.ndarray
     linf: np.ndarray
+
+    def __repr__(self) -> str:
+        return brief(self, f"{self.gamma.size} values of γ from {self.gamma[0]:.4g} to {self.gamma[-1]:.4g} C², real "
+                           f"charges at {int(np.count_nonzero(self.real))}")
 
 
 def gamma_sweep(design, samples=4001):

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief, num
 from ..core.verdict import Requirement
 
 __all__ = ["HoldCase", "ControlResult", "analyze_control", "hold_errors", "hold_requirements", "floquet_requirement",
@@ -50,6 +51,11 @@ class HoldCase:
     def to_dict(self):
         return {"name": self.name, "perturbation": self.perturbation, "initial_position_error_m": self.size,
                 **self.metrics}
+
+    def __repr__(self) -> str:
+        m = self.metrics
+        return brief(self, f"initial error {self.size:.3g} m", "completed" if m.get("completed") else "stopped",
+                     f"separation error {num(m.get('max_separation_error_m'), '.3g', ' m')}", title=self.name)
 
 
 @dataclass(frozen=True)
@@ -91,6 +97,18 @@ class ControlResult:
     def computed(self) -> tuple[str, ...]:
         """The analyses computed so far."""
         return ("law", "cases") + tuple(n for n in ("open_loop", "capture") if n in self.__dict__)
+
+    def __repr__(self) -> str:
+        if self.law is None:
+            return brief(self, f"no hold law: {self.error}")
+        w = self.worst
+        plant: Any = self.plant
+        settings: Any = self.settings
+        law: Any = self.law
+        return brief(self, f"discrete LQR every {plant.shape.period / settings.steps:.6g} s, largest |Floquet "
+                           f"multiplier| {law.max_abs_multiplier:.4g}",
+                     f"{len(self.cases)} cases: separation error ≤ {num(w['max_separation_error_m'], '.3g', ' m')}, "
+                     f"peak |q| {num(w['max_abs_charge_uC'], '.5g', ' μC')}")
 
     @property
     def worst(self):

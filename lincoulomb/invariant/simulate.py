@@ -36,6 +36,7 @@ import numpy as np
 
 from ..core.coulomb import shielding
 from ..core.errors import SimulationError
+from ..core.fmt import brief
 from ..core.history import TimeHistory
 from ..core.integrate import COLLISION_FRACTION, check_collision, check_finite, integrator, solve
 from ..core.kepler import kepler_eccentric_anomaly
@@ -318,6 +319,10 @@ class StabilityFigures:
         """1/growth_rate [s] (inf when stable)."""
         return math.inf if self.growth_rate <= 0 else 1.0 / self.growth_rate
 
+    def __repr__(self) -> str:
+        return brief(self, f"largest |Floquet multiplier| {self.largest:.4g} per period of {self.period:.6g} s",
+                     f"e-folding time {self.e_folding_time:.4g} s")
+
     def to_dict(self):
         return {"unstable": self.largest > 1.0 + 1e-6, "max_floquet_multiplier": self.largest,
                 "growth_rate_per_period": math.log(self.largest), "e_folding_time_s": self.e_folding_time,
@@ -336,6 +341,12 @@ class Verification:
     forward_error: str | None
     stability: StabilityFigures
     frame: str = "inertial"
+
+    def __repr__(self) -> str:
+        d = self.deviations
+        return brief(self, f"{self.periods:g} periods: |r23/r12 − χ| ≤ {d['max_ratio_error']:.3g}, collinearity ≤ "
+                           f"{d['max_collinearity_error_m']:.3g} m, separation error ≤ {d['max_separation_error_m']:.3g} m",
+                     f"open loop: largest Floquet multiplier {self.stability.largest:.4g}")
 
     def to_dict(self):
         out = dict(self.deviations)

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief
 from .symbolic import readable, reduce_positivity
 
 __all__ = ["RouthArray", "routh_array", "routh_hurwitz", "count_sign_changes"]
@@ -94,6 +95,16 @@ class RouthArray:
     def stable(self):
         """True when the (numeric) polynomial is Hurwitz."""
         return self.verdict == "stable"
+
+    def __repr__(self) -> str:
+        degree = f"degree {len(self.rows) - 1}"
+        if self.is_symbolic:
+            names = ", ".join(s.name() for s in self.symbols)
+            return brief(self, f"{degree} in {names}", f"{len(self.conditions)} conditions > 0 (readable_conditions(), "
+                                                       "reduced_conditions())")
+        reason = self.reasons[0] if self.reasons else ""
+        return brief(self, degree, f"{self.verdict}, {self.rhp_roots} right-half-plane roots",
+                     reason if len(reason) <= 80 else reason[:77] + "...")
 
     @property
     def is_symbolic(self):

@@ -32,6 +32,7 @@ from functools import cached_property
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief
 from ..core.integrate import COLLISION_FRACTION, batch
 from ..tether.nonlinear.equilibrium import NadirEquilibrium, reference_equilibrium
 from ..tether.nonlinear.kinematics import initial_state
@@ -81,6 +82,10 @@ class Study:
     step_s: float | None
     t_end_s: float
     q_scale: float
+
+    def __repr__(self) -> str:
+        return brief(self, f"{self.samples} samples, seed {self.seed}, {'sampled' if self.sampled else 'continuous'} "
+                           "control", "varied: " + (", ".join(self.varied) or "nothing"), title=getattr(self.design, "name", None))
 
     def spec_for(self, values):
         """The `RunSpec` of a sample with slot values ``values``: for sampled control, substeps so that
@@ -323,6 +328,11 @@ class SampleRun:
     outcome: dict
     history: TimeHistory
 
+    def __repr__(self) -> str:
+        return brief(self, f"sample {self.index}: {self.outcome.get('status')}",
+                     f"settling {self.outcome.get('settling_orbits', float('nan')):.3g} orbits",
+                     f"final-orbit max |δL| {self.outcome.get('final_orbit_max_abs_dL_m', float('nan')):.3g} m")
+
 
 def sample_run(st, index):
     """Rerun sample ``index`` of study ``st`` alone; its outcome equals the study's, bit for bit."""
@@ -370,6 +380,11 @@ class MonteCarloResult:
     @property
     def samples(self):
         return int(self.data["index"].size)
+
+    def __repr__(self) -> str:
+        lo, hi = self.success_rate_ci95
+        return brief(self, f"{self.successes} of {self.samples} samples succeed, success rate {self.success_rate:.4g} "
+                           f"(Wilson 95 % [{lo:.4g}, {hi:.4g}])", title=getattr(self.study.design, "name", None))
 
     @property
     def successes(self):

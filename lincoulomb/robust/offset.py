@@ -47,6 +47,7 @@ import numpy as np
 from ..core.integrate import quiet
 from ..tether.nonlinear.equilibrium import reference_equilibrium
 from ..core.coulomb import DEFAULT_DEBYE_MODEL
+from ..core.fmt import brief, num
 from .parametric import shielding, stiffness
 from .params import Uncertainty
 
@@ -246,6 +247,14 @@ class OffsetResult:
     command_gain: float = 0.0
     command_gain_offset: float | None = None
     debye_model: str = DEFAULT_DEBYE_MODEL
+
+    def __repr__(self) -> str:
+        law = "vacuum" if self.law_debye_length is None else f"λ = {self.law_debye_length:g} m"
+        offsets = ", ".join(f"{r['debye_length_m']:.4g} m -> {num(r['offset_m'], '.3g', ' m', none='none')}"
+                            for r in self.rows[:3])
+        return brief(self, f"law for {law}, {self.debye_model} shielding",
+                     f"no stable formation below λ = {self.holding_debye_length:.5g} m",
+                     f"whole-command gain k > {self.command_gain:.4g}", f"offsets {offsets}, ...")
 
     def to_dict(self):
         return {"debye_model": self.debye_model, "law_debye_length_m": self.law_debye_length, "equation": "(1 + x)^3 + k*(q0 - K_x*x)*f(r*(1 + x)) = 0",

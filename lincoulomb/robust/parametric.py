@@ -71,6 +71,7 @@ import numpy as np
 
 from ..core.coulomb import DEFAULT_DEBYE_MODEL, debye_factor, shielding_slope
 from ..core.errors import ParameterError
+from ..core.fmt import brief, num
 from ..lti.routh import routh_array
 from ..lti.symbolic import characteristic_polynomial, reduce_positivity, to_sympy
 from ..tether.linear import CANONICAL_STATES, IN_PLANE
@@ -471,6 +472,12 @@ class ParametricResult:
     linearization_error: dict
     boundary_check: dict | None
     debye_model: str = DEFAULT_DEBYE_MODEL
+
+    def __repr__(self) -> str:
+        k = ("none" if self.gain_interval is None else
+             f"({num(self.gain_interval[0], '.4g')}, {num(self.gain_interval[1], '.4g', none='inf')})")
+        return brief(self, f"{self.debye_model} shielding", f"stable down to λ_min = {self.min_debye_length:.5g} m",
+                     f"feedback gain k in {k}", " and ".join(self.reduced_conditions))
 
     def to_dict(self):
         lo, hi = self.gain_interval if self.gain_interval is not None else (None, None)

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
 from ..core.coulomb import DEFAULT_DEBYE_MODEL
+from ..core.fmt import brief
 from .parametric import closed_loop_matrix, parametric_matrices
 
 __all__ = ["in_plane", "zoh", "zoh_expm", "zoh_eig", "sampled_closed_loop", "spectral_radius", "max_stable_period",
@@ -232,6 +233,12 @@ class SamplingResult:
     @property
     def orbit_period(self):
         return 2.0 * math.pi / self.orbit_rate
+
+    def __repr__(self) -> str:
+        p = self.orbit_period
+        return brief(self, f"longest stable control period {self.max_period:.5g} s ({self.max_period / p:.4f} orbit)",
+                     f"with one sample of delay {self.max_period_delayed:.5g} s ({self.max_period_delayed / p:.4f} "
+                     "orbit)", f"{len(self.checks)} nonlinear checks")
 
     def to_dict(self):
         p = self.orbit_period

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.fmt import brief, num
 from .polynomial import pd_routh_stable
 from .rootlocus import DecayMap, decay_rate, zoom_box
 
@@ -103,6 +104,14 @@ class StabilityRegion:
     levels: tuple
     zoom: DecayMap | None
     zoom_levels: tuple = ZOOM_LEVELS
+
+    def __repr__(self) -> str:
+        def point(p):
+            return "none" if p is None else f"({p[0]:.5g}, {p[1]:.5g})"
+
+        return brief(self, f"design (C̃1, C̃2) = {point(self.design)}, optimum {point(self.optimum)}",
+                     f"{len(self.pd_rows)} other PD laws, {len(self.others)} laws off the plane",
+                     f"required decay {num(self.requirement, '.4g', ' Ω')}")
 
     @property
     def points(self):

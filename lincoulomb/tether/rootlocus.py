@@ -34,6 +34,7 @@ import control as ct
 import numpy as np
 
 from ..core.errors import SimulationError
+from ..core.fmt import brief, num
 from .laws.pd import PDLaw
 from .stability import coupled_poles, modes
 from .polynomial import pd_characteristic_polynomial, pd_gain_symbols
@@ -197,6 +198,14 @@ class GainPoint:
     min_decay_rate_nd: float
     poles_nd: tuple
     damping: tuple
+
+    def label(self):
+        """The gains as text: n and alpha where they exist, and C~1, C~2."""
+        gains = f"C̃1 = {num(self.c1, '.5g')}, C̃2 = {num(self.c2, '.5g')}"
+        return gains if self.n is None else f"n = {self.n:.5g}, α = {num(self.alpha, '.5g')} ({gains})"
+
+    def __repr__(self) -> str:
+        return brief(self, self.label(), f"slowest decay {self.min_decay_rate_nd:.4f} Ω")
 
     def to_dict(self):
         return {"n": self.n, "alpha": self.alpha, "c1": self.c1, "c2": self.c2,
@@ -369,6 +378,11 @@ class RootLocusStudy:
             return None
         n, alpha = np.meshgrid(np.linspace(max(box[0], 9.0 + 1e-9), box[1], 161), np.linspace(box[2], box[3], 161))
         return DecayMap(box=box, x=n, y=alpha, rate=decay_rate(n, alpha * np.sqrt(n - 9.0)))
+
+    def __repr__(self) -> str:
+        return brief(self, f"design {self.design.label()}, slowest decay {self.design.min_decay_rate_nd:.4f} Ω",
+                     f"optimum {self.optimum.label()}, {self.optimum.min_decay_rate_nd:.4f} Ω",
+                     f"loci over n for α = {', '.join(f'{a:g}' for a in self.alphas)}")
 
     def grid_best(self):
         i = np.unravel_index(np.argmax(self.grid_rate), self.grid_rate.shape)

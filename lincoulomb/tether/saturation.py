@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..core.errors import ParameterError, SimulationError
+from ..core.fmt import brief, num
 from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response, nonlinear_responses
 from .response import linear_response
@@ -108,6 +109,13 @@ class SaturationStudy:
     smallest_dL_bracket: tuple | None
     largest_psi_rad: float | None
     largest_psi_bracket: tuple | None
+
+    def __repr__(self) -> str:
+        return brief(self, f"|q| ≤ {self.max_abs_charge * 1e6:.4g} μC, the design " +
+                     ("converges" if self.converged else "does not converge"),
+                     f"converges from δL(0) {num(self.smallest_dL_m, '.3g')} to {num(self.largest_dL_m, '.3g')} m, "
+                     f"ψ(0) up to {num(self.largest_psi_rad, '.3g')} rad",
+                     f"saturated {100 * self.saturated_fraction_linear:.3g} % of the linear run")
 
     def to_dict(self):
         return {

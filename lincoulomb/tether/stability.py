@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..core.fmt import brief, num
 from ..lti.margins import frequency_response, loop_margins as polynomial_margins
 from ..lti.routh import routh_array
 from .linear import IN_PLANE, canonical_matrices, closed_loop_matrix, uncontrollable_modes
@@ -95,6 +96,15 @@ class StabilityFigures:
     @property
     def asymptotically_stable(self):
         return self.min_decay_rate_nd > 0
+
+    def __repr__(self) -> str:
+        gm, pm = self.margins.gain_margin_db, self.margins.phase_margin_deg
+        return brief(self, ("stable" if self.asymptotically_stable else "not asymptotically stable")
+                     + f", slowest decay {self.min_decay_rate_nd:.4g} Ω",
+                     f"min damping {min((m.damping for m in self.modes), default=float('nan')):.3g}",
+                     f"gain margin {num(gm, '.3g', ' dB')}, phase margin {num(pm, '.3g', '°')}",
+                     f"settling δL {num(self.settling_orbits_dL, '.3g')}, ψ {num(self.settling_orbits_psi, '.3g')} "
+                     "orbits")
 
 
 def loop_matrices(law):
@@ -195,6 +205,11 @@ class NyquistTest:
     closed_loop_unstable: int
     closed_loop_on_axis: int
     response: object
+
+    def __repr__(self) -> str:
+        return brief(self, f"N = {self.encirclements} encirclements of -1, P = {len(self.open_loop_unstable)} unstable "
+                           f"open-loop poles, Z = N + P = {self.predicted_unstable}",
+                     f"{self.closed_loop_unstable} unstable closed-loop poles (eigenvalues)")
 
     @property
     def predicted_unstable(self):

@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..core.fmt import brief, num
 from .nonlinear.equilibrium import exact_equilibrium, reference_equilibrium
 from .nonlinear.residual import libration_residual, theta_amplitude
 from .nonlinear.simulate import nonlinear_response
@@ -68,6 +69,16 @@ class Validation:
     linear: TimeHistory | None
     nonlinear: TimeHistory | None
     metrics: dict
+
+    def __repr__(self) -> str:
+        parts = []
+        for model in ("linear", "nonlinear"):
+            m = self.metrics.get(model)
+            if m:
+                parts.append(f"{model}: settling δL {num(m.get('settling_orbits_dL'), '.3g')}, ψ "
+                             f"{num(m.get('settling_orbits_psi'), '.3g')} orbits, final-orbit δL peak-to-peak "
+                             f"{num(m.get('final_orbit_ptp_dL_m'), '.3g', ' m')}")
+        return brief(self, *parts, title=self.design.name)
 
 
 def validate(design: TetherDesign, models: Sequence[str] = MODELS, orbits: float | None = None) -> Validation:
@@ -180,6 +191,11 @@ class ResidualStudy:
 
     def to_dict(self):
         return [run.to_dict() for run in self.runs]
+
+    def __repr__(self) -> str:
+        runs = [r for r in self.runs if r.reference_charge == "linearized"]
+        return brief(self, "final-orbit δL peak-to-peak per θ(0): " + ", ".join(
+            f"{r.theta:g} rad -> {r.measured_ptp_dL:.3g} m (predicted {num(r.predicted_ptp_dL, '.3g')})" for r in runs))
 
 
 def residual_study(design: TetherDesign) -> ResidualStudy:

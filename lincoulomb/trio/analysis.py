@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief, num
 from ..core.verdict import Requirement, Verdict
 
 __all__ = ["TrioCase", "TrioResult", "analyze_trio", "LAST_ORBITS"]
@@ -55,8 +56,13 @@ class TrioCase:
         return {"name": self.name, "perturbation": self.perturbation, "initial_position_error_m": self.size,
                 **self.metrics}
 
+    def __repr__(self) -> str:
+        m = self.metrics
+        return brief(self, f"initial error {self.size:.3g} m", "completed" if m.get("completed") else "stopped",
+                     f"separation error {num(m.get('max_separation_error_m'), '.3g', ' m')}", title=self.name)
 
-@dataclass(frozen=True)
+
+@dataclass(frozen=True, repr=False)
 class TrioResult(Verdict):
     """The analyses of a `TrioDesign` (module notes); ``law`` is None when no law fits the charge bound."""
 

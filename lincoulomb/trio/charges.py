@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.fmt import brief, vector
 from ..invariant.linf import bracketing_minimum, candidate_minimum
 from ..invariant.shape import charges_from_products, coulomb_accelerations, null_vector
 
@@ -71,6 +72,11 @@ class Equilibrium:
     def max_abs_charge(self):
         """Largest |q| of the optimal member [C]."""
         return float(np.max(np.abs(self.charges)))
+
+    def __repr__(self) -> str:
+        return brief(self, f"charges q1, q2, q3 = [{vector(np.asarray(self.charges) * 1e6)}] μC (least largest "
+                           f"{self.max_abs_charge * 1e6:.6g} μC)", f"γ = {self.gamma:.6g} C²",
+                     f"force balance residual {self.residual:.1e}")
 
     def to_dict(self):
         return {"force_balance_matrix_1_m2": self.matrix, "rhs": self.rhs, "nominal_products_C2": self.nominal,

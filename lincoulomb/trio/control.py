@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief
 
 __all__ = ["TrioLaw", "bryson_weights", "lqr_law", "check_charge_bound"]
 
@@ -88,6 +89,11 @@ class TrioLaw:
     @property
     def max_abs_multiplier(self):
         return float(np.max(np.abs(self.multipliers)))
+
+    def __repr__(self) -> str:
+        return brief(self, f"discrete LQR, {self.steps} steps per orbit, |q| ≤ {self.q_max * 1e6:.4g} μC",
+                     f"slowest continuous decay {float(-np.max(np.real(self.poles))):.4g} Ω",
+                     f"largest |Floquet multiplier| {self.max_abs_multiplier:.4g} per orbit")
 
 
 def lqr_law(model, weights, steps, q_max):
