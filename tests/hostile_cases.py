@@ -782,7 +782,7 @@ def _keys(cases):
           keys=("formation.debye_model", "'potential-gradient'", "'paper'", "debye-hueckel"))
     _case(cases, id="key-lqr-weights-and-bryson", cls="key", kind="tether", base=LQR,
           doc=mutate(LQR, (set_, "control.q_diag", [1.0, 0.0, 1.0, 0.0], True), (set_, "control.r", 1.0, True)),
-          keys=("control.max_dL_m", "q_diag", "max_psi_rad", "max_dQ_C2", "not both"))
+          keys=("control.q_diag", "max_dL_m", "max_psi_rad", "max_dQ_C2", "not both"))
 
 
 # wrong-type variants: (label, value factory)

@@ -81,3 +81,16 @@ def test_bad_lqr_keys_exit_2(capsys, write_design, control, field):
     code = main(["check", str(path)])
     err = capsys.readouterr().err
     assert code == 2 and field in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("command", ["check", "simulate", "rootlocus", "compare", "report"])
+def test_both_lqr_forms_are_refused_naming_both(capsys, write_design, tmp_path, command):
+    """Weights and Bryson limits together: one line naming both forms' keys, nothing computed or written."""
+    both = 'law = "lqr"\nq_diag = [100.0, 0.0, 2500.0, 0.0]\nr = 11.25\nmax_dL_m = 0.5\nmax_psi_rad = 0.1\n' \
+           'max_dQ_C2 = 6.2e-13'
+    path = write_design(PAPER.split("[report]")[0].replace('law = "pd"\nn = 12.0\nalpha = 2.28', both))
+    args = [] if command == "check" else ["--out", str(tmp_path / "out")]
+    assert main([command, str(path), *args]) == 2
+    assert capsys.readouterr().err == (f"lincoulomb {command}: error: control.q_diag: give either the weights q_diag "
+                                       "and r or the Bryson limits max_dL_m, max_psi_rad and max_dQ_C2, not both\n")
+    assert not (tmp_path / "out").exists()

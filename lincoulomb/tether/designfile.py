@@ -172,9 +172,8 @@ def _law(t, formation):
         weights = [key for key in ("q_diag", "r") if t.has(key)]
         bryson = [key for key in ("max_dL_m", "max_psi_rad", "max_dQ_C2") if t.has(key)]
         if weights and bryson:
-            raise t.error(bryson[0], f"is a Bryson limit and the file also sets {' and '.join(weights)}; give "
-                                     "either the weights q_diag and r or the Bryson limits max_dL_m, max_psi_rad "
-                                     "and max_dQ_C2, not both")
+            raise t.error(weights[0], "give either the weights q_diag and r or the Bryson limits max_dL_m, "
+                                      "max_psi_rad and max_dQ_C2, not both")
         if weights:
             from .laws import LQRLaw
 
