@@ -14,6 +14,7 @@ import numpy as np
 
 from ..core.constants import COULOMB_CONSTANT
 from ..core.errors import ParameterError
+from ..core.fmt import brief, vector
 from ..core.validate import check_positive
 from . import linf
 from .shape import (charge_magnitudes, charges_from_products, nominal_products, null_vector, products_on_line,
@@ -72,6 +73,10 @@ class ChargeDesign:
         """Largest charge magnitude at the chosen gamma [C]."""
         return float(np.max(np.abs(self.charges)))
 
+    def __repr__(self) -> str:
+        return brief(self, f"χ = {self.chi:.6g}, charges q1, q2, q3 = [{vector(np.asarray(self.charges) * 1e6)}] μC "
+                           f"(largest {self.max_abs_charge * 1e6:.6g} μC)", f"γ = {self.gamma:.6g} C²")
+
     @property
     def agreement(self):
         """Relative difference of the largest charge found by Eq. (29) and by the search."""
@@ -115,6 +120,10 @@ class GammaSweep:
     real: np.ndarray
     magnitudes: np.ndarray
     linf: np.ndarray
+
+    def __repr__(self) -> str:
+        return brief(self, f"{self.gamma.size} values of γ from {self.gamma[0]:.4g} to {self.gamma[-1]:.4g} C², real "
+                           f"charges at {int(np.count_nonzero(self.real))}")
 
 
 def gamma_sweep(design, samples=4001):
@@ -223,11 +232,11 @@ class ChargeBound:
 
     def message(self):
         if self.satisfied:
-            return (f"all charges within {self.bound * 1e6:.6g} uC for gamma in "
-                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C^2")
-        return (f"the shape cannot be held with |q| <= {self.bound * 1e6:.6g} uC: the smallest possible "
-                f"largest charge is {self.required * 1e6:.6g} uC; raise the bound by "
-                f"{self.shortfall * 1e6:.6g} uC ({100 * self.shortfall / self.bound:.3g} %)")
+            return (f"all charges within {self.bound * 1e6:.6g} μC for γ in "
+                    + ", ".join(f"[{lo:.6g}, {hi:.6g}]" for lo, hi in self.gamma_intervals) + " C²")
+        return (f"the shape cannot be held with |q| ≤ {self.bound * 1e6:.6g} μC: the smallest possible "
+                f"largest charge is {self.required * 1e6:.6g} μC; raise the bound by "
+                f"{self.shortfall * 1e6:.6g} μC ({100 * self.shortfall / self.bound:.3g} %)")
 
     def to_dict(self):
         return {"max_abs_uC": self.bound * 1e6, "required_uC": self.required * 1e6, "satisfied": self.satisfied,

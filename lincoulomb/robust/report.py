@@ -18,9 +18,13 @@ def section(robust):
     d = robust.to_dict()
     p = d["parametric"]
     out = Section("Robustness: plasma, actuator gain, sampled control, Monte Carlo")
+    forms = (("s(r) = 9 + 3r and f(r) = e^(−r) (the paper's shielding, Natarajan & Schaub Eq. 2: "
+              "`debye_model = \"paper\"`)") if p["debye_model"] == "paper" else
+             "s(r) = 9 + 3r²/(1 + r) and f(r) = (1 + r)e^(−r) (the force of a shielded charge: `debye_model = "
+             "\"potential-gradient\"`)")
     out.add("A plasma of Debye length λ (r = L_ref/λ) and an actuator gain error k (the craft realise k·δQ) "
                 "change the δL equation of the linear model: x″ = 2ψ′ + s(r) x + 3k f(r) u with stiffness "
-                "s(r) = 9 + 3r²/(1 + r) and f(r) = (1 + r)e^(−r), derived about the shielded equilibrium Q_ref/f "
+                f"{forms}, derived about the shielded equilibrium Q_ref/f "
                 "(`lincoulomb.robust.parametric`). Linearizing the nonlinear model by finite differences gives the "
                 f"same matrices to {p['linearization_error']['finite-difference']['max_abs_dA']:.1e}. The "
                 "Routh–Hurwitz conditions in " + ", ".join(p["symbols"]) + " reduce to:",
@@ -33,7 +37,14 @@ def section(robust):
             ("smallest Debye length the law's own equilibrium charge holds", num(
                 None if d["plasma_offset"] is None else d["plasma_offset"]["min_holding_debye_length_m"], ".5g", " m")),
             ("stable down to", f"{lam:.5g} m: {why}"),
-            ("stable actuator gains k", "none" if k is None else f"{num(k[0], '.5g')} < k < {num(k[1], '.5g', none='∞')}")]
+            ("stable actuator gains k, the error on the feedback part only (the craft realise Q_eq + k·δQ)",
+             "none" if k is None else f"{num(k[0], '.5g')} < k < {num(k[1], '.5g', none='∞')}")]
+    if d["plasma_offset"] is not None:
+        o = d["plasma_offset"]
+        rows.append(("smallest actuator gain k on the whole command (the craft realise k·Q, as in the Monte Carlo)",
+                     f"{o['min_command_gain']:.5g}" + ("" if o["offset_at_min_command_gain_m"] is None else
+                                                       f": no equilibrium below it (a fold at δL = "
+                                                       f"{o['offset_at_min_command_gain_m']:.4g} m)")))
     if p["boundary_check"] is not None:
         b = p["boundary_check"]
         rows.append(("largest real pole of the nonlinear model's finite-difference linearization at 1.001 and "

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.errors import ParameterError
+from ..core.fmt import brief
 
 __all__ = ["TrioLaw", "bryson_weights", "lqr_law", "check_charge_bound"]
 
@@ -40,9 +41,9 @@ def check_charge_bound(equilibrium, q_max):
     one-parameter family: no member of Q^ + gamma N fits, whatever the feedback."""
     need = equilibrium.max_abs_charge
     if q_max < need:
-        raise ParameterError("q_max", f"the tether cannot be held with |q| <= {q_max * 1e6:.6g} uC: the least "
-                                      f"largest equilibrium charge is {need * 1e6:.6g} uC; raise the bound by "
-                                      f"{(need - q_max) * 1e6:.6g} uC ({100 * (need - q_max) / q_max:.3g} %)")
+        raise ParameterError("q_max", f"the tether cannot be held with |q| ≤ {q_max * 1e6:.6g} μC: the least "
+                                      f"largest equilibrium charge is {need * 1e6:.6g} μC; raise the bound by "
+                                      f"{(need - q_max) * 1e6:.6g} μC ({100 * (need - q_max) / q_max:.3g} %)")
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,11 @@ class TrioLaw:
     @property
     def max_abs_multiplier(self):
         return float(np.max(np.abs(self.multipliers)))
+
+    def __repr__(self) -> str:
+        return brief(self, f"discrete LQR, {self.steps} steps per orbit, |q| ≤ {self.q_max * 1e6:.4g} μC",
+                     f"slowest continuous decay {float(-np.max(np.real(self.poles))):.4g} Ω",
+                     f"largest |Floquet multiplier| {self.max_abs_multiplier:.4g} per orbit")
 
 
 def lqr_law(model, weights, steps, q_max):
