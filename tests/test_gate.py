@@ -255,3 +255,15 @@ def test_junit_is_well_formed_whatever_the_file_names_hold(tmp_path, capsys):
     files = {s.getAttribute("file") for s in document.getElementsByTagName("testsuite")}
     assert files == {xml_text(folder / n) for n in names}
     assert xml_text(folder / names[2]).endswith("soh\\x01\\ufffe.toml")
+
+
+def test_an_error_line_names_the_file_once(tmp_path, capsys):
+    (tmp_path / "ok.toml").write_text(PASSING)
+    missing = tmp_path / "missing.toml"
+    bad = tmp_path / "bad.toml"
+    bad.write_text(PASSING.replace("[formation]", "[formation]\nseperation_m = 1.0", 1))
+    assert main(["check", str(tmp_path / "ok.toml"), str(missing), str(bad)]) == 2
+    lines = capsys.readouterr().out.splitlines()
+    assert f"ERROR   {missing}: no such design file" in lines
+    assert any(line.startswith(f"ERROR   {bad}: formation.seperation_m: unknown key") for line in lines)
+    assert sum(line.count(str(missing)) for line in lines) == 1

@@ -90,7 +90,8 @@ def summary_line(entry, stream=None):
     none = symbols(stream)["none"]
     label = one_line(entry.name or entry.path)
     if entry.error is not None:
-        return f"ERROR   {label}: {one_line(entry.error)}"
+        # A design file's error begins with the file's path: the line names it once.
+        return f"ERROR   {label}: {one_line(entry.error).removeprefix(label + ': ')}"
     if entry.skipped is not None:
         return f"SKIPPED {label}: {one_line(entry.skipped)}"
     if entry.failure is not None:
