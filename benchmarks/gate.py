@@ -42,7 +42,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", default=str(ROOT / "designs"))
     parser.add_argument("--skip-reports", action="store_true")
-    parser.add_argument("-j", "--jobs", type=int, default=None, help="pass -j to check designs/ (parallel)")
+    parser.add_argument("-j", "--jobs", type=int, default=None, help="pass -j to check designs/ and report designs/*.toml (parallel)")
     args = parser.parse_args()
     lincoulomb = shutil.which("lincoulomb") or sys.exit("lincoulomb is not installed (pip install .)")
     designs = Path(args.designs)
@@ -63,7 +63,8 @@ def main():
 
     jobs = [] if args.jobs is None else ["-j", str(args.jobs)]
     measure("lincoulomb --help", [lincoulomb, "--help"], warm=False)
-    measure("check designs/", [lincoulomb, "check", str(designs), "--quiet", *jobs])
+    measure("check designs/" + (f" -j {args.jobs}" if jobs else ""),
+            [lincoulomb, "check", str(designs), "--quiet", *jobs])
     for path in sorted(designs.glob("*.toml")):
         measure(f"check {path.name}", [lincoulomb, "check", str(path)])
     if not args.skip_reports:
@@ -71,7 +72,8 @@ def main():
                                                str(scratch / "one"), "--quiet"])
         paths = [str(p) for p in sorted(designs.glob("*.toml"))]
         shutil.rmtree(scratch / "reports", ignore_errors=True)
-        measure("report designs/*.toml", [lincoulomb, "report", *paths, "--quiet"], warm=False)
+        measure("report designs/*.toml" + (f" -j {args.jobs}" if jobs else ""),
+                [lincoulomb, "report", *paths, "--quiet", *jobs])
     print(f"python -c 'import numpy': {numpy_cpu:.3f} s CPU, {numpy_wall:.3f} s wall")
     print(f"{'command':<48} {'CPU [s]':>9} {'x numpy':>8} {'wall [s]':>9} {'x numpy':>8}  exit")
     for label, cpu, wall, code in rows:

@@ -254,7 +254,8 @@ def test_nothing_switches_the_matplotlib_backend():
     "import lincoulomb.cli; lincoulomb.cli.build_parser()",
 ])
 def test_a_light_start_imports_no_heavy_library(code):
-    heavy = ("control", "matplotlib", "sympy", "osqp", "casadi", "scipy")
+    # not even NumPy: ``lincoulomb --help`` costs a fraction of a NumPy import
+    heavy = ("numpy", "control", "matplotlib", "sympy", "osqp", "casadi", "scipy")
     probe = f"import sys; {code}; print(sorted({{m.split('.')[0] for m in sys.modules}} & set({heavy!r})))"
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"

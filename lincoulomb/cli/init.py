@@ -32,13 +32,24 @@ def _kinds():
     return {kind.name: kind for kind in KINDS}
 
 
+class _KindNames:
+    """The kinds' names as argparse choices, read from the registry only when argparse asks for them (the
+    registry imports every kind, and ``--help`` stays light)."""
+
+    def __iter__(self):
+        return iter(_kinds())
+
+    def __contains__(self, name):
+        return name in _kinds()
+
+
 def add_parser(sub):
     p = sub.add_parser(NAME, help="write a commented template design file to start from",
                        description="Write a design file with every key, its unit, its default and its meaning as "
                                    "comments. As written it is the paper's design of that kind and passes its "
                                    "command; it is loaded before and after it is written. It never overwrites an "
                                    "existing file. Exit 2 on bad input, 4 if the file cannot be written.")
-    p.add_argument("kind", choices=tuple(_kinds()), help="the kind of design")
+    p.add_argument("kind", choices=_KindNames(), metavar="KIND", help="the kind of design: %(choices)s")
     p.add_argument("name", help="the design's name (also the default file name, NAME.toml)")
     p.add_argument("--out", metavar="FILE", help="file to write (default: NAME.toml)")
     p.set_defaults(run=run)
