@@ -1,6 +1,7 @@
 """The persistent cache of compiled functions: hits equal fresh builds bit for bit, damaged entries are rebuilt,
 concurrent writers both succeed, --no-cache writes nothing, an unwritable cache costs one warning."""
 
+import math
 import os
 import subprocess
 import sys
@@ -136,3 +137,37 @@ def test_cache_info_and_clear_on_the_command_line(fresh, capsys):
     assert main(["cache", "info"]) == 0
     assert "1 entries" in capsys.readouterr().out
     assert main(["cache", "clear"]) == 0 and _entries(fresh) == []
+
+
+def test_the_gate_notes_each_designs_seconds_and_a_bad_note_changes_nothing(fresh, tmp_path):
+    from lincoulomb.design.gate import SECONDS_NOTE, expected_seconds
+
+    from test_gate import gate_folder
+
+    def check(*args):
+        return subprocess.run([sys.executable, "-m", "lincoulomb", "check", str(folder), *args], capture_output=True,
+                              text=True, timeout=600, env=dict(os.environ, LINCOULOMB_CACHE_DIR=str(fresh)))
+
+    folder = gate_folder(tmp_path)
+    designs = sorted(folder.glob("*.toml"))
+    assert expected_seconds(designs) == [math.inf] * len(designs)          # never judged: first in line
+    first = check()
+    note = cache.read_note(SECONDS_NOTE)
+    judged = [p for p in designs if str(p.resolve()) in note]
+    assert judged and all(note[str(p.resolve())] > 0 for p in judged)
+    assert expected_seconds(judged) == [note[str(p.resolve())] for p in judged]
+    for damage in (b"\x00not json", b"[1, 2]", b'{"' + str(designs[0].resolve()).encode() + b'": "soon"}'):
+        (fresh / f"lc-note-{SECONDS_NOTE}.json").write_bytes(damage)
+        again = check("-j", "2")
+        assert (again.returncode, again.stdout) == (first.returncode, first.stdout)
+    assert cache.clear() == 0 and not list(fresh.glob("lc-note-*"))        # clear takes the notes too
+
+
+def test_no_cache_writes_no_note(fresh, monkeypatch, tmp_path):
+    from lincoulomb.cli import main
+
+    from test_gate import gate_folder
+
+    monkeypatch.setenv("LINCOULOMB_NO_CACHE", "1")
+    main(["check", str(gate_folder(tmp_path))])
+    assert not fresh.exists()

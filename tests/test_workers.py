@@ -153,3 +153,19 @@ def test_check_in_workers_agrees_with_serial_on_the_shipped_designs(tmp_path):
     parallel = lincoulomb("check", str(DESIGNS), "--json", "-j", "2", cwd=ROOT)
     assert parallel.returncode == serial.returncode == 1
     assert parallel.stdout == serial.stdout
+
+
+def _stamped(x):
+    """``x`` and when a worker ran it (the monotonic clock is the machine's, the same in every process)."""
+    return x, time.monotonic_ns()
+
+
+def test_the_workers_take_the_longest_job_first_and_return_results_in_order():
+    import math
+
+    from lincoulomb.core.workers import run_in_workers
+
+    results = run_in_workers(_stamped, ["a", "b", "c", "d"], 1, cost=[0.5, math.inf, 0.1, 3.0])
+    assert [x for x, _ in results] == ["a", "b", "c", "d"]
+    started = sorted(range(4), key=lambda k: results[k][1])
+    assert started == [1, 3, 0, 2]                  # one worker: the order it was given the jobs in

@@ -110,6 +110,10 @@ def _in_workers(args, folders, loaded, workers):
             print(line, file=sys.stderr if line.startswith("lincoulomb ") else sys.stdout, flush=True)
             shown[0] += 1
 
-    run_in_workers(build_report, [item.file for item in loaded], workers, done)
+    from ..design.gate import expected_seconds
+
+    # the designs the last check found longest go first (the reports' time follows the analyses')
+    run_in_workers(build_report, [item.file for item in loaded], workers, done,
+                   cost=expected_seconds(item.path for item in loaded))
     progress.close()
     return status[0]

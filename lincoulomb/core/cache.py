@@ -30,7 +30,8 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["MAX_BYTES", "SUFFIX", "enabled", "directory", "lookup", "store", "clear", "info", "CacheInfo"]
+__all__ = ["MAX_BYTES", "SUFFIX", "enabled", "directory", "lookup", "store", "clear", "info", "CacheInfo",
+           "read_note", "write_note"]
 
 #: Largest total size of the cache's entries [bytes].
 MAX_BYTES = 256 * 1024 * 1024
@@ -39,6 +40,8 @@ SUFFIX = ".so"
 #: The names of the cache's own files: nothing else in the directory is ever touched.
 _ENTRY = re.compile(r"lc-[0-9a-f]{32}")
 _TEMPORARY = ".lincoulomb-tmp-"
+#: The cache's notes: small JSON files of what an earlier run measured (``lc-note-NAME.json``).
+_NOTE = re.compile(r"lc-note-[a-z-]+\.json")
 _warned = False
 
 
@@ -160,6 +163,41 @@ def _trim(folder: Path, limit: int = MAX_BYTES) -> None:
         total -= size
 
 
+def _note_path(name: str) -> Path:
+    path = directory() / f"lc-note-{name}.json"
+    if not _NOTE.fullmatch(path.name):
+        raise ValueError(f"a note's name is lowercase words joined by '-', got {name!r}")
+    return path
+
+
+def read_note(name: str) -> dict:
+    """The note ``name`` an earlier run wrote (`write_note`), or {} when there is none, the cache is off, or
+    the file cannot be read or is not a JSON object. A note is a hint (the order to run jobs in), never a
+    result: nothing a verdict says comes from it."""
+    if not enabled():
+        return {}
+    import json
+
+    try:
+        data = json.loads(_note_path(name).read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def write_note(name: str, data: dict) -> None:
+    """Keep ``data`` (JSON) as the note ``name``, atomically; silently nothing when the cache is off or cannot
+    be written (a note is only a hint)."""
+    if not enabled():
+        return
+    import json
+
+    path = _note_path(name)
+    with contextlib.suppress(OSError):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        _atomic_write(path, json.dumps(data).encode("utf-8"))
+
+
 @dataclass(frozen=True)
 class CacheInfo:
     """Where the cache is, whether it is on, and what it holds."""
@@ -182,12 +220,16 @@ def info() -> CacheInfo:
 
 
 def clear() -> int:
-    """Remove every entry (and nothing else of the directory); the number removed."""
+    """Remove every entry and note (and nothing else of the directory); the number of entries removed."""
     folder = directory()
     count = 0
     for path in _entries(folder):
         forget(path.name[: -len(SUFFIX)])
         count += 1
+    with contextlib.suppress(OSError):
+        for note in folder.glob("lc-note-*.json"):
+            if _NOTE.fullmatch(note.name):
+                note.unlink()
     with contextlib.suppress(OSError):
         for stray in folder.glob(_TEMPORARY + "*"):
             stray.unlink()

@@ -57,7 +57,8 @@ def _quiet_worker() -> None:
 
 
 def run_in_workers(function: Callable[[Any], Any], arguments: Sequence[Any], workers: int,
-                   done: Callable[[int, Any], None] | None = None) -> list[Any]:
+                   done: Callable[[int, Any], None] | None = None,
+                   cost: Sequence[float] | None = None) -> list[Any]:
     """``[function(a) for a in arguments]``, computed in ``workers`` processes (module notes).
 
     Parameters
@@ -68,12 +69,16 @@ def run_in_workers(function: Callable[[Any], Any], arguments: Sequence[Any], wor
     workers : int
     done : callable, optional
         Called in the parent as ``done(index, result)`` as each job finishes, in the order they finish.
+    cost : sequence of float, optional
+        The expected seconds of each job: the workers take the longest first, so that a long job started
+        last does not keep the others waiting (the results keep the arguments' order).
     """
     import multiprocessing
 
     context = multiprocessing.get_context("spawn")
     results: list[Any] = [None] * len(arguments)
-    lost = _pool_run(function, arguments, range(len(arguments)), results, workers, context, done)
+    order = range(len(arguments)) if cost is None else sorted(range(len(arguments)), key=lambda k: -cost[k])
+    lost = _pool_run(function, arguments, order, results, workers, context, done)
     for k in lost:                         # alone, so that a crash names its own job
         if _pool_run(function, arguments, [k], results, 1, context, done):
             results[k] = Died()

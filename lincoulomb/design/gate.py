@@ -33,6 +33,7 @@ fails the design it was judging with the reason, and the others keep theirs.
 from __future__ import annotations
 
 import errno
+import math
 import os
 import stat
 import sys
@@ -45,6 +46,7 @@ from typing import Any
 
 from ..core.designfile import read_design_file
 from ..core.errors import ParameterError, SimulationError
+from ..core import cache as stored
 from ..core import workers
 from ..core.text import one_line
 from ..core.verdict import Requirement
@@ -52,7 +54,7 @@ from .evaluation import Evaluation, evaluate
 from .registry import KINDS, detect
 
 __all__ = ["GateEntry", "Found", "walk", "design_keys", "design_paths", "check_one", "judge", "judge_in_parallel",
-           "run_gate", "gate_status", "worker_count"]
+           "run_gate", "gate_status", "worker_count", "expected_seconds", "remember_seconds"]
 
 
 @dataclass(frozen=True)
@@ -320,7 +322,7 @@ def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], Non
     items = [item for _, found in walked for item in found]
     count = min(worker_count(jobs), sum(f.error is None and f.note is None for f in items))
     if count > 1:
-        flat = iter(judge_in_parallel(items, count, progress))
+        flat = iter(judge_in_parallel(items, count, progress, cost=expected_seconds([f.path for f in items])))
     else:
         flat = (_judge(item, progress) for item in items)
     entries = []
@@ -332,7 +334,43 @@ def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], Non
                                                      f"{'y' if skipped == 1 else 'ies'} skipped)",
                                     started=time.time()))
         entries.extend(judged)
+    remember_seconds(entries)
     return entries
+
+
+#: The cache's note of the seconds each design file took to judge (`lincoulomb.core.cache.read_note`).
+SECONDS_NOTE = "gate-seconds"
+#: Design files the note remembers at most (the most recently judged).
+SECONDS_REMEMBERED = 2000
+
+
+def _note_key(path: str | os.PathLike[str]) -> str:
+    try:
+        return str(Path(path).resolve())
+    except (OSError, RuntimeError, ValueError):
+        return str(path)
+
+
+def expected_seconds(paths: Iterable[str | os.PathLike[str]]) -> list[float]:
+    """The seconds an earlier run took to judge each design file (`remember_seconds`); infinite for a file
+    no run has judged, so that a parallel run starts it among the first."""
+    note = stored.read_note(SECONDS_NOTE)
+    out = []
+    for path in paths:
+        value = note.get(_note_key(path))
+        out.append(float(value) if isinstance(value, (int, float)) and math.isfinite(value) else math.inf)
+    return out
+
+
+def remember_seconds(entries: Iterable[GateEntry]) -> None:
+    """Keep the seconds of every judged design in the cache's note, for the next parallel run's order."""
+    judged = {_note_key(e.path): round(e.seconds, 3) for e in entries
+              if e.seconds > 0 and (e.evaluation is not None or e.failure is not None or e.requirements)}
+    if not judged:
+        return
+    note = {k: v for k, v in stored.read_note(SECONDS_NOTE).items() if k not in judged}
+    note.update(judged)
+    stored.write_note(SECONDS_NOTE, dict(list(note.items())[-SECONDS_REMEMBERED:]))
 
 
 def worker_count(jobs: int) -> int:
@@ -348,10 +386,12 @@ def _judge_detached(found: Found) -> GateEntry:
 
 
 def judge_in_parallel(items: list[Found], count: int, progress: Callable[[Path], None] | None = None,
-                      work: Callable[[Found], GateEntry] = _judge_detached) -> list[GateEntry]:
+                      work: Callable[[Found], GateEntry] = _judge_detached,
+                      cost: list[float] | None = None) -> list[GateEntry]:
     """`GateEntry` of each of ``items``, in order, the design files judged by ``work`` in ``count``
-    processes (`lincoulomb.core.workers.run_in_workers`). A design whose worker dies, alone as well as with
-    the others, fails with the reason (status 1); the others keep their verdicts."""
+    processes (`lincoulomb.core.workers.run_in_workers`), the longest by ``cost`` (expected seconds per
+    item) first. A design whose worker dies, alone as well as with the others, fails with the reason
+    (status 1); the others keep their verdicts."""
     out: list[GateEntry | None] = [None] * len(items)
     todo = []
     for k, item in enumerate(items):
@@ -364,7 +404,8 @@ def judge_in_parallel(items: list[Found], count: int, progress: Callable[[Path],
         if progress is not None:
             progress(items[todo[index]].path)
 
-    for k, result in zip(todo, workers.run_in_workers(work, [items[k] for k in todo], count, finished)):
+    costs = None if cost is None else [cost[k] for k in todo]
+    for k, result in zip(todo, workers.run_in_workers(work, [items[k] for k in todo], count, finished, costs)):
         died = isinstance(result, workers.Died)
         out[k] = GateEntry(str(items[k].path), failure=result.reason) if died else result
     return [entry for entry in out if entry is not None]
