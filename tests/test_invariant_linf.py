@@ -100,3 +100,30 @@ def test_random_study_large():
     study = random_study(5000, seed=2010, mass_decades=4.0, chi_decades=2.0)
     assert study["misses"] == []
     assert study["smooth_global"] == 0
+
+
+def _same(a, b):
+    return a == b or (math.isnan(a) and math.isnan(b))
+
+
+def test_the_allocators_scalar_choice_is_eq29s_bit_for_bit():
+    from lincoulomb.invariant.linf import degenerate_solution, least_largest_charge
+
+    rng = np.random.default_rng(20261222)
+    d = design_charges(CIRCULAR)
+    cases = [(d.nominal, d.null), (-d.nominal, d.null), (np.zeros(3), d.null)]
+    for _ in range(3000):       # commands about a design (the allocator's), and anything at all
+        chi = float(rng.uniform(0.2, 5.0))
+        null = null_vector(chi) / rng.uniform(0.5, 1.0, 3) ** rng.integers(0, 2)     # with shielding or not
+        scale = 10.0 ** rng.uniform(-14, -8)
+        cases.append((scale * rng.normal(size=3), null))
+        cases.append((d.nominal * (1 + 0.1 * rng.normal(size=3)), d.null))
+    # the double root of chi = m1/m3 (Q12 and Q23 vanish together): the q2 = 0 solution
+    chi = 2.0
+    null = null_vector(chi)
+    cases.append((np.array([-null[0], 0.3, -null[2]]) * 1e-10, null))
+    assert degenerate_solution(*cases[-1]) is not None
+    for nominal, null in cases:
+        choice = candidate_minimum(nominal, null)
+        gamma, value = least_largest_charge(nominal, null)
+        assert _same(gamma, choice.gamma) and _same(value, choice.max_abs_charge), (nominal, null)

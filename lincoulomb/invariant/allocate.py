@@ -7,7 +7,7 @@ the input matrix B of the linear model, a test checks it), so every member
 :math:`Q + \gamma N` applies the same forces to first order. `ProductAllocator.solve`:
 
 1. shifts the command along N to the member of least largest charge, with the
-   closed-form candidates of Eqs. (28)-(29) (`lincoulomb.invariant.linf.candidate_minimum`);
+   closed-form candidates of Eqs. (28)-(29) (`lincoulomb.invariant.linf.least_largest_charge`);
    ``use_null_space=False`` keeps the commanded products as they are;
 2. if that member has :math:`Q_{12}Q_{13}Q_{23} > 0` and its charges (Eq. 11,
    :math:`q_1 = \sqrt{Q_{12}Q_{13}/Q_{23}},\ q_2 = Q_{12}/q_1,\ q_3 = Q_{13}/q_1`) respect the
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.allocation import ChargeAllocator
-from .linf import candidate_minimum
+from .linf import least_largest_charge
 
 __all__ = ["Allocation", "ProductAllocator", "closed_form_charges", "products_of"]
 
@@ -83,9 +83,11 @@ class ProductAllocator:
         self.q_max = float(q_max)
         self.use_null_space = use_null_space
         self._osqp = ChargeAllocator(3, self.q_max)
+        self._closed: np.ndarray | None = None     # the last closed-form charges, the next OSQP solve's start
 
     def reset(self):
         """Forget the warm start."""
+        self._closed = None
         self._osqp.reset()
 
     def solve(self, products, extra=None):
@@ -98,17 +100,20 @@ class ProductAllocator:
         products = np.asarray(products, dtype=float)
         gamma = 0.0
         if self.use_null_space:
-            choice = candidate_minimum(products, self.null)
+            best, largest = least_largest_charge(products, self.null)
             raw = closed_form_charges(products)
             raw_max = np.inf if raw is None else np.max(np.abs(raw))
-            if np.isfinite(choice.gamma) and choice.max_abs_charge < raw_max:
-                gamma = float(choice.gamma)
+            if np.isfinite(best) and largest < raw_max:
+                gamma = float(best)
         target = products + gamma * self.null
         if extra is not None:
             target = target + np.asarray(extra, dtype=float)
         q = closed_form_charges(target)
-        if q is not None and np.max(np.abs(q)) <= self.q_max:
-            self._osqp.warm_start(q)           # a later saturated step starts from these charges
+        if q is not None and max(abs(q[0]), abs(q[1]), abs(q[2])) <= self.q_max:
+            self._closed = q                   # a later saturated step starts from these charges
             return Allocation(q, products_of(q), False, "closed form", gamma)
+        if self._closed is not None:
+            self._osqp.warm_start(self._closed)
+            self._closed = None
         res = self._osqp.solve(target)
         return Allocation(res.charges, res.products, True, "osqp", gamma, res.converged)

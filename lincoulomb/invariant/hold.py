@@ -406,12 +406,12 @@ def simulate_hold(law, x0, periods=20.0, open_loop=False, collision_fraction=Non
     def events(t, x, runs):
         found = []
         when = t / (2 * math.pi)
-        for col in range(x.shape[1]):
-            seps = np.array([np.linalg.norm(x[0:3, col]), np.linalg.norm(x[3:6, col])])
-            r12, r23 = seps * plant.length
-            if np.any(seps < fraction * peri):
+        (low12, low23), (high12, high23) = (fraction * peri).tolist(), (ESCAPE_FACTOR * apo).tolist()
+        for s12, s23 in zip(np.linalg.norm(x[0:3], axis=0).tolist(), np.linalg.norm(x[3:6], axis=0).tolist()):
+            r12, r23 = s12 * plant.length, s23 * plant.length
+            if s12 < low12 or s23 < low23:
                 found.append(f"craft collide at {when:.3g} periods (r12 = {r12:.4g} m, r23 = {r23:.4g} m)")
-            elif np.any(seps > ESCAPE_FACTOR * apo):
+            elif s12 > high12 or s23 > high23:
                 found.append(f"the formation flies apart at {when:.3g} periods (r12 = {r12:.4g} m, r23 = {r23:.4g} m)")
             else:
                 found.append(None)

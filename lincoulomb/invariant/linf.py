@@ -57,6 +57,7 @@ __all__ = [
     "equal_magnitude_gammas",
     "degenerate_solution",
     "candidate_minimum",
+    "least_largest_charge",
     "bracketing_minimum",
     "bound_intervals",
     "interval_minima",
@@ -212,6 +213,43 @@ def candidate_minimum(nominal, null):
         best = min(good, key=lambda c: c.max_abs_charge)
         choice = GammaChoice(best.gamma, best.max_abs_charge, "eq29", tuple(cands))
     return _with_degenerate(choice, nominal, null)
+
+
+def _largest_charge(n, m, gamma):
+    """`max_abs_charge` at one gamma in float arithmetic: the same operations in the same order."""
+    q12, q13, q23 = n[0] + m[0] * gamma, n[1] + m[1] * gamma, n[2] + m[2] * gamma
+    if not q12 * q13 * q23 > 0:
+        return math.inf
+    mags = (math.sqrt(abs(q12 * q13 / q23)), math.sqrt(abs(q12 * q23 / q13)), math.sqrt(abs(q13 * q23 / q12)))
+    return math.nan if any(v != v for v in mags) else max(mags)
+
+
+def least_largest_charge(nominal, null):
+    """``(gamma, max |q|)`` of `candidate_minimum`, bit for bit, without its record of the candidates: the
+    allocation's call at every control step. The same six candidates in the same order, the same
+    floating-point operations on floats instead of NumPy arrays of three (which cost most of the time)."""
+    n = [float(v) for v in nominal]
+    m = [float(v) for v in null]
+    if m[0] == 0.0 or m[2] == 0.0:                  # no double root to test: the general path says it
+        choice = candidate_minimum(nominal, null)
+        return choice.gamma, choice.max_abs_charge
+    gamma, value = math.nan, math.inf
+    for _, _, a, b in EQUAL_MAGNITUDE_PAIRS:
+        for s in (1, -1):
+            den = m[a] - s * m[b]
+            if den == 0.0 or abs(den) <= 1e-14 * (abs(m[a]) + abs(m[b])):
+                continue
+            g = (s * n[b] - n[a]) / den
+            v = _largest_charge(n, m, g)
+            if math.isfinite(v) and v < value:      # the first of equal minima, as min() takes it
+                gamma, value = g, v
+    r12, r23 = -n[0] / m[0], -n[2] / m[2]           # `degenerate_solution`
+    if abs(r12 - r23) <= _DEGENERATE_RTOL * max(abs(r12), abs(r23), 1e-300):
+        g = 0.5 * (r12 + r23)
+        q13 = n[1] + g * m[1]
+        if q13 != 0.0 and math.sqrt(abs(q13)) < value:
+            gamma, value = g, math.sqrt(abs(q13))
+    return gamma, value
 
 
 def _search_window(nominal, null, level):

@@ -184,11 +184,11 @@ def simulate(model, law, equilibrium, x0, orbits, open_loop=False, use_null_spac
 
     def events(time, x, runs):
         found = []
-        for col in range(x.shape[1]):
-            seps = np.array([np.linalg.norm(x[6:9, col]), np.linalg.norm(x[9:12, col])]) / seps0
-            if np.any(seps < COLLISION_FRACTION):
+        for s12, s23 in zip((np.linalg.norm(x[6:9], axis=0) / seps0[0]).tolist(),
+                            (np.linalg.norm(x[9:12], axis=0) / seps0[1]).tolist()):
+            if s12 < COLLISION_FRACTION or s23 < COLLISION_FRACTION:
                 found.append(f"craft collide at {time / (2 * math.pi):.3g} orbits")
-            elif np.any(seps > ESCAPE_FACTOR):
+            elif s12 > ESCAPE_FACTOR or s23 > ESCAPE_FACTOR:
                 found.append(f"the tether flies apart at {time / (2 * math.pi):.3g} orbits")
             else:
                 found.append(None)
