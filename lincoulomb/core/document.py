@@ -1,6 +1,7 @@
 """A report as plain data: sections of paragraphs, tables, equations and figures.
 
-The builders (`lincoulomb.report.tether`, `.invariant`, `.barycenter`) fill a
+Each design kind's report sections (`lincoulomb.tether.report`, `lincoulomb.invariant.report`,
+`lincoulomb.trio.report`, `lincoulomb.barycenter.report`), assembled by `lincoulomb.report.build`, fill a
 `Report`; the renderers (`lincoulomb.report.render`) turn it into Markdown and
 self-contained HTML. Paragraph text may use `code` spans and **bold**, nothing more.
 """
