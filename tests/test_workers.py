@@ -169,3 +169,24 @@ def test_the_workers_take_the_longest_job_first_and_return_results_in_order():
     assert [x for x, _ in results] == ["a", "b", "c", "d"]
     started = sorted(range(4), key=lambda k: results[k][1])
     assert started == [1, 3, 0, 2]                  # one worker: the order it was given the jobs in
+
+
+def test_workers_that_finish_leave_no_resource_behind(tmp_path):
+    # a job that keeps a semaphore (as tqdm's lock or a library does): terminated workers would leak it
+    script = tmp_path / "jobs.py"
+    script.write_text(textwrap.dedent("""
+        import multiprocessing
+        from lincoulomb.core.workers import run_in_workers
+
+        KEPT = []
+
+        def work(x):
+            KEPT.append(multiprocessing.get_context("spawn").Lock())
+            return 2 * x
+
+        if __name__ == "__main__":
+            print(run_in_workers(work, [1, 2, 3], 2))
+    """))
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert out.returncode == 0 and out.stdout == "[2, 4, 6]\n"
+    assert "leaked" not in out.stderr and out.stderr == "", out.stderr

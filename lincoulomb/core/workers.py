@@ -95,6 +95,7 @@ def _pool_run(function, arguments, todo, results, workers, context, done) -> lis
     pool = ProcessPoolExecutor(max_workers=max(1, min(workers, len(todo))), mp_context=context,
                                initializer=_quiet_worker)
     lost: list[int] = []
+    finished_all = False
     try:
         futures = {pool.submit(function, arguments[k]): k for k in todo}
         pending = set(futures)
@@ -110,13 +111,18 @@ def _pool_run(function, arguments, todo, results, workers, context, done) -> lis
                     continue
                 if done is not None:
                     done(k, results[k])
+        finished_all = True
         return sorted(lost)
     finally:
-        _stop(pool)
+        if finished_all and not lost:
+            pool.shutdown(wait=True)        # idle workers exit as processes do, their resources released
+        else:
+            _stop(pool)
 
 
 def _stop(pool: Any) -> None:
-    """Shut the pool down at once: queued jobs are cancelled and running workers terminated."""
+    """Shut the pool down at once (a signal, an exception, a dead worker): queued jobs are cancelled and
+    running workers terminated."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
