@@ -127,12 +127,19 @@ def test_a_nested_timer_is_not_counted_twice():
     assert "nothing open" not in seconds
 
 
-def test_report_in_workers_writes_the_files_a_serial_run_writes(tmp_path):
+def test_report_in_workers_writes_the_files_a_serial_run_writes(tmp_path, monkeypatch):
+    from lincoulomb.cli.report import SECONDS_NOTE
+    from lincoulomb.core.workers import expected_seconds
+
+    monkeypatch.setenv("LINCOULOMB_CACHE_DIR", str(tmp_path / "cache"))    # this test's own notes
     designs = [str(DESIGNS / "natarajan2006.toml"), str(DESIGNS / "schaub-kim-table1.toml")]
     (tmp_path / "serial").mkdir()
     (tmp_path / "parallel").mkdir()
     serial = lincoulomb("report", *designs, "--quiet", cwd=tmp_path / "serial")
+    noted = expected_seconds(SECONDS_NOTE, designs)
+    assert all(0 < s < 600 for s in noted), noted                # a serial run notes its seconds too
     parallel = lincoulomb("report", *designs, "--quiet", "-j", "2", cwd=tmp_path / "parallel")
+    assert expected_seconds(SECONDS_NOTE, designs) != noted      # and the parallel run its own
     assert serial.returncode == parallel.returncode == 0, parallel.stderr
     assert parallel.stdout.replace("parallel", "serial") == serial.stdout
     files = sorted(p.relative_to(tmp_path / "serial") for p in (tmp_path / "serial").rglob("*") if p.is_file())

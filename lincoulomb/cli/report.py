@@ -2,19 +2,22 @@
 
 import contextlib
 import os
+import time
 from pathlib import Path
 
 from ..core.errors import ParameterError
 from ..core.output import OutputDirectory
 from ..core.progress import Progress
 from ..core.text import one_line
-from ..core.workers import Died, run_in_workers, worker_count
+from ..core.workers import Died, expected_seconds, remember_seconds, run_in_workers, worker_count
 from .common import jobs_count
 
 NAME = "report"
 
 #: The files every report writes (its figures are known once it is made).
 FILES = ("report.md", "report.html", "metrics.json")
+#: The cache's note of each design's report seconds: ``report -j`` starts the longest first.
+SECONDS_NOTE = "report-seconds"
 
 
 def add_parser(sub):
@@ -63,7 +66,9 @@ def run(args):
         from ..design import evaluate
         from ..report.build import make_report, report_files, steps
 
+        seconds = {}
         for folder, item in zip(folders, loaded):
+            start = time.perf_counter()
             evaluation = evaluate(item.design, item.file)
             progress = Progress(steps(evaluation), enabled=None if not args.quiet else False)
             for reason in getattr(evaluation.analysis, "warnings", ()):
@@ -71,9 +76,11 @@ def run(args):
             report = make_report(evaluation, progress)
             progress.step("writing")
             folder.publish(report_files(report))
+            seconds[item.path] = time.perf_counter() - start
             progress.close()
             print(_written(evaluation.name, evaluation.passed, len(report.figures()), folder))
             failed = failed or not evaluation.passed
+        remember_seconds(SECONDS_NOTE, seconds)
     return 1 if failed else 0
 
 
@@ -91,6 +98,7 @@ def _in_workers(args, folders, loaded, workers):
 
     progress = Progress(len(loaded), enabled=None if not args.quiet else False, desc=NAME)
     lines: dict[int, str] = {}
+    seconds: dict = {}
     shown = [0]
     status = [0]
 
@@ -102,6 +110,7 @@ def _in_workers(args, folders, loaded, workers):
             for reason in built.warnings:
                 progress.warn(reason)
             folders[k].publish(built.files)
+            seconds[loaded[k].path] = built.seconds
             lines[k] = _written(built.name, built.passed, built.figures, folders[k])
             status[0] = max(status[0], 0 if built.passed else 1)
         progress.step(loaded[k].design.name)
@@ -110,10 +119,9 @@ def _in_workers(args, folders, loaded, workers):
             print(line, file=sys.stderr if line.startswith("lincoulomb ") else sys.stdout, flush=True)
             shown[0] += 1
 
-    from ..design.gate import expected_seconds
-
-    # the designs the last check found longest go first (the reports' time follows the analyses')
+    # the reports that took longest last time go first
     run_in_workers(build_report, [item.file for item in loaded], workers, done,
-                   cost=expected_seconds(item.path for item in loaded))
+                   cost=expected_seconds(SECONDS_NOTE, (item.path for item in loaded)))
+    remember_seconds(SECONDS_NOTE, seconds)
     progress.close()
     return status[0]

@@ -20,14 +20,19 @@ For studies of many samples of one design (Monte Carlo), Dask is the engine
 
 from __future__ import annotations
 
+import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-from . import interrupt
+from . import cache, interrupt
 
-__all__ = ["Died", "run_in_workers", "worker_count"]
+__all__ = ["Died", "run_in_workers", "worker_count", "expected_seconds", "remember_seconds"]
+
+#: Files a note of seconds remembers at most (the most recently timed).
+SECONDS_REMEMBERED = 2000
 
 
 @dataclass(frozen=True)
@@ -45,6 +50,36 @@ def worker_count(jobs: int) -> int:
     if jobs == 0:
         return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     return jobs
+
+
+def _note_key(path: str | os.PathLike[str]) -> str:
+    try:
+        return str(Path(path).resolve())
+    except (OSError, RuntimeError, ValueError):
+        return str(path)
+
+
+def expected_seconds(note: str, paths: Iterable[str | os.PathLike[str]]) -> list[float]:
+    """The seconds each file's job took when it was last timed (`remember_seconds` under ``note``), as
+    ``cost`` for `run_in_workers`; infinite for a file never timed, so that it starts among the first.
+    Read from the cache directory (`lincoulomb.core.cache.read_note`): a hint for the order, never a result."""
+    seconds = cache.read_note(note)
+    out = []
+    for path in paths:
+        value = seconds.get(_note_key(path))
+        out.append(float(value) if isinstance(value, (int, float)) and math.isfinite(value) else math.inf)
+    return out
+
+
+def remember_seconds(note: str, seconds: Mapping[str, float]) -> None:
+    """Keep the seconds of each file's job (path -> seconds) in the cache's ``note``, the most recent
+    `SECONDS_REMEMBERED` files; nothing when the cache is off or cannot be written."""
+    if not seconds:
+        return
+    timed = {_note_key(path): round(float(value), 3) for path, value in seconds.items()}
+    kept = {k: v for k, v in cache.read_note(note).items() if k not in timed}
+    kept.update(timed)
+    cache.write_note(note, dict(list(kept.items())[-SECONDS_REMEMBERED:]))
 
 
 def _quiet_worker() -> None:

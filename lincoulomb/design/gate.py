@@ -33,7 +33,6 @@ fails the design it was judging with the reason, and the others keep theirs.
 from __future__ import annotations
 
 import errno
-import math
 import os
 import stat
 import sys
@@ -46,7 +45,6 @@ from typing import Any
 
 from ..core.designfile import read_design_file
 from ..core.errors import ParameterError, SimulationError
-from ..core import cache as stored
 from ..core import workers
 from ..core.text import one_line
 from ..core.verdict import Requirement
@@ -338,39 +336,20 @@ def judge(walked: list[tuple[Path, list[Found]]], progress: Callable[[Path], Non
     return entries
 
 
-#: The cache's note of the seconds each design file took to judge (`lincoulomb.core.cache.read_note`).
+#: The note of the seconds each design file took to judge (`lincoulomb.core.workers.expected_seconds`).
 SECONDS_NOTE = "gate-seconds"
-#: Design files the note remembers at most (the most recently judged).
-SECONDS_REMEMBERED = 2000
-
-
-def _note_key(path: str | os.PathLike[str]) -> str:
-    try:
-        return str(Path(path).resolve())
-    except (OSError, RuntimeError, ValueError):
-        return str(path)
 
 
 def expected_seconds(paths: Iterable[str | os.PathLike[str]]) -> list[float]:
-    """The seconds an earlier run took to judge each design file (`remember_seconds`); infinite for a file
-    no run has judged, so that a parallel run starts it among the first."""
-    note = stored.read_note(SECONDS_NOTE)
-    out = []
-    for path in paths:
-        value = note.get(_note_key(path))
-        out.append(float(value) if isinstance(value, (int, float)) and math.isfinite(value) else math.inf)
-    return out
+    """The seconds the last check took to judge each design file; infinite for one no check has judged, so
+    that a parallel run starts it among the first (`lincoulomb.core.workers.expected_seconds`)."""
+    return workers.expected_seconds(SECONDS_NOTE, paths)
 
 
 def remember_seconds(entries: Iterable[GateEntry]) -> None:
-    """Keep the seconds of every judged design in the cache's note, for the next parallel run's order."""
-    judged = {_note_key(e.path): round(e.seconds, 3) for e in entries
-              if e.seconds > 0 and (e.evaluation is not None or e.failure is not None or e.requirements)}
-    if not judged:
-        return
-    note = {k: v for k, v in stored.read_note(SECONDS_NOTE).items() if k not in judged}
-    note.update(judged)
-    stored.write_note(SECONDS_NOTE, dict(list(note.items())[-SECONDS_REMEMBERED:]))
+    """Note the seconds of every judged design, for the next parallel run's order."""
+    workers.remember_seconds(SECONDS_NOTE, {e.path: e.seconds for e in entries if e.seconds > 0 and (
+        e.evaluation is not None or e.failure is not None or e.requirements)})
 
 
 def worker_count(jobs: int) -> int:

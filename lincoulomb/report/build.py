@@ -102,6 +102,8 @@ class BuiltReport:
         How many of them are figures.
     warnings : tuple of str
         What the report says before it starts (an alternative that cannot be compared).
+    seconds : float
+        How long it took to make.
     """
 
     name: str
@@ -109,16 +111,22 @@ class BuiltReport:
     files: dict
     figures: int
     warnings: tuple = ()
+    seconds: float = 0.0
 
 
 def build_report(file):
     """The `BuiltReport` of a design file already read (`lincoulomb.core.designfile.DesignFile`): load,
     evaluate, make the report and its files, as ``lincoulomb report`` does for one design."""
+    import time
+
     from ..design import evaluate
     from ..design.registry import detect
 
+    start = time.perf_counter()
     design = detect(file.data).load(file.data, file.path)
     evaluation = evaluate(design, file)
     warnings = tuple(getattr(evaluation.analysis, "warnings", ()))
     report = make_report(evaluation)
-    return BuiltReport(evaluation.name, evaluation.passed, report_files(report), len(report.figures()), warnings)
+    files = report_files(report)
+    return BuiltReport(evaluation.name, evaluation.passed, files, len(report.figures()), warnings,
+                       time.perf_counter() - start)
