@@ -65,7 +65,9 @@ def sdist(tmp_path_factory):
 def unpacked(sdist, tmp_path_factory):
     folder = tmp_path_factory.mktemp("unpacked")
     with tarfile.open(sdist) as archive:
-        archive.extractall(folder, filter="data")
+        # the "data" filter (no absolute paths, links out of the folder, devices) where this Python has it
+        # (3.11.4 on); our own sdist, just built, otherwise
+        archive.extractall(folder, **({"filter": "data"} if hasattr(tarfile, "data_filter") else {}))
     (root,) = folder.iterdir()
     return root
 
