@@ -197,3 +197,23 @@ def test_workers_that_finish_leave_no_resource_behind(tmp_path):
     out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
     assert out.returncode == 0 and out.stdout == "[2, 4, 6]\n"
     assert "leaked" not in out.stderr and out.stderr == "", out.stderr
+
+
+def test_a_worker_that_does_not_exit_after_the_last_job_is_terminated(tmp_path):
+    # a job that leaves a thread running: the idle worker cannot exit, and the run must not wait for it
+    script = tmp_path / "jobs.py"
+    script.write_text(textwrap.dedent("""
+        import threading, time
+        import lincoulomb.core.workers as workers
+
+        def work(x):
+            threading.Thread(target=time.sleep, args=(120,)).start()
+            return x + 1
+
+        if __name__ == "__main__":
+            workers.EXIT_SECONDS = 1.0
+            start = time.monotonic()
+            print(workers.run_in_workers(work, [1, 2], 2), time.monotonic() - start < 60)
+    """))
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert (out.returncode, out.stdout) == (0, "[2, 3] True\n"), out.stderr

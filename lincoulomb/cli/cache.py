@@ -13,7 +13,8 @@ def add_parser(sub):
                                    "user's cache directory ($LINCOULOMB_CACHE_DIR overrides it; "
                                    "LINCOULOMB_NO_CACHE=1 or `lincoulomb --no-cache` turns it off), so later runs "
                                    "load them instead of compiling again. `info` shows where it is and what it "
-                                   "holds, `clear` removes its entries (and nothing else).")
+                                   "holds, `clear` removes its entries and its notes (the seconds each design took to check and "
+                                   "report, which order `-j` runs), and nothing else.")
     p.add_argument("action", choices=("info", "clear"))
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run)
@@ -22,7 +23,8 @@ def add_parser(sub):
 def run(args):
     if args.action == "clear":
         removed = cache.clear()
-        print(f"removed {removed} compiled function{'s' if removed != 1 else ''} from {one_line(cache.directory())}")
+        print(f"removed {removed} compiled function{'s' if removed != 1 else ''} and the notes from "
+              f"{one_line(cache.directory())}")
         return 0
     info = cache.info()
     if args.json:

@@ -16,7 +16,12 @@ instead of compiling again.
 * Bounded: beyond `MAX_BYTES` the least recently used entries are removed.
 * An unwritable or full cache directory costs one warning on stderr; the run goes on without it.
 
-`lincoulomb cache info` and `lincoulomb cache clear` show and empty it.
+Beside the entries the cache keeps small JSON notes of what earlier runs measured (`read_note`,
+`write_note`: the seconds each design took to check and to report, by which ``-j`` starts the longest
+first). A note only orders work: nothing a verdict says comes from it, and one that cannot be read is
+ignored.
+
+`lincoulomb cache info` and `lincoulomb cache clear` show and empty it (entries and notes).
 """
 
 from __future__ import annotations

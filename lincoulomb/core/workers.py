@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -150,15 +151,36 @@ def _pool_run(function, arguments, todo, results, workers, context, done) -> lis
         return sorted(lost)
     finally:
         if finished_all and not lost:
-            pool.shutdown(wait=True)        # idle workers exit as processes do, their resources released
+            _finish(pool)
         else:
             _stop(pool)
 
 
-def _stop(pool: Any) -> None:
-    """Shut the pool down at once (a signal, an exception, a dead worker): queued jobs are cancelled and
-    running workers terminated."""
+#: Seconds an idle worker is given to exit after the last job before it is terminated.
+EXIT_SECONDS = 30.0
+
+
+def _finish(pool: Any) -> None:
+    """Shut the pool down when every job is done: the idle workers exit as processes do, releasing what
+    their jobs held (a terminated one leaks its semaphores); one that has not exited after `EXIT_SECONDS`,
+    or a signal meanwhile, terminates them."""
     processes = list((getattr(pool, "_processes", None) or {}).values())
+    deadline = time.monotonic() + EXIT_SECONDS
+    try:
+        pool.shutdown(wait=False)
+        for process in processes:
+            process.join(timeout=max(0.0, deadline - time.monotonic()))
+            interrupt.check()
+    finally:
+        if any(process.is_alive() for process in processes):
+            _stop(pool, processes)
+
+
+def _stop(pool: Any, processes: list | None = None) -> None:
+    """Shut the pool down at once (a signal, an exception, a dead worker): queued jobs are cancelled and
+    running workers (``processes``, by default the pool's) terminated."""
+    if processes is None:
+        processes = list((getattr(pool, "_processes", None) or {}).values())
     pool.shutdown(wait=False, cancel_futures=True)
     for process in processes:
         if process.is_alive():

@@ -348,8 +348,8 @@ def expected_seconds(paths: Iterable[str | os.PathLike[str]]) -> list[float]:
 
 def remember_seconds(entries: Iterable[GateEntry]) -> None:
     """Note the seconds of every judged design, for the next parallel run's order."""
-    workers.remember_seconds(SECONDS_NOTE, {e.path: e.seconds for e in entries if e.seconds > 0 and (
-        e.evaluation is not None or e.failure is not None or e.requirements)})
+    workers.remember_seconds(SECONDS_NOTE, {e.path: e.seconds for e in entries
+                                            if e.seconds > 0 and e.error is None and e.skipped is None})
 
 
 def worker_count(jobs: int) -> int:

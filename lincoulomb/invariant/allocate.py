@@ -110,7 +110,7 @@ class ProductAllocator:
             target = target + np.asarray(extra, dtype=float)
         q = closed_form_charges(target)
         if q is not None and max(abs(q[0]), abs(q[1]), abs(q[2])) <= self.q_max:
-            self._closed = q                   # a later saturated step starts from these charges
+            self._closed = q.copy()            # a later saturated step starts from these charges
             return Allocation(q, products_of(q), False, "closed form", gamma)
         if self._closed is not None:
             self._osqp.warm_start(self._closed)
