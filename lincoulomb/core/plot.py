@@ -25,7 +25,10 @@ from .figures import literal, new_figure, png_bytes
 if TYPE_CHECKING:
     from .history import TimeHistory
 
-__all__ = ["Plot", "panels", "mark", "collect", "history_plot"]
+__all__ = ["Plot", "panels", "mark", "collect", "history_plot", "held_charge_plot"]
+
+#: One colour per craft of a three-craft formation.
+_CRAFT_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 
 
 @dataclass
@@ -140,3 +143,35 @@ def history_plot(history: TimeHistory, names: Iterable[str] | None = None, ax: A
     if history.title and ax is None:
         fig.suptitle(literal(history.title))
     return Plot(fig, axes, lines)
+
+
+def held_charge_plot(run: Any, q_max: float, reference: Any, case: str, reference_name: str, time_unit: str,
+                     title: str = "", *, ax: Any = None) -> Plot:
+    """The charges a held run applied (steps) against the bound ``q_max`` [C] (dashed) and the ``reference``
+    charges [C] (dotted), saturated steps marked: the charge figure of the held three-craft shapes and of
+    the three-craft tether.
+
+    Returns
+    -------
+    Plot
+        Lines by panel: ``charges``.
+    """
+    fig, axes = panels(ax, 1, figsize=(8.0, 4.6))
+    since = mark(axes)
+    axis = axes[0]
+    steps = run.t.size - 1
+    t = run.t_orbits[:steps]
+    saturated = run.saturated[:steps]
+    for k in range(3):
+        axis.step(t, run.q[:steps, k], where="post", color=_CRAFT_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
+        axis.axhline(reference[k] * 1e6, color=_CRAFT_COLOURS[k], ls=":", lw=0.8)
+    for sign in (1, -1):
+        axis.axhline(sign * q_max * 1e6, color="red", ls="--", lw=1.0,
+                     label=f"bound {q_max * 1e6:.4g} uC" if sign > 0 else None)
+    if saturated.any():
+        axis.plot(t[saturated], np.full(int(saturated.sum()), q_max * 1e6), "rv", ms=3, label="saturated")
+    axis.set_xlabel(f"time [{time_unit}]")
+    axis.set_ylabel("charge [uC]")
+    axis.set_title(f"charges, {case} case (dotted: {reference_name})" + (f" - {literal(title)}" if title else ""))
+    axis.legend(loc="center right", fontsize=8)
+    return collect(fig, axes, ["charges"], since)

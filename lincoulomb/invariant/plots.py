@@ -9,7 +9,8 @@
   and centred window, with the growth the Floquet multiplier predicts.
 * `hold_error_figure`: a held shape's separation and collinearity errors over the
   proof's periods, every closed-loop case against the open loop.
-* `hold_charge_figure`: the charges of the held shape against their bound.
+* `hold_charge_figure`: the charges of the held shape against their bound (drawn by
+  `lincoulomb.core.plot.held_charge_plot`, as the three-craft tether's).
 
 Each takes results and an optional ``ax`` and computes nothing: the curves over gamma are the
 `ChargeDesign.gamma_sweep`, the design's separations are outputs of the verification's
@@ -25,7 +26,7 @@ import numpy as np
 
 from ..core.errors import ParameterError
 from ..core.figures import literal
-from ..core.plot import Plot, collect, mark, panels
+from ..core.plot import Plot, collect, held_charge_plot, mark, panels
 
 __all__ = ["gamma_figure", "trajectory_figure", "separation_figure", "deviation_figure", "hold_error_figure",
            "hold_charge_figure", "FIGURES"]
@@ -300,26 +301,8 @@ def hold_charge_figure(control: Any, title: str = "", *, ax: Any = None) -> Plot
         Lines by panel: ``charges``.
     """
     case = control.cases[-1]
-    run, law = case.run, control.law
-    fig, axes = panels(ax, 1, figsize=(8.0, 4.6))
-    since = mark(axes)
-    axis = axes[0]
-    steps = run.t.size - 1
-    t = run.t_orbits[:steps]
-    saturated = run.saturated[:steps]
-    for k in range(3):
-        axis.step(t, run.q[:steps, k], where="post", color=_COLOURS[k], lw=1.0, label=f"$q_{k + 1}$")
-        axis.axhline(control.plant.charges[k] * 1e6, color=_COLOURS[k], ls=":", lw=0.8)
-    for sign in (1, -1):
-        axis.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
-                     label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
-    if saturated.any():
-        axis.plot(t[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3, label="saturated")
-    axis.set_xlabel("time [periods]")
-    axis.set_ylabel("charge [uC]")
-    axis.set_title(f"charges, {case.name} case (dotted: design)" + (f" - {literal(title)}" if title else ""))
-    axis.legend(loc="center right", fontsize=8)
-    return collect(fig, axes, ["charges"], since)
+    return held_charge_plot(case.run, control.law.q_max, control.plant.charges, case.name, "design", "periods",
+                            title, ax=ax)
 
 
 #: File name -> what it shows, as written by ``lincoulomb invariant --out``.

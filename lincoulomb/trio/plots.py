@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..core.figures import literal
-from ..core.plot import Plot, collect, mark, panels
+from ..core.plot import Plot, collect, held_charge_plot, mark, panels
 
 __all__ = ["hold_error_figure", "hold_charge_figure", "FIGURES"]
 
@@ -84,28 +84,8 @@ def hold_charge_figure(result: Any, title: str = "", *, ax: Any = None) -> Plot:
         Lines by panel: ``charges``.
     """
     case = result.cases[-1]
-    run, law = case.run, result.law
-    fig, axes = panels(ax, 1, figsize=(8.0, 4.6))
-    since = mark(axes)
-    axis = axes[0]
-    steps = run.t.size - 1
-    time = run.t_orbits[:steps]
-    saturated = run.saturated[:steps]
-    colours = ("tab:blue", "tab:orange", "tab:green")
-    for k in range(3):
-        axis.step(time, run.q[:steps, k], where="post", color=colours[k], lw=1.0, label=f"$q_{k + 1}$")
-        axis.axhline(result.equilibrium.charges[k] * 1e6, color=colours[k], ls=":", lw=0.8)
-    for sign in (1, -1):
-        axis.axhline(sign * law.q_max * 1e6, color="red", ls="--", lw=1.0,
-                     label=f"bound {law.q_max * 1e6:.4g} uC" if sign > 0 else None)
-    if saturated.any():
-        axis.plot(time[saturated], np.full(int(saturated.sum()), law.q_max * 1e6), "rv", ms=3,
-                  label="saturated")
-    axis.set_xlabel("time [orbits]")
-    axis.set_ylabel("charge [uC]")
-    axis.set_title(f"charges, {case.name} case (dotted: equilibrium)" + (f" - {literal(title)}" if title else ""))
-    axis.legend(loc="center right", fontsize=8)
-    return collect(fig, axes, ["charges"], since)
+    return held_charge_plot(case.run, result.law.q_max, result.equilibrium.charges, case.name, "equilibrium",
+                            "orbits", title, ax=ax)
 
 
 #: File name -> what it shows, as written by ``lincoulomb trio --out``.
