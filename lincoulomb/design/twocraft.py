@@ -51,6 +51,13 @@ def two_craft_from_dict(data: dict, path: Path) -> TetherDesign:
                                          design.simulation, tether_file.MAX_CONTROL_STEPS)
     actuator = actuator_from_table(top.table("actuator", ACTUATOR_KEYS), design.formation)
     req = design.requirements
+    if design.law.name == "mpc":
+        # the Monte Carlo and the actuator loop fly fixed-gain laws: refused rather than flown as another law
+        for section, value in (("uncertainty", uncertainty), ("actuator", actuator)):
+            if value is not None:
+                raise DesignFileError(section, f"law = \"mpc\" cannot be combined with [{section}] yet: the "
+                                               f"{'Monte Carlo' if section == 'uncertainty' else 'actuator loop'} "
+                                               "flies fixed-gain laws only")
     if actuator is None and req.max_abs_voltage_kV is not None:
         raise DesignFileError("requirements.max_abs_voltage_kV", "needs an [actuator] section (the craft's spheres)")
     if req.min_lag_margin is not None and (actuator is None or actuator.charging_time_constant_s is None):

@@ -195,8 +195,10 @@ def _nonlinear_check(design, period_tau, delay, gain, r):
     from ..tether.nonlinear import nonlinear_response
     from ..tether.params import InitialState
 
-    # 50 outputs per orbit resolve the per-orbit envelope; each output is one more CVODES restart
-    trial = dataclasses.replace(design, initial=InitialState(dL=dl0), max_abs_charge=None,
+    # 50 outputs per orbit resolve the per-orbit envelope; each output is one more CVODES restart. A law made
+    # for one period (the model predictive law) is flown at the others as its unconstrained fixed gain.
+    law = design.law.linear_equivalent() if hasattr(design.law, "linear_equivalent") else design.law
+    trial = dataclasses.replace(design, law=law, initial=InitialState(dL=dl0), max_abs_charge=None,
                                 simulation=dataclasses.replace(design.simulation, control_period=period_tau / f.orbit_rate,
                                                                orbits=CHECK_ORBITS, samples_per_orbit=50))
     per_orbit = 2.0 * math.pi / period_tau

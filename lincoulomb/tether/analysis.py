@@ -33,6 +33,7 @@ from ..core.fmt import num
 if TYPE_CHECKING:
     from ..core.history import TimeHistory
     from .check import CheckResult
+    from .constrained import MPCStudy
     from .params import Requirements
     from .params import TetherDesign
     from .region import StabilityRegion
@@ -225,6 +226,16 @@ class TetherAnalysis(Verdict):
         return saturation_study(self.design, linear=self.linear, nonlinear=self._nonlinear)
 
     @timed_property
+    def mpc(self) -> MPCStudy | None:
+        """The model predictive law against clipped linear laws (`lincoulomb.tether.constrained.MPCStudy`), None
+        unless the law is the MPC and the design has a charge bound."""
+        if self.design.law.name != "mpc" or self.design.max_abs_charge is None:
+            return None
+        from .constrained import mpc_study
+
+        return mpc_study(self.design)
+
+    @timed_property
     def comparison(self) -> list[ComparisonRow]:
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
         designs = [(self.design.name, self.design)] + list(self.alternatives)
@@ -274,7 +285,8 @@ class TetherAnalysis(Verdict):
                 "exact_reference": None if residual is None else residual.exact_reference,
                 "rootlocus": self.root_locus.to_dict(),
                 "comparison": [r.to_dict() for r in self.comparison],
-                "saturation": None if saturation is None else saturation.to_dict()}
+                "saturation": None if saturation is None else saturation.to_dict(),
+                **({} if self.mpc is None else {"mpc": self.mpc.to_dict()})}
 
 
 def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,

@@ -86,7 +86,12 @@ BOUNDS = {
 TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
                   "debye_length_m", "debye_model")
-CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2")
+CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2",
+                "horizon_steps", "bound_dL_m", "bound_psi_rad")
+#: The keys only the model predictive law takes.
+MPC_KEYS = ("horizon_steps", "bound_dL_m", "bound_psi_rad")
+#: The prediction horizon when a file does not set one [control steps].
+DEFAULT_HORIZON = 30
 SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s", "theta_dot_rad_s", "orbits",
                    "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
 REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
@@ -98,7 +103,8 @@ _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separa
                      "coulomb_constant": "coulomb_constant", "debye_length": "debye_length_m",
                      "debye_model": "debye_model"}
 _LAW_FIELDS = {"c1": "c1", "c2": "c2", "n": "n", "alpha": "alpha", "q_diag": "q_diag", "r": "r",
-               "max_dL": "max_dL_m", "max_psi": "max_psi_rad", "max_dQ": "max_dQ_C2"}
+               "max_dL": "max_dL_m", "max_psi": "max_psi_rad", "max_dQ": "max_dQ_C2", "horizon_steps": "horizon_steps",
+               "box_x": "bound_dL_m", "box_psi": "bound_psi_rad", "control_period": "law"}
 _SIMULATION_FIELDS = {"dL": "dL_m", "psi": "psi_rad", "theta": "theta_rad", "dL_dot": "dL_dot_m_s",
                       "psi_dot": "psi_dot_rad_s", "theta_dot": "theta_dot_rad_s", "orbits": "orbits",
                       "samples_per_orbit": "samples_per_orbit", "reference_charge": "reference_charge",
@@ -135,7 +141,8 @@ def _formation(t):
         return TwoCraftFormation.from_orbit_radius(masses[0], masses[1], separation, radius, **extra)
 
 
-def _bryson(t, formation):
+def _bryson_weights(t, formation):
+    """(q_diag, r) of Bryson's rule from the allowed excursions of the table."""
     lo, hi = BRYSON_RANGE
     scales = {"max_dL_m": (formation.separation, "separation_m"), "max_psi_rad": (1.0, None),
               "max_dQ_C2": (abs(formation.reference_charge_product), "|Q_ref|")}
@@ -148,13 +155,30 @@ def _bryson(t, formation):
             raise t.error(key, f"must be between {lo:g} and {hi:g} times {label} ({lo * scale:.4g} to "
                                f"{hi * scale:.4g}), got {show(value)}")
         values[key] = value
-    from .laws import LQRLaw
+    from .laws.lqr import bryson_weights
 
-    return LQRLaw.from_bryson(formation, values["max_dL_m"], values["max_psi_rad"], values["max_dQ_C2"])
+    return bryson_weights(formation, values["max_dL_m"], values["max_psi_rad"], values["max_dQ_C2"])
 
 
-def _law(t, formation):
-    law = t.string("law", required=True, choices=("pd", "lqr"))
+def _weights(t, formation, law):
+    """(q_diag, r) of an LQR or MPC table: the weights themselves or Bryson's rule."""
+    weights = [key for key in ("q_diag", "r") if t.has(key)]
+    bryson = [key for key in ("max_dL_m", "max_psi_rad", "max_dQ_C2") if t.has(key)]
+    if weights and bryson:
+        raise t.error(weights[0], "give either the weights q_diag and r or the Bryson limits max_dL_m, "
+                                  "max_psi_rad and max_dQ_C2, not both")
+    if weights:
+        return (tuple(t.numbers("q_diag", required=True, count=4, minimum=0.0, maximum=1e12)),
+                t.number("r", required=True, minimum=1e-12, maximum=1e12))
+    return _bryson_weights(t, formation)
+
+
+def _law(t, formation, settings):
+    law = t.string("law", required=True, choices=("pd", "lqr", "mpc"))
+    if law != "mpc":
+        for key in MPC_KEYS:
+            if t.has(key):
+                raise t.error(key, f"is an MPC key; law = \"{law}\" does not take it")
     with context(t, _LAW_FIELDS):
         if law == "pd":
             for key in ("q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2"):
@@ -167,19 +191,22 @@ def _law(t, formation):
             return PDLaw(t.number("c1", required=True), t.number("c2", required=True))
         for key in ("n", "alpha", "c1", "c2"):
             if t.has(key):
-                raise t.error(key, "is a PD key; law = \"lqr\" takes q_diag and r, or max_dL_m, max_psi_rad and "
-                                   "max_dQ_C2")
-        weights = [key for key in ("q_diag", "r") if t.has(key)]
-        bryson = [key for key in ("max_dL_m", "max_psi_rad", "max_dQ_C2") if t.has(key)]
-        if weights and bryson:
-            raise t.error(weights[0], "give either the weights q_diag and r or the Bryson limits max_dL_m, "
-                                      "max_psi_rad and max_dQ_C2, not both")
-        if weights:
-            from .laws import LQRLaw
+                raise t.error(key, f"is a PD key; law = \"{law}\" takes q_diag and r, or max_dL_m, max_psi_rad "
+                                   "and max_dQ_C2")
+        q_diag, r = _weights(t, formation, law)
+        if law == "lqr":
+            from .laws.lqr import LQRLaw
 
-            return LQRLaw.from_weights(t.numbers("q_diag", required=True, count=4, minimum=0.0, maximum=1e12),
-                                       t.number("r", required=True, minimum=1e-12, maximum=1e12))
-        return _bryson(t, formation)
+            return LQRLaw.from_weights(q_diag, r)
+        if settings.control_period is None:
+            raise t.error("law", "\"mpc\" needs the control period: set [simulation] control_period_s")
+        horizon = t.integer("horizon_steps", default=DEFAULT_HORIZON, minimum=1, maximum=500)
+        box_dl = t.number("bound_dL_m", positive=True, maximum=10.0 * formation.separation)
+        box_psi = t.number("bound_psi_rad", positive=True, maximum=math.pi)
+        from .laws.mpc import MPCLaw
+
+        return MPCLaw.from_weights(q_diag, r, settings.control_period * formation.orbit_rate, horizon,
+                                   None if box_dl is None else box_dl / formation.separation, box_psi)
 
 
 def _simulation(t, formation):
@@ -265,8 +292,9 @@ def tether_from_table(top, path):
     a `TetherDesign` (without ``uncertainty`` and ``actuator``, which the two-craft design kind reads)."""
     name = top.design_name()
     formation = _formation(top.table("formation", FORMATION_KEYS, required=True))
-    law = _law(top.table("control", CONTROL_KEYS, required=True), formation)
+    control = top.table("control", CONTROL_KEYS, required=True)
     initial, settings = _simulation(top.table("simulation", SIMULATION_KEYS, required=True), formation)
+    law = _law(control, formation, settings)
     requirements = _requirements(top.table("requirements", REQUIREMENT_KEYS))
     charge = top.table("charge", ("max_abs_uC",))
     bound = None

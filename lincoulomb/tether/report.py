@@ -12,6 +12,7 @@ from ..core.document import Equation, Figure, Section, Table
 from ..core.fmt import num, verdict
 from ..lti.symbolic import to_sympy
 from .laws.pd import PDLaw
+from .mpc_plots import mpc_capture_figure
 from .plots import (bode_nyquist_figure, pole_map_figure, residual_figure, response_figure, rootlocus_figure,
                     saturation_figure, stability_region_figure)
 from .polynomial import pd_characteristic_polynomial
@@ -21,7 +22,8 @@ __all__ = ["steps", "sections", "comparison_section"]
 
 def steps(design):
     """Progress steps `sections` announces (the saturation step only with a charge bound)."""
-    return 6 + (design.max_abs_charge is not None)
+    bounded = design.max_abs_charge is not None
+    return 6 + bounded + (bounded and design.law.name == "mpc")
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -393,6 +395,32 @@ def _saturation(design, study):
     return section
 
 
+def _mpc(design, study):
+    s = study.to_dict()
+    solve = s["solve"]
+    labels = {"mpc": "MPC", "lqr_clipped": "discrete LQR, clipped", "pd_clipped": "paper's PD, clipped"}
+    rows = tuple((labels[name], *(f"{num(lo, '.3g')} … {num(hi, '.3g')}" for lo, hi in pairs))
+                 for name, pairs in s["capture_dL_m"].items())
+    section = Section("Model predictive control")
+    section.add(f"The law solves a QP over {design.law.horizon} control steps of {study.control_period_s:g} s "
+                "at every step (OSQP, warm-started), with the charge bound as a hard constraint; without an "
+                "active bound it is the discrete LQR it is compared with. Converging δL(0) [m] on the "
+                f"nonlinear plant, ψ(0) and θ(0) at the design's values, each law at the design's control period:")
+    section.add(Table(("law", *(f"q_max = {b:.4g} μC" for b in s["bounds_uC"])), rows))
+    section.add(Figure("mpc_capture.png", mpc_capture_figure(study, f"{design.name}: capture against the bound"),
+                       "The δL(0) interval from which each law brings the nonlinear loop back (bars), against the "
+                       "charge bound: the MPC plans within the bound where the clipped laws overshoot."))
+    med, top = solve["median_solve_s"], solve["max_solve_s"]
+    section.add(Table(("solve of the design's run", "value"), (
+        ("control steps", str(solve["steps"])),
+        ("steps with an active bound (QP solved)", str(solve["qp_solves"])),
+        ("QP solves short of tolerance / fallbacks", f"{solve['not_converged']} / {solve['fallbacks']}"),
+        ("QP solve time, median / max", f"{num(None if med is None else med * 1e3, '.3g')} / "
+                                        f"{num(None if top is None else top * 1e3, '.3g')} ms "
+                                        f"(the control period: {study.control_period_s:g} s)"))))
+    return section
+
+
 def comparison_section(design, rows, missing):
     """The comparison with the alternatives and the built-in candidates (`lincoulomb.tether.compare`)."""
     rows = [r.to_dict() for r in rows]
@@ -430,6 +458,9 @@ def sections(analysis, progress):
     if design.max_abs_charge is not None:
         progress.step("saturation study")
     saturation = analysis.saturation
+    if analysis.mpc is not None:
+        progress.step("model predictive control")
+    mpc = analysis.mpc
     progress.step("figures")
     stability = _stability(design, check).add(
         Figure("stability_region.png", stability_region_figure(analysis.stability_region), _region_caption(analysis)))
@@ -439,4 +470,6 @@ def sections(analysis, progress):
     out = [_parameters(design), stability, poles, _root_locus(study), _validation(analysis)]
     if saturation is not None:
         out.append(_saturation(design, saturation))
+    if mpc is not None:
+        out.append(_mpc(design, mpc))
     return out

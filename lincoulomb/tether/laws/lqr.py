@@ -23,7 +23,7 @@ from ...core.errors import ParameterError, SimulationError
 from ..linear import IN_PLANE, canonical_matrices
 from .pd import PDLaw
 
-__all__ = ["LQRLaw", "lq_cost", "best_pd_gains", "in_plane_plant"]
+__all__ = ["LQRLaw", "lq_cost", "best_pd_gains", "in_plane_plant", "bryson_weights"]
 
 
 def in_plane_plant():
@@ -86,9 +86,7 @@ class LQRLaw:
         for field, value in (("max_dL_m", max_dL), ("max_psi_rad", max_psi), ("max_dQ_C2", max_dQ)):
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ParameterError(field, f"must be positive and finite, got {value!r}")
-        x_max = max_dL / formation.separation
-        u_max = max_dQ / abs(formation.reference_charge_product)
-        return cls.from_weights((1.0 / max_psi**2, 0.0, 1.0 / x_max**2, 0.0), 1.0 / u_max**2)
+        return cls.from_weights(*bryson_weights(formation, max_dL, max_psi, max_dQ))
 
     @property
     def gain_nd(self):
@@ -104,6 +102,14 @@ class LQRLaw:
         """Short human-readable description (the same in every alphabet)."""
         return (f"LQR, q = [{', '.join(f'{v:.4g}' for v in self.q_diag)}], r = {self.r:.4g} "
                 f"(K = [{', '.join(f'{v:.4g}' for v in self.gain)}])")
+
+
+def bryson_weights(formation, max_dL, max_psi, max_dQ):
+    """Bryson's (q_diag, r) from the allowed |dL| [m], |psi| [rad] and |dQ| [C^2]:
+    Q = diag(1/psi_max^2, 0, 1/x_max^2, 0), r = 1/u_max^2 in canonical units."""
+    x_max = max_dL / formation.separation
+    u_max = max_dQ / abs(formation.reference_charge_product)
+    return (1.0 / max_psi**2, 0.0, 1.0 / x_max**2, 0.0), 1.0 / u_max**2
 
 
 def _weights(q_diag, r):

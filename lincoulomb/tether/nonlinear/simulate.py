@@ -12,6 +12,7 @@ the in-plane canonical state (psi, psi', x, x').
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -24,7 +25,8 @@ from ...core.errors import ParameterError, SimulationError
 from ...core.integrate import (COLLISION_FRACTION, check_collision, check_finite, evaluate, evaluate_batch,
                                integrator, solve)
 from ...core.sampled import SampledLoop
-from ..laws.command import charge_command
+from ..laws.command import charge_command, measured_state
+from ..laws.mpc import MPCPolicy
 from ..response import tether_history, time_grid
 from ..stability import coupled_poles
 from .equations import tether_model
@@ -72,17 +74,26 @@ class Simulator:
         k is held from instant k + delay on (``initial_command`` until then).
     initial_command : float, optional
         The Q/|Q_ref| held before the first delayed command arrives (needed when ``delay`` > 0).
+    policy : callable, optional
+        For sampled control: a factory of the law that computes each command instead of ``q_expr``, an
+        object whose ``command(z)`` gives Q/|Q_ref| from the measured in-plane state z (the model
+        predictive law, `lincoulomb.tether.laws.mpc.MPCPolicy`); one is made per run of the simulator
+        and the last one is kept as ``policy_used`` (its solve statistics).
     """
 
     def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None,
-                 collision_fraction=None, delay=0, initial_command=None):
+                 collision_fraction=None, delay=0, initial_command=None, policy=None):
         self.tau = np.asarray(tau, dtype=float)
         self.bound = bound
         if delay and (control_steps is None or initial_command is None):
             raise ParameterError("delay", "a computational delay needs sampled control and an initial command")
         self.delay, self.initial_command = int(delay), initial_command
+        if policy is not None and control_steps is None:
+            raise ParameterError("policy", "a control policy needs sampled control (a control period)")
+        self.policy, self.policy_used = policy, None
         self.q_fun = ca.Function("q_law", [model.x], [q_expr])
         q_applied = q_expr if bound is None else ca.fmin(ca.fmax(q_expr, -bound), bound)
+        self.hill_one = model.hill
         self.hill_map = model.hill.map(self.tau.size)
         tolerances = {"rel_tol": settings.rel_tol, "abs_tol": settings.abs_tol, "stiffness": stiffness}
         ode = model.ode
@@ -137,8 +148,13 @@ class Simulator:
         q1, q2 = two_craft_charges(command / self.bound, 1.0)       # units where q_max = 1
         return float(q1 * q2) * self.bound
 
-    def _commands(self, xs):
+    def _commands(self, xs, policy=None):
         count = xs.shape[1]
+        if policy is not None:
+            if ("hill", count) not in self.q_many:
+                self.q_many["hill", count] = self.hill_one.map(count)
+            hill = np.asarray(self.q_many["hill", count](xs))
+            return np.array([policy.command(measured_state(hill[:, j])) for j in range(count)])
         if count not in self.q_many:
             self.q_many[count] = self.q_fun.map(count)
         return np.asarray(self.q_many[count](xs)).ravel()
@@ -146,9 +162,11 @@ class Simulator:
     def _sampled(self, x0s):
         """The sampled-control runs of the initial states (rows of ``x0s``) on the sampled-data engine."""
         pending = [[self.initial_command] * self.delay for _ in range(len(x0s))]   # computed, not yet applied
+        policy = None if self.policy is None else self.policy()
+        self.policy_used = policy
 
         def controller(k, t, xs, runs):
-            commands = self._commands(xs)
+            commands = self._commands(xs, policy)
             held = np.empty((2, len(runs)))
             for col, j in enumerate(runs):
                 pending[j].append(float(commands[col]))
@@ -188,7 +206,7 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 @lru_cache(maxsize=64)
 def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None,
-                      collision_fraction=None, delay=0):
+                      collision_fraction=None, delay=0, mpc=None):
     """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
@@ -196,8 +214,12 @@ def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_sampl
     if settings.control_period is not None:
         control_steps = np.arange(0.0, tau_end + 1e-12, settings.control_period * formation.orbit_rate)
     q_expr = charge_command(gain, q_eq, model.hill_expr)
+    policy = None
+    if mpc is not None:
+        def policy():
+            return MPCPolicy(mpc, q_eq, bound)
     return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction, delay,
-                     q_eq if delay else None)
+                     q_eq if delay else None, policy)
 
 
 def _outcome(fn, *args):
@@ -219,8 +241,14 @@ def _simulator(design, orbits, gravity, collision_fraction, delay=0):
     stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
     if delay and settings.control_period is None:
         raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
+    mpc = design.law if getattr(design.law, "name", None) == "mpc" else None
+    if mpc is not None:
+        period = settings.control_period
+        if period is None or not math.isclose(mpc.period_nd, period * formation.orbit_rate, rel_tol=1e-12):
+            raise ParameterError("control_period", "the MPC law's period must be the design's control period "
+                                                   "(simulation.control_period_s)")
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound, stiffness, collision_fraction, int(delay))
+                            bound, stiffness, collision_fraction, int(delay), mpc)
     return sim, equilibrium, t
 
 
