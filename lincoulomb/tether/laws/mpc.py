@@ -204,8 +204,8 @@ class MPCPolicy:
         self.a_d = a_d
         q = np.diag(law.q_diag)
         p_term = np.array(law.riccati)
-        boxed = [i for i, v in ((2, law.box_x), (0, law.box_psi)) if v is not None]
-        limits = {2: law.box_x, 0: law.box_psi}
+        limits = {i: float(v) for i, v in ((2, law.box_x), (0, law.box_psi)) if v is not None}
+        boxed = list(limits)
         n_s = len(boxed) * n
         self._nz, self._n = nz, n
         # cost 1/2 v^T H v + c^T v, v = (z_1..z_N, u_0..u_{N-1}, s)
