@@ -12,9 +12,9 @@ the in-plane canonical state (psi, psi', x, x').
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from functools import lru_cache
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 import numpy as np
@@ -188,14 +188,20 @@ def integrate(model, x0, tau, q_expr, settings, control_steps=None):
 
 @lru_cache(maxsize=64)
 def _tether_simulator(formation, gravity, gain, q_eq, settings, tau_end, n_samples, bound, stiffness=None,
-                      collision_fraction=None, delay=0):
-    """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing."""
+                      collision_fraction=None, delay=0, extra=None):
+    """The `Simulator` of a design, cached: bisections and sweeps rebuild nothing.
+
+    ``extra`` (hashable, callable on the Hill coordinates, None for nothing) adds a term to the law's
+    command (`lincoulomb.tether.libration`); without it the command is the law's alone.
+    """
     model = tether_model(formation, gravity=gravity)
     tau = np.linspace(0.0, tau_end, n_samples)
     control_steps = None
     if settings.control_period is not None:
         control_steps = np.arange(0.0, tau_end + 1e-12, settings.control_period * formation.orbit_rate)
     q_expr = charge_command(gain, q_eq, model.hill_expr)
+    if extra is not None:
+        q_expr = q_expr + extra(model.hill_expr)
     return Simulator(model, tau, q_expr, settings, control_steps, bound, stiffness, collision_fraction, delay,
                      q_eq if delay else None)
 
@@ -207,7 +213,7 @@ def _outcome(fn, *args):
         return exc
 
 
-def _simulator(design, orbits, gravity, collision_fraction, delay=0):
+def _simulator(design, orbits, gravity, collision_fraction, delay=0, extra=None):
     formation, settings = design.formation, design.simulation
     equilibrium = reference_equilibrium(formation, settings.reference_charge)
     t = time_grid(formation, settings, orbits)
@@ -220,7 +226,7 @@ def _simulator(design, orbits, gravity, collision_fraction, delay=0):
     if delay and settings.control_period is None:
         raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
     sim = _tether_simulator(formation, gravity, gain, q_eq, settings, float(t[-1] * formation.orbit_rate), t.size,
-                            bound, stiffness, collision_fraction, int(delay))
+                            bound, stiffness, collision_fraction, int(delay), extra)
     return sim, equilibrium, t
 
 
@@ -241,7 +247,8 @@ def _response(design, t, outcome, collision_fraction):
 
 
 def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravity: bool = True,
-                       collision_fraction: float = COLLISION_FRACTION, delay: int = 0) -> TimeHistory:
+                       collision_fraction: float = COLLISION_FRACTION, delay: int = 0,
+                       extra: Callable[[Any], Any] | None = None) -> TimeHistory:
     """Simulate a design with the nonlinear inertial model (Eq. 48) and return its `lincoulomb.core.history.TimeHistory`.
 
     Parameters
@@ -259,6 +266,11 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
     delay : int
         Samples of computational delay of sampled control (``control_period``): the charge computed
         at a control instant is applied ``delay`` periods later, the equilibrium charge until then.
+    extra : callable, optional
+        A term added to the law's command Q_c/|Q_ref|: called with the Hill coordinates (CasADi SX:
+        L/L_ref, psi, theta and their tau-rates), it returns an SX expression of them. It must be hashable
+        (the simulator is cached on it), a frozen dataclass such as
+        `lincoulomb.tether.libration.LibrationCommand`. None (default): the law alone, unchanged.
 
     Raises
     ------
@@ -266,7 +278,7 @@ def nonlinear_response(design: TetherDesign, orbits: float | None = None, gravit
         If the integrator fails, a state becomes non-finite or the craft collide
         (see ``collision_fraction``).
     """
-    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction, delay)
+    sim, equilibrium, t = _simulator(design, orbits, gravity, collision_fraction, delay, extra)
     x0 = initial_state(design.formation, design.initial, equilibrium)
     return _response(design, t, _outcome(sim.run, x0), collision_fraction)
 

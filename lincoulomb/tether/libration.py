@@ -1,0 +1,508 @@
+r"""Damping the out-of-plane libration by modulating the separation.
+
+No charge moves the pitch angle theta of the two-craft tether in the linear model
+(Natarajan & Schaub 2006, Eq. 41a: theta'' = -4 theta in tau = Omega t). The Coulomb
+force is central, so it exerts no torque, but it sets the separation L, and L enters
+the libration through the relative angular momentum. From the Lagrangian of the
+relative motion in the Hill frame (rotating at 1 in canonical units),
+
+.. math::
+
+    T = \tfrac12\left[L'^2 + L^2\theta'^2 + L^2\cos^2\theta\,(1+\psi')^2\right], \qquad
+    V = \tfrac12 L^2 \left(1 - 3\cos^2\theta\cos^2\psi\right),
+
+the theta equation is :math:`(L^2\theta')' = -L^2\sin\theta\cos\theta\,[(1+\psi')^2 + 3\cos^2\psi]`,
+to first order in the in-plane states (x = dL/L_ref, psi)
+
+.. math:: \theta'' = -4\theta - 2x'\theta' - 2\psi'\theta .
+
+The libration energy :math:`E = \theta'^2/2 + 2\theta^2` then obeys
+:math:`E' = -2x'\theta'^2 - 2\psi'\theta\theta'`. With :math:`\theta = A\cos 2\tau` and the
+in-plane motion at 4 Omega, :math:`x = \mathrm{Re}(X e^{4j\tau})`, :math:`\psi = \mathrm{Re}(P e^{4j\tau})`,
+averaging over a libration period (:math:`E = 2A^2`) gives
+
+.. math:: \frac{dA}{d\tau} = -A\,\left(2\,\mathrm{Im}\,X + \mathrm{Re}\,P\right).
+
+The ``psi'`` term is not negligible: psi follows x' through the Coriolis coupling
+(:math:`\psi'' = -3\psi - 2x'`) and returns about a third of the drain. The PD law's own
+weak drain is this formula applied to the response to the second-order theta forcing
+(`lincoulomb.tether.nonlinear.residual`, X and P proportional to A^2).
+
+**The law.** From the measured theta and theta' (no model of the phase):
+
+.. math::
+
+    A^2 = \theta^2 + \theta'^2/4, \quad s = \theta\theta'/A^2, \quad c = (\theta'^2/4 - \theta^2)/A^2,
+    \qquad x_{ref} = \varepsilon(A)\, s, \quad x_{ref}' = 4\varepsilon c, \quad x_{ref}'' = -16\varepsilon s
+
+(on :math:`\theta = A\cos 2\tau`: s = -sin 4tau, c = -cos 4tau, and A is exact). The reference
+enters the charge command through the law's own gains, with a feedforward so that x follows it:
+
+.. math:: Q_c/|Q_{ref}| = q_{eq} - K (z - z_{ref}) + (x_{ref}'' - 9 x_{ref})/3, \qquad z_{ref} = (0, 0, x_{ref}, x_{ref}').
+
+If x followed x_ref exactly (X = j eps, P = 0) the decay would be :math:`dA/d\tau = -2\varepsilon A`,
+d ln A per orbit = -4 pi eps. The closed loop's response at 4 Omega (`loop_response`, from
+`lincoulomb.tether.linear.closed_loop_matrix`) gives the actual X and P per unit eps, so the
+averaged prediction is
+
+.. math:: \frac{d\ln A}{d\tau} = -k_{mod}\,\varepsilon(A) - k_{nat}\,A^2, \qquad
+          k_{mod} = 2\,\mathrm{Im}\,X_1 + \mathrm{Re}\,P_1
+
+(`modulation_coefficient`, 1.56 for Natarajan & Schaub's PD law instead of 2;
+`natural_coefficient`, 0.19, the PD law's own drain). The opposite sign of eps pumps the
+libration.
+
+**The schedule.** A modulation whose amplitude scales as a power p of A has, asymptotically,
+eps -> 1/(2 p tau) whatever its gain: it never dies fast. `schedule` is instead the full
+amplitude ``amplitude`` (the peak of x_ref) above ``on`` and exactly zero below ``off``, a ramp
+between: the modulation ends once the libration is down to ``off``, and the in-plane residual
+left is the PD law's own, proportional to A^2. With the linear ramp the amplitude approaches
+``off`` exponentially at the rate k_mod eps' A, eps' = amplitude/(on - off); the smoothstep
+ramp's zero slope at ``off`` makes the approach algebraic and leaves more modulation.
+
+**Design file.** The keys proposed for a ``[libration]`` section (the fields of `LibrationLaw`)::
+
+    [libration]
+    enabled = true          # false: the law alone
+    amplitude = 0.008       # peak x_ref = dL_ref/L_ref of the modulation at full gain
+    on_rad = 0.025          # full gain above this libration amplitude [rad]
+    off_rad = 0.02          # no modulation below this libration amplitude [rad]
+    ramp = "linear"         # or "smoothstep"
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import casadi as ca
+import numpy as np
+
+from ..core.errors import ParameterError, SimulationError
+from ..core.fmt import brief
+from ..core.validate import finite
+from .linear import IN_PLANE, closed_loop_matrix
+from .nonlinear.simulate import nonlinear_response
+
+if TYPE_CHECKING:
+    from ..core.history import TimeHistory
+    from .params import TetherDesign
+
+__all__ = ["RAMPS", "LibrationLaw", "LibrationCommand", "amplitude_estimate", "schedule", "reference",
+           "modulation_command", "loop_response", "modulation_coefficient", "natural_coefficient",
+           "decay_per_orbit", "predicted_envelope", "theta_envelope", "dL_residual", "LibrationDamping",
+           "libration_damping", "LibrationFrontier", "frontier"]
+
+#: The shapes of the ramp of `schedule` between ``off`` and ``on``.
+RAMPS = ("linear", "smoothstep")
+#: Added to A^2 in the normalized signals s and c: keeps them finite (zero) at theta = theta' = 0.
+_FLOOR = 1e-30
+
+
+@dataclass(frozen=True)
+class LibrationLaw:
+    """The separation modulation's gain schedule (immutable).
+
+    Parameters
+    ----------
+    amplitude : float
+        Peak of the reference x_ref = dL_ref/L_ref at full gain (>= 0; negative pumps, for tests only
+        through ``pump=True``). 0 switches the modulation off.
+    on : float
+        Libration amplitude [rad] above which the gain is full.
+    off : float
+        Libration amplitude [rad] below which the modulation is exactly zero (0 <= off <= on).
+    ramp : {"linear", "smoothstep"}
+        The shape of the gain between ``off`` and ``on``.
+    enabled : bool
+        False: the law alone (the command gets no term at all).
+    pump : bool
+        Reverse the sign of the modulation (it then feeds the libration): for checking the sign.
+    """
+
+    amplitude: float = 0.008
+    on: float = 0.025
+    off: float = 0.02
+    ramp: str = "linear"
+    enabled: bool = True
+    pump: bool = False
+
+    def __post_init__(self):
+        for name in ("amplitude", "on", "off"):
+            value = finite(name, getattr(self, name))
+            if value < 0:
+                raise ParameterError(name, f"must not be negative, got {value!r}")
+            object.__setattr__(self, name, value)
+        if self.amplitude > 0.2:
+            raise ParameterError("amplitude", f"must be at most 0.2 (a fifth of L_ref), got {self.amplitude!r}")
+        if self.off > self.on:
+            raise ParameterError("off", f"must not exceed on ({self.on!r}), got {self.off!r}")
+        if self.ramp not in RAMPS:
+            raise ParameterError("ramp", f"must be one of {RAMPS}, got {self.ramp!r}")
+        for name in ("enabled", "pump"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(name, f"must be true or false, got {getattr(self, name)!r}")
+
+    @property
+    def active(self) -> bool:
+        """Whether the law adds anything to the command."""
+        return self.enabled and self.amplitude > 0
+
+    @property
+    def sign(self) -> float:
+        """+1 damps, -1 pumps."""
+        return -1.0 if self.pump else 1.0
+
+
+def _symbolic(value):
+    return isinstance(value, (ca.SX, ca.MX, ca.DM))
+
+
+def _clip01(u):
+    if _symbolic(u):
+        return ca.fmin(ca.fmax(u, 0.0), 1.0)
+    return np.clip(u, 0.0, 1.0)
+
+
+def amplitude_estimate(theta, theta_rate):
+    """The libration amplitude A = sqrt(theta^2 + theta'^2/4) (theta' = d theta/d tau); exact on A cos(2 tau + phi).
+
+    Numbers, arrays or CasADi expressions.
+    """
+    return (theta**2 + theta_rate**2 / 4.0) ** 0.5
+
+
+def schedule(amplitude, law):
+    """The gain eps(A): ``law.amplitude`` above ``law.on``, 0 below ``law.off``, the law's ramp between.
+
+    Numbers, arrays or CasADi expressions of the libration amplitude A [rad]. Signed by ``law.sign``.
+    """
+    gain = law.sign * law.amplitude
+    if law.on == law.off:                             # a step
+        u = ca.if_else(amplitude > law.off, 1.0, 0.0) if _symbolic(amplitude) else np.where(amplitude > law.off, 1.0, 0.0)
+    else:
+        u = _clip01((amplitude - law.off) / (law.on - law.off))
+    if law.ramp == "smoothstep":
+        u = u * u * (3.0 - 2.0 * u)
+    return gain * u
+
+
+def reference(hill, law):
+    """(x_ref, x_ref', x_ref'') of the modulation from the Hill coordinates (L/L_ref, psi, theta, L', psi', theta').
+
+    x_ref = eps(A) s, x_ref' = 4 eps c, x_ref'' = -16 eps s with s = theta theta'/A^2 and
+    c = (theta'^2/4 - theta^2)/A^2 (the module docstring). Zero at theta = theta' = 0.
+    """
+    theta, rate = hill[2], hill[5]
+    a2 = theta**2 + rate**2 / 4.0
+    eps = schedule(a2**0.5, law)
+    s = theta * rate / (a2 + _FLOOR)
+    c = (rate**2 / 4.0 - theta**2) / (a2 + _FLOOR)
+    return eps * s, 4.0 * eps * c, -16.0 * eps * s
+
+
+def modulation_command(gain, hill, law):
+    """The term the modulation adds to Q_c/|Q_ref|: K z_ref + (x_ref'' - 9 x_ref)/3, z_ref = (0, 0, x_ref, x_ref').
+
+    ``gain`` is the law's K (4 values on psi, psi', x, x'); numbers or CasADi expressions of ``hill``.
+    """
+    x_ref, rate, accel = reference(hill, law)
+    return float(gain[2]) * x_ref + float(gain[3]) * rate + (accel - 9.0 * x_ref) / 3.0
+
+
+@dataclass(frozen=True)
+class LibrationCommand:
+    """`modulation_command` of a law and a gain as a hashable callable of the Hill coordinates.
+
+    What `lincoulomb.tether.nonlinear.simulate.nonlinear_response` takes as ``extra``.
+    """
+
+    law: LibrationLaw
+    gain: tuple
+
+    def __call__(self, hill):
+        return modulation_command(self.gain, hill, self.law)
+
+
+def loop_response(control_law):
+    """(X, P): the complex amplitudes of x and psi at 4 Omega per unit eps of the reference x_ref = -eps sin 4tau.
+
+    The steady response of the closed-loop linear model (`lincoulomb.tether.linear.closed_loop_matrix`)
+    to the command K z_ref + (x_ref'' - 9 x_ref)/3: x = Re(X e^{4j tau}), psi = Re(P e^{4j tau}). X = j
+    would be perfect tracking; the psi' coupling of the x row makes it differ.
+    """
+    a = closed_loop_matrix(control_law)[IN_PLANE, IN_PLANE]
+    k = np.asarray(control_law.gain_nd, dtype=float)
+    w = 4j
+    x_ref = 1j                                       # -sin 4tau = Re(j e^{4j tau})
+    u = (k[2] + w * k[3] + (w**2 - 9.0) / 3.0) * x_ref
+    z = np.linalg.solve(w * np.eye(4) - a, np.array([0.0, 0.0, 0.0, 3.0 * u]))
+    return complex(z[2]), complex(z[0])
+
+
+def _drain(x, p):
+    return 2.0 * x.imag + p.real
+
+
+def modulation_coefficient(control_law) -> float:
+    """k_mod: -d ln A/d tau per unit eps of the modulation, 2 Im X + Re P of `loop_response` (2 for perfect tracking)."""
+    return float(_drain(*loop_response(control_law)))
+
+
+def natural_coefficient(control_law) -> float:
+    """k_nat: the law's own drain, -d ln A/d tau = k_nat A^2, from its response to the theta^2 forcing at 4 Omega.
+
+    The forcing of `lincoulomb.tether.nonlinear.residual` (-2 A^2 sin 4tau on psi'', -4 A^2 cos 4tau on x'').
+    """
+    a = closed_loop_matrix(control_law)[IN_PLANE, IN_PLANE]
+    z = np.linalg.solve(4j * np.eye(4) - a, np.array([0.0, 2j, 0.0, -4.0]))
+    return float(_drain(complex(z[2]), complex(z[0])))
+
+
+def decay_per_orbit(control_law, law, amplitude):
+    """The averaged d ln A per orbit at libration amplitude A: -2 pi (k_mod eps(A) + k_nat A^2)."""
+    eps = schedule(amplitude, law) if law.active else 0.0 * amplitude
+    return -2.0 * np.pi * (modulation_coefficient(control_law) * eps + natural_coefficient(control_law) * amplitude**2)
+
+
+def predicted_envelope(control_law, law, amplitude, orbits):
+    """The averaged libration amplitude at the times ``orbits`` [orbits, increasing, >= 0] from A(0) = ``amplitude``."""
+    from scipy.integrate import solve_ivp
+
+    k_mod, k_nat = modulation_coefficient(control_law), natural_coefficient(control_law)
+    active = law.active
+
+    def rate(_, y):
+        a = y[0]
+        eps = float(schedule(a, law)) if active else 0.0
+        return [-2.0 * np.pi * (k_mod * eps + k_nat * a * a) * a]
+
+    orbits = np.asarray(orbits, dtype=float)
+    sol = solve_ivp(rate, (0.0, float(orbits[-1])), [float(amplitude)], t_eval=orbits, rtol=1e-10, atol=1e-14,
+                    max_step=0.25)
+    return sol.y[0]
+
+
+def theta_envelope(history, orbits=None):
+    """max |theta| over each whole orbit k-1..k, k = 1..orbits, of a history [rad]."""
+    count = int(math.floor(history.t_orbits[-1] + 1e-9)) if orbits is None else int(orbits)
+    t = history.t_orbits
+    return np.array([np.max(np.abs(history.theta[(t >= k - 1) & (t <= k)])) for k in range(1, count + 1)])
+
+
+def dL_residual(history, orbit):
+    """Half the peak-to-peak of dL over the orbit ``orbit`` (orbit - 1 to orbit) [m]."""
+    t = history.t_orbits
+    window = history.dL[(t >= orbit - 1) & (t <= orbit)]
+    return float(0.5 * np.ptp(window))
+
+
+def _charge_ratio(history, formation):
+    """max |q|/q_ref of a history (its Q in μC²)."""
+    return float(np.sqrt(np.max(np.abs(history.Q)) * 1e-12 / abs(formation.reference_charge_product)))
+
+
+@dataclass(frozen=True, repr=False)
+class LibrationDamping:
+    """The nonlinear flights of a design with and without the separation modulation (`libration_damping`).
+
+    Attributes
+    ----------
+    law : LibrationLaw
+    damped, undamped : TimeHistory
+        The design's law with the modulation, and alone.
+    orbits : array
+        1, 2, ..., the whole orbits flown.
+    envelope_damped, envelope_undamped : array
+        max |theta| over each orbit [rad].
+    envelope_predicted : array
+        The averaged prediction (`predicted_envelope`) at the middle of each orbit [rad].
+    peak_dL_damped_m, peak_dL_undamped_m : float
+        Largest |dL| over the flight [m].
+    max_charge_ratio, max_charge_ratio_undamped : float
+        Largest |q|/q_ref, q = sqrt(|Q|) (two craft of equal charge), q_ref = sqrt(|Q_ref|).
+    residual_dL_damped_m, residual_dL_undamped_m : float
+        Half the peak-to-peak of dL over the last orbit [m].
+    theta_20_damped, theta_20_undamped : float
+        The theta amplitude after 20 orbits (max |theta| over the 20th) [rad]; None for a shorter flight.
+    fitted_decay, predicted_decay : float or None
+        d ln A per orbit while the gain is full: the slope of ln ``envelope_damped`` over the orbits 2
+        to the last one whose predicted amplitude is above ``law.on``, and the mean slope of the
+        prediction over the same orbits; None if fewer than three orbits qualify.
+    modulation_coefficient, natural_coefficient : float
+        k_mod and k_nat of the prediction (module docstring).
+    """
+
+    law: LibrationLaw
+    damped: TimeHistory
+    undamped: TimeHistory
+    orbits: np.ndarray
+    envelope_damped: np.ndarray
+    envelope_undamped: np.ndarray
+    envelope_predicted: np.ndarray
+    peak_dL_damped_m: float
+    peak_dL_undamped_m: float
+    max_charge_ratio: float
+    max_charge_ratio_undamped: float
+    residual_dL_damped_m: float
+    residual_dL_undamped_m: float
+    theta_20_damped: float | None
+    theta_20_undamped: float | None
+    fitted_decay: float | None
+    predicted_decay: float | None
+    modulation_coefficient: float
+    natural_coefficient: float
+
+    def __repr__(self) -> str:
+        def rad(v):
+            return "—" if v is None else f"{v:.3g}"
+        return brief(self, f"θ after 20 orbits {rad(self.theta_20_damped)} rad (law alone {rad(self.theta_20_undamped)})",
+                     f"last-orbit δL residual {self.residual_dL_damped_m * 100:.3g} cm "
+                     f"(law alone {self.residual_dL_undamped_m * 100:.3g})",
+                     f"peak |δL| {self.peak_dL_damped_m:.3g} m, |q|/q_ref ≤ {self.max_charge_ratio:.3g}")
+
+    def to_dict(self) -> dict[str, Any]:
+        def opt(v):
+            return None if v is None else float(v)
+        return {
+            "law": dataclasses.asdict(self.law),
+            "orbits": [int(k) for k in self.orbits],
+            "envelope_damped_rad": [float(v) for v in self.envelope_damped],
+            "envelope_undamped_rad": [float(v) for v in self.envelope_undamped],
+            "envelope_predicted_rad": [float(v) for v in self.envelope_predicted],
+            "peak_dL_damped_m": float(self.peak_dL_damped_m),
+            "peak_dL_undamped_m": float(self.peak_dL_undamped_m),
+            "max_charge_ratio": float(self.max_charge_ratio),
+            "max_charge_ratio_undamped": float(self.max_charge_ratio_undamped),
+            "residual_dL_damped_m": float(self.residual_dL_damped_m),
+            "residual_dL_undamped_m": float(self.residual_dL_undamped_m),
+            "theta_20_damped_rad": opt(self.theta_20_damped),
+            "theta_20_undamped_rad": opt(self.theta_20_undamped),
+            "fitted_decay_per_orbit": opt(self.fitted_decay),
+            "predicted_decay_per_orbit": opt(self.predicted_decay),
+            "modulation_coefficient": float(self.modulation_coefficient),
+            "natural_coefficient": float(self.natural_coefficient),
+        }
+
+
+def _command(design, law):
+    if not law.active:
+        return None
+    return LibrationCommand(law, tuple(float(k) for k in design.law.gain_nd))
+
+
+def _fly(design, law, orbits, bound=None):
+    if bound is not None:
+        design = dataclasses.replace(design, max_abs_charge=bound * math.sqrt(abs(design.formation.reference_charge_product)))
+    return nonlinear_response(design, orbits=orbits, extra=_command(design, law))
+
+
+def _initial_amplitude(history, formation):
+    """A at the first output (the initial state); theta' = theta_dot/Omega."""
+    return float(amplitude_estimate(history.theta[0], history.theta_dot[0] / formation.orbit_rate))
+
+
+def libration_damping(design: TetherDesign, law: LibrationLaw, orbits: float = 40.0) -> LibrationDamping:
+    """Fly the nonlinear plant from the design's initial state with its law plus the modulation, and alone.
+
+    Parameters
+    ----------
+    design : TetherDesign
+        Its law (``design.law``), initial state, simulation settings and charge bound.
+    law : LibrationLaw
+    orbits : float
+        Flight time [orbits].
+
+    Raises
+    ------
+    SimulationError
+        If either flight fails.
+    """
+    orbits = float(orbits)
+    if orbits < 1:
+        raise ParameterError("orbits", f"must be at least 1, got {orbits!r}")
+    damped = _fly(design, law, orbits)
+    undamped = nonlinear_response(design, orbits=orbits)
+    count = int(math.floor(orbits + 1e-9))
+    k = np.arange(1, count + 1)
+    env_d, env_u = theta_envelope(damped, count), theta_envelope(undamped, count)
+    formation = design.formation
+    predicted = predicted_envelope(design.law, law, _initial_amplitude(damped, design.formation), np.concatenate([[0.0], k - 0.5]))[1:]
+    fitted = fit = None
+    window = (k >= 2) & (predicted > law.on)
+    if law.active and np.count_nonzero(window) >= 3:
+        fitted = float(np.polyfit(k[window], np.log(env_d[window]), 1)[0])
+        fit = float(np.polyfit(k[window], np.log(predicted[window]), 1)[0])
+    return LibrationDamping(
+        law=law, damped=damped, undamped=undamped, orbits=k, envelope_damped=env_d, envelope_undamped=env_u,
+        envelope_predicted=predicted, peak_dL_damped_m=float(np.max(np.abs(damped.dL))),
+        peak_dL_undamped_m=float(np.max(np.abs(undamped.dL))),
+        max_charge_ratio=_charge_ratio(damped, formation), max_charge_ratio_undamped=_charge_ratio(undamped, formation),
+        residual_dL_damped_m=dL_residual(damped, count), residual_dL_undamped_m=dL_residual(undamped, count),
+        theta_20_damped=float(env_d[19]) if count >= 20 else None,
+        theta_20_undamped=float(env_u[19]) if count >= 20 else None,
+        fitted_decay=fitted, predicted_decay=fit,
+        modulation_coefficient=modulation_coefficient(design.law), natural_coefficient=natural_coefficient(design.law))
+
+
+@dataclass(frozen=True, repr=False)
+class LibrationFrontier:
+    """The libration left after ``orbits`` against the charge bound (`frontier`).
+
+    Attributes
+    ----------
+    bounds : array
+        The charge bounds |q| <= bound x q_ref.
+    theta_damped, theta_undamped : array
+        max |theta| over the last orbit, with the modulation and with the law alone [rad]; NaN where the
+        flight failed.
+    peak_dL_damped_m : array
+        Largest |dL| of the modulated flight [m].
+    orbits : float
+    law : LibrationLaw
+    """
+
+    bounds: np.ndarray
+    theta_damped: np.ndarray
+    theta_undamped: np.ndarray
+    peak_dL_damped_m: np.ndarray
+    orbits: float
+    law: LibrationLaw
+
+    def __repr__(self) -> str:
+        return brief(self, f"{self.bounds.size} bounds {self.bounds.min():.3g}–{self.bounds.max():.3g} q_ref",
+                     f"θ after {self.orbits:.3g} orbits {np.nanmin(self.theta_damped):.3g}–"
+                     f"{np.nanmax(self.theta_damped):.3g} rad")
+
+    def to_dict(self) -> dict[str, Any]:
+        def listed(values):
+            return [None if not np.isfinite(v) else float(v) for v in values]
+        return {"bounds_q_ref": listed(self.bounds), "theta_damped_rad": listed(self.theta_damped),
+                "theta_undamped_rad": listed(self.theta_undamped), "peak_dL_damped_m": listed(self.peak_dL_damped_m),
+                "orbits": float(self.orbits), "law": dataclasses.asdict(self.law)}
+
+
+def frontier(design: TetherDesign, law: LibrationLaw, bounds, orbits: float = 20.0) -> LibrationFrontier:
+    """The theta amplitude after ``orbits`` against the charge bound |q| <= bound x q_ref, modulated and not.
+
+    Each bound clips the command through the simulator's two-craft allocation (|Q| <= bound^2 |Q_ref|),
+    the modulation with it. ``bounds`` are ratios to q_ref = sqrt(|Q_ref|) (> 1: the equilibrium needs 1).
+    """
+    bounds = np.asarray(bounds, dtype=float).ravel()
+    if bounds.size == 0 or not np.all(bounds > 0) or not np.all(np.isfinite(bounds)):
+        raise ParameterError("bounds", "must be positive, finite numbers")
+    count = int(math.floor(float(orbits) + 1e-9))
+    out = np.full((3, bounds.size), np.nan)
+    for j, bound in enumerate(bounds):
+        for row, modulation in ((0, law), (1, dataclasses.replace(law, enabled=False))):
+            try:
+                history = _fly(design, modulation, orbits, bound)
+            except SimulationError:
+                continue
+            out[row, j] = theta_envelope(history, count)[-1]
+            if row == 0:
+                out[2, j] = np.max(np.abs(history.dL))
+    return LibrationFrontier(bounds=bounds, theta_damped=out[0], theta_undamped=out[1], peak_dL_damped_m=out[2],
+                             orbits=float(orbits), law=law)
