@@ -90,13 +90,15 @@ if TYPE_CHECKING:
     from ..core.history import TimeHistory
     from .params import TetherDesign
 
-__all__ = ["RAMPS", "LibrationLaw", "LibrationCommand", "amplitude_estimate", "schedule", "reference",
+__all__ = ["RAMPS", "LOST_FRACTION", "LibrationLaw", "LibrationCommand", "amplitude_estimate", "schedule", "reference",
            "modulation_command", "loop_response", "modulation_coefficient", "natural_coefficient",
            "decay_per_orbit", "predicted_envelope", "theta_envelope", "dL_residual", "LibrationDamping",
            "libration_damping", "LibrationFrontier", "frontier"]
 
 #: The shapes of the ramp of `schedule` between ``off`` and ``on``.
 RAMPS = ("linear", "smoothstep")
+#: A flight of `frontier` has lost the formation when |dL| exceeds this fraction of L_ref on its last orbit.
+LOST_FRACTION = 0.1
 #: Added to A^2 in the normalized signals s and c: keeps them finite (zero) at theta = theta' = 0.
 _FLOOR = 1e-30
 
@@ -267,8 +269,11 @@ def decay_per_orbit(control_law, law, amplitude):
     return -2.0 * np.pi * (modulation_coefficient(control_law) * eps + natural_coefficient(control_law) * amplitude**2)
 
 
-def predicted_envelope(control_law, law, amplitude, orbits):
-    """The averaged libration amplitude at the times ``orbits`` [orbits, increasing, >= 0] from A(0) = ``amplitude``."""
+def predicted_envelope(control_law, law, amplitude, orbits, start=0.0):
+    """The averaged libration amplitude at the times ``orbits`` [orbits] from A(``start``) = ``amplitude``.
+
+    Integrates dA/d orbit = `decay_per_orbit` A forward (and backward, for times before ``start``).
+    """
     from scipy.integrate import solve_ivp
 
     k_mod, k_nat = modulation_coefficient(control_law), natural_coefficient(control_law)
@@ -280,9 +285,15 @@ def predicted_envelope(control_law, law, amplitude, orbits):
         return [-2.0 * np.pi * (k_mod * eps + k_nat * a * a) * a]
 
     orbits = np.asarray(orbits, dtype=float)
-    sol = solve_ivp(rate, (0.0, float(orbits[-1])), [float(amplitude)], t_eval=orbits, rtol=1e-10, atol=1e-14,
-                    max_step=0.25)
-    return sol.y[0]
+    out = np.empty(orbits.size)
+    for side in (orbits >= start, orbits < start):
+        if not side.any():
+            continue
+        times = np.sort(orbits[side]) if orbits[side][0] >= start else np.sort(orbits[side])[::-1]
+        sol = solve_ivp(rate, (float(start), float(times[-1])), [float(amplitude)], t_eval=times, rtol=1e-10,
+                        atol=1e-14, max_step=0.25)
+        out[np.flatnonzero(side)[np.argsort(orbits[side])[::1 if times[0] <= times[-1] else -1]]] = sol.y[0]
+    return out
 
 
 def theta_envelope(history, orbits=None):
@@ -318,7 +329,10 @@ class LibrationDamping:
     envelope_damped, envelope_undamped : array
         max |theta| over each orbit [rad].
     envelope_predicted : array
-        The averaged prediction (`predicted_envelope`) at the middle of each orbit [rad].
+        The averaged prediction (`predicted_envelope`) at the start of each orbit (where a decaying
+        envelope has its largest |theta|) [rad], from the
+        amplitude estimate after the first orbit (the in-plane transient of the initial state pumps the
+        libration a little over it, for the law alone too).
     peak_dL_damped_m, peak_dL_undamped_m : float
         Largest |dL| over the flight [m].
     max_charge_ratio, max_charge_ratio_undamped : float
@@ -399,9 +413,10 @@ def _fly(design, law, orbits, bound=None):
     return nonlinear_response(design, orbits=orbits, extra=_command(design, law))
 
 
-def _initial_amplitude(history, formation):
-    """A at the first output (the initial state); theta' = theta_dot/Omega."""
-    return float(amplitude_estimate(history.theta[0], history.theta_dot[0] / formation.orbit_rate))
+def _amplitude_at(history, formation, orbit):
+    """A at the output nearest ``orbit``; theta' = theta_dot/Omega."""
+    i = int(np.argmin(np.abs(history.t_orbits - orbit)))
+    return float(amplitude_estimate(history.theta[i], history.theta_dot[i] / formation.orbit_rate))
 
 
 def libration_damping(design: TetherDesign, law: LibrationLaw, orbits: float = 40.0) -> LibrationDamping:
@@ -429,7 +444,9 @@ def libration_damping(design: TetherDesign, law: LibrationLaw, orbits: float = 4
     k = np.arange(1, count + 1)
     env_d, env_u = theta_envelope(damped, count), theta_envelope(undamped, count)
     formation = design.formation
-    predicted = predicted_envelope(design.law, law, _initial_amplitude(damped, design.formation), np.concatenate([[0.0], k - 0.5]))[1:]
+    # the prediction starts from the amplitude measured after the first orbit's in-plane transient
+    start = min(1.0, float(damped.t_orbits[-1]))
+    predicted = predicted_envelope(design.law, law, _amplitude_at(damped, design.formation, start), k - 1.0, start)
     fitted = fit = None
     window = (k >= 2) & (predicted > law.on)
     if law.active and np.count_nonzero(window) >= 3:
@@ -457,9 +474,9 @@ class LibrationFrontier:
         The charge bounds |q| <= bound x q_ref.
     theta_damped, theta_undamped : array
         max |theta| over the last orbit, with the modulation and with the law alone [rad]; NaN where the
-        flight failed.
+        flight failed or the bound lost the formation (|dL| above `LOST_FRACTION` of L_ref on the last orbit).
     peak_dL_damped_m : array
-        Largest |dL| of the modulated flight [m].
+        Largest |dL| of the modulated flight [m] (NaN where lost).
     orbits : float
     law : LibrationLaw
     """
@@ -472,9 +489,11 @@ class LibrationFrontier:
     law: LibrationLaw
 
     def __repr__(self) -> str:
+        kept = self.theta_damped[np.isfinite(self.theta_damped)]
+        span = f"{kept.min():.3g}–{kept.max():.3g} rad" if kept.size else "every flight lost"
         return brief(self, f"{self.bounds.size} bounds {self.bounds.min():.3g}–{self.bounds.max():.3g} q_ref",
-                     f"θ after {self.orbits:.3g} orbits {np.nanmin(self.theta_damped):.3g}–"
-                     f"{np.nanmax(self.theta_damped):.3g} rad")
+                     f"θ after {self.orbits:.3g} orbits {span}",
+                     f"{self.bounds.size - kept.size} lost" if kept.size < self.bounds.size else "")
 
     def to_dict(self) -> dict[str, Any]:
         def listed(values):
@@ -501,6 +520,9 @@ def frontier(design: TetherDesign, law: LibrationLaw, bounds, orbits: float = 20
                 history = _fly(design, modulation, orbits, bound)
             except SimulationError:
                 continue
+            last = history.t_orbits >= history.t_orbits[-1] - 1.0
+            if np.max(np.abs(history.dL[last])) > LOST_FRACTION * design.formation.separation:
+                continue                                # the bound lost the formation: the craft drifted apart
             out[row, j] = theta_envelope(history, count)[-1]
             if row == 0:
                 out[2, j] = np.max(np.abs(history.dL))
