@@ -52,15 +52,18 @@ averaged prediction is
 `natural_coefficient`, 0.19, the PD law's own drain). The opposite sign of eps pumps the
 libration.
 
-**The schedule.** A modulation whose amplitude scales as a power p of A has, asymptotically,
-eps -> 1/(2 p tau) whatever its gain: it never dies fast. `schedule` is instead the full
+**The schedule.** A modulation whose amplitude scales as a power p of A, eps = g A^p, gives
+A^-p = A_0^-p + p k_mod g tau, so eps -> 1/(p k_mod tau) whatever its gain g (1/(2 p tau) for
+perfect tracking): it never dies fast (after 20 orbits eps is still about 0.005/p, 13/p cm of dL). `schedule` is instead the full
 amplitude ``amplitude`` (the peak of x_ref) above ``on`` and exactly zero below ``off``, a ramp
 between: the modulation ends once the libration is down to ``off``, and the in-plane residual
 left is the PD law's own, proportional to A^2. With the linear ramp the amplitude approaches
 ``off`` exponentially at the rate k_mod eps' A, eps' = amplitude/(on - off); the smoothstep
 ramp's zero slope at ``off`` makes the approach algebraic and leaves more modulation.
 
-**Design file.** The keys proposed for a ``[libration]`` section (the fields of `LibrationLaw`)::
+**Design file.** The keys proposed for a ``[libration]`` section, mapping onto `LibrationLaw`
+(``enabled``, ``amplitude``, ``on``, ``off``, ``ramp``; ``pump`` is for tests and stays out of it), with
+`libration_damping` run over ``orbits`` and `frontier` over ``bounds`` for the report::
 
     [libration]
     enabled = true          # false: the law alone
@@ -68,6 +71,8 @@ ramp's zero slope at ``off`` makes the approach algebraic and leaves more modula
     on_rad = 0.025          # full gain above this libration amplitude [rad]
     off_rad = 0.02          # no modulation below this libration amplitude [rad]
     ramp = "linear"         # or "smoothstep"
+    orbits = 40.0           # flight of the comparison with the law alone
+    bounds = [1.04, 1.05, 1.1, 1.5]   # charge bounds |q|max/q_ref of the frontier (optional)
 """
 
 from __future__ import annotations
