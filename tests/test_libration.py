@@ -8,7 +8,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from lincoulomb.core.errors import ParameterError
+import lincoulomb as lc
+from lincoulomb.core.errors import DesignFileError, ParameterError
 from lincoulomb.core.plot import Plot
 from lincoulomb.tether.libration import (LibrationCommand, LibrationLaw, amplitude_estimate, dL_residual, frontier,
                                          libration_damping, loop_response, modulation_coefficient,
@@ -206,3 +207,62 @@ def test_the_plots(damping, paper):
     front = libration_frontier_figure(f)
     assert front.axes.size == 1 and len(front.lines["frontier"]) == 3
     assert front.png()[:4] == b"\x89PNG"
+
+
+# -- the [libration] section of a design file ---------------------------------------------------------------
+
+
+def _libration_file(tmp_path, replace=None, append=""):
+    text = (DESIGNS / "natarajan2006-libration.toml").read_text()
+    for old, new in (replace or {}).items():
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "lib.toml"
+    path.write_text(text + append)
+    return path
+
+
+def test_the_shipped_design_meets_the_libration_goals():
+    design = lc.load_tether_design(DESIGNS / "natarajan2006-libration.toml")
+    study = libration_damping(design, design.libration)
+    assert study.theta_20_damped <= 0.03 < study.theta_20_undamped
+    assert study.residual_dL_damped_m < 0.005 < study.residual_dL_undamped_m
+    assert study.max_charge_ratio <= 1.5
+    assert study.peak_dL_damped_m <= study.peak_dL_undamped_m + 0.3
+
+
+def test_the_design_flies_the_modulation_and_disabling_it_gives_the_paper_design_bit_for_bit(tmp_path):
+    paper = lc.load_tether_design(DESIGNS / "natarajan2006.toml")
+    off = lc.load_tether_design(_libration_file(tmp_path, {"enabled = true": "enabled = false",
+                                                           "max_libration_rad = 0.03\n": ""}))
+    assert off.libration is None
+    np.testing.assert_array_equal(nonlinear_response(off).theta, nonlinear_response(paper).theta)
+    on = lc.load_tether_design(DESIGNS / "natarajan2006-libration.toml")
+    assert not np.array_equal(nonlinear_response(on).dL, nonlinear_response(paper).dL)
+
+
+def test_the_libration_requirement_is_judged_by_check_and_fails_when_tightened(tmp_path):
+    from lincoulomb.design import evaluate, load_design
+
+    rows = {r.name: r for r in evaluate(load_design(DESIGNS / "natarajan2006-libration.toml")).requirements}
+    assert rows["max_libration_rad"].passed and rows["max_libration_rad"].value == pytest.approx(0.0224, abs=5e-4)
+    tight = evaluate(load_design(_libration_file(tmp_path, {"max_libration_rad = 0.03": "max_libration_rad = 0.02"})))
+    assert not {r.name: r for r in tight.requirements}["max_libration_rad"].passed
+
+
+@pytest.mark.parametrize("replace, append, key", [
+    ({"max_libration_rad = 0.03": "max_libration_rad = 0.03"}, "", None),
+    ({"off_rad = 0.02": "off_rad = 0.03"}, "", "libration.off_rad"),
+    ({"ramp = \"linear\"": "ramp = \"cubic\""}, "", "libration.ramp"),
+    ({"amplitude = 0.008": "amplitude = 0.5"}, "", "libration.amplitude"),
+    ({"enabled = true": "enabled = false"}, "", "requirements.max_libration_rad"),
+    ({}, "\n[uncertainty]\nsamples = 10\n", "uncertainty"),
+])
+def test_bad_libration_input_names_the_key(tmp_path, replace, append, key):
+    path = _libration_file(tmp_path, replace, append)
+    if key is None:
+        assert lc.load_tether_design(path).libration is not None
+        return
+    with pytest.raises(DesignFileError) as info:
+        lc.load_tether_design(path)
+    assert str(info.value).startswith(key), str(info.value)

@@ -34,6 +34,7 @@ if TYPE_CHECKING:
     from ..core.history import TimeHistory
     from .check import CheckResult
     from .constrained import MPCStudy
+    from .libration import LibrationDamping, LibrationFrontier
     from .params import Requirements
     from .params import TetherDesign
     from .region import StabilityRegion
@@ -46,7 +47,7 @@ __all__ = ["TetherAnalysis", "ANALYSES", "load_alternatives", "compare"]
 
 #: The analyses of a `TetherAnalysis`, in the order a report computes them.
 ANALYSES = ("check", "linear", "nonlinear", "nyquist", "validation", "residual", "root_locus", "saturation",
-            "comparison")
+            "mpc", "libration", "libration_frontier", "comparison")
 
 
 def load_alternatives(design: TetherDesign, load: Callable[[str, str], Any]) -> tuple[
@@ -233,7 +234,27 @@ class TetherAnalysis(Verdict):
             return None
         from .constrained import mpc_study
 
-        return mpc_study(self.design)
+        return mpc_study(self.design, saturation=self.saturation)
+
+    @timed_property
+    def libration(self) -> LibrationDamping | None:
+        """The flights with and without the separation modulation (`lincoulomb.tether.libration.LibrationDamping`),
+        None without ``[libration]``."""
+        if self.design.libration is None:
+            return None
+        from .libration import STUDY_ORBITS, libration_damping
+
+        return libration_damping(self.design, self.design.libration, orbits=STUDY_ORBITS)
+
+    @timed_property
+    def libration_frontier(self) -> LibrationFrontier | None:
+        """The libration left after 20 orbits against the charge bound (`lincoulomb.tether.libration.frontier`),
+        None without ``[libration]``."""
+        if self.design.libration is None:
+            return None
+        from .libration import FRONTIER_BOUNDS, frontier
+
+        return frontier(self.design, self.design.libration, FRONTIER_BOUNDS)
 
     @timed_property
     def comparison(self) -> list[ComparisonRow]:
@@ -269,6 +290,15 @@ class TetherAnalysis(Verdict):
                                  ("the nonlinear loop with bounded charges is not back to the unsaturated steady "
                                   "state on its last orbit" + ("" if nl_ok else " (the simulation failed)")),
                                  analysis="nonlinear"),)
+        limit = self.design.requirements.max_libration_rad
+        if limit is not None:
+            study = self.libration
+            value = None if study is None else study.theta_20_damped
+            ok = value is not None and value <= limit
+            rows += (Requirement("max_libration_rad", value, limit, ok,
+                                 "θ amplitude after 20 orbits with the separation modulation (law alone: "
+                                 f"{num(None if study is None else study.theta_20_undamped, '.4g')} rad)",
+                                 unit="rad", analysis="libration"),)
         return rows
 
     def summary(self) -> dict[str, Any]:
@@ -286,7 +316,9 @@ class TetherAnalysis(Verdict):
                 "rootlocus": self.root_locus.to_dict(),
                 "comparison": [r.to_dict() for r in self.comparison],
                 "saturation": None if saturation is None else saturation.to_dict(),
-                **({} if self.mpc is None else {"mpc": self.mpc.to_dict()})}
+                **({} if self.mpc is None else {"mpc": self.mpc.to_dict()}),
+                **({} if self.libration is None else {"libration": self.libration.to_dict(),
+                                                      "libration_frontier": self.libration_frontier.to_dict()})}
 
 
 def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,

@@ -32,9 +32,9 @@ __all__ = ["MPCStudy", "mpc_study", "LAWS", "BOUND_FACTORS", "ROUNDS"]
 #: The laws compared, in the order of the study's tables.
 LAWS = ("mpc", "lqr_clipped", "pd_clipped")
 #: Charge bounds of the capture curve, relative to the design's.
-BOUND_FACTORS = (1.0, 1.1, 1.25)
+BOUND_FACTORS = (1.0, 1.25)
 #: Bisection rounds of each capture search (the interval is known to 1/2^ROUNDS of its search range).
-ROUNDS = 10
+ROUNDS = 8
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,8 @@ class MPCStudy:
         The charge bounds of the capture curve [μC].
     capture : dict
         Law name -> one (smallest, largest) converging δL(0) [m] per bound (None: not even 0 converges).
+    rounds : int
+        Bisection rounds of the searches.
     """
 
     control_period_s: float
@@ -60,6 +62,7 @@ class MPCStudy:
     solve_stats: dict
     bounds_uC: tuple
     capture: dict
+    rounds: int = ROUNDS
 
     def at_design_bound(self, law: str) -> tuple:
         """(smallest, largest) converging δL(0) [m] of ``law`` at the design's bound."""
@@ -77,7 +80,7 @@ class MPCStudy:
         return {"control_period_s": self.control_period_s, "max_abs_uC": self.max_abs_charge * 1e6,
                 "solve": dict(self.solve_stats), "bounds_uC": list(self.bounds_uC),
                 "capture_dL_m": {name: [list(pair) for pair in pairs] for name, pairs in self.capture.items()},
-                "bisection_rounds": ROUNDS, "bisection_orbits": BISECTION_ORBITS}
+                "bisection_rounds": self.rounds, "bisection_orbits": BISECTION_ORBITS}
 
 
 def solve_statistics(design):
@@ -97,10 +100,12 @@ def _capture(design, rounds):
     return lo, hi
 
 
-def mpc_study(design, factors=BOUND_FACTORS, rounds=ROUNDS, progress=None):
+def mpc_study(design, factors=BOUND_FACTORS, rounds=ROUNDS, progress=None, saturation=None):
     """The `MPCStudy` of a design whose law is the model predictive law and that has a charge bound.
 
-    ``progress`` (a callable taking a label) is called before each capture search.
+    ``progress`` (a callable taking a label) is called before each capture search. ``saturation``, the
+    design's `lincoulomb.tether.saturation.SaturationStudy` when the caller has it, gives the MPC's own
+    interval at the design's bound (found there to more rounds) instead of a search of its own.
 
     Raises
     ------
@@ -117,11 +122,14 @@ def mpc_study(design, factors=BOUND_FACTORS, rounds=ROUNDS, progress=None):
     capture = {}
     for name, one in laws.items():
         pairs = []
-        for bound in bounds:
+        for factor, bound in zip(factors, bounds):
+            if name == "mpc" and factor == 1.0 and saturation is not None:
+                pairs.append((saturation.smallest_dL_m, saturation.largest_dL_m))
+                continue
             if progress is not None:
                 progress(f"capture of {name} at {bound * 1e6:.4g} μC")
             pairs.append(_capture(dataclasses.replace(design, law=one, max_abs_charge=bound), rounds))
         capture[name] = tuple(pairs)
     return MPCStudy(control_period_s=float(design.simulation.control_period), max_abs_charge=design.max_abs_charge,
                     solve_stats=solve_statistics(design), bounds_uC=tuple(np.asarray(bounds) * 1e6),
-                    capture=capture)
+                    capture=capture, rounds=int(rounds))

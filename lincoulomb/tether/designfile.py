@@ -29,6 +29,8 @@
     alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
     [uncertainty]                     # optional: the Monte Carlo of `lincoulomb robust`
     samples = 1000                    # keys and distributions: lincoulomb.robust.designfile
+    [libration]                       # optional: the separation modulation that damps theta
+    enabled = true                    # (lincoulomb.tether.libration); amplitude, on_rad, off_rad, ramp
     [actuator]                        # optional: the craft hold voltages (lincoulomb.actuator)
     sphere_radii_m = [1.0, 1.0]       # per craft a radius, or a list of radii (multi-sphere craft)
     sphere_offsets_m = [[[0, 0, 0]], [[0, 0, 0]]]   # optional: per craft one [x, y, z] per sphere
@@ -47,6 +49,7 @@ from pathlib import Path, PurePosixPath
 from ..core.constants import MU_EARTH, R_EARTH
 from ..core.coulomb import DEBYE_MODELS, DEFAULT_DEBYE_MODEL
 from ..core.designfile import context
+from ..core.errors import DesignFileError
 from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
 from .laws.pd import PDLaw
@@ -80,10 +83,17 @@ BOUNDS = {
     "requirements.min_control_period_s": (0, 1e9),
     "requirements.max_abs_voltage_kV": (0, 1e6),
     "requirements.min_lag_margin": (0, 1e9),
+    "requirements.max_libration_rad": (0, "pi/2"),
+    "libration.amplitude": (0, 0.2),
+    "libration.on_rad": (0, "pi/2"),
+    "libration.off_rad": (0, "libration.on_rad"),
 }
 
 #: The tables of the tether itself (the two-craft design kind adds ``[uncertainty]`` and ``[actuator]``).
-TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report")
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "libration")
+LIBRATION_KEYS = ("enabled", "amplitude", "on_rad", "off_rad", "ramp")
+_LIBRATION_FIELDS = {"amplitude": "amplitude", "on": "on_rad", "off": "off_rad", "ramp": "ramp",
+                     "enabled": "enabled"}
 FORMATION_KEYS = ("masses_kg", "separation_m", "orbit_rate_rad_s", "orbit_radius_m", "coulomb_constant",
                   "debye_length_m", "debye_model")
 CONTROL_KEYS = ("law", "n", "alpha", "c1", "c2", "q_diag", "r", "max_dL_m", "max_psi_rad", "max_dQ_C2",
@@ -96,7 +106,7 @@ SIMULATION_KEYS = ("dL_m", "psi_rad", "theta_rad", "dL_dot_m_s", "psi_dot_rad_s"
                    "samples_per_orbit", "reference_charge", "control_period_s", "integrator", "rel_tol", "abs_tol")
 REQUIREMENT_KEYS = ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd", "max_settling_orbits",
                     "min_success_rate", "min_debye_length_m", "min_control_period_s", "max_abs_voltage_kV",
-                    "min_lag_margin")
+                    "min_lag_margin", "max_libration_rad")
 
 _FORMATION_FIELDS = {"m1": "masses_kg", "m2": "masses_kg", "separation": "separation_m",
                      "orbit_rate": "orbit_rate_rad_s", "orbit_radius": "orbit_radius_m",
@@ -261,7 +271,24 @@ def _requirements(t):
         min_control_period_s=t.number("min_control_period_s", positive=True, maximum=1e9),
         max_abs_voltage_kV=t.number("max_abs_voltage_kV", positive=True, maximum=1e6),
         min_lag_margin=t.number("min_lag_margin", positive=True, maximum=1e9),
+        max_libration_rad=t.number("max_libration_rad", positive=True, maximum=0.5 * math.pi),
     )
+
+
+def _libration(t):
+    """The separation modulation of a ``[libration]`` table (None without one, or with enabled = false)."""
+    if t is None:
+        return None
+    from .laws.modulation import RAMPS, LibrationLaw
+
+    if not t.boolean("enabled", default=True):
+        return None
+    defaults = LibrationLaw()
+    with context(t, _LIBRATION_FIELDS):
+        return LibrationLaw(amplitude=t.number("amplitude", default=defaults.amplitude, minimum=0.0, maximum=0.2),
+                            on=t.number("on_rad", default=defaults.on, minimum=0.0, maximum=0.5 * math.pi),
+                            off=t.number("off_rad", default=defaults.off, minimum=0.0, maximum=0.5 * math.pi),
+                            ramp=t.string("ramp", default=defaults.ramp, choices=RAMPS))
 
 
 def alternatives(t, path):
@@ -300,9 +327,14 @@ def tether_from_table(top, path):
     bound = None
     if charge is not None:
         bound = charge.number("max_abs_uC", required=True, minimum=1e-6, maximum=1e6) * 1e-6
+    libration = _libration(top.table("libration", LIBRATION_KEYS))
+    if libration is not None and law.name == "mpc":
+        raise top.error("libration", "is flown by the PD and LQR laws only, not by law = \"mpc\"")
+    if requirements.max_libration_rad is not None and libration is None:
+        raise DesignFileError("requirements.max_libration_rad", "needs a [libration] section that is enabled")
     return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
                         requirements=requirements, max_abs_charge=bound,
-                        alternatives=alternatives(top.table("report", ("alternatives",)), path))
+                        alternatives=alternatives(top.table("report", ("alternatives",)), path), libration=libration)
 
 
 #: The commented template `lincoulomb init tether NAME` writes (``{name}`` is filled in); as written it is

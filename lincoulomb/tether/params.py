@@ -19,6 +19,7 @@ from .formation import TwoCraftFormation
 if TYPE_CHECKING:
     from ..actuator.params import ActuatorParams
     from ..robust.params import Uncertainty
+    from .laws.modulation import LibrationLaw
 
 __all__ = ["ChargeLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
 
@@ -155,6 +156,9 @@ class Requirements:
     min_lag_margin : float, optional
         Smallest ratio of the largest tolerable charging time constant to the actual one (needs
         ``[actuator] charging_time_constant_s``).
+    max_libration_rad : float, optional
+        Largest out-of-plane libration amplitude (max |theta| over the 20th orbit of the nonlinear flight
+        with the separation modulation) [rad] (needs ``[libration]``).
     """
 
     min_gain_margin_db: float | None = None
@@ -166,11 +170,12 @@ class Requirements:
     min_control_period_s: float | None = None
     max_abs_voltage_kV: float | None = None
     min_lag_margin: float | None = None
+    max_libration_rad: float | None = None
 
     def __post_init__(self):
         for name in ("min_gain_margin_db", "min_phase_margin_deg", "min_decay_rate_nd",
                      "max_settling_orbits", "min_success_rate", "min_debye_length_m", "min_control_period_s",
-                     "max_abs_voltage_kV", "min_lag_margin"):
+                     "max_abs_voltage_kV", "min_lag_margin", "max_libration_rad"):
             value = getattr(self, name)
             if value is not None:
                 object.__setattr__(self, name, finite(name, value))
@@ -200,6 +205,9 @@ class TetherDesign:
         The craft's spheres, voltage limit and charging dynamics (``[actuator]``); None: charges appear
         as commanded.  The tether's craft hold their body frames aligned with the orbit frame (x radial
         outward, y along-track, z orbit normal), so sphere offsets are given in it.
+    libration : lincoulomb.tether.laws.modulation.LibrationLaw, optional
+        The separation modulation added to the law's command on the nonlinear plant (``[libration]``),
+        which drains the out-of-plane libration; None: the law alone.
     """
 
     name: str
@@ -212,6 +220,7 @@ class TetherDesign:
     alternatives: tuple = ()
     uncertainty: Uncertainty | None = None
     actuator: ActuatorParams | None = None
+    libration: LibrationLaw | None = None
 
     def __post_init__(self):
         if self.max_abs_charge is not None:

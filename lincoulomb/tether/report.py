@@ -12,6 +12,7 @@ from ..core.document import Equation, Figure, Section, Table
 from ..core.fmt import num, verdict
 from ..lti.symbolic import to_sympy
 from .laws.pd import PDLaw
+from .libration_plots import libration_figure, libration_frontier_figure
 from .mpc_plots import mpc_capture_figure
 from .plots import (bode_nyquist_figure, pole_map_figure, residual_figure, response_figure, rootlocus_figure,
                     saturation_figure, stability_region_figure)
@@ -23,7 +24,7 @@ __all__ = ["steps", "sections", "comparison_section"]
 def steps(design):
     """Progress steps `sections` announces (the saturation step only with a charge bound)."""
     bounded = design.max_abs_charge is not None
-    return 6 + bounded + (bounded and design.law.name == "mpc")
+    return 6 + bounded + (bounded and design.law.name == "mpc") + (design.libration is not None)
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -421,6 +422,35 @@ def _mpc(design, study):
     return section
 
 
+def _libration(design, study, edge):
+    s, law = study.to_dict(), design.libration
+    cm = 100.0
+    section = Section("Libration damping by separation modulation")
+    section.add("θ cannot be reached by the charges in the linear model, but on the nonlinear plant the separation "
+                "enters the libration through 2(L′/L)θ′: the law modulates the δL reference at 4Ω, in phase with "
+                f"θθ′ (peak x_ref = {law.amplitude:.4g}, i.e. {law.amplitude * design.formation.separation:.3g} m, "
+                f"above a libration of {law.on:.4g} rad, ramped ({law.ramp}) to exactly zero at {law.off:.4g} rad), "
+                "with the charge feedforward that makes δL follow it. The averaged equations give "
+                f"d ln A/dτ = −k_mod ε(A) − k_nat A² with k_mod = {s['modulation_coefficient']:.4g} and "
+                f"k_nat = {s['natural_coefficient']:.4g} (the law's own drain).")
+    section.add(Figure("libration.png", libration_figure(study, f"{design.name}: θ with and without the modulation"),
+                       "θ (a), its amplitude per orbit against the averaged prediction (b), δL (c): the law alone "
+                       "and with the modulation, from the design's initial state on the nonlinear plant."))
+    rows = (("θ amplitude after 20 orbits", f"{num(s['theta_20_damped_rad'], '.4g')} rad",
+             f"{num(s['theta_20_undamped_rad'], '.4g')} rad"),
+            ("δL residual over the last orbit (half peak-to-peak)", f"{s['residual_dL_damped_m'] * cm:.3g} cm",
+             f"{s['residual_dL_undamped_m'] * cm:.3g} cm"),
+            ("peak |δL|", f"{s['peak_dL_damped_m']:.4g} m", f"{s['peak_dL_undamped_m']:.4g} m"),
+            ("largest |q|/q_ref", f"{s['max_charge_ratio']:.4g}", f"{s['max_charge_ratio_undamped']:.4g}"),
+            ("decay of ln A per orbit at full gain (flown / predicted)",
+             f"{num(s['fitted_decay_per_orbit'], '.4g')} / {num(s['predicted_decay_per_orbit'], '.4g')}", "—"))
+    section.add(Table(("over " + f"{len(s['orbits'])} orbits", "with the modulation", "law alone"), rows))
+    section.add(Figure("libration_frontier.png", libration_frontier_figure(edge, f"{design.name}: the frontier"),
+                       "θ after 20 orbits against the charge bound |q| ≤ bound × q_ref, with the modulation and "
+                       "without; a bound that loses the formation is left out."))
+    return section
+
+
 def comparison_section(design, rows, missing):
     """The comparison with the alternatives and the built-in candidates (`lincoulomb.tether.compare`)."""
     rows = [r.to_dict() for r in rows]
@@ -461,6 +491,9 @@ def sections(analysis, progress):
     if analysis.mpc is not None:
         progress.step("model predictive control")
     mpc = analysis.mpc
+    if design.libration is not None:
+        progress.step("libration damping")
+    libration, edge = analysis.libration, analysis.libration_frontier
     progress.step("figures")
     stability = _stability(design, check).add(
         Figure("stability_region.png", stability_region_figure(analysis.stability_region), _region_caption(analysis)))
@@ -472,4 +505,6 @@ def sections(analysis, progress):
         out.append(_saturation(design, saturation))
     if mpc is not None:
         out.append(_mpc(design, mpc))
+    if libration is not None:
+        out.append(_libration(design, libration, edge))
     return out

@@ -26,6 +26,7 @@ from ...core.integrate import (COLLISION_FRACTION, check_collision, check_finite
                                integrator, solve)
 from ...core.sampled import SampledLoop
 from ..laws.command import charge_command, measured_state
+from ..laws.modulation import LibrationCommand
 from ..laws.mpc import MPCPolicy
 from ..response import tether_history, time_grid
 from ..stability import coupled_poles
@@ -251,6 +252,11 @@ def _simulator(design, orbits, gravity, collision_fraction, delay=0, extra=None)
     stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
     if delay and settings.control_period is None:
         raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
+    libration = getattr(design, "libration", None)
+    if libration is not None and libration.active:
+        if extra is not None:
+            raise ParameterError("extra", "the design's libration modulation is its added command term already")
+        extra = LibrationCommand(libration, gain)
     mpc = design.law if getattr(design.law, "name", None) == "mpc" else None
     if mpc is not None:
         period = settings.control_period
