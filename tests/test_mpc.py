@@ -158,3 +158,16 @@ def test_the_linear_equivalent_is_an_lqr_law_with_the_discrete_gain(design):
     eq = design.law.linear_equivalent()
     assert isinstance(eq, LQRLaw)
     np.testing.assert_array_equal(eq.gain_nd, design.law.gain_nd)
+
+
+def test_near_the_static_capture_limit_on_the_paper_manoeuvre_the_clipped_pd_converges_and_the_mpc_does_not(design):
+    """What the README says linear MPC does not do: at 1.48 μC from δL(0) = +0.5 m the PD law, which lets ψ
+    swing, converges; the MPC and its clipped discrete LQR, which weight ψ, lose the formation."""
+    paper = dataclasses.replace(design, max_abs_charge=1.48e-6, initial=dataclasses.replace(design.initial, dL=0.5))
+    outcome = {}
+    for name, law in (("pd", PDLaw.from_n_alpha(12.0, 2.28)), ("lqr", design.law.linear_equivalent()),
+                      ("mpc", design.law)):
+        trial = dataclasses.replace(paper, law=law)
+        (run,) = nonlinear_responses(trial, [trial.initial], orbits=4.0)
+        outcome[name] = not isinstance(run, SimulationError) and converges(trial, run)
+    assert outcome == {"pd": True, "lqr": False, "mpc": False}

@@ -408,9 +408,11 @@ def _mpc(design, study):
                 "active bound it is the discrete LQR it is compared with. Converging δL(0) [m] on the "
                 f"nonlinear plant, ψ(0) and θ(0) at the design's values, each law at the design's control period:")
     section.add(Table(("law", *(f"q_max = {b:.4g} μC" for b in s["bounds_uC"])), rows))
-    section.add(Figure("mpc_capture.png", mpc_capture_figure(study, f"{design.name}: capture against the bound"),
+    section.add(Figure("mpc_capture.png", mpc_capture_figure(study, f"{design.name}: capture against the bound",
+                                                             initial_dL=design.initial.dL),
                        "The δL(0) interval from which each law brings the nonlinear loop back (bars), against the "
-                       "charge bound: the MPC plans within the bound where the clipped laws overshoot."))
+                       "charge bound. The searches span −0.8 L_ref to +L_ref: a bar that reaches an end of it "
+                       "captures at least that far."))
     med, top = solve["median_solve_s"], solve["max_solve_s"]
     section.add(Table(("solve of the design's run", "value"), (
         ("control steps", str(solve["steps"])),
