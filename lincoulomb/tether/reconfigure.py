@@ -112,6 +112,9 @@ SHOOTING_STEPS = 2
 DEFAULT_CHARGE_MARGIN = 1.5
 #: The target separation must lie within this factor of L_ref (either way).
 SEPARATION_FACTOR = 3.0
+#: IPOPT's options of the receding-horizon NLP on top of `_IPOPT`: warm-started primal and dual.
+_WARM = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4, "ipopt.warm_start_bound_push": 1e-6,
+         "ipopt.warm_start_mult_bound_push": 1e-6}
 _IPOPT = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.max_iter": 200,
           "ipopt.tol": 1e-8}
 
@@ -245,7 +248,7 @@ class _Shooting:
     MX over mapped SX Functions: one RK4 interval and one stage cost, each mapped over the horizon.
     """
 
-    def __init__(self, model, manoeuvre, h, n, bound, terminal, expand):
+    def __init__(self, model, manoeuvre, h, n, bound, terminal, expand, warm=False):
         import casadi as ca
         import numpy as np
 
@@ -276,11 +279,11 @@ class _Shooting:
         w = ca.vertcat(ca.vec(xs), ca.vec(us))
         p = ca.vertcat(x0, ca.vec(refs), ca.vec(terminal_p))
         self.solver = ca.nlpsol("reconfigure_nlp", "ipopt", {"x": w, "f": cost, "g": ca.vertcat(*gaps), "p": p},
-                                {**_IPOPT, "expand": bool(expand)})
+                                {**_IPOPT, **(_WARM if warm else {}), "expand": bool(expand)})
         self.lbw = np.concatenate([np.full(12 * (n + 1), -np.inf), np.full(n, -bound)])
         self.ubw = np.concatenate([np.full(12 * (n + 1), np.inf), np.full(n, bound)])
 
-    def solve(self, x0, ref, guess, terminal=None):
+    def solve(self, x0, ref, guess, terminal=None, multipliers=None):
         """(X (12, n+1), U (n,), success, seconds, status, cost) from x0 with the reference nodes, a guess and
         the terminal cost's matrix (`_terminal_matrix`) if the NLP has one."""
         import numpy as np
@@ -288,9 +291,12 @@ class _Shooting:
         extra = [] if terminal is None else [np.asarray(terminal, dtype=float).T.ravel()]
         p = np.concatenate([x0, np.vstack(ref).T.ravel()] + extra)
         start = time.perf_counter()
-        out = self.solver(x0=guess, p=p, lbx=self.lbw, ubx=self.ubw, lbg=0.0, ubg=0.0)
+        warm = {} if multipliers is None else {"lam_x0": multipliers[0], "lam_g0": multipliers[1]}
+        out = self.solver(x0=guess, p=p, lbx=self.lbw, ubx=self.ubw, lbg=0.0, ubg=0.0, **warm)
         seconds = time.perf_counter() - start
         stats = self.solver.stats()
+        self.multipliers = (np.asarray(out["lam_x"]).ravel(), np.asarray(out["lam_g"]).ravel())
+        self.iterations = int(stats["iter_count"])
         w = np.asarray(out["x"]).ravel()
         xs = w[:12 * (self.n + 1)].reshape(self.n + 1, 12).T
         return xs, w[12 * (self.n + 1):], bool(stats["success"]), seconds, str(stats["return_status"]), \
@@ -577,8 +583,9 @@ def reconfigure(design: TetherDesign, manoeuvre: Manoeuvre) -> Reconfiguration:
 
     model, reference, h, bound, q_max, x0, equilibrium = _setup(design, manoeuvre)
     n = max(1, int(round(2 * math.pi * manoeuvre.horizon_orbits / h)))
-    ocp = _Shooting(model, manoeuvre, h, n, bound, "cost", expand=True)
-    state: dict[str, Any] = {"w": None, "us": None, "failed": 0}
+    ocp = _Shooting(model, manoeuvre, h, n, bound, "cost", expand=True, warm=True)
+    n_x = 12 * (n + 1)
+    state: dict[str, Any] = {"w": None, "lam": None, "failed": 0}
     hill = model.hill
 
     def nmpc(k, tau, x):
@@ -593,7 +600,15 @@ def reconfigure(design: TetherDesign, manoeuvre: Manoeuvre) -> Reconfiguration:
             last = _reference_states(design.formation, equilibrium, reference, tau + h * n)
             nodes = np.hstack([x[:, None], xs_prev[:, 2:], last])
         guess = np.concatenate([nodes.T.ravel(), us])
-        xs, us, ok, seconds, _, _ = ocp.solve(x, ref, guess, _terminal_matrix(manoeuvre, float(ref[0][-1]), h))
+        multipliers = None
+        if state["lam"] is not None:      # shifted by one interval, as the primal guess
+            lam_x, lam_g = state["lam"]
+            blocks = lam_g.reshape(-1, 12)
+            multipliers = (np.concatenate([np.zeros(n_x), lam_x[n_x + 1:], lam_x[-1:]]),
+                           np.vstack([blocks[1:], blocks[-1:]]).ravel())
+        xs, us, ok, seconds, _, _ = ocp.solve(x, ref, guess, _terminal_matrix(manoeuvre, float(ref[0][-1]), h),
+                                              multipliers)
+        state["lam"] = ocp.multipliers if ok else None
         if ok and np.all(np.isfinite(us)):
             state["w"] = (xs, us)
             return float(us[0]), seconds
