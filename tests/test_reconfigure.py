@@ -165,6 +165,24 @@ def test_manoeuvres_that_do_not_suit_the_design_name_the_key(design, kwargs, key
     assert err.value.field == key
 
 
+def test_the_design_bound_applies_when_the_manoeuvre_gives_none():
+    # natarajan2006-saturated bounds |q| by 1.49 uC: the craft cannot be held at 30 m (1.90 uC)
+    saturated = lc.load_tether_design(DESIGNS / "natarajan2006-saturated.toml")
+    with pytest.raises(ParameterError) as err:
+        plan(saturated, MANOEUVRE)
+    assert err.value.field == "max_abs_charge_uC" and "1.49" in err.value.message
+
+
+@pytest.mark.slow
+def test_the_cosine_blend_at_the_default_control_period(design):
+    manoeuvre = Manoeuvre(TARGET, 2.0, reference="cosine")         # 600 s, half-orbit horizon, 360 solves
+    result = reconfigure(design, manoeuvre)
+    assert abs(result.nmpc_metrics.final_error_m) < TOLERANCE_M and abs(result.pd_metrics.final_error_m) < TOLERANCE_M
+    assert _within_bound(result.nmpc, result.max_abs_charge) and _within_bound(result.pd, result.max_abs_charge)
+    assert result.failed_steps == 0
+    assert result.nmpc_metrics.cost < result.pd_metrics.cost
+
+
 def test_the_figure_draws_both_flights(flown):
     from matplotlib.figure import Figure
 

@@ -57,9 +57,12 @@ CasADi's Runge-Kutta 4 (`lincoulomb.core.integrate.fixed_step`); the NLP is solv
   (built once, the state and the reference's nodes as parameters, warm-started from the previous
   solution shifted) with the terminal cost :math:`V = w_T\, z_N^T P z_N` at the horizon's end,
   z = (psi, psi', l - l_r, l' - l_r') and P the discrete LQR cost-to-go of the same weights on the
-  nadir linearization at l_r (``weight_terminal``, 1 by default); the first charge is held until the next instant. A step
-  whose solve fails holds the previous solution's next charge and is counted. The flight runs the
-  manoeuvre and ``settle_orbits`` more.
+  nadir linearization at l_r (``weight_terminal``, 1 by default); the first charge is held until
+  the next instant. A step whose solve fails holds the previous solution's next charge and is
+  counted. The flight runs the manoeuvre and ``settle_orbits`` more.
+
+Both flights and the plan start at rest on the nadir at L_ref (the design's
+``simulation.reference_charge`` equilibrium; the design's initial departures are not used).
 
 The PD tracker flies the design's law about the moving reference with the feedforward u_r, its
 gains K (`ChargeLaw.gain_nd`) read in the canonical units of the reference separation (lengths in
@@ -69,8 +72,8 @@ l_r L_ref, charge products in |Q_ref| l_r^3), clipped to the bound:
 
 The scaling keeps the design's closed loop at every separation: linearized about the nadir at l,
 :math:`\xi'' = 2\psi' + 9\xi + 3\,\delta u/l^3` with :math:`\xi = \delta l/l`, so gains fixed in
-L_ref units lose a factor l^3 of authority (with the paper's K = (0, 0, 4, 1.32) the radial stiffness
-9 - 12/l^3 changes sign beyond l = 1.10). Both flights' cost is
+L_ref units lose authority as l grows: with the paper's K = (0, 0, 4, 1.32) the radial stiffness
+9 - 12/l^2 changes sign beyond l = 2/sqrt(3), 28.9 m for L_ref = 25 m. Both flights' cost is
 :math:`J = \sum_k h\,\ell(x(\tau_k), u_k, \tau_k)` over every control instant of the flight.
 
 Charge bound: |q_i| <= q_max, i.e. |Q| <= q_max^2, with q_max the manoeuvre's
@@ -369,6 +372,8 @@ class Plan:
     solve_time_s : float
     max_abs_charge : float
         The bound q_max [C].
+    separation, target_separation : float
+        L_ref and L_target [m].
     """
 
     t: np.ndarray
