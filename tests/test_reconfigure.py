@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import lincoulomb as lc
-from lincoulomb.core.errors import ParameterError
+from lincoulomb.core.errors import DesignFileError, ParameterError
 from lincoulomb.tether.reconfigure import Manoeuvre, equilibrium_charge_product, plan, reconfigure
 
 from conftest import DESIGNS
@@ -204,3 +204,33 @@ def test_the_plot_module_computes_nothing():
     from test_plots import test_no_plot_module_computes
 
     test_no_plot_module_computes(Path(lc.__file__).resolve().parent / "tether" / "reconfigure_plots.py")
+
+
+# -- the [manoeuvre] section of a design file --------------------------------------------------------------
+
+
+@pytest.mark.parametrize("old, new, key", [
+    ("target_separation_m = 30.0", "target_separation_m = 100.0", "manoeuvre.target_separation_m"),
+    ("duration_orbits = 2.0", "duration_orbits = -1.0", "manoeuvre.duration_orbits"),
+    ("control_period_s = 1200.0", "control_period_s = 90000.0", "manoeuvre.control_period_s"),
+    ("horizon_orbits = 0.3", "horizon_orbits = 0.001", "manoeuvre.horizon_orbits"),
+    ("settle_orbits = 0.25", "settle_orbits = 0.25\nreference = \"spline\"", "manoeuvre.reference"),
+    ("settle_orbits = 0.25", "settle_orbits = 0.25\nmax_abs_charge_uC = 1.5", "manoeuvre.max_abs_charge_uC"),
+    ("settle_orbits = 0.25", "settle_orbits = 0.25\nweight_charge = 0.0", "manoeuvre.weight_charge"),
+    ("settle_orbits = 0.25", "settle_orbits = 0.25\nweight_sepration = 1.0", "manoeuvre.weight_sepration"),
+])
+def test_the_manoeuvre_section_names_each_bad_key(tmp_path, old, new, key):
+    text = (DESIGNS / "natarajan2006-reconfigure.toml").read_text()
+    assert old in text
+    path = tmp_path / "m.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(DesignFileError) as info:
+        lc.load_tether_design(path)
+    assert str(info.value).startswith(key), str(info.value)
+
+
+def test_the_shipped_design_carries_its_manoeuvre():
+    design = lc.load_tether_design(DESIGNS / "natarajan2006-reconfigure.toml")
+    assert design.manoeuvre == Manoeuvre(30.0, 2.0, control_period_s=1200.0, horizon_orbits=0.3, settle_orbits=0.25)
+    plain = lc.load_tether_design(DESIGNS / "natarajan2006.toml")
+    assert plain.manoeuvre is None and plain.libration is None

@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from .check import CheckResult
     from .constrained import MPCStudy
     from .libration import LibrationDamping, LibrationFrontier
+    from .reconfigure import Reconfiguration
     from .params import Requirements
     from .params import TetherDesign
     from .region import StabilityRegion
@@ -47,7 +48,7 @@ __all__ = ["TetherAnalysis", "ANALYSES", "load_alternatives", "compare"]
 
 #: The analyses of a `TetherAnalysis`, in the order a report computes them.
 ANALYSES = ("check", "linear", "nonlinear", "nyquist", "validation", "residual", "root_locus", "saturation",
-            "mpc", "libration", "libration_frontier", "comparison")
+            "mpc", "libration", "libration_frontier", "reconfiguration", "comparison")
 
 
 def load_alternatives(design: TetherDesign, load: Callable[[str, str], Any]) -> tuple[
@@ -257,6 +258,16 @@ class TetherAnalysis(Verdict):
         return frontier(self.design, self.design.libration, FRONTIER_BOUNDS)
 
     @timed_property
+    def reconfiguration(self) -> Reconfiguration | None:
+        """The design's ``[manoeuvre]`` flown by nonlinear MPC and by the law tracking a reference
+        (`lincoulomb.tether.reconfigure.Reconfiguration`), None without one."""
+        if self.design.manoeuvre is None:
+            return None
+        from .reconfigure import reconfigure
+
+        return reconfigure(self.design, self.design.manoeuvre)
+
+    @timed_property
     def comparison(self) -> list[ComparisonRow]:
         """Rows of `lincoulomb.tether.compare.compare`: this design, the alternatives, the built-ins."""
         designs = [(self.design.name, self.design)] + list(self.alternatives)
@@ -318,7 +329,8 @@ class TetherAnalysis(Verdict):
                 "saturation": None if saturation is None else saturation.to_dict(),
                 **({} if self.mpc is None else {"mpc": self.mpc.to_dict()}),
                 **({} if self.libration is None else {"libration": self.libration.to_dict(),
-                                                      "libration_frontier": self.libration_frontier.to_dict()})}
+                                                      "libration_frontier": self.libration_frontier.to_dict()}),
+                **({} if self.reconfiguration is None else {"reconfiguration": self.reconfiguration.to_dict()})}
 
 
 def compare(designs: Sequence[tuple[str, TetherDesign]], builtin: bool = True, analyses: dict | None = None,

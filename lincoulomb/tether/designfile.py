@@ -31,6 +31,8 @@
     samples = 1000                    # keys and distributions: lincoulomb.robust.designfile
     [libration]                       # optional: the separation modulation that damps theta
     enabled = true                    # (lincoulomb.tether.libration); amplitude, on_rad, off_rad, ramp
+    [manoeuvre]                       # optional: a reconfiguration, nonlinear MPC against the law
+    target_separation_m = 30.0        # (lincoulomb.tether.reconfigure); duration_orbits, and optional keys
     [actuator]                        # optional: the craft hold voltages (lincoulomb.actuator)
     sphere_radii_m = [1.0, 1.0]       # per craft a radius, or a list of radii (multi-sphere craft)
     sphere_offsets_m = [[[0, 0, 0]], [[0, 0, 0]]]   # optional: per craft one [x, y, z] per sphere
@@ -87,10 +89,21 @@ BOUNDS = {
     "libration.amplitude": (0, 0.2),
     "libration.on_rad": (0, "pi/2"),
     "libration.off_rad": (0, "libration.on_rad"),
+    "manoeuvre.target_separation_m": ("separation_m / 3", "3 separation_m"),
+    "manoeuvre.duration_orbits": (0, 100),
+    "manoeuvre.control_period_s": (0, "duration / 4"),
+    "manoeuvre.horizon_orbits": ("a control period", 10),
+    "manoeuvre.settle_orbits": (0, 100),
+    "manoeuvre.max_abs_charge_uC": (1e-6, 1e6),
+    "manoeuvre.weight_*": (0, 1e6),
 }
 
 #: The tables of the tether itself (the two-craft design kind adds ``[uncertainty]`` and ``[actuator]``).
-TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "libration")
+TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "libration",
+            "manoeuvre")
+MANOEUVRE_KEYS = ("target_separation_m", "duration_orbits", "control_period_s", "horizon_orbits", "settle_orbits",
+                  "reference", "max_abs_charge_uC", "weight_separation", "weight_separation_rate", "weight_angle",
+                  "weight_angle_rate", "weight_charge", "weight_terminal")
 LIBRATION_KEYS = ("enabled", "amplitude", "on_rad", "off_rad", "ramp")
 _LIBRATION_FIELDS = {"amplitude": "amplitude", "on": "on_rad", "off": "off_rad", "ramp": "ramp",
                      "enabled": "enabled"}
@@ -291,6 +304,29 @@ def _libration(t):
                             ramp=t.string("ramp", default=defaults.ramp, choices=RAMPS))
 
 
+def _manoeuvre(t):
+    """The `Manoeuvre` of a ``[manoeuvre]`` table (None without one); checked against the design later."""
+    if t is None:
+        return None
+    from .reconfigure import REFERENCES, Manoeuvre
+
+    values = {"target_separation_m": t.number("target_separation_m", required=True, positive=True, maximum=1e9),
+              "duration_orbits": t.number("duration_orbits", required=True, positive=True, maximum=100.0)}
+    for key, bounds in (("control_period_s", {"positive": True, "maximum": 1e9}),
+                        ("horizon_orbits", {"positive": True, "maximum": 10.0}),
+                        ("settle_orbits", {"minimum": 0.0, "maximum": 100.0}),
+                        ("max_abs_charge_uC", {"minimum": 1e-6, "maximum": 1e6})):
+        if t.has(key):
+            values[key] = t.number(key, **bounds)
+    for key in MANOEUVRE_KEYS:
+        if key.startswith("weight_") and t.has(key):
+            values[key] = t.number(key, minimum=0.0, maximum=1e6)
+    if t.has("reference"):
+        values["reference"] = t.string("reference", choices=REFERENCES)
+    with context(t, {key: key for key in MANOEUVRE_KEYS}):
+        return Manoeuvre(**values)
+
+
 def alternatives(t, path):
     """Design files named by ``[report] alternatives``: relative to the design file and inside its folder."""
     if t is None:
@@ -332,9 +368,18 @@ def tether_from_table(top, path):
         raise top.error("libration", "is flown by the PD and LQR laws only, not by law = \"mpc\"")
     if requirements.max_libration_rad is not None and libration is None:
         raise DesignFileError("requirements.max_libration_rad", "needs a [libration] section that is enabled")
-    return TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
-                        requirements=requirements, max_abs_charge=bound,
-                        alternatives=alternatives(top.table("report", ("alternatives",)), path), libration=libration)
+    manoeuvre_table = top.table("manoeuvre", MANOEUVRE_KEYS)
+    manoeuvre = _manoeuvre(manoeuvre_table)
+    if manoeuvre is not None and law.name == "mpc":
+        raise top.error("manoeuvre", "is flown against the PD and LQR laws only, not law = \"mpc\"")
+    design = TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
+                          requirements=requirements, max_abs_charge=bound,
+                          alternatives=alternatives(top.table("report", ("alternatives",)), path), libration=libration,
+                          manoeuvre=manoeuvre)
+    if manoeuvre is not None:
+        with context(manoeuvre_table, {key: key for key in MANOEUVRE_KEYS}):
+            manoeuvre.check(design)
+    return design
 
 
 #: The commented template `lincoulomb init tether NAME` writes (``{name}`` is filled in); as written it is

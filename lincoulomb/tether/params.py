@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from ..actuator.params import ActuatorParams
     from ..robust.params import Uncertainty
     from .laws.modulation import LibrationLaw
+    from .reconfigure import Manoeuvre
 
 __all__ = ["ChargeLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
 
@@ -208,6 +209,9 @@ class TetherDesign:
     libration : lincoulomb.tether.laws.modulation.LibrationLaw, optional
         The separation modulation added to the law's command on the nonlinear plant (``[libration]``),
         which drains the out-of-plane libration; None: the law alone.
+    manoeuvre : lincoulomb.tether.reconfigure.Manoeuvre, optional
+        A reconfiguration to another separation (``[manoeuvre]``), flown by nonlinear MPC and by the
+        law tracking a reference (`lincoulomb.tether.reconfigure`); None: none.
     """
 
     name: str
@@ -221,6 +225,7 @@ class TetherDesign:
     uncertainty: Uncertainty | None = None
     actuator: ActuatorParams | None = None
     libration: LibrationLaw | None = None
+    manoeuvre: Manoeuvre | None = None
 
     def __post_init__(self):
         if self.max_abs_charge is not None:

@@ -179,6 +179,7 @@ class Manoeuvre:
                                  f"{self.duration_orbits * period:.6g} s, got {self.control_period_s:g} s")
         if self.horizon_orbits * period < self.control_period_s:
             raise ParameterError("horizon_orbits", "must hold at least one control period")
+        _charge_bound(design, self, _Reference(design.formation, self))
 
 
 def equilibrium_charge_product(formation: Any, separation: float) -> float:
@@ -215,9 +216,28 @@ class _Reference:
         return length, rate, -length**3 + length**2 * accel / 3.0
 
 
+def _charge_bound(design, manoeuvre, reference):
+    """(q_max [C], q_max^2/|Q_ref|) of a manoeuvre; ParameterError if it cannot fly the reference."""
+    import numpy as np
+
+    q_scale = abs(design.formation.reference_charge_product)
+    tau = np.linspace(0.0, reference.duration, 2001)
+    peak_u = float(np.max(np.abs(reference(tau)[2])))
+    if manoeuvre.max_abs_charge_uC is not None:
+        q_max, source = manoeuvre.max_abs_charge_uC * 1e-6, ""
+    elif design.max_abs_charge is not None:
+        q_max, source = design.max_abs_charge, " (the design's [charge] max_abs_uC)"
+    else:
+        q_max, source = DEFAULT_CHARGE_MARGIN * math.sqrt(peak_u * q_scale), None
+    bound = q_max**2 / q_scale
+    if source is not None and bound <= peak_u * 1.02:
+        raise ParameterError("max_abs_charge_uC", f"the charge bound {q_max * 1e6:.4g} μC{source} cannot fly the "
+                             f"reference, whose feedforward needs {math.sqrt(peak_u * q_scale) * 1e6:.4g} μC")
+    return q_max, bound
+
+
 def _setup(design, manoeuvre):
     """Canonical quantities of a manoeuvre: (model, reference, h, bound (u units), q_max [C], x0, equilibrium)."""
-    import numpy as np
 
     from .nonlinear.equations import tether_model
     from .nonlinear.equilibrium import reference_equilibrium
@@ -225,20 +245,8 @@ def _setup(design, manoeuvre):
 
     manoeuvre.check(design)
     formation = design.formation
-    q_scale = abs(formation.reference_charge_product)
     reference = _Reference(formation, manoeuvre)
-    tau = np.linspace(0.0, reference.duration, 2001)
-    peak_u = float(np.max(np.abs(reference(tau)[2])))
-    if manoeuvre.max_abs_charge_uC is not None:
-        q_max, key = manoeuvre.max_abs_charge_uC * 1e-6, "max_abs_charge_uC"
-    elif design.max_abs_charge is not None:
-        q_max, key = design.max_abs_charge, "max_abs_charge_uC"
-    else:
-        q_max, key = DEFAULT_CHARGE_MARGIN * math.sqrt(peak_u * q_scale), ""
-    bound = q_max**2 / q_scale
-    if key and bound <= peak_u * 1.02:
-        raise ParameterError(key, f"the charge bound {q_max * 1e6:.4g} μC cannot fly the reference, whose "
-                             f"feedforward needs {math.sqrt(peak_u * q_scale) * 1e6:.4g} μC")
+    q_max, bound = _charge_bound(design, manoeuvre, reference)
     equilibrium = reference_equilibrium(formation, design.simulation.reference_charge)
     x0 = initial_state(formation, InitialState(), equilibrium)
     h = manoeuvre.control_period_s * formation.orbit_rate

@@ -14,6 +14,7 @@ from ..lti.symbolic import to_sympy
 from .laws.pd import PDLaw
 from .libration_plots import libration_figure, libration_frontier_figure
 from .mpc_plots import mpc_capture_figure
+from .reconfigure_plots import reconfiguration_figure
 from .plots import (bode_nyquist_figure, pole_map_figure, residual_figure, response_figure, rootlocus_figure,
                     saturation_figure, stability_region_figure)
 from .polynomial import pd_characteristic_polynomial
@@ -24,7 +25,7 @@ __all__ = ["steps", "sections", "comparison_section"]
 def steps(design):
     """Progress steps `sections` announces (the saturation step only with a charge bound)."""
     bounded = design.max_abs_charge is not None
-    return 6 + bounded + (bounded and design.law.name == "mpc") + (design.libration is not None)
+    return 6 + bounded + (bounded and design.law.name == "mpc") + (design.libration is not None) + (design.manoeuvre is not None)
 
 
 def _polynomial_latex(coefficients, variable=r"\lambda"):
@@ -453,6 +454,33 @@ def _libration(design, study, edge):
     return section
 
 
+def _reconfiguration(design, result):
+    m = result.manoeuvre
+    section = Section("Reconfiguration: nonlinear MPC against the law tracking a reference")
+    section.add(f"From L_ref = {design.formation.separation:g} m to {m.target_separation_m:g} m in "
+                f"{m.duration_orbits:g} orbits (then {m.settle_orbits:g} more), every charge bounded by "
+                f"{result.max_abs_charge * 1e6:.4g} μC and held for {m.control_period_s:g} s. The NMPC solves, at "
+                f"every step, an optimal control problem on the nonlinear model over {m.horizon_orbits:g} orbit "
+                "(CasADi, multiple shooting, IPOPT, warm-started) with a discrete-LQR terminal cost; the design's "
+                f"law tracks a {m.reference} reference with the charge feedforward Q_eq(L) = Q_ref (L/L_ref)³ and "
+                "its gains at the reference separation. Both fly the nonlinear plant from rest at L_ref; the cost "
+                "is the same quadratic cost for both.")
+    section.add(Figure("reconfiguration.png", reconfiguration_figure(result, f"{design.name}: to "
+                                                                            f"{m.target_separation_m:g} m"),
+                       "Separation (a) and charge q₁ (b) of the NMPC and of the tracking law against time, with the "
+                       "reference (dotted), the target (dashed) and the charge bound."))
+    rows = []
+    for label, c in (("NMPC", result.nmpc_metrics), (design.law.name.upper() + " tracking", result.pd_metrics)):
+        rows.append((label, f"{c.final_error_m * 100:.3g} cm", f"{c.final_psi_rad:.3g} rad",
+                     f"{c.peak_abs_charge * 1e6:.4g} μC", f"{c.cost:.4g}",
+                     f"{c.solve_time_median_s * 1e3:.3g} / {c.solve_time_max_s * 1e3:.3g} ms"))
+    section.add(Table(("controller", "final L − L_target", "final ψ", "peak |q|", "cost", "per-step time median / max"),
+                      tuple(rows)))
+    section.add(f"{result.failed_steps} of the NMPC's {result.steps} solves did not converge (each held the "
+                "previous plan's next charge). Per-step times are wall times on the machine that wrote this report.")
+    return section
+
+
 def comparison_section(design, rows, missing):
     """The comparison with the alternatives and the built-in candidates (`lincoulomb.tether.compare`)."""
     rows = [r.to_dict() for r in rows]
@@ -496,6 +524,9 @@ def sections(analysis, progress):
     if design.libration is not None:
         progress.step("libration damping")
     libration, edge = analysis.libration, analysis.libration_frontier
+    if design.manoeuvre is not None:
+        progress.step("reconfiguration")
+    reconfiguration = analysis.reconfiguration
     progress.step("figures")
     stability = _stability(design, check).add(
         Figure("stability_region.png", stability_region_figure(analysis.stability_region), _region_caption(analysis)))
@@ -509,4 +540,6 @@ def sections(analysis, progress):
         out.append(_mpc(design, mpc))
     if libration is not None:
         out.append(_libration(design, libration, edge))
+    if reconfiguration is not None:
+        out.append(_reconfiguration(design, reconfiguration))
     return out
