@@ -840,7 +840,7 @@ def _types(cases):
     # strings and booleans where they belong
     c("tether-law-number", T, "control.law", 5)
     c("tether-law-case", T, "control.law", "PD")
-    c("tether-law-unknown", T, "control.law", "mpc")
+    c("tether-law-unknown", T, "control.law", "h-infinity")
     c("tether-reference-charge-case", T, "simulation.reference_charge", "Exact")
     c("tether-integrator-unknown", T, "simulation.integrator", "rk4")
     c("tether-samples-per-orbit-float", T, "simulation.samples_per_orbit", 200.5)

@@ -413,6 +413,11 @@ alpha = 2.28
 # max_dL_m = 0.5                 # allowed |dL| [m]
 # max_psi_rad = 0.1              # allowed |psi| [rad]
 # max_dQ_C2 = 6.2e-13            # allowed |dQ| [C^2]
+# law = "mpc" (model predictive control, OSQP: the [charge] bound a hard constraint) takes the LQR's
+# weight keys and needs [simulation] control_period_s:
+# horizon_steps = 30             # prediction horizon [control steps]
+# bound_dL_m = 0.5               # optional soft bound on |dL| [m]
+# bound_psi_rad = 0.2            # optional soft bound on |psi| [rad]
 
 [simulation]
 dL_m = 0.5                       # initial separation error [m]: L_ref + dL > 0, at most 10 L_ref
@@ -437,6 +442,7 @@ max_settling_orbits = 1.5        # 2 % settling of dL and psi, linear model [orb
 # min_success_rate = 0.9         # Monte Carlo success rate, lower end of its 95 % interval (needs [uncertainty])
 # min_debye_length_m = 100.0     # must stay stable down to this Debye length [m]
 # min_control_period_s = 1800.0  # must stay stable with charges updated this seldom [s]
+# max_libration_rad = 0.03       # largest theta amplitude after 20 orbits (needs [libration])
 
 # [charge]
 # max_abs_uC = 1.49              # bound on every craft's |q| [uC]
@@ -473,4 +479,22 @@ max_settling_orbits = 1.5        # 2 % settling of dL and psi, linear model [orb
 # charging_time_constant_s = 60.0  # first-order lag of the realised charge [s]
 # max_abs_current_uA = 1.0       # emitter current limit [uA]: |dq/dt| <= I_max
 # (and in [requirements]: max_abs_voltage_kV = 30.0, min_lag_margin = 2.0)
+
+# [libration]                    # damp the out-of-plane libration by modulating the separation (PD, LQR)
+# enabled = true
+# amplitude = 0.008              # peak separation reference dL_ref/L_ref at full gain
+# on_rad = 0.025                 # full gain above this libration amplitude [rad]
+# off_rad = 0.02                 # no modulation below it [rad]
+# ramp = "linear"                # or "smoothstep"
+
+# [manoeuvre]                    # a reconfiguration: nonlinear MPC against the law tracking a reference
+# target_separation_m = 30.0     # the new separation [m], within a factor 3 of separation_m
+# duration_orbits = 2.0
+# control_period_s = 600.0       # charges held this long [s]
+# horizon_orbits = 0.5           # the NMPC's prediction horizon [orbits]
+# settle_orbits = 0.5            # flown after the manoeuvre [orbits]
+# reference = "minimum-jerk"     # or "cosine": the tracked reference
+# max_abs_charge_uC = 2.0        # bound on |q| [uC] (else [charge], else 1.5 x the reference's peak)
+# weight_separation = 1.0        # cost weights; weight_separation_rate, weight_angle, weight_angle_rate,
+# weight_charge = 0.1            # weight_terminal likewise (1, 1, 1, 1)
 '''
