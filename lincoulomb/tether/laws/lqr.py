@@ -60,25 +60,13 @@ class LQRLaw:
     @classmethod
     def from_weights(cls, q_diag, r):
         """LQR for diagonal state weights ``q_diag`` (4 values >= 0) and input weight ``r`` > 0."""
-        q_diag = tuple(float(v) for v in q_diag)
-        if len(q_diag) != 4 or any(not math.isfinite(v) or v < 0 for v in q_diag):
-            raise ParameterError("q_diag", f"must be four non-negative finite numbers, got {q_diag!r}")
-        r = float(r)
-        if not math.isfinite(r) or r <= 0:
-            raise ParameterError("r", f"must be positive and finite, got {r!r}")
+        q_diag, r = checked_weights(q_diag, r)
         import control as ct
 
         a, b = in_plane_plant()
-        try:
-            k, s, _ = ct.lqr(a, b, np.diag(q_diag), np.array([[r]]))
-        except (ValueError, np.linalg.LinAlgError) as exc:
-            raise ParameterError("q_diag", f"no stabilizing LQR solution for these weights ({exc})") from None
-        k = np.asarray(k).ravel()
-        if not np.all(np.isfinite(k)) or not np.all(np.isfinite(s)):
-            raise ParameterError("q_diag", "the weights give a non-finite LQR gain (scale them down)")
-        if np.max(np.linalg.eigvals(a - b @ k[None, :]).real) >= 0:
-            raise ParameterError("q_diag", "the weights leave an unstable mode undetected (weight psi or x)")
-        return cls(q_diag, r, tuple(float(v) for v in k), tuple(tuple(float(v) for v in row) for row in s))
+        k, s = solved_gain(lambda: ct.lqr(a, b, np.diag(q_diag), np.array([[r]])), "LQR",
+                           lambda k: np.max(np.linalg.eigvals(a - b @ k[None, :]).real) < 0)
+        return cls(q_diag, r, k, s)
 
     @classmethod
     def from_bryson(cls, formation, max_dL, max_psi, max_dQ):
@@ -102,6 +90,32 @@ class LQRLaw:
         """Short human-readable description (the same in every alphabet)."""
         return (f"LQR, q = [{', '.join(f'{v:.4g}' for v in self.q_diag)}], r = {self.r:.4g} "
                 f"(K = [{', '.join(f'{v:.4g}' for v in self.gain)}])")
+
+
+def checked_weights(q_diag, r):
+    """(q_diag, r) as floats: four non-negative finite state weights and a positive finite input weight."""
+    q_diag = tuple(float(v) for v in q_diag)
+    if len(q_diag) != 4 or any(not math.isfinite(v) or v < 0 for v in q_diag):
+        raise ParameterError("q_diag", f"must be four non-negative finite numbers, got {q_diag!r}")
+    r = float(r)
+    if not math.isfinite(r) or r <= 0:
+        raise ParameterError("r", f"must be positive and finite, got {r!r}")
+    return q_diag, r
+
+
+def solved_gain(solve, what, stable):
+    """(K, S) as tuples from python-control's ``solve()`` (``lqr`` or ``dlqr``), refused unless finite and
+    ``stable(K)`` holds (an unstable mode the weights do not see)."""
+    try:
+        k, s, _ = solve()
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise ParameterError("q_diag", f"no stabilizing {what} solution for these weights ({exc})") from None
+    k = np.asarray(k).ravel()
+    if not np.all(np.isfinite(k)) or not np.all(np.isfinite(s)):
+        raise ParameterError("q_diag", "the weights give a non-finite LQR gain (scale them down)")
+    if not stable(k):
+        raise ParameterError("q_diag", "the weights leave an unstable mode undetected (weight psi or x)")
+    return tuple(float(v) for v in k), tuple(tuple(float(v) for v in row) for row in np.asarray(s))
 
 
 def bryson_weights(formation, max_dL, max_psi, max_dQ):

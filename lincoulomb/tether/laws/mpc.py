@@ -45,7 +45,7 @@ import numpy as np
 
 from ...core.errors import ParameterError
 from ...core.fmt import UNICODE
-from .lqr import LQRLaw, in_plane_plant
+from .lqr import LQRLaw, checked_weights, in_plane_plant, solved_gain
 
 __all__ = ["MPCLaw", "MPCPolicy", "MPCStats", "sampled_plant", "MAX_HORIZON"]
 
@@ -110,12 +110,7 @@ class MPCLaw:
     def from_weights(cls, q_diag, r, period_nd, horizon, box_x=None, box_psi=None):
         """MPC with diagonal state weights ``q_diag``, input weight ``r``, period ``period_nd`` [tau] and
         ``horizon`` steps; the terminal cost from python-control ``dlqr``."""
-        q_diag = tuple(float(v) for v in q_diag)
-        if len(q_diag) != 4 or any(not math.isfinite(v) or v < 0 for v in q_diag):
-            raise ParameterError("q_diag", f"must be four non-negative finite numbers, got {q_diag!r}")
-        r = float(r)
-        if not math.isfinite(r) or r <= 0:
-            raise ParameterError("r", f"must be positive and finite, got {r!r}")
+        q_diag, r = checked_weights(q_diag, r)
         period_nd = float(period_nd)
         if not math.isfinite(period_nd) or period_nd <= 0:
             raise ParameterError("control_period", f"must be positive and finite, got {period_nd!r}")
@@ -128,18 +123,10 @@ class MPCLaw:
         import control as ct
 
         a_d, b_d = sampled_plant(period_nd)
-        try:
-            k, s, _ = ct.dlqr(a_d, b_d, np.diag(q_diag), np.array([[r]]))
-        except (ValueError, np.linalg.LinAlgError) as exc:
-            raise ParameterError("q_diag", f"no stabilizing discrete LQR solution for these weights ({exc})") from None
-        k = np.asarray(k).ravel()
-        if not np.all(np.isfinite(k)) or not np.all(np.isfinite(s)):
-            raise ParameterError("q_diag", "the weights give a non-finite LQR gain (scale them down)")
-        if np.max(np.abs(np.linalg.eigvals(a_d - b_d @ k[None, :]))) >= 1.0:
-            raise ParameterError("q_diag", "the weights leave an unstable mode undetected (weight psi or x)")
+        k, s = solved_gain(lambda: ct.dlqr(a_d, b_d, np.diag(q_diag), np.array([[r]])), "discrete LQR",
+                           lambda k: np.max(np.abs(np.linalg.eigvals(a_d - b_d @ k[None, :]))) < 1.0)
         return cls(q_diag, r, period_nd, int(horizon), None if box_x is None else float(box_x),
-                   None if box_psi is None else float(box_psi), tuple(float(v) for v in k),
-                   tuple(tuple(float(v) for v in row) for row in s))
+                   None if box_psi is None else float(box_psi), k, s)
 
     @property
     def gain_nd(self) -> np.ndarray:
