@@ -308,7 +308,7 @@ def _manoeuvre(t):
     """The `Manoeuvre` of a ``[manoeuvre]`` table (None without one); checked against the design later."""
     if t is None:
         return None
-    from .reconfigure import REFERENCES, Manoeuvre
+    from .manoeuvre import REFERENCES, Manoeuvre
 
     values = {"target_separation_m": t.number("target_separation_m", required=True, positive=True, maximum=1e9),
               "duration_orbits": t.number("duration_orbits", required=True, positive=True, maximum=100.0)}
@@ -378,7 +378,9 @@ def tether_from_table(top, path):
                           manoeuvre=manoeuvre)
     if manoeuvre is not None:
         with context(manoeuvre_table, {key: key for key in MANOEUVRE_KEYS}):
-            manoeuvre.check(design)
+            from .reconfigure import check_manoeuvre
+
+            check_manoeuvre(design, manoeuvre)
     return design
 
 

@@ -20,7 +20,7 @@ if TYPE_CHECKING:
     from ..actuator.params import ActuatorParams
     from ..robust.params import Uncertainty
     from .laws.modulation import LibrationLaw
-    from .reconfigure import Manoeuvre
+    from .manoeuvre import Manoeuvre
 
 __all__ = ["ChargeLaw", "InitialState", "SimulationSettings", "Requirements", "TetherDesign"]
 
@@ -209,7 +209,7 @@ class TetherDesign:
     libration : lincoulomb.tether.laws.modulation.LibrationLaw, optional
         The separation modulation added to the law's command on the nonlinear plant (``[libration]``),
         which drains the out-of-plane libration; None: the law alone.
-    manoeuvre : lincoulomb.tether.reconfigure.Manoeuvre, optional
+    manoeuvre : lincoulomb.tether.manoeuvre.Manoeuvre, optional
         A reconfiguration to another separation (``[manoeuvre]``), flown by nonlinear MPC and by the
         law tracking a reference (`lincoulomb.tether.reconfigure`); None: none.
     """

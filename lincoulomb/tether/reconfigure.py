@@ -95,7 +95,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..core.errors import ParameterError, SimulationError
 from ..core.fmt import brief
-from ..core.validate import finite
+from .manoeuvre import REFERENCES, Manoeuvre
 from .params import InitialState
 
 if TYPE_CHECKING:
@@ -105,81 +105,17 @@ if TYPE_CHECKING:
     from .params import TetherDesign
 
 __all__ = ["Manoeuvre", "Plan", "ControllerMetrics", "Reconfiguration", "equilibrium_charge_product",
-           "plan", "reconfigure", "REFERENCES", "SHOOTING_STEPS", "DEFAULT_CHARGE_MARGIN"]
+           "check_manoeuvre", "plan", "reconfigure", "REFERENCES", "SHOOTING_STEPS", "DEFAULT_CHARGE_MARGIN"]
 
-#: The reference blends.
-REFERENCES = ("minimum-jerk", "cosine")
 #: Runge-Kutta 4 steps per shooting interval.
 SHOOTING_STEPS = 2
 #: Without a given bound, q_max is this factor times the largest charge of the reference's feedforward.
 DEFAULT_CHARGE_MARGIN = 1.5
-#: The target separation must lie within this factor of L_ref (either way).
-SEPARATION_FACTOR = 3.0
 #: IPOPT's options of the receding-horizon NLP on top of `_IPOPT`: warm-started primal and dual.
 _WARM = {"ipopt.warm_start_init_point": "yes", "ipopt.mu_init": 1e-4, "ipopt.warm_start_bound_push": 1e-6,
          "ipopt.warm_start_mult_bound_push": 1e-6}
 _IPOPT = {"ipopt.print_level": 0, "ipopt.sb": "yes", "print_time": False, "ipopt.max_iter": 200,
           "ipopt.tol": 1e-8}
-
-
-@dataclass(frozen=True)
-class Manoeuvre:
-    """A reconfiguration from L_ref to ``target_separation_m`` (module notes for the keys and defaults)."""
-
-    target_separation_m: float
-    duration_orbits: float
-    control_period_s: float = 600.0
-    horizon_orbits: float = 0.5
-    settle_orbits: float = 0.5
-    reference: str = "minimum-jerk"
-    max_abs_charge_uC: float | None = None
-    weight_separation: float = 1.0
-    weight_separation_rate: float = 1.0
-    weight_angle: float = 1.0
-    weight_angle_rate: float = 1.0
-    weight_charge: float = 0.1
-    weight_terminal: float = 1.0
-
-    def __post_init__(self):
-        for name in ("target_separation_m", "duration_orbits", "control_period_s", "horizon_orbits"):
-            value = finite(name, getattr(self, name))
-            if value <= 0:
-                raise ParameterError(name, f"must be positive, got {value!r}")
-            object.__setattr__(self, name, value)
-        settle = finite("settle_orbits", self.settle_orbits)
-        if settle < 0:
-            raise ParameterError("settle_orbits", f"must not be negative, got {settle!r}")
-        object.__setattr__(self, "settle_orbits", settle)
-        if self.reference not in REFERENCES:
-            raise ParameterError("reference", f"must be one of {REFERENCES}, got {self.reference!r}")
-        if self.max_abs_charge_uC is not None:
-            value = finite("max_abs_charge_uC", self.max_abs_charge_uC)
-            if value <= 0:
-                raise ParameterError("max_abs_charge_uC", f"must be positive, got {value!r}")
-            object.__setattr__(self, "max_abs_charge_uC", value)
-        for name in ("weight_separation", "weight_separation_rate", "weight_angle", "weight_angle_rate",
-                     "weight_charge", "weight_terminal"):
-            value = finite(name, getattr(self, name))
-            if value < 0:
-                raise ParameterError(name, f"must not be negative, got {value!r}")
-            object.__setattr__(self, name, value)
-        if self.weight_charge == 0:
-            raise ParameterError("weight_charge", "must be positive (the NLP needs a charge penalty)")
-
-    def check(self, design: TetherDesign) -> None:
-        """Raise ParameterError (naming the key) if the manoeuvre does not suit the design."""
-        l_ref = design.formation.separation
-        ratio = self.target_separation_m / l_ref
-        if not 1.0 / SEPARATION_FACTOR <= ratio <= SEPARATION_FACTOR:
-            raise ParameterError("target_separation_m", f"must lie within a factor {SEPARATION_FACTOR:g} of the "
-                                 f"design's separation {l_ref:g} m, got {self.target_separation_m:g} m")
-        period = design.formation.orbit_period
-        if self.control_period_s * 4 > self.duration_orbits * period:
-            raise ParameterError("control_period_s", f"must fit at least 4 times in the manoeuvre's "
-                                 f"{self.duration_orbits * period:.6g} s, got {self.control_period_s:g} s")
-        if self.horizon_orbits * period < self.control_period_s:
-            raise ParameterError("horizon_orbits", "must hold at least one control period")
-        _charge_bound(design, self, _Reference(design.formation, self))
 
 
 def equilibrium_charge_product(formation: Any, separation: float) -> float:
@@ -216,10 +152,14 @@ class _Reference:
         return length, rate, -length**3 + length**2 * accel / 3.0
 
 
-def _charge_bound(design, manoeuvre, reference):
-    """(q_max [C], q_max^2/|Q_ref|) of a manoeuvre; ParameterError if it cannot fly the reference."""
+def check_manoeuvre(design, manoeuvre, reference=None):
+    """(q_max [C], q_max^2/|Q_ref|) of a manoeuvre of a design; ParameterError (naming the key) if it does not
+    suit the formation (`Manoeuvre.check`) or its charge bound cannot fly the reference."""
     import numpy as np
 
+    manoeuvre.check(design.formation)
+    if reference is None:
+        reference = _Reference(design.formation, manoeuvre)
     q_scale = abs(design.formation.reference_charge_product)
     tau = np.linspace(0.0, reference.duration, 2001)
     peak_u = float(np.max(np.abs(reference(tau)[2])))
@@ -243,10 +183,9 @@ def _setup(design, manoeuvre):
     from .nonlinear.equilibrium import reference_equilibrium
     from .nonlinear.kinematics import initial_state
 
-    manoeuvre.check(design)
     formation = design.formation
     reference = _Reference(formation, manoeuvre)
-    q_max, bound = _charge_bound(design, manoeuvre, reference)
+    q_max, bound = check_manoeuvre(design, manoeuvre, reference)
     equilibrium = reference_equilibrium(formation, design.simulation.reference_charge)
     x0 = initial_state(formation, InitialState(), equilibrium)
     h = manoeuvre.control_period_s * formation.orbit_rate
@@ -588,7 +527,7 @@ def reconfigure(design: TetherDesign, manoeuvre: Manoeuvre) -> Reconfiguration:
     Raises
     ------
     ParameterError
-        If the manoeuvre does not suit the design (`Manoeuvre.check`, the charge bound).
+        If the manoeuvre does not suit the design (`check_manoeuvre`).
     SimulationError
         If the plant's integration fails (never for a failed IPOPT solve: module notes).
     """
