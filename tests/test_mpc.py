@@ -171,3 +171,34 @@ def test_near_the_static_capture_limit_on_the_paper_manoeuvre_the_clipped_pd_con
         (run,) = nonlinear_responses(trial, [trial.initial], orbits=4.0)
         outcome[name] = not isinstance(run, SimulationError) and converges(trial, run)
     assert outcome == {"pd": True, "lqr": False, "mpc": False}
+
+
+def test_the_product_range_of_bounded_potentials_is_that_of_the_potential_box_corners():
+    """`product_limits` against a brute-force search over the box of potentials (two-sphere elastance)."""
+    from lincoulomb.actuator.closedloop import product_limits
+    from lincoulomb.actuator.elastance import two_sphere_charges
+
+    k_c, v_max, q_scale = 8.99e9, 14e3, 2.07911e-12
+    for r1, r2, length in ((1.0, 1.0, 25.0), (1.0, 1.5, 12.0), (0.5, 2.0, 6.0)):
+        grid = np.linspace(-v_max, v_max, 401)
+        v1, v2 = np.meshgrid(grid, grid)
+        q1, q2 = two_sphere_charges(v1, v2, r1, r2, length, k_c)
+        products = q1 * q2 / q_scale
+        lowest, highest = product_limits((r1, r2, v_max, k_c), length, q_scale)
+        assert lowest == pytest.approx(products.min(), rel=1e-9)
+        assert highest == pytest.approx(products.max(), rel=1e-9)
+        assert product_limits((r1, r2, v_max, k_c), length, q_scale, charge_bound=0.5) == (max(lowest, -0.5),
+                                                                                          min(highest, 0.5))
+
+
+def test_with_an_actuator_the_mpc_plans_within_the_voltage_limit_on_the_nonlinear_plant(design, tmp_path):
+    from lincoulomb.actuator.closedloop import actuator_response
+
+    path = tmp_path / "mpc-voltage.toml"
+    text = (DESIGNS / "natarajan2006-mpc.toml").read_text().replace("dL_m = -5.0", "dL_m = -3.0")
+    path.write_text(text + "\n[actuator]\nsphere_radii_m = [1.0, 1.0]\nmax_abs_voltage_kV = 14.0\n")
+    with_actuator = lc.load_tether_design(path)
+    history = actuator_response(with_actuator)
+    peak = max(np.max(np.abs(history.V1)), np.max(np.abs(history.V2)))
+    assert 13.5 < peak <= 14.0 * (1 + 1e-9)             # the limit is used, never passed
+    assert converges(with_actuator, history)

@@ -183,8 +183,9 @@ def _loop(formation, gain, q_eq, settings, tau_end, n_samples, actuator, collisi
     if sampled:
         loop = SampledLoop("tether_actuator", xa, held, ode, **options)
         law = ca.Function("actuator_law", [xa], [ca.vertcat(q_cmd * scale**2, length)])
-        return {"loop": loop, "law": law, "post": post, "targets": targets, "tau": tau, "scale": scale,
-                "spheres": (r1, r2, v_max, k_c)}
+        hill_of = ca.Function("actuator_hill", [xa], [hill])
+        return {"loop": loop, "law": law, "hill": hill_of, "post": post, "targets": targets, "tau": tau,
+                "scale": scale, "spheres": (r1, r2, v_max, k_c)}
     flow = integrator("tether_actuator", {"x": xa, "ode": ode}, tau[1:], **options)
     x0 = ca.MX.sym("x0", xa.numel())
     traj = ca.horzcat(x0, flow(x0=x0)["xf"])
@@ -207,19 +208,41 @@ def _setup(design, orbits, collision_fraction):
     return sim, equilibrium, t
 
 
-def _x0s(design, equilibrium, sim, initials):
-    """Initial states: the tether's, and the charges at the targets of the first command."""
+def _x0s(design, equilibrium, sim, initials, command=None):
+    """Initial states: the tether's, and the charges at the targets of the first command (``command(x)``: the
+    held voltages of a sampled law at the state x, the gain's by default)."""
     from ..tether.nonlinear.kinematics import initial_state
 
     out = []
     for initial in initials:
         x0 = initial_state(design.formation, initial, equilibrium)
         volts = np.zeros(2)
-        if "law" in sim:
+        if command is not None:
+            volts = command(np.concatenate([x0, np.zeros(2)]))
+        elif "law" in sim:
             product, length = np.asarray(sim["law"](np.concatenate([x0, np.zeros(2)]))).ravel()
             volts = _held_voltages(sim["spheres"], product, length, None)
         out.append(np.concatenate([x0, np.asarray(sim["targets"](x0, volts)).ravel()]))
     return np.array(out)
+
+
+def product_limits(spheres, length, q_scale, charge_bound=None):
+    """The range [lowest, highest] of the product Q/|Q_ref| two craft make with their potentials within the limit.
+
+    The potentials V = S q of the two spheres at separation ``length`` (S the elastance); the most attracting
+    product is that of V = (V_max, -V_max), the most repelling that of V = (V_max, V_max), each charge vector
+    S^-1 V; ``charge_bound`` (q_max^2/|Q_ref|) bounds both further.
+    """
+    r1, r2, v_max, k_c = spheres
+    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
+    lowest, highest = -np.inf, np.inf
+    if v_max is not None:
+        q_att = np.linalg.solve(s, [v_max, -v_max])
+        q_rep = np.linalg.solve(s, [v_max, v_max])
+        lowest, highest = q_att[0] * q_att[1] / q_scale, q_rep[0] * q_rep[1] / q_scale
+    if charge_bound is not None:
+        lowest, highest = max(lowest, -charge_bound), min(highest, charge_bound)
+    return lowest, highest
 
 
 def _held_voltages(spheres, product, length, allocator):
@@ -265,14 +288,45 @@ def _history(design, t, states, post, collision_fraction, hold):
     return history.replace(signals=signals, input_names=history.input_names + tuple(SIGNALS))
 
 
+def _mpc_voltages(design, equilibrium, sim):
+    """A factory of the model predictive law's held voltages: each call makes one OSQP problem (`MPCPolicy`),
+    then ``voltages(x, allocator)`` bounds its product by the potentials at the measured separation
+    (`product_limits`) and the charge bound, plans, and sets the potentials of that product."""
+    from ..tether.laws.command import measured_state
+    from ..tether.laws.mpc import MPCPolicy
+
+    formation = design.formation
+    q_scale = abs(formation.reference_charge_product)
+    q_eq = equilibrium.charge_product / q_scale
+    bound = design.charge_bound_nd
+
+    def factory():
+        policy = MPCPolicy(design.law, q_eq, bound)
+
+        def voltages(x, allocator=None):
+            hill = np.asarray(sim["hill"](x)).ravel()
+            length = hill[0] * formation.separation
+            policy.limit(*product_limits(sim["spheres"], length, q_scale, bound))
+            product = policy.command(measured_state(hill)) * q_scale
+            return _held_voltages(sim["spheres"], product, length, allocator)
+
+        return voltages
+
+    return factory
+
+
 def _runs(design, initials, orbits, collision_fraction, threads=2):
     """The histories (or SimulationErrors) of the loop from several initial states."""
     from ..core.integrate import evaluate_batch
 
     sim, equilibrium, t = _setup(design, orbits, collision_fraction)
-    x0s = _x0s(design, equilibrium, sim, initials)
     tau = sim["tau"]
     out = []
+    mpc = design.law if design.law.name == "mpc" else None
+    first = None
+    if mpc is not None:
+        first = _mpc_voltages(design, equilibrium, sim)
+    x0s = _x0s(design, equilibrium, sim, initials, None if first is None else first())
     if "loop" in sim:
         w = design.formation.orbit_rate
         control = np.arange(0.0, tau[-1] + 1e-12, design.simulation.control_period * w)
@@ -283,8 +337,11 @@ def _runs(design, initials, orbits, collision_fraction, threads=2):
             from ..core.allocation import ChargeAllocator
 
             allocators = {j: ChargeAllocator(2, None, v_max=v_max) for j in range(x0s.shape[0])}
+        planner = None if first is None else first()
 
         def controller(k, t_k, xs, runs):
+            if planner is not None:
+                return np.column_stack([planner(xs[:, col], allocators.get(j)) for col, j in enumerate(runs)])
             laws = np.asarray(sim["law"].map(xs.shape[1])(xs)).reshape(2, -1)
             return np.column_stack([_held_voltages(sim["spheres"], laws[0, col], laws[1, col], allocators.get(j))
                                     for col, j in enumerate(runs)])

@@ -51,15 +51,16 @@ def two_craft_from_dict(data: dict, path: Path) -> TetherDesign:
                                          design.simulation, tether_file.MAX_CONTROL_STEPS)
     actuator = actuator_from_table(top.table("actuator", ACTUATOR_KEYS), design.formation)
     req = design.requirements
-    # the Monte Carlo and the actuator loop fly the fixed-gain laws alone: refused rather than flown as another law
+    # the Monte Carlo flies the fixed-gain laws alone, the actuator loop those and the model predictive law:
+    # refused rather than flown as another law
     special = ("law = \"mpc\"" if design.law.name == "mpc" else
                "[libration]" if design.libration is not None else None)
     if special is not None:
         for section, value in (("uncertainty", uncertainty), ("actuator", actuator)):
-            if value is not None:
+            if value is not None and not (section == "actuator" and design.law.name == "mpc"):
                 raise DesignFileError(section, f"{special} cannot be combined with [{section}] yet: the "
                                                f"{'Monte Carlo' if section == 'uncertainty' else 'actuator loop'} "
-                                               "flies the fixed-gain laws alone")
+                                               "flies the fixed-gain laws only")
     if actuator is None and req.max_abs_voltage_kV is not None:
         raise DesignFileError("requirements.max_abs_voltage_kV", "needs an [actuator] section (the craft's spheres)")
     if req.min_lag_margin is not None and (actuator is None or actuator.charging_time_constant_s is None):

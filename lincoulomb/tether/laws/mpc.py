@@ -233,7 +233,8 @@ class MPCPolicy:
         self._solver = osqp.OSQP()
         self._solver.setup(sparse.triu(hess, format="csc"), cost, self._a, self._l.copy(), self._u.copy(),
                            **OSQP_SETTINGS)
-        self._u0 = nz * n
+        self._u0 = nz * n                                 # u_0 among the variables
+        self._input_rows = slice(nz * n, nz * n + n)      # the input box among the constraints
         # the unconstrained rollout: u_k = rows of -K (A - B K)^k z_0, boxed states of (A - B K)^(k+1) z_0
         k_d = np.asarray(law.gain)[None, :]
         closed = a_d - b_d @ k_d
@@ -246,6 +247,15 @@ class MPCPolicy:
     def _clip(self, u: float) -> float:
         lo, hi = self._u_limits
         return float(min(max(u, lo), hi))
+
+    def limit(self, lowest: float, highest: float) -> None:
+        """Bound the product Q/|Q_ref| to [lowest, highest] from now on (over the whole horizon): the voltage limit
+        of real spheres, whose largest product changes with the separation."""
+        lo, hi = float(lowest) - self.q_eq, float(highest) - self.q_eq
+        if lo > hi:
+            raise ParameterError("bound", f"the product bounds are empty: [{lowest!r}, {highest!r}]")
+        self._u_limits = (lo, hi)
+        self._l[self._input_rows], self._u[self._input_rows] = lo, hi
 
     def deviation(self, z0: np.ndarray) -> float:
         """u_0 = dQ/|Q_ref| from the measured canonical state ``z0`` (4,)."""
