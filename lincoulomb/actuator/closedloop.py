@@ -49,7 +49,7 @@ import numpy as np
 from ..core.errors import ParameterError, SimulationError
 from ..core.fmt import brief, num
 from ..core.history import TimeHistory
-from ..tether.laws.command import charge_command
+from ..tether.laws.command import charge_command, measured_state
 from .elastance import craft_elastance, two_sphere_charges, two_sphere_voltages
 
 if TYPE_CHECKING:
@@ -292,7 +292,6 @@ def _mpc_voltages(design, equilibrium, sim):
     """A factory of the model predictive law's held voltages: each call makes one OSQP problem (`MPCPolicy`),
     then ``voltages(x, allocator)`` bounds its product by the potentials at the measured separation
     (`product_limits`) and the charge bound, plans, and sets the potentials of that product."""
-    from ..tether.laws.command import measured_state
     from ..tether.laws.mpc import MPCPolicy
 
     formation = design.formation

@@ -54,6 +54,7 @@ from ..core.designfile import context
 from ..core.errors import DesignFileError
 from ..core.text import show
 from .formation import TwoCraftFormation, orbit_rate_from_radius
+from .manoeuvre import REFERENCES, Manoeuvre
 from .laws.pd import PDLaw
 from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
 
@@ -308,8 +309,6 @@ def _manoeuvre(t):
     """The `Manoeuvre` of a ``[manoeuvre]`` table (None without one); checked against the design later."""
     if t is None:
         return None
-    from .manoeuvre import REFERENCES, Manoeuvre
-
     values = {"target_separation_m": t.number("target_separation_m", required=True, positive=True, maximum=1e9),
               "duration_orbits": t.number("duration_orbits", required=True, positive=True, maximum=100.0)}
     for key, bounds in (("control_period_s", {"positive": True, "maximum": 1e9}),
