@@ -17,12 +17,12 @@ LAYERS = (
     ("core",),
     ("lti",),
     ("tether", "barycenter", "invariant"),
-    ("actuator", "robust", "trio"),
+    ("actuator", "robust", "trio", "flight"),
     ("design",),
     ("report",),
     ("cli",),
 )
-CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter")
+CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter", "flight")
 SHELLS = ("report", "cli")
 #: Libraries worth a function-level import: loading them costs a noticeable time.
 HEAVY = ("numpy", "control", "matplotlib", "sympy", "osqp", "casadi", "scipy", "dask", "distributed", "Basilisk", "mypy",

@@ -29,7 +29,8 @@ import tempfile
 from typing import Any
 
 from ..core.version import __version__
-from .law import STATE_NAMES, STATE_UNITS, FlightLaw
+from ..tether.laws.command import charge_command, measured_state
+from .law import STATE_NAMES, STATE_UNITS, FlightLaw, flight_law, hill_of, mpc_policy, python_steps
 
 __all__ = ["FLAGS", "OSQP_FLAGS", "identifier", "export_files", "law_functions", "readme_states"]
 
@@ -60,8 +61,6 @@ def law_functions(law: FlightLaw, prefix: str) -> list[Any]:
     """The CasADi Functions of the law: ``<p>_law`` (PD, LQR) or ``<p>_measure`` and ``<p>_hold`` (MPC)."""
     import casadi as ca
 
-    from ..tether.laws.command import charge_command, measured_state
-    from .law import hill_of
 
     state = ca.SX.sym("state", 6)
     hill = hill_of(law, [state[i] for i in range(6)])
@@ -69,14 +68,15 @@ def law_functions(law: FlightLaw, prefix: str) -> list[Any]:
 
     def held(c):
         if law.bound is None:
-            applied = c
+            applied, clipped = c, 0.0 * c
         else:
             unit = c / law.bound
             q1 = ca.fmin(ca.sqrt(ca.fabs(unit)), 1.0)
             applied = (q1 * ca.if_else(unit < 0, -q1, q1)) * law.bound
+            clipped = ca.fabs(unit) > 1.0
         product = applied * law.q_scale_C2
         q = ca.sqrt(ca.fabs(product))
-        return ca.vertcat(q * 1e6, ca.if_else(product < 0, -q, q) * 1e6, c * law.q_scale_C2, product)
+        return ca.vertcat(q * 1e6, ca.if_else(product < 0, -q, q) * 1e6, c * law.q_scale_C2, product, clipped)
 
     if law.law == "mpc":
         z = ca.vertcat(*measured_state(hill))
@@ -105,8 +105,6 @@ def _casadi_files(law: FlightLaw, prefix: str) -> dict[str, bytes]:
 
 def _mpc_data(law: FlightLaw) -> dict[str, Any]:
     """The MPC policy's matrices (built by `MPCPolicy` itself) and its OSQP solver."""
-    from .law import mpc_policy
-
     policy = mpc_policy(law)
     return {"policy": policy}
 
@@ -226,7 +224,7 @@ def _controller_fixed(prefix: str) -> str:
 int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *status)
 {{
     const double *arg[{prefix}_law_SZ_ARG];
-    double out[4];
+    double out[5];
     double *res[{prefix}_law_SZ_RES];
     double w[{prefix}_law_SZ_W + 1];
     arg[0] = state;
@@ -237,13 +235,13 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
     if (status) {{
         status->commanded_C2 = out[2];
         status->applied_C2 = out[3];
-        status->saturated = out[2] != out[3];
+        status->saturated = out[4] != 0.0;
         status->qp_solved = 0;
     }}
     if (!all_finite(state, 6)) {{
         return -1;
     }}
-    return out[2] != out[3] ? 1 : 0;
+    return out[4] != 0.0 ? 1 : 0;
 }}
 """
 
@@ -346,7 +344,7 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
 {{
     const double *arg[{prefix}_measure_SZ_ARG + {prefix}_hold_SZ_ARG];
     double *res[{prefix}_measure_SZ_RES + {prefix}_hold_SZ_RES];
-    double z[4], command, out[4];
+    double z[4], command, out[5];
     double w[{prefix}_measure_SZ_W + {prefix}_hold_SZ_W + 1];
     int code, solved;
     if (!all_finite(state, 6)) {{
@@ -372,10 +370,10 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
     if (status) {{
         status->commanded_C2 = out[2];
         status->applied_C2 = out[3];
-        status->saturated = out[2] != out[3];
+        status->saturated = out[4] != 0.0;
         status->qp_solved = solved;
     }}
-    return code ? code : (out[2] != out[3] ? 1 : 0);
+    return code ? code : (out[4] != 0.0 ? 1 : 0);
 }}
 """
 
@@ -482,7 +480,7 @@ allocation; one call per control step.
 
 {rows}
 
-print{" (to the QP's tolerance, 1e-9)" if law.mpc is not None else ""}
+print (lincoulomb's Python law; the compiled C agrees to {"the QP's tolerance, 1e-9" if law.mpc is not None else "1e-12 relative"})
 
 {printed}
 """
@@ -504,8 +502,6 @@ def export_files(design: Any, sha256: str, source: str) -> dict[str, bytes]:
     ParameterError
         For a design whose law has no export (`lincoulomb.flight.law.flight_law`).
     """
-    from .law import flight_law, python_steps
-
     law = flight_law(design)
     prefix = identifier(law.name)
     files = _casadi_files(law, prefix)

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..core.errors import ParameterError
+from ..tether.laws.command import charge_command, measured_state
 
 __all__ = ["STATE_NAMES", "STATE_UNITS", "FlightLaw", "flight_law", "hill_of", "python_step", "python_steps"]
 
@@ -147,7 +148,6 @@ def python_step(law: FlightLaw, state: Any, policy: Any = None) -> dict[str, Any
     import numpy as np
 
     from ..tether.formation import equal_magnitude_charges
-    from ..tether.laws.command import charge_command, measured_state
 
     hill = hill_of(law, [float(v) for v in state])
     if law.law == "mpc":
@@ -159,7 +159,8 @@ def python_step(law: FlightLaw, state: Any, policy: Any = None) -> dict[str, Any
     applied = _held(law, command)
     q1, q2 = equal_magnitude_charges(applied * law.q_scale_C2)
     return {"charges_uC": (q1 * 1e6, q2 * 1e6), "commanded_C2": command * law.q_scale_C2,
-            "applied_C2": applied * law.q_scale_C2, "saturated": applied != command}
+            "applied_C2": applied * law.q_scale_C2,
+            "saturated": law.bound is not None and abs(command / law.bound) > 1.0}
 
 
 def mpc_policy(law: FlightLaw) -> Any:

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from ..core.errors import ParameterError
 from ..core.integrate import COLLISION_FRACTION
 
 __all__ = ["flown_response"]
@@ -32,7 +33,6 @@ def flown_response(design: Any, step: Callable[[Any], dict[str, Any]], orbits: f
     """
     import numpy as np
 
-    from ..core.errors import ParameterError
     from ..tether.nonlinear.kinematics import initial_state
     from ..tether.nonlinear.simulate import _outcome, _response, _simulator
 
