@@ -19,13 +19,14 @@ from typing import TYPE_CHECKING, Any
 
 from ..actuator.designfile import BOUNDS as ACTUATOR_BOUNDS, KEYS as ACTUATOR_KEYS, actuator_from_table
 from ..core.designfile import Table
-from ..core.errors import DesignFileError
+from ..core.errors import DesignFileError, ParameterError
 from ..core.kind import DesignKind
 from ..core.verdict import Requirement, Verdict
 from ..robust.designfile import BOUNDS as UNCERTAINTY_BOUNDS, KEYS as UNCERTAINTY_KEYS, uncertainty_from_table
 from ..tether import designfile as tether_file
 from ..tether.params import TetherDesign
 from ..core.text import one_line
+from ..flight.law import flight_law
 from ..robust.analysis import RobustAnalysis
 
 if TYPE_CHECKING:
@@ -64,7 +65,13 @@ def two_craft_from_dict(data: dict, path: Path) -> TetherDesign:
         raise DesignFileError("requirements.max_abs_voltage_kV", "needs an [actuator] section (the craft's spheres)")
     if req.min_lag_margin is not None and (actuator is None or actuator.charging_time_constant_s is None):
         raise DesignFileError("requirements.min_lag_margin", "needs [actuator] charging_time_constant_s")
-    return dataclasses.replace(design, uncertainty=uncertainty, actuator=actuator)
+    design = dataclasses.replace(design, uncertainty=uncertainty, actuator=actuator)
+    if design.export_c:
+        try:
+            flight_law(design)
+        except ParameterError as exc:
+            raise DesignFileError("export.c", f"this design's law has no C export: {exc}") from None
+    return design
 
 
 class TwoCraftAnalysis(Verdict):
@@ -103,6 +110,16 @@ class TwoCraftAnalysis(Verdict):
         if (design.uncertainty is not None or design.simulation.control_period is not None
                 or any(getattr(req, key) is not None for key in ROBUST_REQUIREMENTS)):
             self.robust = RobustAnalysis(design)
+
+    @cached_property
+    def flight(self) -> dict[str, Any] | None:
+        """With ``[export] c = true``: the law's C export compiled and compared with the Python law
+        (`lincoulomb.flight.verify.flight_check`); None otherwise."""
+        if not self.design.export_c:
+            return None
+        from ..flight.verify import flight_check
+
+        return flight_check(self.design)
 
     def __repr__(self) -> str:
         return (f"<TwoCraftAnalysis {self.design.name!r}, computed: {', '.join(self.computed) or 'nothing yet'}>")
@@ -154,6 +171,8 @@ class TwoCraftAnalysis(Verdict):
             out["current_limit"] = actuator["current_limit"]
         if self.robust is not None and self.design.uncertainty is not None:
             out["robust"] = self.robust.to_dict()
+        if self.flight is not None:
+            out["flight_code"] = self.flight
         return out
 
 
@@ -171,6 +190,11 @@ def _sections(analysis: TwoCraftAnalysis, progress: Any) -> list:
 
         progress.step("robustness study")
         sections.append(robust_report.section(analysis.robust))
+    if analysis.flight is not None:
+        from ..flight import report as flight_report
+
+        progress.step("flight code")
+        sections.append(flight_report.section(analysis.flight))
     tether = analysis.tether
     sections.append(tether_report.comparison_section(analysis.design, tether.comparison, tether.missing))
     return sections
@@ -179,7 +203,7 @@ def _sections(analysis: TwoCraftAnalysis, progress: Any) -> list:
 def _steps(design: TetherDesign) -> int:
     from ..tether.report import steps
 
-    return steps(design) + (design.actuator is not None) + (design.uncertainty is not None)
+    return steps(design) + (design.actuator is not None) + (design.uncertainty is not None) + design.export_c
 
 
 #: The two-craft tether: the default kind, so the registry lists it last.

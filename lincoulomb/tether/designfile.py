@@ -27,6 +27,8 @@
     max_abs_uC = 1.47                 # bound on every craft's |q|
     [report]                          # optional
     alternatives = ["natarajan2006-optimum.toml"]   # compared in the report, relative to this file
+    [export]                          # optional
+    c = true                          # the report's flight-code section (lincoulomb.flight)
     [uncertainty]                     # optional: the Monte Carlo of `lincoulomb robust`
     samples = 1000                    # keys and distributions: lincoulomb.robust.designfile
     [libration]                       # optional: the separation modulation that damps theta
@@ -57,7 +59,7 @@ from .formation import TwoCraftFormation, orbit_rate_from_radius
 from .laws.pd import PDLaw
 from .params import INTEGRATORS, REFERENCE_CHARGES, InitialState, Requirements, SimulationSettings, TetherDesign
 
-__all__ = ["BOUNDS", "TOP_KEYS", "MAX_CONTROL_STEPS", "TEMPLATE", "tether_from_table", "alternatives"]
+__all__ = ["BOUNDS", "TOP_KEYS", "EXPORT_KEYS", "MAX_CONTROL_STEPS", "TEMPLATE", "tether_from_table", "alternatives"]
 
 #: Largest orbit radius of a design [m].
 MAX_ORBIT_RADIUS = 1e12
@@ -100,7 +102,9 @@ BOUNDS = {
 
 #: The tables of the tether itself (the two-craft design kind adds ``[uncertainty]`` and ``[actuator]``).
 TOP_KEYS = ("name", "formation", "control", "simulation", "requirements", "charge", "report", "libration",
-            "manoeuvre")
+            "manoeuvre", "export")
+#: The keys of ``[export]``: ``c = true`` gives the report a flight-code section (`lincoulomb.flight`).
+EXPORT_KEYS = ("c",)
 MANOEUVRE_KEYS = ("target_separation_m", "duration_orbits", "control_period_s", "horizon_orbits", "settle_orbits",
                   "reference", "max_abs_charge_uC", "weight_separation", "weight_separation_rate", "weight_angle",
                   "weight_angle_rate", "weight_charge", "weight_terminal")
@@ -327,6 +331,11 @@ def _manoeuvre(t):
         return Manoeuvre(**values)
 
 
+def _export_c(t):
+    """``[export] c``: whether the report states the design's C flight code (default false)."""
+    return False if t is None else t.boolean("c", default=False)
+
+
 def alternatives(t, path):
     """Design files named by ``[report] alternatives``: relative to the design file and inside its folder."""
     if t is None:
@@ -375,7 +384,7 @@ def tether_from_table(top, path):
     design = TetherDesign(name=name, formation=formation, law=law, initial=initial, simulation=settings,
                           requirements=requirements, max_abs_charge=bound,
                           alternatives=alternatives(top.table("report", ("alternatives",)), path), libration=libration,
-                          manoeuvre=manoeuvre)
+                          manoeuvre=manoeuvre, export_c=_export_c(top.table("export", EXPORT_KEYS)))
     if manoeuvre is not None:
         with context(manoeuvre_table, {key: key for key in MANOEUVRE_KEYS}):
             from .reconfigure import check_manoeuvre
@@ -473,6 +482,11 @@ max_settling_orbits = 1.5        # 2 % settling of dL and psi, linear model [orb
 
 # [report]
 # alternatives = ["other-design.toml"]   # designs compared in the report, relative to this file
+
+# [export]
+# c = true                       # the report gains a flight-code section: the law exported as C99
+#                                # (`lincoulomb export c`), compiled, and its measured agreement with the
+#                                # Python law; PD, LQR and MPC laws without [actuator] or [libration]
 
 # [actuator]                     # the craft hold voltages, not charges (check then reports voltages and the lag)
 # sphere_radii_m = [1.0, 1.0]    # per craft a sphere radius [m], or a list of radii (multi-sphere craft)

@@ -212,6 +212,8 @@ class TetherDesign:
     manoeuvre : lincoulomb.tether.manoeuvre.Manoeuvre, optional
         A reconfiguration to another separation (``[manoeuvre]``), flown by nonlinear MPC and by the
         law tracking a reference (`lincoulomb.tether.reconfigure`); None: none.
+    export_c : bool
+        ``[export] c = true``: the report states the law's C flight code (`lincoulomb.flight`).
     """
 
     name: str
@@ -226,6 +228,7 @@ class TetherDesign:
     actuator: ActuatorParams | None = None
     libration: LibrationLaw | None = None
     manoeuvre: Manoeuvre | None = None
+    export_c: bool = False
 
     def __post_init__(self):
         if self.max_abs_charge is not None:
