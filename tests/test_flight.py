@@ -184,3 +184,36 @@ def test_a_foreign_directory_is_refused(tmp_path, capsys):
     assert "not written by lincoulomb" in capsys.readouterr().err
     assert [p.name for p in tmp_path.iterdir()] == ["mine.c"]
     assert main(["export", "c", str(DESIGNS / "natarajan2006.toml")]) == 2
+
+
+def _with_export(tmp_path, name, extra="[export]\nc = true\n"):
+    text = (DESIGNS / f"{name}.toml").read_text()
+    path = tmp_path / f"{name}-export.toml"
+    path.write_text(text.replace(f'name = "{name}"', f'name = "{name}-export"') + "\n" + extra)
+    return path
+
+
+@needs_cc
+def test_the_report_gains_the_flight_code_section_only_when_asked(tmp_path):
+    from lincoulomb.design import read_design
+
+    loaded = read_design(_with_export(tmp_path, "natarajan2006-lqr"))
+    analysis = loaded.kind.analyze(loaded.design)
+    figures = analysis.metrics()["flight_code"]
+    assert figures["compiled"] and figures["states"] == 1000
+    assert figures["max_rel_error_charges"] < 1e-12 and figures["loop_max_rel_error_dL"] < 1e-9
+    from lincoulomb.flight.report import section
+
+    text = " ".join(str(b) for b in section(figures).blocks)
+    assert "natarajan2006_lqr_export_step" in text
+    plain = read_design(DESIGNS / "natarajan2006-lqr.toml")
+    assert plain.kind.analyze(plain.design).flight is None
+
+
+def test_export_c_on_a_law_without_an_export_is_a_design_file_error(tmp_path, capsys):
+    path = _with_export(tmp_path, "natarajan2006-libration")
+    assert main(["check", str(path)]) == 2
+    assert "export.c" in capsys.readouterr().err
+    bad = _with_export(tmp_path, "natarajan2006", "[export]\nc = 1\n")
+    assert main(["check", str(bad)]) == 2
+    assert "export.c" in capsys.readouterr().err

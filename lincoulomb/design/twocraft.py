@@ -26,7 +26,9 @@ from ..robust.designfile import BOUNDS as UNCERTAINTY_BOUNDS, KEYS as UNCERTAINT
 from ..tether import designfile as tether_file
 from ..tether.params import TetherDesign
 from ..core.text import one_line
+from ..flight import report as flight_report
 from ..flight.law import flight_law
+from ..flight.verify import flight_check
 from ..robust.analysis import RobustAnalysis
 
 if TYPE_CHECKING:
@@ -117,8 +119,6 @@ class TwoCraftAnalysis(Verdict):
         (`lincoulomb.flight.verify.flight_check`); None otherwise."""
         if not self.design.export_c:
             return None
-        from ..flight.verify import flight_check
-
         return flight_check(self.design)
 
     def __repr__(self) -> str:
@@ -191,8 +191,6 @@ def _sections(analysis: TwoCraftAnalysis, progress: Any) -> list:
         progress.step("robustness study")
         sections.append(robust_report.section(analysis.robust))
     if analysis.flight is not None:
-        from ..flight import report as flight_report
-
         progress.step("flight code")
         sections.append(flight_report.section(analysis.flight))
     tether = analysis.tether
