@@ -169,10 +169,15 @@ def test_cli_writes_the_files_and_the_header_constants_equal_metrics_json(tmp_pa
 
 
 @pytest.mark.parametrize("name, word", [("trio-geo", "three-craft"), ("hogan2010-circular-held", "two-craft laws"),
-                                        ("natarajan2006-voltage", "[actuator]"),
+                                        ("unequal-spheres", "equal radii"),
                                         ("natarajan2006-libration", "[libration]")])
 def test_a_design_without_an_export_exits_2_naming_why(tmp_path, capsys, name, word):
-    assert main(["export", "c", str(DESIGNS / f"{name}.toml"), "--out", str(tmp_path / "x")]) == 2
+    path = DESIGNS / f"{name}.toml"
+    if name == "unequal-spheres":
+        path = tmp_path / "unequal.toml"
+        path.write_text((DESIGNS / "natarajan2006-voltage.toml").read_text().replace(
+            "sphere_radii_m = [1.0, 1.0]", "sphere_radii_m = [1.0, 0.8]"))
+    assert main(["export", "c", str(path), "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err
     assert word in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
@@ -217,3 +222,36 @@ def test_export_c_on_a_law_without_an_export_is_a_design_file_error(tmp_path, ca
     bad = _with_export(tmp_path, "natarajan2006", "[export]\nc = 1\n")
     assert main(["check", str(bad)]) == 2
     assert "export.c" in capsys.readouterr().err
+
+
+@needs_cc
+def test_the_voltage_allocation_equals_the_actuator_loops(tmp_path_factory):
+    design, built = _built(tmp_path_factory, "natarajan2006-voltage")
+    law, c = flight_law(design), CompiledLaw(built)
+    clipped = 0
+    states = _random_states(design) * np.array([5.0, 1.0, 1.0, 5000.0, 1.0, 1.0])   # δL ±10 m, δL' ±10 L_ref Ω
+    for state in states:                              # commands within and beyond the 30 kV limit
+        p, q = python_step(law, state), c.step(state)
+        assert q["charges_uC"] == pytest.approx(p["charges_uC"], rel=1e-12)
+        assert q["voltages_kV"] == pytest.approx(p["voltages_kV"], rel=1e-12)
+        assert q["saturated"] == p["saturated"]
+        clipped += p["saturated"]
+        assert max(abs(v) for v in q["voltages_kV"]) <= 30.0 * (1 + 1e-15)
+    assert 100 < clipped < 900
+    assert run_harness(built, _random_states(design, 20)).shape == (20, 4)     # charges, then voltages
+
+
+@needs_cc
+def test_the_compiled_voltages_fly_the_actuator_loop_like_python(tmp_path_factory):
+    from lincoulomb.actuator.closedloop import actuator_response
+    from lincoulomb.flight.loop import flown_actuator_response
+
+    design, built = _built(tmp_path_factory, "natarajan2006-voltage", 60.0)
+    # the stiff charging lag amplifies round-off to the integrator's tolerance: at the design's rel_tol = 1e-10
+    # a one-ulp change of the voltages alone moves δL by 2.5e-9, so both runs integrate at 1e-12
+    design = dataclasses.replace(design, simulation=dataclasses.replace(design.simulation, rel_tol=1e-12,
+                                                                        abs_tol=1e-14))
+    python = actuator_response(design)
+    flown = flown_actuator_response(design, CompiledLaw(built).step)
+    reference = python.signals["dL"]
+    assert np.max(np.abs(flown.signals["dL"] - reference)) < 1e-9 * np.max(np.abs(reference))

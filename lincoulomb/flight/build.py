@@ -82,7 +82,7 @@ def compile_export(folder: str | os.PathLike[str], cc: str | None = None) -> Bui
 
 class _Status(ctypes.Structure):
     _fields_ = [("commanded_C2", ctypes.c_double), ("applied_C2", ctypes.c_double), ("saturated", ctypes.c_int),
-                ("qp_solved", ctypes.c_int)]
+                ("qp_solved", ctypes.c_int), ("voltages_kV", ctypes.c_double * 2)]
 
 
 class CompiledLaw:
@@ -115,7 +115,8 @@ class CompiledLaw:
         code = self._step(self._state, self._charges, ctypes.byref(self._status))
         return {"charges_uC": (self._charges[0], self._charges[1]), "commanded_C2": self._status.commanded_C2,
                 "applied_C2": self._status.applied_C2, "saturated": bool(self._status.saturated),
-                "qp_solved": bool(self._status.qp_solved), "code": int(code)}
+                "qp_solved": bool(self._status.qp_solved), "code": int(code),
+                "voltages_kV": (self._status.voltages_kV[0], self._status.voltages_kV[1])}
 
     def steps(self, states: Any) -> Any:
         """The charges (n, 2) [μC] of the rows of ``states`` (n, 6), in order."""

@@ -23,6 +23,7 @@ The C has no dynamic allocation and no global mutable state but OSQP's solver wo
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import tempfile
@@ -30,7 +31,7 @@ from typing import Any
 
 from ..core.version import __version__
 from ..tether.laws.command import charge_command, measured_state
-from .law import STATE_NAMES, STATE_UNITS, FlightLaw, flight_law, hill_of, mpc_policy, python_steps
+from .law import STATE_NAMES, STATE_UNITS, FlightLaw, flight_law, hill_of, mpc_policy, python_step, python_steps
 
 __all__ = ["FLAGS", "OSQP_FLAGS", "identifier", "export_files", "law_functions", "readme_states"]
 
@@ -76,8 +77,29 @@ def law_functions(law: FlightLaw, prefix: str) -> list[Any]:
             clipped = ca.fabs(unit) > 1.0
         product = applied * law.q_scale_C2
         q = ca.sqrt(ca.fabs(product))
-        return ca.vertcat(q * 1e6, ca.if_else(product < 0, -q, q) * 1e6, c * law.q_scale_C2, product, clipped)
+        return ca.vertcat(q * 1e6, ca.if_else(product < 0, -q, q) * 1e6, c * law.q_scale_C2, product, clipped,
+                          0.0 * c, 0.0 * c)
 
+    def voltages(c):
+        # lincoulomb.actuator.closedloop._held_voltages, closed form for equal spheres, as CasADi expressions
+        r1, r2, v_max, k_c = law.spheres
+        product = c * math.sqrt(law.q_scale_C2) ** 2    # the actuator loop's product, Q_c scale^2
+        length = hill[0] * law.separation_m
+        s = ((k_c * (1.0 / r1), k_c * (1.0 / length)), (k_c * (1.0 / length), k_c * (1.0 / r2)))
+        root = ca.sqrt(ca.fabs(product))
+        if v_max is None:
+            q1, clipped = root, 0.0 * c
+        else:
+            sigma = ca.if_else(product < 0, -1.0, 1.0)
+            limit = ca.fmin(v_max / ca.fabs(s[0][0] + sigma * s[0][1]), v_max / ca.fabs(s[1][0] + sigma * s[1][1]))
+            q1, clipped = ca.fmin(root, limit), root > limit
+        q2 = ca.if_else(product < 0, -q1, q1)
+        v1, v2 = s[0][0] * q1 + s[0][1] * q2, s[1][0] * q1 + s[1][1] * q2
+        return ca.vertcat(q1 * 1e6, q2 * 1e6, product, q1 * q2, clipped, v1 / 1e3, v2 / 1e3)
+
+    if law.spheres is not None:
+        return [ca.Function(f"{prefix}_law", [state], [voltages(charge_command(law.gain, law.q_eq, hill))],
+                            ["state"], ["out"])]
     if law.law == "mpc":
         z = ca.vertcat(*measured_state(hill))
         return [ca.Function(f"{prefix}_measure", [state], [z], ["state"], ["z"]),
@@ -160,7 +182,10 @@ def _header(law: FlightLaw, prefix: str, sha256: str, source: str) -> str:
         f" *   int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *status);",
         " * The measured state, SI units, the columns of `lincoulomb simulate`'s CSV:",
         states,
-        " * The output: the craft charges q1, q2 [uC] (equal magnitudes, Natarajan & Schaub Eqs. 21-22).",
+        " * The output: the craft charges q1, q2 [uC] (equal magnitudes, Natarajan & Schaub Eqs. 21-22)"
+        + (";\n * with the [actuator] spheres also status->voltages_kV, the potentials that hold them at the measured"
+           "\n * separation within the voltage limit (lincoulomb.actuator.closedloop, sampled control)."
+           if law.spheres is not None else "."),
         f" * Charge bound: {bound}.",
         " * Returns 0, 1 when the charge bound clipped the command"
         + (", 2 when the MPC's QP did not reach its tolerance (its best iterate, clipped, is applied)"
@@ -182,7 +207,13 @@ def _header(law: FlightLaw, prefix: str, sha256: str, source: str) -> str:
         f"#define {prefix.upper()}_GAIN_X_RATE {_r(law.gain[3])}",
         f"#define {prefix.upper()}_MAX_ABS_CHARGE_C "
         + ("0.0 /* no bound */" if law.max_abs_charge_C is None else _r(law.max_abs_charge_C)),
+        f"#define {prefix.upper()}_HAS_ACTUATOR {0 if law.spheres is None else 1}",
     ]
+    if law.spheres is not None:
+        r1, r2, v_max, k_c = law.spheres
+        lines += [f"#define {prefix.upper()}_SPHERE_RADIUS_1_M {_r(r1)}", f"#define {prefix.upper()}_SPHERE_RADIUS_2_M {_r(r2)}",
+                  f"#define {prefix.upper()}_MAX_ABS_VOLTAGE_V " + ("0.0 /* no limit */" if v_max is None else _r(v_max)),
+                  f"#define {prefix.upper()}_COULOMB_CONSTANT {_r(k_c)}"]
     if law.mpc is not None:
         lines += [f"#define {prefix.upper()}_CONTROL_PERIOD_S {_r(law.mpc.period_nd / law.orbit_rate_rad_s)}",
                   f"#define {prefix.upper()}_HORIZON_STEPS {law.mpc.horizon}"]
@@ -194,6 +225,7 @@ def _header(law: FlightLaw, prefix: str, sha256: str, source: str) -> str:
         "    double applied_C2;    /* the product the charges make (clipped to the bound) [C^2] */",
         "    int saturated;        /* the bound clipped the command */",
         "    int qp_solved;        /* MPC: OSQP was called this step (a bound would bind) */",
+        "    double voltages_kV[2]; /* with an [actuator] section: the craft potentials to set [kV] (else 0) */",
         "} " + prefix + "_status;",
         "",
         f"int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *status);",
@@ -224,7 +256,7 @@ def _controller_fixed(prefix: str) -> str:
 int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *status)
 {{
     const double *arg[{prefix}_law_SZ_ARG];
-    double out[5];
+    double out[7];
     double *res[{prefix}_law_SZ_RES];
     double w[{prefix}_law_SZ_W + 1];
     arg[0] = state;
@@ -237,6 +269,8 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
         status->applied_C2 = out[3];
         status->saturated = out[4] != 0.0;
         status->qp_solved = 0;
+        status->voltages_kV[0] = out[5];
+        status->voltages_kV[1] = out[6];
     }}
     if (!all_finite(state, 6)) {{
         return -1;
@@ -344,7 +378,7 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
 {{
     const double *arg[{prefix}_measure_SZ_ARG + {prefix}_hold_SZ_ARG];
     double *res[{prefix}_measure_SZ_RES + {prefix}_hold_SZ_RES];
-    double z[4], command, out[5];
+    double z[4], command, out[7];
     double w[{prefix}_measure_SZ_W + {prefix}_hold_SZ_W + 1];
     int code, solved;
     if (!all_finite(state, 6)) {{
@@ -354,6 +388,7 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
             status->commanded_C2 = status->applied_C2 = charges_uC[0];
             status->saturated = 0;
             status->qp_solved = 0;
+            status->voltages_kV[0] = status->voltages_kV[1] = charges_uC[0];
         }}
         return -1;
     }}
@@ -372,6 +407,8 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
         status->applied_C2 = out[3];
         status->saturated = out[4] != 0.0;
         status->qp_solved = solved;
+        status->voltages_kV[0] = out[5];
+        status->voltages_kV[1] = out[6];
     }}
     return code ? code : (out[4] != 0.0 ? 1 : 0);
 }}
@@ -391,7 +428,11 @@ int main(void)
     {prefix}_status status;
     while (scanf("%lf %lf %lf %lf %lf %lf", &s[0], &s[1], &s[2], &s[3], &s[4], &s[5]) == 6) {{
         (void){prefix}_step(s, q, &status);
+#if {prefix.upper()}_HAS_ACTUATOR
+        printf("%.17g %.17g %.17g %.17g\\n", q[0], q[1], status.voltages_kV[0], status.voltages_kV[1]);
+#else
         printf("%.17g %.17g\\n", q[0], q[1]);
+#endif
     }}
     return 0;
 }}
@@ -444,7 +485,7 @@ def readme_states(law: FlightLaw) -> list[tuple[float, ...]]:
 
 def _readme(law: FlightLaw, prefix: str, sha256: str, source: str, expected: list[tuple]) -> str:
     rows = "\n".join(f"    {' '.join(repr(float(v)) for v in state)}" for state, _ in expected)
-    printed = "\n".join(f"    {q[0]:.17g} {q[1]:.17g}" for _, q in expected)
+    printed = "\n".join("    " + " ".join(f"{v:.17g}" for v in q) for _, q in expected)
     mpc = ""
     if law.mpc is not None:
         mpc = ("\nThe MPC's QP is OSQP's embedded solver (`osqp.OSQP.codegen`, vector parameters): its sources "
@@ -476,7 +517,7 @@ allocation; one call per control step.
 {mpc}
 ## Check
 
-`./harness < states.txt` prints one line `q1 q2` [μC] per line of six numbers. These states
+`./harness < states.txt` prints one line `q1 q2` [μC]{" `V1 V2` [kV]" if law.spheres is not None else ""} per line of six numbers. These states
 
 {rows}
 
@@ -520,6 +561,10 @@ def export_files(design: Any, sha256: str, source: str) -> dict[str, bytes]:
     files["Makefile"] = _makefile(prefix, osqp_sources).encode()
     files["CMakeLists.txt"] = _cmake(prefix, osqp_sources).encode()
     states = readme_states(law)
-    expected = list(zip(states, python_steps(law, states)))
+    if law.spheres is not None:
+        expected = [(state, python_step(law, state)["charges_uC"] + python_step(law, state)["voltages_kV"])
+                    for state in states]
+    else:
+        expected = list(zip(states, python_steps(law, states)))
     files["README.md"] = _readme(law, prefix, sha256, source, expected).encode()
     return dict(sorted(files.items()))

@@ -61,6 +61,9 @@ class FlightLaw:
         q_max²/\\|Q_ref\\|, the largest \\|Q\\|/\\|Q_ref\\| two bounded craft make.
     mpc : MPCLaw or None
         The model predictive law (``law == "mpc"``).
+    spheres : tuple or None
+        With an ``[actuator]`` section: (R_1 [m], R_2 [m], V_max [V] or None, k_c), the single equal
+        spheres whose potentials the flight computer sets (`lincoulomb.actuator.closedloop`).
     """
 
     name: str
@@ -74,6 +77,7 @@ class FlightLaw:
     max_abs_charge_C: float | None
     bound: float | None
     mpc: Any = None
+    spheres: tuple | None = None
 
     @property
     def reference_charges_C(self) -> tuple[float, float]:
@@ -98,10 +102,21 @@ def flight_law(design: Any) -> FlightLaw:
     name = getattr(law, "name", None)
     if name not in ("pd", "lqr", "mpc"):
         raise ParameterError("control.law", f"the {name!r} law has no C export (PD, LQR and MPC have)")
-    if getattr(design, "actuator", None) is not None:
-        raise ParameterError("[actuator]", "the C export does not include the voltage allocation of an [actuator] "
-                                           "section yet (the craft voltages at the measured geometry); export the "
-                                           "design without it for the charge law")
+    actuator = getattr(design, "actuator", None)
+    spheres = None
+    if actuator is not None:
+        if name == "mpc":
+            raise ParameterError("[actuator]", "an MPC law with an [actuator] section has no C export")
+        if not actuator.single_spheres or actuator.sphere_radii_m[0][0] != actuator.sphere_radii_m[1][0]:
+            raise ParameterError("actuator.sphere_radii_m", "the C export allocates voltages in closed form, for "
+                                                            "one sphere per craft of equal radii (other craft need "
+                                                            "the OSQP allocator, not exported yet)")
+        if design.max_abs_charge is not None:
+            raise ParameterError("charge.max_abs_uC", "with an [actuator] section the voltage limit bounds the "
+                                                      "craft; a [charge] bound as well has no C export")
+        spheres = (float(actuator.sphere_radii_m[0][0]), float(actuator.sphere_radii_m[1][0]),
+                   None if actuator.max_abs_voltage_V is None else float(actuator.max_abs_voltage_V),
+                   float(design.formation.coulomb_constant))
     libration = getattr(design, "libration", None)
     if libration is not None and libration.active:
         raise ParameterError("[libration]", "the separation modulation of [libration] has no C export yet")
@@ -119,7 +134,8 @@ def flight_law(design: Any) -> FlightLaw:
         orbit_rate_rad_s=float(formation.orbit_rate), q_ref_C2=float(formation.reference_charge_product),
         q_scale_C2=float(q_scale), q_eq=float(equilibrium.charge_product / q_scale),
         gain=tuple(float(k) for k in law.gain_nd), max_abs_charge_C=None if q_max is None else float(q_max),
-        bound=None if q_max is None else float(q_max**2 / q_scale), mpc=law if name == "mpc" else None)
+        bound=None if q_max is None else float(q_max**2 / q_scale), mpc=law if name == "mpc" else None,
+        spheres=spheres)
 
 
 def hill_of(law: FlightLaw, state: Any) -> tuple:
@@ -156,11 +172,35 @@ def python_step(law: FlightLaw, state: Any, policy: Any = None) -> dict[str, Any
         command = float(policy.command(np.asarray(measured_state(hill))))
     else:
         command = float(charge_command(law.gain, law.q_eq, hill))
+    if law.spheres is not None:
+        return _voltage_step(law, hill, command)
     applied = _held(law, command)
     q1, q2 = equal_magnitude_charges(applied * law.q_scale_C2)
     return {"charges_uC": (q1 * 1e6, q2 * 1e6), "commanded_C2": command * law.q_scale_C2,
             "applied_C2": applied * law.q_scale_C2,
             "saturated": law.bound is not None and abs(command / law.bound) > 1.0}
+
+
+def _voltage_step(law: FlightLaw, hill: tuple, command: float) -> dict[str, Any]:
+    """The sampled actuator loop's allocation (`lincoulomb.actuator.closedloop._held_voltages`): the charges
+    of the commanded product within the voltage limit at the measured separation, and their potentials."""
+    import numpy as np
+
+    from ..actuator.closedloop import _held_voltages
+    from ..core.allocation import two_craft_charges, two_craft_charges_voltage_bounded
+
+    product = command * math.sqrt(law.q_scale_C2) ** 2      # as the actuator loop forms it
+    length = hill[0] * law.separation_m
+    r1, r2, v_max, k_c = law.spheres
+    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
+    if v_max is None:
+        q = np.array(two_craft_charges(product), dtype=float)
+    else:
+        q = np.array(two_craft_charges_voltage_bounded(product, s, v_max), dtype=float)
+    volts = _held_voltages(law.spheres, product, length, None)
+    return {"charges_uC": (float(q[0]) * 1e6, float(q[1]) * 1e6), "voltages_kV": tuple(float(v) / 1e3 for v in volts),
+            "commanded_C2": product, "applied_C2": float(q[0] * q[1]),
+            "saturated": bool(v_max is not None and q[0] < np.sqrt(abs(product)))}
 
 
 def mpc_policy(law: FlightLaw) -> Any:

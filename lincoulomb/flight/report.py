@@ -33,6 +33,8 @@ def section(check: dict[str, Any]) -> Section:
              num(check["max_rel_error_charges"], ".2g")),
             ("largest difference of the held product, relative to |Q_ref|",
              num(check["max_error_product_rel_q_ref"], ".2g"))]
+    if "max_rel_error_voltages" in check:
+        rows.append(("largest relative difference of the craft voltages", num(check["max_rel_error_voltages"], ".2g")))
     if "qp_steps" in check:
         rows.append(("steps that called OSQP (a bound would bind)", f"{check['qp_steps']}"))
     if "loop_max_rel_error_dL" in check:

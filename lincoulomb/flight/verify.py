@@ -44,8 +44,9 @@ def flight_check(design: Any, sha256: str = "0" * 64, source: str = "design.toml
     compiler or the C did not compile), ``states``, ``max_rel_error_charges`` (largest relative
     difference of the charges from the Python law's), ``max_error_product_rel_q_ref`` (of the held
     product, relative to \\|Q_ref\\|), ``qp_steps`` (MPC: steps that called OSQP), ``loop_period_s``,
-    ``loop_max_rel_error_dL`` (closed-loop δL against the Python law's, relative to its largest
-    \\|δL\\|) and ``size_bytes`` (``size``: text, data, bss of the objects).
+    ``max_rel_error_voltages`` (with ``[actuator]``), ``loop_max_rel_error_dL`` (closed-loop δL
+    against the Python law's, relative to its largest \\|δL\\|; with ``[actuator]`` the sampled actuator
+    loop) and ``size_bytes`` (``size``: text, data, bss of the objects).
     """
     import numpy as np
 
@@ -68,26 +69,38 @@ def flight_check(design: Any, sha256: str = "0" * 64, source: str = "design.toml
         states = random_states(design, count)
         policy = mpc_policy(law) if law.mpc is not None else None
         compiled = CompiledLaw(built)
-        charge_err, product_err, solved = 0.0, 0.0, 0
+        charge_err, product_err, voltage_err, solved = 0.0, 0.0, 0.0, 0
         for state in states:
             p, c = python_step(law, state, policy), compiled.step(state)
             charge_err = max(charge_err, float(np.max(np.abs(np.subtract(c["charges_uC"], p["charges_uC"]))
                                                       / np.abs(p["charges_uC"]))))
+            if "voltages_kV" in p:
+                voltage_err = max(voltage_err, float(np.max(np.abs(np.subtract(c["voltages_kV"], p["voltages_kV"]))
+                                                            / np.abs(p["voltages_kV"]))))
             product_err = max(product_err, abs(c["applied_C2"] - p["applied_C2"]) / law.q_scale_C2)
             solved += c["qp_solved"]
         out.update(states=count, max_rel_error_charges=charge_err, max_error_product_rel_q_ref=product_err)
         if law.mpc is not None:
             out["qp_steps"] = solved
+        if law.spheres is not None:
+            out["max_rel_error_voltages"] = voltage_err
         if loop:
             flown_design = design
             if design.simulation.control_period is None:
                 flown_design = dataclasses.replace(design, simulation=dataclasses.replace(
                     design.simulation, control_period=DEFAULT_LOOP_PERIOD_S))
-            from ..tether.nonlinear.simulate import nonlinear_response
-            from .loop import flown_response
+            if law.spheres is not None:
+                from ..actuator.closedloop import actuator_response
+                from .loop import flown_actuator_response
 
-            python = nonlinear_response(flown_design).signals["dL"]
-            flown = flown_response(flown_design, CompiledLaw(built).step).signals["dL"]
+                python = actuator_response(flown_design).signals["dL"]
+                flown = flown_actuator_response(flown_design, CompiledLaw(built).step).signals["dL"]
+            else:
+                from ..tether.nonlinear.simulate import nonlinear_response
+                from .loop import flown_response
+
+                python = nonlinear_response(flown_design).signals["dL"]
+                flown = flown_response(flown_design, CompiledLaw(built).step).signals["dL"]
             out.update(loop_period_s=float(flown_design.simulation.control_period),
                        loop_max_rel_error_dL=float(np.max(np.abs(flown - python)) / np.max(np.abs(python))))
         out["size_bytes"] = static_size(built)
