@@ -191,6 +191,7 @@ def _voltage_step(law: FlightLaw, hill: tuple, command: float) -> dict[str, Any]
 
     product = command * math.sqrt(law.q_scale_C2) ** 2      # as the actuator loop forms it
     length = hill[0] * law.separation_m
+    assert law.spheres is not None
     r1, r2, v_max, k_c = law.spheres
     s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
     if v_max is None:
