@@ -26,7 +26,8 @@ from lincoulomb.flight.law import flight_law, mpc_policy, python_step
 from lincoulomb.flight.verify import random_states
 
 ROOT = Path(__file__).resolve().parents[1]
-DESIGNS = ("natarajan2006", "natarajan2006-saturated", "natarajan2006-lqr", "natarajan2006-mpc")
+DESIGNS = ("natarajan2006", "natarajan2006-saturated", "natarajan2006-lqr", "natarajan2006-voltage",
+           "natarajan2006-mpc")
 
 BENCH = r"""
 #include <stdio.h>

@@ -92,9 +92,10 @@ def flight_law(design: Any) -> FlightLaw:
     Raises
     ------
     ParameterError
-        For a design whose controller has no export (naming why): an ``[actuator]`` section (the
-        voltage allocation at the measured geometry is not exported yet), an active ``[libration]``
-        modulation, or a law other than PD, LQR and MPC.
+        For a design whose controller has no export (naming why): an ``[actuator]`` section with
+        unequal or several spheres per craft (their allocation needs the OSQP allocator), with a
+        ``[charge]`` bound too, or with the MPC; an active ``[libration]`` modulation; a law other than
+        PD, LQR and MPC.
     """
     from ..tether.nonlinear.equilibrium import reference_equilibrium
 
