@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from ..core.errors import ParameterError
+from ..core.errors import ParameterError, SimulationError
 from ..core.integrate import COLLISION_FRACTION
 
 __all__ = ["flown_response", "flown_actuator_response"]
@@ -70,7 +70,6 @@ def flown_actuator_response(design: Any, step: Callable[[Any], dict[str, Any]], 
     import numpy as np
 
     from ..actuator.closedloop import _history, _setup, _x0s
-    from ..core.errors import SimulationError
     from ..tether.nonlinear.equations import tether_model
 
     if design.simulation.control_period is None:
