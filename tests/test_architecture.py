@@ -17,12 +17,12 @@ LAYERS = (
     ("core",),
     ("lti",),
     ("tether", "barycenter", "invariant"),
-    ("actuator", "robust", "trio"),
+    ("actuator", "robust", "trio", "tractor"),
     ("design",),
     ("report",),
     ("cli",),
 )
-CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter")
+CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter", "tractor")
 SHELLS = ("report", "cli")
 #: Libraries worth a function-level import: loading them costs a noticeable time.
 HEAVY = ("numpy", "control", "matplotlib", "sympy", "osqp", "casadi", "scipy", "dask", "distributed", "Basilisk", "mypy",

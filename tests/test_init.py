@@ -18,6 +18,8 @@ KEYS = {
              ("lincoulomb.invariant.designfile", "_HOLD_LIMITS")),
     "trio": ("lincoulomb.trio.designfile", ("TOP_KEYS", "TRIO_KEYS", "CONTROL_KEYS", "HOLD_KEYS"),
              ("lincoulomb.trio.designfile", "_LIMITS")),
+    "tractor": ("lincoulomb.tractor.designfile", ("TOP_KEYS", "TRACTOR_KEYS", "SIMULATION_KEYS"),
+                ("lincoulomb.tractor.designfile", "_LIMITS")),
     "barycenter": ("lincoulomb.barycenter.designfile", ("TOP_KEYS", "CHIEF_KEYS", "STUDY_KEYS", "MOMENTUM_KEYS"),
                    None),
 }

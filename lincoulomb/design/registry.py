@@ -21,6 +21,7 @@ from ..core.errors import DesignFileError, ParameterError
 from ..core.kind import DesignKind
 from ..invariant.kind import HELD, INVARIANT
 from ..tether.params import TetherDesign
+from ..tractor.kind import KIND as TRACTOR
 from ..trio.kind import KIND as TRIO
 from .twocraft import KIND as TWO_CRAFT
 
@@ -33,6 +34,7 @@ KINDS: tuple[DesignKind, ...] = (
     INVARIANT,
     BARYCENTER,
     TRIO,
+    TRACTOR,
     TWO_CRAFT,
 )
 

@@ -140,10 +140,13 @@ class HoverModel:
 
     def closed_loop_at(self, gains):
         """The closed-loop matrix at the gains (6 values in `GAIN_NAMES` order)."""
+        return np.asarray(self._a_function(*[float(v) for v in gains]), dtype=float)
+
+    @cached_property
+    def _a_function(self):
         import casadi as ca
 
-        f = ca.Function("a_cl", list(self.symbols), [self.a_symbolic])
-        return np.asarray(f(*[float(v) for v in gains]), dtype=float)
+        return ca.Function("a_cl", list(self.symbols), [self.a_symbolic])
 
     @cached_property
     def margins(self):

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.integrate import integrator, solve
-from .law import hogan_schaub_function
+from .law import hill_frame, hogan_schaub_function
 from .physics import gauss_rate, osculating_semi_major_axis
 
 __all__ = ["TractorRun", "initial_state", "simulate"]
@@ -27,14 +27,17 @@ __all__ = ["TractorRun", "initial_state", "simulate"]
 
 @dataclass(frozen=True)
 class TractorRun:
-    """One nonlinear run: times [s], states (k, 12: r_T, v_T, r_D, v_D inertial), the debris's osculating
-    semi-major axis [m], its fitted drift [m/s] and the Gauss rate at the run's mean semi-major axis [m/s]."""
+    """One nonlinear run: times [s], states (k, 12: r_T, v_T, r_D, v_D inertial), the osculating semi-major
+    axes [m] of the debris and the servicer, the separation [m], the distance of the debris from its hover
+    point in the servicer's Hill frame [m], the debris's fitted drift [m/s] and the Gauss rate at the run's
+    mean semi-major axis [m/s]."""
 
     t: np.ndarray
     states: np.ndarray
     debris_a: np.ndarray
     servicer_a: np.ndarray
     separation: np.ndarray
+    hover_error: np.ndarray
     measured_rate: float
     gauss_rate: float
 
@@ -47,7 +50,8 @@ class TractorRun:
         return {"duration_s": float(self.t[-1]), "measured_da_km_per_day": self.measured_rate * 86.4,
                 "gauss_da_km_per_day": self.gauss_rate * 86.4, "relative_difference": self.relative_difference,
                 "max_separation_error_m": float(np.max(np.abs(self.separation - self.separation[0]))),
-                "final_separation_m": float(self.separation[-1])}
+                "final_separation_m": float(self.separation[-1]),
+                "max_hover_error_m": float(np.max(self.hover_error)), "final_hover_error_m": float(self.hover_error[-1])}
 
 
 def initial_state(design, offset=(0.0, 0.0, 0.0)):
@@ -96,4 +100,6 @@ def simulate(design, orbits=3.0, samples_per_orbit=96, offset=(0.0, 0.0, 0.0)):
     a_t = osculating_semi_major_axis(states[:, 0:3], states[:, 3:6], design.mu)
     slope = float(np.polyfit(grid, a_d - a_d[0], 1)[0])
     sep = np.linalg.norm(states[:, 0:3] - states[:, 6:9], axis=1)
-    return TractorRun(grid, states, a_d, a_t, sep, slope, float(gauss_rate(design, float(np.mean(a_d)))))
+    target = np.array([0.0, -design.direction * design.separation, 0.0])
+    error = np.array([np.linalg.norm(hill_frame(x[0:3], x[3:6]) @ (x[6:9] - x[0:3]) - target) for x in states])
+    return TractorRun(grid, states, a_d, a_t, sep, error, slope, float(gauss_rate(design, float(np.mean(a_d)))))

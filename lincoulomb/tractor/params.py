@@ -14,7 +14,7 @@ from ..core.constants import COULOMB_CONSTANT, MU_EARTH, R_EARTH
 from ..core.errors import ParameterError
 from ..core.validate import check_positive, finite
 
-__all__ = ["TractorDesign", "TractorLimits", "POSITIONS", "BASILISK_K", "BASILISK_P"]
+__all__ = ["TractorDesign", "TractorLimits", "TractorSimulation", "POSITIONS", "BASILISK_K", "BASILISK_P"]
 
 #: Where the servicer hovers: ahead of the debris (raises its orbit) or behind it (lowers it).
 POSITIONS = ("leading", "trailing")
@@ -48,6 +48,25 @@ class TractorLimits:
 
 
 @dataclass(frozen=True)
+class TractorSimulation:
+    """The nonlinear check of a tractor: its length [orbits] and the debris's initial offset from the hover [m]
+    in the servicer's Hill frame (radial, along-track, normal)."""
+
+    orbits: float = 3.0
+    hover_offset: tuple = (1.0, 2.0, 0.5)
+
+    def __post_init__(self):
+        object.__setattr__(self, "orbits", check_positive("orbits", self.orbits))
+        try:
+            offset = tuple(finite("hover_offset", v) for v in self.hover_offset)
+        except TypeError:
+            raise ParameterError("hover_offset", f"must be three numbers, got {self.hover_offset!r}") from None
+        if len(offset) != 3:
+            raise ParameterError("hover_offset", f"must have 3 values, got {len(offset)}")
+        object.__setattr__(self, "hover_offset", offset)
+
+
+@dataclass(frozen=True)
 class TractorDesign:
     """An electrostatic tractor (immutable, SI units; module notes).
 
@@ -75,6 +94,7 @@ class TractorDesign:
         Diagonals of Hogan & Schaub's K [1/s^2] and P [1/s] on (L, theta, phi).
     coulomb_constant, mu : float
     limits : TractorLimits
+    simulation : TractorSimulation
 
     >>> d = TractorDesign("t", 42164e3, 500, 1000, 1.5, 2.0, 15.0, 20e3, -20e3)
     >>> d.reference_theta, d.direction
@@ -99,6 +119,7 @@ class TractorDesign:
     coulomb_constant: float = COULOMB_CONSTANT
     mu: float = MU_EARTH
     limits: TractorLimits = TractorLimits()
+    simulation: TractorSimulation = TractorSimulation()
 
     def __post_init__(self):
         set_ = object.__setattr__
