@@ -85,6 +85,11 @@ def results():
     out["trio"] = analyze_trio(dataclasses.replace(trio, hold=dataclasses.replace(trio.hold, orbits=0.2)),
                                capture=False)
     out["barycenter"] = analyze_barycenter(lc.load_design(DESIGNS / "schaub-kim-table1.toml"))
+    from lincoulomb.tractor.analysis import analyze_tractor
+
+    tractor = lc.load_design(DESIGNS / "geo-tractor.toml")
+    out["tractor"] = analyze_tractor(dataclasses.replace(tractor, simulation=dataclasses.replace(
+        tractor.simulation, orbits=0.5)))
     return out
 
 
@@ -95,6 +100,7 @@ def _plots():
     from lincoulomb.robust import plots as robust
     from lincoulomb.tether import plots as tether
     from lincoulomb.trio import plots as trio
+    from lincoulomb.tractor import plots as tractor
 
     def inv(f):
         return lambda r: (f, (r["shape"], r["verification"].window))
@@ -124,6 +130,8 @@ def _plots():
         "invariant.hold_charge_figure": (lambda r: (invariant.hold_charge_figure, (r["control"],)), 1, 0),
         "trio.hold_error_figure": (lambda r: (trio.hold_error_figure, (r["trio"],)), 5, 0),
         "trio.hold_charge_figure": (lambda r: (trio.hold_charge_figure, (r["trio"],)), 1, 0),
+        "tractor.reorbit_figure": (lambda r: (tractor.reorbit_figure, (r["tractor"],)), 2, 0),
+        "tractor.hover_region_figure": (lambda r: (tractor.hover_region_figure, (r["tractor"],)), 1, 0),
         "barycenter.fig1_deviations": (lambda r: (barycenter.fig1_deviations, (r["barycenter"].table,)), 1, 1),
         "barycenter.fig2_rate_against_position": (lambda r: (barycenter.fig2_rate_against_position,
                                                              (r["barycenter"].table,)), 1, 0),
@@ -164,7 +172,7 @@ def test_every_plot_function_is_covered():
         package = path.parent.name
         names |= {f"{package}.{n}" for n in exported if n != "FIGURES"}
     assert names == set(PLOTS)
-    assert len(names) == 25
+    assert len(names) == 27
 
 
 @pytest.mark.parametrize("name", PLOTS)
