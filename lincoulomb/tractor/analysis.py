@@ -116,7 +116,7 @@ class TractorAnalysis(Verdict):
         from ..lti.routh import routh_hurwitz
 
         poles = self.hover.poles
-        verdict = routh_hurwitz(np.real(np.poly(self.hover.a_closed)))
+        verdict = routh_hurwitz(list(np.real(np.poly(self.hover.a_closed))))
         return {"poles": poles, "max_real": float(np.max(poles.real)), "routh": verdict,
                 "stable": bool(np.max(poles.real) < 0 and verdict == "stable")}
 
@@ -161,7 +161,7 @@ class TractorAnalysis(Verdict):
                      if n in self.__dict__)
 
     @cached_property
-    def requirements(self) -> tuple[Requirement, ...]:  # type: ignore[override]
+    def requirements(self) -> tuple[Requirement, ...]:
         d, r, lim = self.design, self.reorbit, self.design.limits
         hv = self.hover_verdict
         out = [Requirement("hover_stability", hv["routh"], "stable", hv["stable"],

@@ -114,7 +114,9 @@ def hogan_schaub_function(wrap: bool = True) -> Any:
     names = ("rs", "vs", "rd", "vd", "fc", "masses", "k", "p", "ref", "mu")
     sizes = (3, 3, 3, 3, 3, 2, 3, 3, 3, 1)
     syms = [ca.SX.sym(n, s) for n, s in zip(names, sizes)]
-    return ca.Function("hogan_schaub", syms, [_law(ca, *syms, wrap=wrap)], list(names), ["thrust"])
+    rs, vs, rd, vd, fc, masses, k, p, ref, mu = syms
+    thrust = _law(ca, rs, vs, rd, vd, fc, masses, k, p, ref, mu, wrap)
+    return ca.Function("hogan_schaub", syms, [thrust], list(names), ["thrust"])
 
 
 def thrust_command(design, rs, vs, rd, vd, fc, wrap: bool = True):

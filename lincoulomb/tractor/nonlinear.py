@@ -18,9 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..core.coulomb import debye_factor
 from ..core.integrate import integrator, solve
 from .law import hill_frame, hogan_schaub_function
-from .physics import gauss_rate, osculating_semi_major_axis
+from .physics import charges, gauss_rate, osculating_semi_major_axis
 
 __all__ = ["TractorRun", "initial_state", "simulate"]
 
@@ -67,9 +68,6 @@ def initial_state(design, offset=(0.0, 0.0, 0.0)):
 
 
 def _ode(design, x, ca):
-    from .physics import charges
-    from ..core.coulomb import debye_factor
-
     rt, vt, rd, vd = x[0:3], x[3:6], x[6:9], x[9:12]
     mu = design.mu
     d = rt - rd
