@@ -52,7 +52,7 @@ myst_heading_anchors = 3
 # The API reference: one page per package of lincoulomb, its docstring, its exports, and every module below it
 # (autodoc, the module's __all__), written beside api.md when they change. One page per package rather than
 # one per module keeps the navigation that every page carries small, and the build fast.
-API_PACKAGES = ["core", "lti", "tether", "robust", "actuator", "invariant", "trio", "barycenter", "design",
+API_PACKAGES = ["core", "lti", "tether", "robust", "actuator", "invariant", "trio", "tractor", "barycenter", "design",
                 "report", "cli"]
 
 

@@ -154,6 +154,8 @@ _BAD = {
     "invariant": [("a value out of range", lambda t: t.replace("period_s = 14400.0", "period_s = -1.0"))],
     "trio": [("a list of the wrong length", lambda t: t.replace("separations_m = [25.0, 25.0]",
                                                                 "separations_m = [25.0]"))],
+    "tractor": [("voltages of the same sign", lambda t: t.replace("debris_voltage_kV = -20.0",
+                                                                  "debris_voltage_kV = 20.0"))],
     "barycenter": [("a value out of range", lambda t: t.replace("e = 9.0e-4", "e = 1.5"))],
 }
 
