@@ -68,3 +68,24 @@ def test_wrap_is_the_one_deviation(design):
                                                   [15.0, np.pi, 0.0], trailing.mu)).ravel()
     assert np.allclose(raw, theirs, rtol=1e-12)
     assert np.linalg.norm(ours - theirs) > 0.1 * np.linalg.norm(theirs)
+
+
+def test_exported_scenario_drifts_at_the_gauss_rate():
+    """`lincoulomb export basilisk` of the shipped design, flown in Basilisk for one orbit: the debris's drift
+    is lincoulomb's Gauss rate in vacuum (msmForceTorque has no plasma) and the hover holds."""
+    from lincoulomb.tractor.scenario import basilisk_reorbit
+
+    run = basilisk_reorbit(lc.load_design(DESIGNS / "geo-tractor.toml"), 1.0)
+    assert run.relative_difference < 1e-4
+    assert run.measured_rate * 86400 / 1e3 == pytest.approx(1.8003, abs=1e-3)
+    assert abs(run.final_separation_m - 15.0) < 1e-3
+
+
+def test_export_cli_writes_the_tractor_scenario(tmp_path, capsys):
+    from lincoulomb.cli import main
+
+    out = tmp_path / "s.py"
+    assert main(["export", "basilisk", str(DESIGNS / "geo-tractor.toml"), "--out", str(out)]) == 0
+    text = out.read_text()
+    assert "etSphericalControl" in text and "msmForceTorque" in text and "L_REF = 15.0" in text
+    compile(text, str(out), "exec")

@@ -10,7 +10,9 @@ r"""Everything ``lincoulomb check`` and ``report`` say about an electrostatic tr
 * ``hover``: the linearised hover (`lincoulomb.tractor.linear`): poles, Routh–Hurwitz (numeric for the
   verdict, symbolic in the gains for the report), margins;
 * ``basilisk``: the law against Basilisk's ``etSphericalControl`` (`lincoulomb.tractor.basilisk`) when
-  Basilisk is installed.
+  Basilisk is installed;
+* ``basilisk_reorbit``: the exported Basilisk scenario flown for one orbit, its drift against the Gauss
+  rate in vacuum (`lincoulomb.tractor.scenario`).
 
 ``requirements`` are the built-in ``hover_stability`` (the closed loop's eigenvalues and its Routh array
 agree that it is asymptotically stable), ``nonlinear_reorbit_rate`` (the Gauss rate within
@@ -155,10 +157,24 @@ class TractorAnalysis(Verdict):
         decay = np.array([-np.max(np.linalg.eigvals(h.closed_loop_at(g)).real) for g in gains]).reshape(kk.shape)
         return {"k": kk, "p": pp, "stable": stable, "decay": decay, "design": (k0, p0)}
 
+    @cached_property
+    def basilisk_reorbit(self) -> tuple[Any, str | None]:
+        """(`lincoulomb.tractor.scenario.BasiliskReorbit` of one orbit, None), or (None, why it is absent)."""
+        import importlib.util
+
+        if importlib.util.find_spec("Basilisk") is None:
+            return None, "Basilisk is not installed; `pip install 'lincoulomb[basilisk]'`"
+        from .scenario import basilisk_reorbit
+
+        try:
+            return basilisk_reorbit(self.design, 1.0), None
+        except (ParameterError, SimulationError, RuntimeError, ValueError) as exc:
+            return None, one_line(str(exc))
+
     @property
     def computed(self) -> tuple[str, ...]:
-        return tuple(n for n in ("reorbit", "nonlinear", "hover_run", "hover", "region", "basilisk")
-                     if n in self.__dict__)
+        return tuple(n for n in ("reorbit", "nonlinear", "hover_run", "hover", "region", "basilisk",
+                                 "basilisk_reorbit") if n in self.__dict__)
 
     @cached_property
     def requirements(self) -> tuple[Requirement, ...]:
@@ -217,6 +233,8 @@ class TractorAnalysis(Verdict):
                            "routh_conditions": {k: v.reduced_conditions() for k, v in h.routh.items()}})
         comparison, absent = self.basilisk
         t["basilisk"] = comparison.to_dict() if comparison is not None else {"absent": absent}
+        scenario, why = self.basilisk_reorbit
+        t["basilisk_scenario"] = scenario.to_dict() if scenario is not None else {"absent": why}
         return out
 
     def __repr__(self) -> str:

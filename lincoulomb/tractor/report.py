@@ -112,8 +112,22 @@ def sections(analysis, progress):
         sec.add(f"*Basilisk comparison: not shown ({absent}).*")
     else:
         sec.add(f"lincoulomb's law against Basilisk's etSphericalControl, driven by messages, over "
-                f"{comparison.count} random relative states about the hover: the commanded inertial forces agree "
+                f"{comparison.count} random relative states (0.3 to 3 separations away, any direction, relative velocities up "
+                f"to 5 cm/s, forces up to 10 mN): the commanded inertial forces agree "
                 f"to {comparison.max_relative_difference:.1e} relative (largest command "
                 f"{comparison.max_thrust * 1e3:.4g} mN).")
+    scenario, why = analysis.basilisk_reorbit
+    if scenario is None:
+        sec.add(f"*Exported scenario: not run ({why}).*")
+    else:
+        text = (f"The exported scenario (`lincoulomb export basilisk`: both craft in Basilisk, msmForceTorque "
+                f"in vacuum, etSphericalControl every 60 s, RK4 at {scenario.step_s:g} s) flown for one orbit: the "
+                f"debris's drift {scenario.measured_rate * 86400 / 1e3:.6g} km/day against the Gauss rate in vacuum "
+                f"{scenario.gauss_rate * 86400 / 1e3:.6g} km/day (relative difference "
+                f"{scenario.relative_difference:.2g}); the separation ends at {scenario.final_separation_m:.5g} m.")
+        if d.direction < 0:
+            text += (" The trailing hover (θ_r = π) is where Basilisk's unwrapped angle error bites: once the debris "
+                     "drifts below the servicer it sees an error of 2π.")
+        sec.add(text)
     out.append(sec)
     return out
