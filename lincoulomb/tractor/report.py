@@ -10,7 +10,8 @@ __all__ = ["sections"]
 
 
 def _cx(z):
-    return f"{z.real:.4g}" if abs(z.imag) < 1e-15 else f"{z.real:.4g} ± {abs(z.imag):.4g}j"
+    re = 0.0 if abs(z.real) < 1e-9 * abs(z) else z.real       # round-off of a pole on the imaginary axis
+    return f"{re:.4g}" if abs(z.imag) < 1e-9 * abs(z) else f"{re:.4g} ± {abs(z.imag):.4g}j"
 
 
 def _poles(poles):
@@ -60,8 +61,9 @@ def sections(analysis, progress):
         "rate.",
         Table(("quantity", "value"), (
             ("da/dt (Gauss)", f"{r.rate * 86400 / 1e3:.6g} km/day"),
-            ("da/dt (nonlinear simulation, fitted)", f"{nl.measured_rate * 86400 / 1e3:.6g} km/day "
-                                                     f"(relative difference {nl.relative_difference:.2g})"),
+            ("da/dt (nonlinear simulation, fitted)", f"{nl.measured_rate * 86400 / 1e3:.6g} km/day (Gauss at the "
+                                                     f"run's mean a: {nl.gauss_rate * 86400 / 1e3:.6g} km/day, "
+                                                     f"relative difference {nl.relative_difference:.2g})"),
             (f"days to move a by {d.direction * d.reorbit / 1e3:+g} km", f"{r.duration / 86400:.5g} days"),
             ("Δv given to the debris", f"{r.delta_v:.4g} m/s"),
             ("servicer propellant", prop),
@@ -112,8 +114,8 @@ def sections(analysis, progress):
         sec.add(f"*Basilisk comparison: not shown ({absent}).*")
     else:
         sec.add(f"lincoulomb's law against Basilisk's etSphericalControl, driven by messages, over "
-                f"{comparison.count} random relative states (0.3 to 3 separations away, any direction, relative velocities up "
-                f"to 5 cm/s, forces up to 10 mN): the commanded inertial forces agree "
+                f"{comparison.count} random relative states (0.3 to 3 separations away, any direction, relative "
+                "velocities up to 5 cm/s, forces up to 10 mN): the commanded inertial forces agree "
                 f"to {comparison.max_relative_difference:.1e} relative (largest command "
                 f"{comparison.max_thrust * 1e3:.4g} mN).")
     scenario, why = analysis.basilisk_reorbit
