@@ -77,7 +77,7 @@ def gauss_rate(design, semi_major_axis=None, attraction=None):
     """da/dt [m/s] of the debris under the tangential pull (+ leading, - trailing), Gauss's equation."""
     a = design.orbit_radius if semi_major_axis is None else semi_major_axis
     F = force(design) if attraction is None else attraction
-    return design.direction * 2.0 * a**1.5 / math.sqrt(design.mu) * F / design.debris_mass
+    return float(design.direction * 2.0 * a**1.5 / math.sqrt(design.mu) * F / design.debris_mass)
 
 
 def reorbit_time(design, attraction=None):
@@ -85,7 +85,7 @@ def reorbit_time(design, attraction=None):
     F = force(design) if attraction is None else attraction
     a0 = design.orbit_radius
     a1 = a0 + design.direction * design.reorbit
-    return design.debris_mass * math.sqrt(design.mu) / F * abs(a0**-0.5 - a1**-0.5)
+    return float(design.debris_mass * math.sqrt(design.mu) / F * abs(a0**-0.5 - a1**-0.5))
 
 
 def semi_major_axis(design, t, attraction=None):
