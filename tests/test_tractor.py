@@ -109,6 +109,20 @@ def test_hover_from_an_offset_is_captured(design):
     assert run.hover_error[-1] < 1e-4
 
 
+def test_sampled_hover_leaves_the_predicted_sampling_offset(design):
+    """The law flown every 60 s through the sampled-data engine captures the hover up to the offset of a thrust
+    held fixed in inertial space while the Hill frame turns: T_h n T / 2 / (m_T k_theta)."""
+    from lincoulomb.tractor.analysis import analyze_tractor
+    from lincoulomb.tractor.nonlinear import simulate_sampled
+
+    run = simulate_sampled(design, 3.0, offset=(1.0, 2.0, 0.5))
+    predicted = analyze_tractor(design).sampling_offset
+    assert predicted == pytest.approx(1.5 * 0.757215e-3 * 7.2921e-5 * 30.0 / (500.0 * 4e-7), rel=1e-3)
+    assert run.hover_error[-1] == pytest.approx(predicted, rel=0.05)
+    halved = simulate_sampled(design, 3.0, offset=(1.0, 2.0, 0.5), control_period=30.0)
+    assert halved.hover_error[-1] == pytest.approx(predicted / 2, rel=0.05)
+
+
 def test_closed_loop_poles_are_the_roots_of_s2_plus_ps_plus_k(design, hover):
     """The law cancels CW and the Coulomb force: each spherical axis closes as s^2 + p s + k."""
     from lincoulomb.tractor.linear import hover_model

@@ -6,7 +6,8 @@ r"""Everything ``lincoulomb check`` and ``report`` say about an electrostatic tr
   (`lincoulomb.tractor.physics`), instantaneous;
 * ``nonlinear``: the inertial simulation of both craft from the hover (`lincoulomb.tractor.nonlinear`):
   the debris's osculating drift against the Gauss rate;
-* ``hover_run``: the same from the design's ``[simulation] hover_offset_m``: the law captures the hover;
+* ``hover_run``: the law flown sampled every ``[simulation] control_period_s`` from the debris offset by
+  ``hover_offset_m``: it captures the hover;
 * ``hover``: the linearised hover (`lincoulomb.tractor.linear`): poles, Routh–Hurwitz (numeric for the
   verdict, symbolic in the gains for the report), margins;
 * ``basilisk``: the law against Basilisk's ``etSphericalControl`` (`lincoulomb.tractor.basilisk`) when
@@ -38,8 +39,8 @@ __all__ = ["Reorbit", "TractorAnalysis", "analyze_tractor", "RATE_TOLERANCE", "C
 
 #: Largest relative difference of the Gauss rate and the nonlinear drift accepted.
 RATE_TOLERANCE = 1e-3
-#: The hover run must end within this fraction of the separation from the hover.
-CAPTURE_TOLERANCE = 1e-3
+#: The sampled hover run must end within this fraction of the separation from the hover point.
+CAPTURE_TOLERANCE = 1e-2
 DAY = physics.SECONDS_PER_DAY
 #: Points per axis of the stability-region grid.
 REGION_POINTS = 41
@@ -102,9 +103,18 @@ class TractorAnalysis(Verdict):
 
     @cached_property
     def hover_run(self) -> Any:
-        from .nonlinear import simulate
+        from .nonlinear import simulate_sampled
 
-        return simulate(self.design, self.design.simulation.orbits, offset=self.design.simulation.hover_offset)
+        return simulate_sampled(self.design, self.design.simulation.orbits, offset=self.design.simulation.hover_offset)
+
+    @property
+    def sampling_offset(self) -> float:
+        r"""The hover offset [m] the sampled law leaves, predicted: the thrust is held fixed in inertial space
+        for a control period T while the Hill frame turns by nT, so on average it points nT/2 off, a sideways
+        force :math:`T_h\,nT/2` that the in-plane stiffness :math:`m_T k_\theta` balances (along theta)."""
+        d = self.design
+        return (self.reorbit.thrust * d.orbit_rate * d.simulation.control_period / 2.0
+                / (d.servicer_mass * d.stiffness_gains[1]))
 
     @cached_property
     def hover(self) -> Any:

@@ -21,6 +21,7 @@
     [simulation]                       # optional: the nonlinear check
     orbits = 3.0
     hover_offset_m = [1.0, 2.0, 0.5]
+    control_period_s = 60.0            # the sampled law and the Basilisk scenario
     [requirements]
     max_reorbit_days = 200.0
 
@@ -38,7 +39,7 @@ TRACTOR_KEYS = ("orbit_radius_km", "servicer_mass_kg", "debris_mass_kg", "servic
                 "separation_m", "servicer_voltage_kV", "debris_voltage_kV", "position", "reorbit_km",
                 "debye_length_m", "servicer_isp_s", "stiffness_gains_per_s2", "damping_gains_per_s",
                 "coulomb_constant")
-SIMULATION_KEYS = ("orbits", "hover_offset_m")
+SIMULATION_KEYS = ("orbits", "hover_offset_m", "control_period_s")
 _LIMITS = {"max_reorbit_days": "max_reorbit_days", "max_servicer_thrust_mN": "max_servicer_thrust_mN",
            "max_propellant_kg": "max_propellant_kg"}
 _FIELDS = {"orbit_radius": "orbit_radius_km", "servicer_mass": "servicer_mass_kg", "debris_mass": "debris_mass_kg",
@@ -91,8 +92,9 @@ def tractor_from_dict(data, path=None):
     if s is not None:
         orbits = s.number("orbits", default=3.0, minimum=0.5, maximum=30.0)
         offset = s.numbers("hover_offset_m", count=3, minimum=-1e3, maximum=1e3)
-        with context(s, {"orbits": "orbits", "hover_offset": "hover_offset_m"}):
-            sim = TractorSimulation(orbits, sim.hover_offset if offset is None else tuple(offset))
+        period = s.number("control_period_s", default=60.0, minimum=1.0, maximum=3600.0)
+        with context(s, {"orbits": "orbits", "hover_offset": "hover_offset_m", "control_period": "control_period_s"}):
+            sim = TractorSimulation(orbits, sim.hover_offset if offset is None else tuple(offset), period)
     req = top.table("requirements", tuple(_LIMITS.values()))
     limits = {}
     if req is not None:
@@ -140,6 +142,7 @@ servicer_isp_s = 3000.0          # specific impulse of the servicer's thrusters 
 # [simulation]                   # the nonlinear check of the reorbit rate and the hover
 # orbits = 3.0                   # length of the inertial simulation of both craft [orbits]
 # hover_offset_m = [1.0, 2.0, 0.5]   # initial offset of the debris from the hover (radial, along-track, normal)
+# control_period_s = 60.0        # the law's period in the sampled hover run and the Basilisk scenario [s]
 
 [requirements]
 max_reorbit_days = 200.0         # days to reach reorbit_km (this design needs about 166)

@@ -23,7 +23,7 @@ from ..core.integrate import integrator, solve
 from .law import hill_frame, hogan_schaub_function
 from .physics import charges, gauss_rate, osculating_semi_major_axis
 
-__all__ = ["TractorRun", "initial_state", "simulate"]
+__all__ = ["TractorRun", "initial_state", "simulate", "simulate_sampled"]
 
 
 @dataclass(frozen=True)
@@ -67,20 +67,30 @@ def initial_state(design, offset=(0.0, 0.0, 0.0)):
     return np.concatenate([r_t, np.cross(w, r_t), r_d, np.cross(w, r_d)])
 
 
-def _ode(design, x, ca):
-    rt, vt, rd, vd = x[0:3], x[3:6], x[6:9], x[9:12]
-    mu = design.mu
+def _coulomb(design, rt, rd, ca):
+    """The electrostatic force on the servicer [N] (inertial), charges from the elastance at the separation."""
     d = rt - rd
     L = ca.norm_2(d)
     q_t, q_d = charges(design, L)
-    fc = design.coulomb_constant * q_t * q_d * debye_factor(L, design.debye_length) * d / L**3
-    law = hogan_schaub_function(True)
-    thrust = law(rt, vt, rd, vd, fc, ca.DM([design.servicer_mass, design.debris_mass]),
-                 ca.DM(list(design.stiffness_gains)), ca.DM(list(design.damping_gains)),
-                 ca.DM([design.separation, design.reference_theta, 0.0]), mu)
+    return design.coulomb_constant * q_t * q_d * debye_factor(L, design.debye_length) * d / L**3
+
+
+def _plant(design, x, thrust, fc, ca):
+    rt, vt, rd, vd = x[0:3], x[3:6], x[6:9], x[9:12]
+    mu = design.mu
     at = -mu * rt / ca.norm_2(rt)**3 + (fc + thrust) / design.servicer_mass
     ad = -mu * rd / ca.norm_2(rd)**3 - fc / design.debris_mass
     return ca.vertcat(vt, at, vd, ad)
+
+
+def _ode(design, x, ca):
+    rt, vt, rd, vd = x[0:3], x[3:6], x[6:9], x[9:12]
+    fc = _coulomb(design, rt, rd, ca)
+    law = hogan_schaub_function(True)
+    thrust = law(rt, vt, rd, vd, fc, ca.DM([design.servicer_mass, design.debris_mass]),
+                 ca.DM(list(design.stiffness_gains)), ca.DM(list(design.damping_gains)),
+                 ca.DM([design.separation, design.reference_theta, 0.0]), design.mu)
+    return _plant(design, x, thrust, fc, ca)
 
 
 def simulate(design, orbits=3.0, samples_per_orbit=96, offset=(0.0, 0.0, 0.0)):
@@ -93,7 +103,43 @@ def simulate(design, orbits=3.0, samples_per_orbit=96, offset=(0.0, 0.0, 0.0)):
     f = integrator("tractor", {"x": x, "ode": _ode(design, x, ca)}, grid=grid[1:], rel_tol=1e-12, abs_tol=1e-7)
     x0 = initial_state(design, offset)
     out = solve(f, "tractor", x0=x0)["xf"]
-    states = np.vstack([x0, np.asarray(out).T])
+    return _run(design, grid, np.vstack([x0, np.asarray(out).T]))
+
+
+def simulate_sampled(design, orbits=3.0, offset=(0.0, 0.0, 0.0), control_period=None):
+    """The law flown sampled: every ``control_period`` [s] (the design's ``[simulation] control_period_s``)
+    it reads the states and the electrostatic force and its thrust is held until the next instant, as
+    Basilisk's flight software runs it; through the shared sampled-data engine
+    (`lincoulomb.core.sampled.SampledLoop`).  Outputs at the control instants; a `TractorRun`."""
+    import casadi as ca
+
+    from ..core.errors import SimulationError
+    from ..core.sampled import SampledLoop
+    from .law import thrust_command
+
+    period = design.simulation.control_period if control_period is None else float(control_period)
+    x, u = ca.SX.sym("x", 12), ca.SX.sym("u", 3)
+    loop = SampledLoop("tractor_sampled", x, u, _plant(design, x, u, _coulomb(design, x[0:3], x[6:9], ca), ca),
+                       threads=1, rel_tol=1e-12, abs_tol=1e-7)
+    force = ca.Function("tractor_coulomb", [x], [_coulomb(design, x[0:3], x[6:9], ca)])
+    steps = max(1, int(round(orbits * design.orbit_period / period)))
+    times = np.arange(steps + 1) * period
+
+    def controller(k, t, states, runs):
+        out = np.zeros((3, states.shape[1]))
+        for j in range(states.shape[1]):
+            s = states[:, j]
+            fc = np.asarray(force(s), dtype=float).ravel()
+            out[:, j] = thrust_command(design, s[0:3], s[3:6], s[6:9], s[9:12], fc)
+        return out
+
+    run = loop.run(initial_state(design, offset), times, controller)[0]
+    if run.error is not None:
+        raise SimulationError(f"the sampled tractor run failed: {run.error}")
+    return _run(design, run.t, run.states.T)
+
+
+def _run(design, grid, states):
     a_d = osculating_semi_major_axis(states[:, 6:9], states[:, 9:12], design.mu)
     a_t = osculating_semi_major_axis(states[:, 0:3], states[:, 3:6], design.mu)
     slope = float(np.polyfit(grid, a_d - a_d[0], 1)[0])

@@ -49,14 +49,16 @@ class TractorLimits:
 
 @dataclass(frozen=True)
 class TractorSimulation:
-    """The nonlinear check of a tractor: its length [orbits] and the debris's initial offset from the hover [m]
-    in the servicer's Hill frame (radial, along-track, normal)."""
+    """The nonlinear check of a tractor: its length [orbits], the debris's initial offset from the hover [m]
+    in the servicer's Hill frame (radial, along-track, normal) and the period of the sampled law [s]."""
 
     orbits: float = 3.0
     hover_offset: tuple = (1.0, 2.0, 0.5)
+    control_period: float = 60.0
 
     def __post_init__(self):
         object.__setattr__(self, "orbits", check_positive("orbits", self.orbits))
+        object.__setattr__(self, "control_period", check_positive("control_period", self.control_period))
         try:
             offset = tuple(finite("hover_offset", v) for v in self.hover_offset)
         except TypeError:

@@ -100,10 +100,14 @@ def sections(analysis, progress):
         "coordinate closes as s² + p s + k: the symbolic conditions are equivalent to every gain positive. The "
         "open loop has the unstable pole of the attraction (a closer debris is pulled harder).",
         Table(("loop opened (thrust axis)", "phase margin", "crossover", "gain margin"), tuple(rows)),
-        f"Nonlinear hover: from an offset of {list(d.simulation.hover_offset)} m of the debris (Hill frame) the "
-        f"law brings it back; it ends {run.hover_error[-1]:.3g} m from its hover point after "
+        f"Nonlinear hover: the law flown sampled every {d.simulation.control_period:g} s (its thrust held between "
+        "instants, through the shared sampled-data engine) on both craft in inertial space; from an offset of "
+        f"{list(d.simulation.hover_offset)} m of the debris (Hill frame) it brings the debris back; it ends "
+        f"{run.hover_error[-1]:.3g} m from its hover point after "
         f"{d.simulation.orbits:g} orbits (the separation {abs(run.separation[-1] - d.separation):.3g} m from "
-        f"{d.separation:g} m).",
+        f"{d.separation:g} m). What remains is the sampling's own offset: the thrust is held fixed in inertial "
+        "space over a period T while the Hill frame turns by nT, a sideways force T_h nT/2 on average that the "
+        f"stiffness m_T k_θ balances at {analysis.sampling_offset:.3g} m.",
         Figure("hover_region.png", hover_region_figure(analysis, d.name),
                "The stability region of the gains, the same on every axis: shaded where the symbolic Routh "
                "conditions hold (the positive quadrant), with contours of the slowest decay rate and the design "

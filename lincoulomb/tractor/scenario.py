@@ -15,6 +15,7 @@ semi-major axis.  `basilisk_reorbit` runs it and fits the drift, to compare with
 from __future__ import annotations
 
 import dataclasses
+import math
 import textwrap
 from dataclasses import dataclass
 
@@ -27,9 +28,15 @@ from .physics import gauss_rate
 
 __all__ = ["scenario_script", "basilisk_reorbit", "BasiliskReorbit", "DEFAULT_CONTROL_PERIOD_S", "DEFAULT_STEP_S"]
 
-#: The flight software's period [s] and the dynamics step [s] of the scenario by default.
+#: The flight software's period [s] (``[simulation] control_period_s`` by default) and the largest dynamics step [s].
 DEFAULT_CONTROL_PERIOD_S = 60.0
 DEFAULT_STEP_S = 10.0
+
+
+def _step(design):
+    """The dynamics step [s]: at most `DEFAULT_STEP_S`, dividing the control period."""
+    period = design.simulation.control_period
+    return period / math.ceil(period / DEFAULT_STEP_S - 1e-9)
 
 
 def _vec(v):
@@ -86,8 +93,8 @@ R_SERVICER_0 = {_vec(x0[0:3])}
 V_SERVICER_0 = {_vec(x0[3:6])}
 R_DEBRIS_0 = {_vec(x0[6:9])}
 V_DEBRIS_0 = {_vec(x0[9:12])}
-CONTROL_PERIOD_S = {DEFAULT_CONTROL_PERIOD_S!r}
-DEFAULT_STEP_S = {DEFAULT_STEP_S!r}
+CONTROL_PERIOD_S = {design.simulation.control_period!r}          # [simulation] control_period_s
+DEFAULT_STEP_S = {_step(design)!r}
 '''
     return head + BODY
 
@@ -228,8 +235,9 @@ class BasiliskReorbit:
                 "final_separation_m": self.final_separation_m}
 
 
-def basilisk_reorbit(design, orbits=1.0, step_s=DEFAULT_STEP_S) -> BasiliskReorbit:
+def basilisk_reorbit(design, orbits=1.0, step_s=None) -> BasiliskReorbit:
     """Run the exported scenario (needs Basilisk) and fit the debris's drift (module notes)."""
+    step_s = _step(design) if step_s is None else step_s
     module = load_scenario(scenario_script(design), "lincoulomb_tractor_scenario")
     cols = module.run(step_s, orbits)
     t, a = np.asarray(cols["t_s"]), np.asarray(cols["a_debris_m"])
