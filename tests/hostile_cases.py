@@ -68,7 +68,7 @@ ALL_COMMANDS = ("check", "simulate", "rootlocus", "compare", "report", "robust",
 TAKES_OUT = {"simulate", "rootlocus", "compare", "report", "robust", "invariant", "barycenter", "trio"}
 #: The base design of each kind (mutations of other shipped designs are used where a key needs them).
 BASE = {"tether": "natarajan2006.toml", "invariant": "hogan2010-circular.toml",
-        "barycenter": "schaub-kim-table1.toml", "trio": "trio-geo.toml"}
+        "barycenter": "schaub-kim-table1.toml", "trio": "trio-geo.toml", "tractor": "geo-tractor.toml"}
 DESIGN_FILE = "hostile.toml"          # the file name every case is written to
 FILE = "{file}"                        # placeholder in `Case.keys`: the design's file name
 
@@ -126,6 +126,15 @@ SCHEMA = {
                  "capture", "capture_orbits"],
         "requirements": ["hold_max_separation_error_m", "hold_max_pitch_rad", "hold_max_bend_m",
                          "hold_max_saturated_fraction", "min_capture_m", "max_floquet_multiplier"],
+    },
+    "tractor": {
+        "": ["name", "tractor", "simulation", "requirements"],
+        "tractor": ["orbit_radius_km", "servicer_mass_kg", "debris_mass_kg", "servicer_radius_m", "debris_radius_m",
+                    "separation_m", "servicer_voltage_kV", "debris_voltage_kV", "position", "reorbit_km",
+                    "debye_length_m", "servicer_isp_s", "stiffness_gains_per_s2", "damping_gains_per_s",
+                    "coulomb_constant"],
+        "simulation": ["orbits", "hover_offset_m", "control_period_s"],
+        "requirements": ["max_reorbit_days", "max_servicer_thrust_mN", "max_propellant_kg"],
     },
 }
 
@@ -724,7 +733,7 @@ def _keys(cases):
                     doc = mutate(base, (set_, where, hint, True))
                 suggest = key if unique_nearest(wrong, keys, key) else None
                 note = ""
-                if section == "" and key in ("shape", "chief", "trio"):     # the section that decides the kind
+                if section == "" and key in ("shape", "chief", "trio", "tractor"):     # the section deciding the kind
                     where, suggest = f"{where}|{FILE}", None
                     note = ("renaming the kind-defining table turns the file into a tether design: naming the file "
                             "(wrong kind) is accepted too, and no suggestion is required (contract ambiguity)")

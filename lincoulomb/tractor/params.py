@@ -144,6 +144,8 @@ class TractorDesign:
                                                f"{self.separation:g} m")
         for name in ("servicer_voltage", "debris_voltage"):
             set_(self, name, finite(name, getattr(self, name)))
+        if self.servicer_voltage == 0.0:
+            raise ParameterError("servicer_voltage", "must not be zero: the servicer pulls by its charge")
         if not self.servicer_voltage * self.debris_voltage < 0:
             raise ParameterError("debris_voltage", f"must have the sign opposite to the servicer's "
                                                    f"({self.servicer_voltage:g} V): the {self.position} tractor "
