@@ -151,8 +151,9 @@ class HoverModel:
     @cached_property
     def margins(self):
         """Loop-at-a-time margins at the thrust input (each Hill axis opened, the others closed): per axis
-        the gain margin (inf when the phase never crosses -180 deg), phase margin [deg] and crossover [rad/s]
-        (python-control ``stability_margins``)."""
+        the gain margin (None when the phase never crosses -180 deg, or crosses it only at an open-loop pole
+        on the imaginary axis, the normal axis's n), phase margin [deg] and crossover [rad/s] (python-control
+        ``stability_margins``)."""
         import control
 
         out = {}
@@ -161,7 +162,9 @@ class HoverModel:
             a_i = self.a_open - self.b[:, others] @ self.gain[others, :]
             loop = control.ss(a_i, self.b[:, [i]], self.gain[[i], :], 0.0)
             gm, pm, _, _, wc, _ = control.stability_margins(loop)
-            out[axis] = {"gain_margin": float(gm), "phase_margin_deg": float(pm), "crossover_rad_s": float(wc)}
+            # no phase crossover (inf), or one at an open-loop pole on the imaginary axis (gm -> 0): none
+            gm = float(gm) if np.isfinite(gm) and gm > 1e-6 else None
+            out[axis] = {"gain_margin": gm, "phase_margin_deg": float(pm), "crossover_rad_s": float(wc)}
         return out
 
 

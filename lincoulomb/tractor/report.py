@@ -77,7 +77,7 @@ def sections(analysis, progress):
     run = analysis.hover_run
     routh = h.routh
     rows = [(axis, f"{m['phase_margin_deg']:.4g}°", f"{m['crossover_rad_s']:.4g} rad/s",
-             "none" if not 1e-3 < m["gain_margin"] < 1e3 else
+             "none" if m["gain_margin"] is None else
              (f"×{m['gain_margin']:.3g} (gain reduction)" if m["gain_margin"] < 1 else f"×{m['gain_margin']:.3g}"))
             for axis, m in h.margins.items()]
     out.append(Section("Hover stability").add(
