@@ -18,12 +18,12 @@ LAYERS = (
     ("lti",),
     ("tether", "barycenter", "invariant"),
     ("actuator", "robust", "trio"),
-    ("flight",),
+    ("flight", "tractor"),
     ("design",),
     ("report",),
     ("cli",),
 )
-CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter", "flight")
+CAPABILITIES = ("tether", "actuator", "robust", "invariant", "trio", "barycenter", "flight", "tractor")
 SHELLS = ("report", "cli")
 #: Libraries worth a function-level import: loading them costs a noticeable time.
 HEAVY = ("numpy", "control", "matplotlib", "sympy", "osqp", "casadi", "scipy", "dask", "distributed", "Basilisk", "mypy",

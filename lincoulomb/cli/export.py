@@ -15,19 +15,22 @@ TARGETS = ("basilisk", "c")
 
 
 def add_parser(sub):
-    p = sub.add_parser(NAME, help="export a two-craft design to another tool (a Basilisk scenario, C99 flight code)",
+    p = sub.add_parser(NAME, help="export a design to another tool (a Basilisk scenario, C99 flight code)",
                        description="basilisk: write a self-contained Basilisk scenario script of a two-craft design's "
                                    "closed loop (its [actuator] spheres in msmForceTorque, its law on voltages every "
-                                   "control period, simulation.control_period_s or 60 s); run it with `python "
-                                   "FILE [--step S] [--csv OUT]` (needs pip install bsk). Without --out the "
-                                   "script goes to stdout. --out never replaces a file lincoulomb did not write. "
-                                   "c: write the design's charge law (PD, LQR, their clipped forms, MPC with OSQP's "
-                                   "embedded solver) as dependency-free C99 into --out DIR: <name>_controller.h/.c, "
-                                   "harness.c, Makefile, CMakeLists.txt, README.md; DIR must be empty or written "
-                                   "by lincoulomb. Exit 2 on bad input (no [actuator] section for basilisk, a "
-                                   "design whose law has no C export).")
+                                   "control period, simulation.control_period_s or 60 s), or of an electrostatic "
+                                   "tractor ([tractor]: the servicer with etSphericalControl, both craft in "
+                                   "msmForceTorque, in vacuum); run it with `python FILE [--step S] [--csv OUT]` "
+                                   "(needs pip install bsk). Without --out the script goes to stdout. --out never "
+                                   "replaces a file lincoulomb did not write. "
+                                   "c: write a two-craft design's charge law (PD, LQR, their clipped forms, MPC with "
+                                   "OSQP's embedded solver) as dependency-free C99 into --out DIR: "
+                                   "<name>_controller.h/.c, harness.c, Makefile, CMakeLists.txt, README.md; DIR must "
+                                   "be empty or written by lincoulomb. Exit 2 on bad input (no [actuator] section or "
+                                   "a Debye length for basilisk, a design whose law has no C export).")
     p.add_argument("target", choices=TARGETS, help="the tool to export to")
-    p.add_argument("design", help="two-craft design file (TOML); basilisk needs an [actuator] section")
+    p.add_argument("design", help="design file (TOML): two-craft (basilisk needs an [actuator] section) or, for "
+                                  "basilisk, a [tractor] file")
     p.add_argument("--out", metavar="PATH", help="basilisk: script to write (default: stdout); c: directory (required)")
     p.add_argument("--wait", action="store_true",
                    help="c: wait for another lincoulomb run writing the same directory instead of refusing")
@@ -41,16 +44,24 @@ def run(args):
     import sys
 
     from ..actuator.basilisk import MARKER, scenario_script
-    from ..design import load_design
+    from ..design import read_design
 
-    design = load_design(args.design, "tether")
-    text = scenario_script(design, os.path.basename(args.design))
+    loaded = read_design(args.design, ("tether", "tractor"))
+    design = loaded.design
+    if loaded.kind.name == "tractor":
+        from ..tractor.scenario import scenario_script as tractor_script
+
+        text = tractor_script(design, os.path.basename(args.design))
+        usage = "[--step S] [--orbits N] [--csv FILE]"
+    else:
+        text = scenario_script(design, os.path.basename(args.design))
+        usage = "[--step S] [--csv FILE]"
     if args.out is None:
         sys.stdout.write(text)
         return 0
     path = write_owned_file(args.out, text.encode("utf-8"), MARKER)
     print(f"design {design.name}: wrote {one_line(path)}; run it with `python {shlex.quote(one_line(args.out))} "
-          "[--step S] [--csv FILE]` (needs pip install bsk)")
+          f"{usage}` (needs pip install bsk)")
     return 0
 
 
