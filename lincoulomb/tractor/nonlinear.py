@@ -19,8 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core.coulomb import debye_factor
+from ..core.errors import SimulationError
 from ..core.integrate import integrator, solve
-from .law import hill_frame, hogan_schaub_function
+from ..core.sampled import SampledLoop
+from .law import hill_frame, hogan_schaub_function, thrust_command
 from .physics import charges, gauss_rate, osculating_semi_major_axis
 
 __all__ = ["TractorRun", "initial_state", "simulate", "simulate_sampled"]
@@ -112,10 +114,6 @@ def simulate_sampled(design, orbits=3.0, offset=(0.0, 0.0, 0.0), control_period=
     Basilisk's flight software runs it; through the shared sampled-data engine
     (`lincoulomb.core.sampled.SampledLoop`).  Outputs at the control instants; a `TractorRun`."""
     import casadi as ca
-
-    from ..core.errors import SimulationError
-    from ..core.sampled import SampledLoop
-    from .law import thrust_command
 
     period = design.simulation.control_period if control_period is None else float(control_period)
     x, u = ca.SX.sym("x", 12), ca.SX.sym("u", 3)
