@@ -198,6 +198,7 @@ def _with_export(tmp_path, name, extra="[export]\nc = true\n"):
     return path
 
 
+@pytest.mark.slow
 @needs_cc
 def test_the_report_gains_the_flight_code_section_only_when_asked(tmp_path):
     from lincoulomb.design import read_design
@@ -241,6 +242,7 @@ def test_the_voltage_allocation_equals_the_actuator_loops(tmp_path_factory):
     assert run_harness(built, _random_states(design, 20)).shape == (20, 4)     # charges, then voltages
 
 
+@pytest.mark.slow
 @needs_cc
 def test_the_compiled_voltages_fly_the_actuator_loop_like_python(tmp_path_factory):
     from lincoulomb.actuator.closedloop import actuator_response

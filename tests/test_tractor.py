@@ -119,6 +119,14 @@ def test_sampled_hover_leaves_the_predicted_sampling_offset(design):
     predicted = analyze_tractor(design).sampling_offset
     assert predicted == pytest.approx(1.5 * 0.757215e-3 * 7.2921e-5 * 30.0 / (500.0 * 4e-7), rel=1e-3)
     assert run.hover_error[-1] == pytest.approx(predicted, rel=0.05)
+
+
+@pytest.mark.slow
+def test_the_sampling_offset_halves_with_the_control_period(design):
+    from lincoulomb.tractor.analysis import analyze_tractor
+    from lincoulomb.tractor.nonlinear import simulate_sampled
+
+    predicted = analyze_tractor(design).sampling_offset
     halved = simulate_sampled(design, 3.0, offset=(1.0, 2.0, 0.5), control_period=30.0)
     assert halved.hover_error[-1] == pytest.approx(predicted / 2, rel=0.05)
 

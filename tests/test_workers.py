@@ -127,6 +127,7 @@ def test_a_nested_timer_is_not_counted_twice():
     assert "nothing open" not in seconds
 
 
+@pytest.mark.slow
 def test_report_in_workers_writes_the_files_a_serial_run_writes(tmp_path, monkeypatch):
     from lincoulomb.cli.report import SECONDS_NOTE
     from lincoulomb.core.workers import expected_seconds
