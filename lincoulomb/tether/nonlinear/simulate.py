@@ -78,8 +78,9 @@ class Simulator:
     policy : callable, optional
         For sampled control: a factory of the law that computes each command instead of ``q_expr``, an
         object whose ``command(z)`` gives Q/|Q_ref| from the measured in-plane state z (the model
-        predictive law, `lincoulomb.tether.laws.mpc.MPCPolicy`); one is made per run of the simulator
-        and the last one is kept as ``policy_used`` (its solve statistics).
+        predictive law, `lincoulomb.tether.laws.mpc.MPCPolicy`); one is made per initial state (so each
+        warm-starts from its own previous step), and the first initial state's is kept as ``policy_used``
+        (its solve statistics).
     """
 
     def __init__(self, model, tau, q_expr, settings, control_steps=None, bound=None, stiffness=None,
@@ -149,13 +150,13 @@ class Simulator:
         q1, q2 = two_craft_charges(command / self.bound, 1.0)       # units where q_max = 1
         return float(q1 * q2) * self.bound
 
-    def _commands(self, xs, policy=None):
+    def _commands(self, xs, policies=None, runs=()):
         count = xs.shape[1]
-        if policy is not None:
+        if policies is not None:
             if ("hill", count) not in self.q_many:
                 self.q_many["hill", count] = self.hill_one.map(count)
             hill = np.asarray(self.q_many["hill", count](xs))
-            return np.array([policy.command(measured_state(hill[:, j])) for j in range(count)])
+            return np.array([policies[j].command(measured_state(hill[:, col])) for col, j in enumerate(runs)])
         if count not in self.q_many:
             self.q_many[count] = self.q_fun.map(count)
         return np.asarray(self.q_many[count](xs)).ravel()
@@ -163,11 +164,11 @@ class Simulator:
     def _sampled(self, x0s):
         """The sampled-control runs of the initial states (rows of ``x0s``) on the sampled-data engine."""
         pending = [[self.initial_command] * self.delay for _ in range(len(x0s))]   # computed, not yet applied
-        policy = None if self.policy is None else self.policy()
-        self.policy_used = policy
+        policies = None if self.policy is None else [self.policy() for _ in range(len(x0s))]
+        self.policy_used = None if policies is None else policies[0]
 
         def controller(k, t, xs, runs):
-            commands = self._commands(xs, policy)
+            commands = self._commands(xs, policies, runs)
             held = np.empty((2, len(runs)))
             for col, j in enumerate(runs):
                 pending[j].append(float(commands[col]))
