@@ -50,7 +50,7 @@ from ..core.errors import ParameterError, SimulationError
 from ..core.fmt import brief, num
 from ..core.history import TimeHistory
 from ..tether.laws.command import charge_command, measured_state
-from .elastance import craft_elastance, two_sphere_charges, two_sphere_voltages
+from .elastance import craft_elastance, two_sphere_charges, two_sphere_elastance, two_sphere_voltages
 
 if TYPE_CHECKING:
     from ..tether.params import TetherDesign
@@ -234,7 +234,7 @@ def product_limits(spheres, length, q_scale, charge_bound=None):
     S^-1 V; ``charge_bound`` (q_max^2/|Q_ref|) bounds both further.
     """
     r1, r2, v_max, k_c = spheres
-    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
+    s = two_sphere_elastance(r1, r2, length, k_c)
     lowest, highest = -np.inf, np.inf
     if v_max is not None:
         q_att = np.linalg.solve(s, [v_max, -v_max])
@@ -245,23 +245,30 @@ def product_limits(spheres, length, q_scale, charge_bound=None):
     return lowest, highest
 
 
-def _held_voltages(spheres, product, length, allocator):
-    """The potentials [V] a flight computer sets for the commanded product [C²] at the measured separation.
+def held_charges(spheres, product, length, allocator):
+    """The charges [C] a flight computer sets for the commanded product [C²] at the measured separation, and the
+    elastance S of the two spheres there.
 
     Within the voltage limit, the charges of least product error (`lincoulomb.core.allocation`): for equal
     spheres in closed form (`two_craft_charges_voltage_bounded`, exact there), otherwise by the
-    voltage-bounded allocator; the potentials are then those charges' (V = S q), never beyond the limit.
+    voltage-bounded allocator; the potentials S q are then never beyond the limit.
     """
     from ..core.allocation import two_craft_charges, two_craft_charges_voltage_bounded
 
     r1, r2, v_max, k_c = spheres
-    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
+    s = two_sphere_elastance(r1, r2, length, k_c)
     if v_max is None:
         q = np.array(two_craft_charges(product), dtype=float)
     elif r1 == r2 or allocator is None:
         q = np.array(two_craft_charges_voltage_bounded(product, s, v_max), dtype=float)
     else:
         q = allocator.solve([product], elastance=s).charges
+    return q, s
+
+
+def _held_voltages(spheres, product, length, allocator):
+    """The potentials [V] of `held_charges`: V = S q."""
+    q, s = held_charges(spheres, product, length, allocator)
     return s @ q
 
 

@@ -223,6 +223,11 @@ def msm_forces(craft_spheres, voltages, coulomb_constant=K_C, origins=None):
     return B.T @ sphere_forces, B.T @ sphere_torques
 
 
+def two_sphere_elastance(radius1, radius2, separation, coulomb_constant=K_C):
+    """The 2x2 elastance S of two single-sphere craft (V = S q, `two_sphere_voltages`) as a NumPy array."""
+    return coulomb_constant * np.array([[1.0 / radius1, 1.0 / separation], [1.0 / separation, 1.0 / radius2]])
+
+
 def two_sphere_voltages(q1, q2, radius1, radius2, separation, coulomb_constant=K_C):
     r"""Potentials of two single-sphere craft [V]: :math:`V_i = k_c (q_i/R_i + q_j/L)` (works on arrays).
 

@@ -247,12 +247,32 @@ _FINITE = """static int all_finite(const double *v, int n)
 """
 
 
+def _finish(prefix: str) -> str:
+    """The C function both controllers end a step with: the charges and the status from the law's outputs
+    (charges q1, q2 [uC], commanded and applied product [C^2], saturated flag, potentials [kV])."""
+    return f"""static void finish(const double out[7], int solved, double charges_uC[2], {prefix}_status *status)
+{{
+    charges_uC[0] = out[0];
+    charges_uC[1] = out[1];
+    if (status) {{
+        status->commanded_C2 = out[2];
+        status->applied_C2 = out[3];
+        status->saturated = out[4] != 0.0;
+        status->qp_solved = solved;
+        status->voltages_kV[0] = out[5];
+        status->voltages_kV[1] = out[6];
+    }}
+}}
+"""
+
+
 def _controller_fixed(prefix: str) -> str:
     return f"""/* {prefix}_controller.c -- written by lincoulomb {__version__} (`lincoulomb export c`). */
 #include "{prefix}_controller.h"
 #include "{prefix}_law.h"
 
 {_FINITE}
+{_finish(prefix)}
 int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *status)
 {{
     const double *arg[{prefix}_law_SZ_ARG];
@@ -262,16 +282,7 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
     arg[0] = state;
     res[0] = out;
     {prefix}_law(arg, res, 0, w, 0);
-    charges_uC[0] = out[0];
-    charges_uC[1] = out[1];
-    if (status) {{
-        status->commanded_C2 = out[2];
-        status->applied_C2 = out[3];
-        status->saturated = out[4] != 0.0;
-        status->qp_solved = 0;
-        status->voltages_kV[0] = out[5];
-        status->voltages_kV[1] = out[6];
-    }}
+    finish(out, 0, charges_uC, status);
     if (!all_finite(state, 6)) {{
         return -1;
     }}
@@ -324,6 +335,7 @@ static const double u_hi = {hi};
 static const double q_eq = {_r(law.q_eq)};
 
 {_FINITE}
+{_finish(prefix)}
 static double clip(double u)
 {{
     return u < u_lo ? u_lo : (u > u_hi ? u_hi : u);
@@ -400,16 +412,7 @@ int {prefix}_step(const double state[6], double charges_uC[2], {prefix}_status *
     arg[0] = &command;
     res[0] = out;
     {prefix}_hold(arg, res, 0, w, 0);
-    charges_uC[0] = out[0];
-    charges_uC[1] = out[1];
-    if (status) {{
-        status->commanded_C2 = out[2];
-        status->applied_C2 = out[3];
-        status->saturated = out[4] != 0.0;
-        status->qp_solved = solved;
-        status->voltages_kV[0] = out[5];
-        status->voltages_kV[1] = out[6];
-    }}
+    finish(out, solved, charges_uC, status);
     return code ? code : (out[4] != 0.0 ? 1 : 0);
 }}
 """

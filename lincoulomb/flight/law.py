@@ -183,23 +183,18 @@ def python_step(law: FlightLaw, state: Any, policy: Any = None) -> dict[str, Any
 
 
 def _voltage_step(law: FlightLaw, hill: tuple, command: float) -> dict[str, Any]:
-    """The sampled actuator loop's allocation (`lincoulomb.actuator.closedloop._held_voltages`): the charges
+    """The sampled actuator loop's allocation (`lincoulomb.actuator.closedloop.held_charges`): the charges
     of the commanded product within the voltage limit at the measured separation, and their potentials."""
     import numpy as np
 
-    from ..actuator.closedloop import _held_voltages
-    from ..core.allocation import two_craft_charges, two_craft_charges_voltage_bounded
+    from ..actuator.closedloop import held_charges
 
     product = command * math.sqrt(law.q_scale_C2) ** 2      # as the actuator loop forms it
     length = hill[0] * law.separation_m
     assert law.spheres is not None
-    r1, r2, v_max, k_c = law.spheres
-    s = k_c * np.array([[1.0 / r1, 1.0 / length], [1.0 / length, 1.0 / r2]])
-    if v_max is None:
-        q = np.array(two_craft_charges(product), dtype=float)
-    else:
-        q = np.array(two_craft_charges_voltage_bounded(product, s, v_max), dtype=float)
-    volts = _held_voltages(law.spheres, product, length, None)
+    v_max = law.spheres[2]
+    q, s = held_charges(law.spheres, product, length, None)
+    volts = s @ q
     return {"charges_uC": (float(q[0]) * 1e6, float(q[1]) * 1e6), "voltages_kV": tuple(float(v) / 1e3 for v in volts),
             "commanded_C2": product, "applied_C2": float(q[0] * q[1]),
             "saturated": bool(v_max is not None and q[0] < np.sqrt(abs(product)))}

@@ -113,7 +113,7 @@ def mpc_study(design, factors=BOUND_FACTORS, rounds=ROUNDS, progress=None, satur
         If the law is not the model predictive law or the design has no charge bound.
     """
     law = design.law
-    if getattr(law, "name", None) != "mpc":
+    if law.name != "mpc":
         raise ParameterError("law", "the MPC study needs a design with law = \"mpc\"")
     if design.max_abs_charge is None:
         raise ParameterError("max_abs_charge", "the MPC study needs a charge bound")

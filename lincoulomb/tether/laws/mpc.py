@@ -194,7 +194,6 @@ class MPCPolicy:
         limits = {i: float(v) for i, v in ((2, law.box_x), (0, law.box_psi)) if v is not None}
         boxed = list(limits)
         n_s = len(boxed) * n
-        self._nz, self._n = nz, n
         # cost 1/2 v^T H v + c^T v, v = (z_1..z_N, u_0..u_{N-1}, s)
         blocks = [sparse.csc_matrix(2.0 * q)] * (n - 1) + [sparse.csc_matrix(2.0 * p_term)]
         weights = [2.0 * law.r] * n

@@ -253,12 +253,12 @@ def _simulator(design, orbits, gravity, collision_fraction, delay=0, extra=None)
     stiffness = max(2.0, float(np.max(np.abs(coupled_poles(design.law)))))
     if delay and settings.control_period is None:
         raise ParameterError("delay", "a computational delay needs sampled control (simulation.control_period_s)")
-    libration = getattr(design, "libration", None)
+    libration = design.libration
     if libration is not None and libration.active:
         if extra is not None:
             raise ParameterError("extra", "the design's libration modulation is its added command term already")
         extra = LibrationCommand(libration, gain)
-    mpc = design.law if getattr(design.law, "name", None) == "mpc" else None
+    mpc = design.law if design.law.name == "mpc" else None
     if mpc is not None:
         period = settings.control_period
         if period is None or not math.isclose(mpc.period_nd, period * formation.orbit_rate, rel_tol=1e-12):
