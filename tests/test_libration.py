@@ -255,6 +255,8 @@ def test_the_libration_requirement_is_judged_by_check_and_fails_when_tightened(t
     ({"off_rad = 0.02": "off_rad = 0.03"}, "", "libration.off_rad"),
     ({"ramp = \"linear\"": "ramp = \"cubic\""}, "", "libration.ramp"),
     ({"amplitude = 0.008": "amplitude = 0.5"}, "", "libration.amplitude"),
+    ({"enabled = true": "enabled = \"yes\""}, "", "libration.enabled"),
+    ({"on_rad = 0.025": "on_rad = 2.0"}, "", "libration.on_rad"),
     ({"enabled = true": "enabled = false"}, "", "requirements.max_libration_rad"),
     ({}, "\n[uncertainty]\nsamples = 10\n", "uncertainty"),
 ])

@@ -130,6 +130,8 @@ def test_the_design_file_names_each_mpc_key(tmp_path):
     cases = {
         'control_period_s = 600.0': ("# none", "control.law"),
         'horizon_steps = 30': ("horizon_steps = 0", "control.horizon_steps"),
+        'max_dQ_C2 = 6.2e-13': ("max_dQ_C2 = 6.2e-13\nbound_dL_m = -1.0", "control.bound_dL_m"),
+        'max_psi_rad = 0.1': ("max_psi_rad = 0.1\nbound_psi_rad = 4.0", "control.bound_psi_rad"),
         'law = "mpc"': ('law = "lqr"', "control.horizon_steps"),
     }
     for old, (new, key) in cases.items():
